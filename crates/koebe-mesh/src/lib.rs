@@ -1,0 +1,12 @@
+//! Triangle meshes for Koebe (layer 0): the [`TriMesh`] type, readers and writers, validation,
+//! halfedge connectivity, topology (boundary loops, components, Euler characteristic, genus,
+//! orientability), per-face and per-corner geometry, and opt-in repair.
+//!
+//! This crate has no linear algebra dependency; see DESIGN section 1.
+
+pub mod error;
+pub mod geometry;
+pub mod trimesh;
+
+pub use error::MeshError;
+pub use trimesh::TriMesh;
