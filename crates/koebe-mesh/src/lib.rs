@@ -6,6 +6,7 @@
 
 pub mod error;
 pub mod geometry;
+pub mod io;
 pub mod trimesh;
 
 pub use error::MeshError;
