@@ -224,7 +224,8 @@ fn ply_test_mesh(encoding: &str) -> Vec<u8> {
          end_header\n"
     )
     .into_bytes();
-    let verts: [(u8, i32, f64, f32, &[f32], i16, i16); 4] = [
+    type Row = (u8, i32, f64, f32, &'static [f32], i16, i16);
+    let verts: [Row; 4] = [
         (1, 0, 0.0, 0.0, &[], 0, 0),
         (2, 1, 0.0, 0.5, &[1.0, 2.0], 1, 0),
         (3, 1, 1.0, -0.5, &[3.0], 1, 1),

@@ -281,6 +281,13 @@ fn read_decompressed(
     format: MeshFormat,
     file: &str,
 ) -> Result<LoadedMesh, IoError> {
+    if content.iter().all(|b| b.is_ascii_whitespace()) {
+        return Err(parse_error(
+            file,
+            format_name(format),
+            ParseError::file("the file is empty"),
+        ));
+    }
     let parsed = match format {
         MeshFormat::Obj => obj::read(content),
         MeshFormat::Off => off::read(content),
@@ -290,6 +297,16 @@ fn read_decompressed(
         MeshFormat::FreeSurfer => freesurfer::read_surface(content),
     };
     let raw = parsed.map_err(|e| parse_error(file, format_name(format), e))?;
+    if raw.triangles.is_empty() {
+        return Err(parse_error(
+            file,
+            format_name(format),
+            ParseError::file(format!(
+                "the file holds no faces ({} vertices): expected a triangle mesh",
+                raw.positions.len()
+            )),
+        ));
+    }
     let RawMesh {
         positions,
         triangles,

@@ -23,6 +23,23 @@ struct FaceLine {
 
 pub(crate) fn read(content: &[u8]) -> Result<RawMesh, ParseError> {
     let scan = scan(content)?;
+    // Before tobj, which would report an out-of-range index without saying where.
+    for face in &scan.faces {
+        let corners = scan
+            .corners
+            .get(face.start..face.start + face.len)
+            .unwrap_or(&[]);
+        if let Some(&(v, _)) = corners.iter().find(|&&(v, _)| v >= scan.position_count) {
+            return Err(ParseError::line(
+                face.line as usize,
+                format!(
+                    "face refers to vertex {} (1-based), but the file has {} vertices",
+                    v.saturating_add(1),
+                    scan.position_count
+                ),
+            ));
+        }
+    }
     let (positions, texcoords) = coordinates_through_tobj(content, &scan)?;
     if positions.len() != scan.position_count {
         return Err(ParseError::file(format!(
@@ -37,21 +54,12 @@ pub(crate) fn read(content: &[u8]) -> Result<RawMesh, ParseError> {
     let mut polygons_triangulated = 0;
     let mut poly: Vec<u32> = Vec::new();
     for face in &scan.faces {
-        let corners = &scan.corners[face.start..face.start + face.len];
+        let corners = scan
+            .corners
+            .get(face.start..face.start + face.len)
+            .unwrap_or(&[]);
         poly.clear();
-        for &(v, _) in corners {
-            if v >= scan.position_count {
-                return Err(ParseError::line(
-                    face.line as usize,
-                    format!(
-                        "face refers to vertex {} (1-based), but the file has {} vertices",
-                        v + 1,
-                        scan.position_count
-                    ),
-                ));
-            }
-            poly.push(v as u32);
-        }
+        poly.extend(corners.iter().map(|&(v, _)| v as u32));
         let added = fan(&poly, &mut triangles);
         face_lines.extend(std::iter::repeat_n(face.line, added));
         if face.len > 3 {
@@ -201,6 +209,8 @@ fn coordinates_through_tobj(
         }
         buffer.push(b'\n');
     }
+    // The update keeps this compiling when another crate turns on tobj's optional fields.
+    #[allow(clippy::needless_update)]
     let options = tobj::LoadOptions {
         single_index: false,
         triangulate: false,

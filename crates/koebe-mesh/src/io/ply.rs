@@ -190,6 +190,16 @@ fn read_header(content: &[u8]) -> Result<Header, ParseError> {
             "the file is empty: expected the PLY header",
         ));
     }
+    let first = content.split(|&b| b == b'\n').next().unwrap_or(&[]);
+    if first.trim_ascii() != b"ply" {
+        return Err(ParseError::line(
+            1,
+            format!(
+                "expected the magic line `ply`, found {:?}",
+                truncate(&String::from_utf8_lossy(first))
+            ),
+        ));
+    }
     let mut pos = 0;
     let mut line_no = 0;
     let mut encoding = None;
@@ -211,12 +221,6 @@ fn read_header(content: &[u8]) -> Result<Header, ParseError> {
         let mut words = text.split_ascii_whitespace();
         let keyword = words.next().unwrap_or("");
         if line_no == 1 {
-            if text != "ply" {
-                return Err(ParseError::line(
-                    1,
-                    format!("expected the magic line `ply`, found {:?}", truncate(text)),
-                ));
-            }
             continue;
         }
         match keyword {
