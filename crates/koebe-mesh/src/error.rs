@@ -41,6 +41,9 @@ pub enum MeshError {
     /// A triangle that names one vertex twice.
     #[error("face {face} repeats vertex {vertex}")]
     RepeatedVertex { face: usize, vertex: usize },
+    /// More faces than the `u32` halfedge indices (`3 * face + corner`) can address.
+    #[error("{count} faces do not fit 32-bit halfedge indices (at most {max})")]
+    TooManyFaces { count: usize, max: usize },
     /// The topology does not fit what an algorithm needs.
     #[error("{0}")]
     Topology(String),

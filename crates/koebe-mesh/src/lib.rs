@@ -4,10 +4,14 @@
 //!
 //! This crate has no linear algebra dependency; see DESIGN section 1.
 
+pub mod connectivity;
 pub mod error;
 pub mod geometry;
 pub mod io;
+pub mod repair;
+pub mod topology;
 pub mod trimesh;
+pub mod validate;
 
 pub use error::MeshError;
 pub use trimesh::TriMesh;

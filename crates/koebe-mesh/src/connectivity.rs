@@ -1,0 +1,507 @@
+//! Halfedge connectivity of a manifold, consistently oriented triangle mesh, possibly with boundary.
+//!
+//! Halfedges are the face sides, numbered `h = 3 f + c` for the side of face `f` opposite corner
+//! `c` (from corner `c + 1` to corner `c + 2`), so per-corner arrays such as the edge lengths of
+//! [`crate::geometry::face_edge_lengths`] are also per-halfedge arrays. A side on the boundary has
+//! no twin; there are no face-less boundary halfedges. Construction is a counting sort of the
+//! halfedges by tail vertex followed by a twin search in each head's short list (in parallel),
+//! with no hashing; the result does not depend on the number of threads.
+
+use crate::error::MeshError;
+use crate::topology::{check_face_count, check_indices, has_repeated_vertex, VertexStars};
+use crate::trimesh::TriMesh;
+use rayon::prelude::*;
+
+/// The "no element" value in the plain `u32` arrays of [`HalfedgeMesh`] (a boundary side's twin,
+/// a boundary edge's second halfedge, an isolated vertex's halfedge).
+pub const NONE: u32 = u32::MAX;
+
+/// Marks a halfedge whose edge is at fault, while twins are searched in parallel.
+const FAULT: u32 = u32::MAX - 1;
+
+/// A halfedge handle: the side of face `index() / 3` opposite corner `index() % 3`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Halfedge(pub u32);
+
+/// An undirected edge handle, numbering each edge of a [`HalfedgeMesh`] once.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Edge(pub u32);
+
+impl Halfedge {
+    /// The index into per-halfedge (per-corner, `3 #F`) arrays.
+    #[inline]
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+
+    /// The face this halfedge belongs to.
+    #[inline]
+    pub fn face(self) -> usize {
+        (self.0 / 3) as usize
+    }
+
+    /// The corner of its face that this halfedge is opposite to (0, 1 or 2).
+    #[inline]
+    pub fn corner(self) -> usize {
+        (self.0 % 3) as usize
+    }
+
+    /// The next halfedge in the same face (counter-clockwise).
+    #[inline]
+    pub fn next(self) -> Halfedge {
+        let c = self.0 % 3;
+        Halfedge(self.0 - c + (c + 1) % 3)
+    }
+
+    /// The previous halfedge in the same face.
+    #[inline]
+    pub fn prev(self) -> Halfedge {
+        let c = self.0 % 3;
+        Halfedge(self.0 - c + (c + 2) % 3)
+    }
+}
+
+impl Edge {
+    /// The index into per-edge (#E) arrays.
+    #[inline]
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// Halfedge connectivity: twins, edges and a starting halfedge per vertex, over a copy of the
+/// triangles. Built only for manifold, consistently oriented meshes (see [`HalfedgeMesh::new`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct HalfedgeMesh {
+    triangles: Vec<[u32; 3]>,
+    twins: Vec<u32>,
+    face_edges: Vec<[u32; 3]>,
+    edge_halfedges: Vec<[u32; 2]>,
+    edge_vertices: Vec<[u32; 2]>,
+    vertex_halfedges: Vec<u32>,
+}
+
+impl HalfedgeMesh {
+    /// Builds the connectivity of `mesh`.
+    ///
+    /// Fails with [`MeshError::RepeatedVertex`] for a face naming a vertex twice,
+    /// [`MeshError::NonManifoldEdge`] for an edge with more than two faces,
+    /// [`MeshError::InconsistentOrientation`] for two faces traversing an edge the same way,
+    /// [`MeshError::NonManifoldVertex`] for a vertex whose faces form several fans (the lowest
+    /// offending element is named), and [`MeshError::TooManyFaces`]. Unreferenced vertices are
+    /// allowed (they have no halfedge).
+    pub fn new(mesh: &TriMesh) -> Result<Self, MeshError> {
+        Self::from_triangles(mesh.vertex_count(), mesh.triangles())
+    }
+
+    /// Builds the connectivity of `triangles` (#F by 3) on `vertex_count` vertices; fails as
+    /// [`HalfedgeMesh::new`] does, and with [`MeshError::IndexOutOfRange`] for a bad index.
+    pub fn from_triangles(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<Self, MeshError> {
+        check_face_count(triangles.len())?;
+        check_indices(vertex_count, triangles)?;
+        if let Some((face, t)) = triangles
+            .iter()
+            .enumerate()
+            .find(|(_, t)| has_repeated_vertex(t))
+        {
+            let vertex = if t[0] == t[1] || t[0] == t[2] {
+                t[0]
+            } else {
+                t[1]
+            };
+            return Err(MeshError::RepeatedVertex {
+                face,
+                vertex: vertex as usize,
+            });
+        }
+        let stars = VertexStars::new(vertex_count, triangles);
+        let twins: Vec<u32> = (0..3 * triangles.len() as u32)
+            .into_par_iter()
+            .with_min_len(4096)
+            .map(|h| {
+                let t = &triangles[(h / 3) as usize];
+                let c = (h % 3) as usize;
+                let (a, b) = (t[(c + 1) % 3], t[(c + 2) % 3]);
+                match find_twin(&stars, a, b) {
+                    Ok(g) => g,
+                    Err(()) => FAULT,
+                }
+            })
+            .collect();
+        if let Some(h) = twins.iter().position(|&g| g == FAULT) {
+            return Err(edge_fault(&stars, triangles, h as u32));
+        }
+        // One fan per vertex; start each vertex at its boundary side when it has one.
+        let vertex_halfedges: Vec<u32> = (0..vertex_count)
+            .into_par_iter()
+            .with_min_len(1024)
+            .map(|v| vertex_start(&stars, &twins, v))
+            .collect();
+        if let Some(v) = vertex_halfedges.iter().position(|&h| h == FAULT) {
+            return Err(MeshError::NonManifoldVertex {
+                vertex: v,
+                fans: count_fans(&stars, &twins, v),
+            });
+        }
+        // Each edge once, numbered in the order of its lower halfedge.
+        let mut face_edges = vec![[0u32; 3]; triangles.len()];
+        let mut edge_halfedges = Vec::with_capacity(3 * triangles.len() / 2 + 1);
+        let mut edge_vertices = Vec::with_capacity(3 * triangles.len() / 2 + 1);
+        for (h, &g) in twins.iter().enumerate() {
+            let (f, c) = (h / 3, h % 3);
+            if g == NONE || (h as u32) < g {
+                face_edges[f][c] = edge_halfedges.len() as u32;
+                edge_halfedges.push([h as u32, g]);
+                let t = &triangles[f];
+                edge_vertices.push([t[(c + 1) % 3], t[(c + 2) % 3]]);
+            } else {
+                face_edges[f][c] = face_edges[(g / 3) as usize][(g % 3) as usize];
+            }
+        }
+        Ok(Self {
+            triangles: triangles.to_vec(),
+            twins,
+            face_edges,
+            edge_halfedges,
+            edge_vertices,
+            vertex_halfedges,
+        })
+    }
+
+    /// Number of vertices, #V.
+    pub fn vertex_count(&self) -> usize {
+        self.vertex_halfedges.len()
+    }
+
+    /// Number of faces, #F.
+    pub fn face_count(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// Number of halfedges (face sides), `3 #F`.
+    pub fn halfedge_count(&self) -> usize {
+        self.twins.len()
+    }
+
+    /// Number of undirected edges, #E.
+    pub fn edge_count(&self) -> usize {
+        self.edge_halfedges.len()
+    }
+
+    /// The triangles this connectivity was built on, #F by 3.
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+
+    /// Every halfedge, in index order.
+    pub fn halfedges(&self) -> impl ExactSizeIterator<Item = Halfedge> + '_ {
+        (0..self.twins.len() as u32).map(Halfedge)
+    }
+
+    /// Every edge, in index order.
+    pub fn edges(&self) -> impl ExactSizeIterator<Item = Edge> + '_ {
+        (0..self.edge_halfedges.len() as u32).map(Edge)
+    }
+
+    /// The halfedge of face `f` opposite its corner `c` (`f < #F`, `c < 3`).
+    #[inline]
+    pub fn face_halfedge(&self, f: usize, c: usize) -> Halfedge {
+        Halfedge((3 * f + c) as u32)
+    }
+
+    /// The next halfedge in the same face.
+    #[inline]
+    pub fn next(&self, h: Halfedge) -> Halfedge {
+        h.next()
+    }
+
+    /// The previous halfedge in the same face.
+    #[inline]
+    pub fn prev(&self, h: Halfedge) -> Halfedge {
+        h.prev()
+    }
+
+    /// The opposite side of the same edge, or `None` on the boundary.
+    #[inline]
+    pub fn twin(&self, h: Halfedge) -> Option<Halfedge> {
+        let g = self.twins[h.index()];
+        (g != NONE).then_some(Halfedge(g))
+    }
+
+    /// The vertex halfedge `h` leaves (its tail).
+    #[inline]
+    pub fn vertex(&self, h: Halfedge) -> u32 {
+        self.triangles[h.face()][(h.corner() + 1) % 3]
+    }
+
+    /// The vertex halfedge `h` points to (its head).
+    #[inline]
+    pub fn head(&self, h: Halfedge) -> u32 {
+        self.triangles[h.face()][(h.corner() + 2) % 3]
+    }
+
+    /// The face of halfedge `h`.
+    #[inline]
+    pub fn face(&self, h: Halfedge) -> usize {
+        h.face()
+    }
+
+    /// The edge halfedge `h` lies on.
+    #[inline]
+    pub fn edge(&self, h: Halfedge) -> Edge {
+        Edge(self.face_edges[h.face()][h.corner()])
+    }
+
+    /// The halfedges of edge `e`: the lower-numbered one, and its twin unless `e` is a boundary edge.
+    #[inline]
+    pub fn edge_halfedges(&self, e: Edge) -> (Halfedge, Option<Halfedge>) {
+        let [a, b] = self.edge_halfedges[e.index()];
+        (Halfedge(a), (b != NONE).then_some(Halfedge(b)))
+    }
+
+    /// Whether halfedge `h` has no twin (the surface is on its left and nothing on its right).
+    #[inline]
+    pub fn is_boundary_halfedge(&self, h: Halfedge) -> bool {
+        self.twins[h.index()] == NONE
+    }
+
+    /// Whether edge `e` has a single face.
+    #[inline]
+    pub fn is_boundary_edge(&self, e: Edge) -> bool {
+        self.edge_halfedges[e.index()][1] == NONE
+    }
+
+    /// One halfedge leaving vertex `v`: the boundary side leaving `v` if `v` is on the boundary
+    /// (so that [`HalfedgeMesh::outgoing`] sweeps the whole fan), `None` for an unreferenced vertex.
+    #[inline]
+    pub fn vertex_halfedge(&self, v: usize) -> Option<Halfedge> {
+        let h = self.vertex_halfedges[v];
+        (h != NONE).then_some(Halfedge(h))
+    }
+
+    /// Whether vertex `v` lies on the boundary.
+    #[inline]
+    pub fn is_boundary_vertex(&self, v: usize) -> bool {
+        let h = self.vertex_halfedges[v];
+        h != NONE && self.twins[h as usize] == NONE
+    }
+
+    /// Per vertex, #V: whether it lies on the boundary.
+    pub fn boundary_vertex_flags(&self) -> Vec<bool> {
+        (0..self.vertex_count())
+            .map(|v| self.is_boundary_vertex(v))
+            .collect()
+    }
+
+    /// The halfedges leaving `v`, counter-clockwise around `v` (seen from outside), starting at
+    /// [`HalfedgeMesh::vertex_halfedge`]; each step goes to `twin(prev(h))`. On the boundary the
+    /// sweep runs from the boundary side leaving `v` to the last face before the boundary again.
+    pub fn outgoing(&self, v: usize) -> Outgoing<'_> {
+        let start = self.vertex_halfedges[v];
+        Outgoing {
+            mesh: self,
+            start,
+            current: start,
+        }
+    }
+
+    /// The neighbours of `v` in counter-clockwise order: the heads of [`HalfedgeMesh::outgoing`],
+    /// and for a boundary vertex also the last neighbour across the final face (so a boundary
+    /// vertex of `k` faces has `k + 1` neighbours, the first and last on the boundary).
+    pub fn vertex_neighbors(&self, v: usize) -> Vec<u32> {
+        let mut out: Vec<u32> = self.outgoing(v).map(|h| self.head(h)).collect();
+        if self.is_boundary_vertex(v) {
+            if let Some(last) = self.outgoing(v).last() {
+                out.push(self.vertex(last.prev()));
+            }
+        }
+        out
+    }
+
+    /// The faces around `v`, counter-clockwise, starting with the face of `vertex_halfedge(v)`.
+    pub fn vertex_faces(&self, v: usize) -> impl Iterator<Item = usize> + '_ {
+        self.outgoing(v).map(|h| h.face())
+    }
+
+    /// Boundary loops as halfedge sequences, each oriented with the surface on its left; loops
+    /// are listed in the order of their lowest halfedge, each starting there.
+    pub fn boundary_loops(&self) -> Vec<Vec<Halfedge>> {
+        let mut seen = vec![false; self.twins.len()];
+        let mut loops = Vec::new();
+        for (h, &g) in self.twins.iter().enumerate() {
+            if g != NONE || seen[h] {
+                continue;
+            }
+            let mut lp = Vec::new();
+            let mut cur = h as u32;
+            while !seen[cur as usize] {
+                seen[cur as usize] = true;
+                lp.push(Halfedge(cur));
+                cur = self.vertex_halfedges[self.head(Halfedge(cur)) as usize];
+            }
+            loops.push(lp);
+        }
+        loops
+    }
+
+    /// Twin of every halfedge, `3 #F` (`NONE` on the boundary).
+    pub fn twins(&self) -> &[u32] {
+        &self.twins
+    }
+
+    /// Per face, the edge opposite each corner, #F by 3.
+    pub fn face_edges(&self) -> &[[u32; 3]] {
+        &self.face_edges
+    }
+
+    /// Endpoints of every edge, #E by 2: tail and head of its lower halfedge.
+    pub fn edge_vertices(&self) -> &[[u32; 2]] {
+        &self.edge_vertices
+    }
+
+    /// The two halfedges of every edge, #E by 2 (second `NONE` on the boundary).
+    pub fn edge_halfedge_array(&self) -> &[[u32; 2]] {
+        &self.edge_halfedges
+    }
+
+    /// Starting halfedge of every vertex, #V (`NONE` for an unreferenced vertex).
+    pub fn vertex_halfedge_array(&self) -> &[u32] {
+        &self.vertex_halfedges
+    }
+}
+
+/// Iterator over the halfedges leaving a vertex, see [`HalfedgeMesh::outgoing`].
+#[derive(Clone, Debug)]
+pub struct Outgoing<'a> {
+    mesh: &'a HalfedgeMesh,
+    start: u32,
+    current: u32,
+}
+
+impl Iterator for Outgoing<'_> {
+    type Item = Halfedge;
+
+    fn next(&mut self) -> Option<Halfedge> {
+        if self.current == NONE {
+            return None;
+        }
+        let h = Halfedge(self.current);
+        let g = self.mesh.twins[h.prev().index()];
+        self.current = if g == NONE || g == self.start {
+            NONE
+        } else {
+            g
+        };
+        Some(h)
+    }
+}
+
+/// The side `b -> a` opposite `a -> b`, or `NONE` on the boundary; `Err` when the edge has more
+/// than two sides or two sides running the same way.
+fn find_twin(stars: &VertexStars, a: u32, b: u32) -> Result<u32, ()> {
+    let mut twin = NONE;
+    let mut opposite = 0;
+    for &[x, g] in stars.of(b as usize) {
+        if x == a {
+            twin = g;
+            opposite += 1;
+        }
+    }
+    let same = stars.of(a as usize).iter().filter(|e| e[0] == b).count();
+    if opposite > 1 || same > 1 {
+        Err(())
+    } else {
+        Ok(twin)
+    }
+}
+
+/// The error for halfedge `h`, whose edge failed [`find_twin`].
+fn edge_fault(stars: &VertexStars, triangles: &[[u32; 3]], h: u32) -> MeshError {
+    let t = &triangles[(h / 3) as usize];
+    let c = (h % 3) as usize;
+    let (a, b) = (t[(c + 1) % 3], t[(c + 2) % 3]);
+    let same: Vec<u32> = stars
+        .of(a as usize)
+        .iter()
+        .filter(|e| e[0] == b)
+        .map(|e| e[1] / 3)
+        .collect();
+    let opposite = stars.of(b as usize).iter().filter(|e| e[0] == a).count();
+    if same.len() + opposite > 2 {
+        MeshError::NonManifoldEdge {
+            a: a.min(b) as usize,
+            b: a.max(b) as usize,
+            faces: same.len() + opposite,
+        }
+    } else {
+        MeshError::InconsistentOrientation {
+            f0: same[0] as usize,
+            f1: same[1] as usize,
+            a: a as usize,
+            b: b as usize,
+        }
+    }
+}
+
+/// The starting halfedge of `v` (its boundary side, else its first), `NONE` if isolated, `FAULT`
+/// if its faces form more than one fan.
+fn vertex_start(stars: &VertexStars, twins: &[u32], v: usize) -> u32 {
+    let star = stars.of(v);
+    let Some(first) = star.first() else {
+        return NONE;
+    };
+    let mut boundary = star.iter().filter(|e| twins[e[1] as usize] == NONE);
+    let start = match (boundary.next(), boundary.next()) {
+        (Some(b), None) => b[1],
+        (None, _) => first[1],
+        (Some(_), Some(_)) => return FAULT,
+    };
+    // Sweep the fan from `start`; one fan covers the whole star.
+    let mut steps = 1;
+    let mut h = start;
+    loop {
+        let g = twins[Halfedge(h).prev().index()];
+        if g == NONE || g == start || steps > star.len() {
+            break;
+        }
+        h = g;
+        steps += 1;
+    }
+    if steps == star.len() {
+        start
+    } else {
+        FAULT
+    }
+}
+
+/// Number of fans around `v` (only called on a vertex that failed [`vertex_start`]).
+fn count_fans(stars: &VertexStars, twins: &[u32], v: usize) -> usize {
+    let star = stars.of(v);
+    let mut seen = vec![false; star.len()];
+    let position = |h: u32| star.iter().position(|e| e[1] == h);
+    let mut fans = 0;
+    // Open fans first (each starts at its boundary side), then the closed ones.
+    let order: Vec<usize> = (0..star.len())
+        .filter(|&i| twins[star[i][1] as usize] == NONE)
+        .chain(0..star.len())
+        .collect();
+    for i in order {
+        if seen[i] {
+            continue;
+        }
+        fans += 1;
+        let mut h = star[i][1];
+        while let Some(p) = position(h) {
+            if seen[p] {
+                break;
+            }
+            seen[p] = true;
+            let g = twins[Halfedge(h).prev().index()];
+            if g == NONE {
+                break;
+            }
+            h = g;
+        }
+    }
+    fans
+}

@@ -1,0 +1,562 @@
+//! Topology of any triangle mesh: edges, boundary loops, connected components, Euler
+//! characteristic, orientability, manifoldness and genus, plus the checks that maps use to refuse
+//! a surface of the wrong kind.
+//!
+//! Everything here is counted on the undirected edge map ([`EdgeMap`]), not on the halfedge
+//! structure, so it works on non-manifold and non-orientable input too (where the boundary loops
+//! lose their meaning, see [`Topology::boundary_loops`]).
+//!
+//! Counting conventions (they match the test data inventory):
+//! - `V` counts every vertex, referenced or not; `E` counts distinct unordered vertex pairs;
+//!   `F` counts triangles. `chi = V - E + F`, so an isolated vertex adds 1 to `chi`, as a point does.
+//! - Components are the connected components of the faces, two faces being connected when they
+//!   share a vertex; isolated vertices are not components but are counted in
+//!   [`Topology::isolated_vertices`].
+//! - The genus comes from `chi_surface = 2 - 2 g - b`, with `chi_surface = chi - isolated_vertices`,
+//!   and is given only for a connected, orientable, manifold surface.
+
+mod edge_map;
+
+pub(crate) use edge_map::{
+    check_face_count, check_indices, find, has_repeated_vertex, head, prefix_sum, tail,
+    vertex_fan_counts, VertexStars,
+};
+pub use edge_map::{EdgeMap, MAX_FACES};
+
+use crate::error::MeshError;
+use crate::trimesh::TriMesh;
+use std::collections::VecDeque;
+
+/// The topological summary of a mesh. Plain data; see the module documentation for how each
+/// number is counted.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Topology {
+    /// Number of vertices, #V, referenced or not.
+    pub vertices: usize,
+    /// Number of triangles, #F.
+    pub faces: usize,
+    /// Number of distinct undirected edges, #E.
+    pub edges: usize,
+    /// Boundary loops as vertex sequences, each closed (the last vertex connects to the first) and
+    /// oriented with the surface on its left: it follows the face sides that have no partner
+    /// (the halfedges without twin). Sorted by their first boundary edge. On a non-orientable
+    /// surface a loop may run against some of its faces; on a non-manifold mesh (a vertex with
+    /// two boundary fans) the split into loops is one of several possible and only the set of
+    /// boundary vertices is meaningful.
+    pub boundary_loops: Vec<Vec<u32>>,
+    /// Number of connected components of the faces (isolated vertices not included).
+    pub components: usize,
+    /// Number of vertices that no face uses.
+    pub isolated_vertices: usize,
+    /// `V - E + F` over all vertices (see the module documentation).
+    pub euler_characteristic: i64,
+    /// Genus `g` from `chi - isolated = 2 - 2 g - b`, only for a connected orientable manifold.
+    pub genus: Option<i64>,
+    /// Whether the faces can be oriented so that every edge shared by exactly two faces is
+    /// traversed once in each direction (edges with more faces impose no condition).
+    pub orientable: bool,
+    /// Whether they already are: no edge with two faces traversed twice in the same direction.
+    pub consistently_oriented: bool,
+    /// No edge has more than two faces, no vertex has more than one fan of faces, and no face
+    /// repeats a vertex.
+    pub manifold: bool,
+    /// Number of edges with more than two face sides.
+    pub non_manifold_edges: usize,
+    /// Number of vertices whose faces form more than one fan.
+    pub non_manifold_vertices: usize,
+    /// Component label of every face, #F, numbered `0..components` in the order of each
+    /// component's lowest face index.
+    pub face_component: Vec<u32>,
+    /// For each component that is not orientable, its label.
+    pub non_orientable_components: Vec<u32>,
+}
+
+impl Topology {
+    /// Computes the topology of `mesh` (any mesh: non-manifold, non-orientable, with isolated
+    /// vertices or repeated-vertex faces). Cost: linear in the mesh size.
+    ///
+    /// Fails only with [`MeshError::TooManyFaces`] beyond [`MAX_FACES`] faces.
+    pub fn new(mesh: &TriMesh) -> Result<Self, MeshError> {
+        let edge_map = EdgeMap::new(mesh)?;
+        Ok(Self::from_edge_map(mesh, &edge_map))
+    }
+
+    /// Computes the topology of `mesh` from its already built `edge_map`.
+    pub fn from_edge_map(mesh: &TriMesh, edge_map: &EdgeMap) -> Self {
+        let triangles = mesh.triangles();
+        let stars = VertexStars::new(mesh.vertex_count(), triangles);
+        let fans = vertex_fan_counts(&stars, triangles);
+        let isolated_vertices = (0..mesh.vertex_count())
+            .filter(|&v| stars.of(v).is_empty())
+            .count();
+        let non_manifold_vertices = fans.iter().filter(|&&n| n > 1).count();
+        let non_manifold_edges = (0..edge_map.edge_count())
+            .filter(|&e| edge_map.face_count_of(e) > 2)
+            .count();
+        let repeated = triangles.iter().any(has_repeated_vertex);
+        let manifold = non_manifold_edges == 0 && non_manifold_vertices == 0 && !repeated;
+
+        let orientation = orient_faces(triangles, edge_map);
+        let mut face_component = orientation.component;
+        let mut components = orientation.component_count;
+        // Faces that meet only at a vertex (a bowtie) are one component: merge the edge-connected
+        // components at vertices with several fans.
+        if non_manifold_vertices > 0 || repeated {
+            let mut parent: Vec<u32> = (0..components as u32).collect();
+            for (v, &n) in fans.iter().enumerate() {
+                let star = stars.of(v);
+                if n > 1
+                    || star
+                        .iter()
+                        .any(|&[_, h]| has_repeated_vertex(&triangles[(h / 3) as usize]))
+                {
+                    let first = face_component[(star[0][1] / 3) as usize];
+                    for &[_, h] in star {
+                        let (a, b) = (
+                            find(&mut parent, first),
+                            find(&mut parent, face_component[(h / 3) as usize]),
+                        );
+                        if a != b {
+                            parent[a.max(b) as usize] = a.min(b);
+                        }
+                    }
+                }
+            }
+            // Components are already numbered by lowest face, and a root is its set's lowest label.
+            let mut relabel = vec![u32::MAX; components];
+            let mut next = 0u32;
+            for c in 0..components as u32 {
+                let r = find(&mut parent, c) as usize;
+                if relabel[r] == u32::MAX {
+                    relabel[r] = next;
+                    next += 1;
+                }
+                relabel[c as usize] = relabel[r];
+            }
+            for label in &mut face_component {
+                *label = relabel[*label as usize];
+            }
+            let mut bad: Vec<u32> = orientation
+                .non_orientable
+                .iter()
+                .map(|&c| relabel[c as usize])
+                .collect();
+            bad.sort_unstable();
+            bad.dedup();
+            components = next as usize;
+            return Self::assemble(
+                mesh,
+                edge_map,
+                Parts {
+                    face_component,
+                    components,
+                    non_orientable: bad,
+                    consistently_oriented: orientation.consistent,
+                    isolated_vertices,
+                    manifold,
+                    non_manifold_edges,
+                    non_manifold_vertices,
+                },
+            );
+        }
+        Self::assemble(
+            mesh,
+            edge_map,
+            Parts {
+                face_component,
+                components,
+                non_orientable: orientation.non_orientable,
+                consistently_oriented: orientation.consistent,
+                isolated_vertices,
+                manifold,
+                non_manifold_edges,
+                non_manifold_vertices,
+            },
+        )
+    }
+
+    fn assemble(mesh: &TriMesh, edge_map: &EdgeMap, parts: Parts) -> Self {
+        let boundary_loops = boundary_loops(mesh, edge_map);
+        let vertices = mesh.vertex_count();
+        let faces = mesh.face_count();
+        let edges = edge_map.edge_count();
+        let euler_characteristic = vertices as i64 - edges as i64 + faces as i64;
+        let orientable = parts.non_orientable.is_empty();
+        let genus = if parts.manifold && orientable && parts.components == 1 {
+            let surface_chi = euler_characteristic - parts.isolated_vertices as i64;
+            let twice = 2 - boundary_loops.len() as i64 - surface_chi;
+            (twice >= 0 && twice % 2 == 0).then_some(twice / 2)
+        } else {
+            None
+        };
+        Self {
+            vertices,
+            faces,
+            edges,
+            boundary_loops,
+            components: parts.components,
+            isolated_vertices: parts.isolated_vertices,
+            euler_characteristic,
+            genus,
+            orientable,
+            consistently_oriented: parts.consistently_oriented,
+            manifold: parts.manifold,
+            non_manifold_edges: parts.non_manifold_edges,
+            non_manifold_vertices: parts.non_manifold_vertices,
+            face_component: parts.face_component,
+            non_orientable_components: parts.non_orientable,
+        }
+    }
+
+    /// Number of boundary loops, b.
+    pub fn boundary_loop_count(&self) -> usize {
+        self.boundary_loops.len()
+    }
+
+    /// Whether the mesh has no boundary.
+    pub fn is_closed(&self) -> bool {
+        self.boundary_loops.is_empty()
+    }
+
+    /// Per vertex, #V: whether it lies on a boundary loop (on an edge with a single face side).
+    pub fn is_boundary_vertex(&self) -> Vec<bool> {
+        let mut flags = vec![false; self.vertices];
+        for &v in self.boundary_loops.iter().flatten() {
+            flags[v as usize] = true;
+        }
+        flags
+    }
+
+    /// Length of every boundary loop (sum of its Euclidean edge lengths, closing edge included),
+    /// in the units of `positions` (#V by 3, the mesh's positions or any other embedding).
+    ///
+    /// Fails with [`MeshError::CountMismatch`] if `positions` is not #V long.
+    pub fn boundary_loop_lengths(&self, positions: &[[f64; 3]]) -> Result<Vec<f64>, MeshError> {
+        if positions.len() != self.vertices {
+            return Err(MeshError::CountMismatch {
+                what: "positions",
+                expected: self.vertices,
+                found: positions.len(),
+            });
+        }
+        Ok(self
+            .boundary_loops
+            .iter()
+            .map(|lp| {
+                (0..lp.len())
+                    .map(|i| {
+                        let (a, b) = (lp[i] as usize, lp[(i + 1) % lp.len()] as usize);
+                        crate::geometry::norm(crate::geometry::sub(positions[a], positions[b]))
+                    })
+                    .sum()
+            })
+            .collect())
+    }
+
+    /// Number of faces in each component, indexed by component label.
+    pub fn component_face_counts(&self) -> Vec<usize> {
+        let mut counts = vec![0; self.components];
+        for &c in &self.face_component {
+            counts[c as usize] += 1;
+        }
+        counts
+    }
+
+    /// A short description for messages, for example "genus 1, 2 boundary loops, 1 component";
+    /// non-orientable or non-manifold meshes and several components say so and give `chi`
+    /// instead of a genus ("non-orientable, chi 0, 1 boundary loop, 1 component").
+    pub fn describe(&self) -> String {
+        let mut parts = Vec::new();
+        if !self.manifold {
+            let mut what = Vec::new();
+            if self.non_manifold_edges > 0 {
+                what.push(plural(self.non_manifold_edges, "non-manifold edge"));
+            }
+            if self.non_manifold_vertices > 0 {
+                what.push(plural(self.non_manifold_vertices, "non-manifold vertex"));
+            }
+            if what.is_empty() {
+                what.push("faces with a repeated vertex".to_string());
+            }
+            parts.push(format!("non-manifold ({})", what.join(", ")));
+        }
+        if !self.orientable {
+            parts.push("non-orientable".to_string());
+        }
+        match self.genus {
+            Some(g) => parts.push(format!("genus {g}")),
+            None => parts.push(format!("chi {}", self.euler_characteristic)),
+        }
+        parts.push(plural(self.boundary_loops.len(), "boundary loop"));
+        parts.push(plural(self.components, "component"));
+        if self.isolated_vertices > 0 {
+            parts.push(plural(self.isolated_vertices, "isolated vertex"));
+        }
+        parts.join(", ")
+    }
+}
+
+/// "1 boundary loop", "2 boundary loops", "3 non-manifold vertices".
+fn plural(n: usize, word: &str) -> String {
+    if n == 1 {
+        format!("{n} {word}")
+    } else if let Some(stem) = word.strip_suffix("ex") {
+        format!("{n} {stem}ices")
+    } else {
+        format!("{n} {word}s")
+    }
+}
+
+struct Parts {
+    face_component: Vec<u32>,
+    components: usize,
+    non_orientable: Vec<u32>,
+    consistently_oriented: bool,
+    isolated_vertices: usize,
+    manifold: bool,
+    non_manifold_edges: usize,
+    non_manifold_vertices: usize,
+}
+
+/// The result of orienting the faces by breadth-first search across edges.
+#[derive(Clone, Debug, Default)]
+pub struct FaceOrientation {
+    /// Per face, #F: whether to reverse it so that its component is consistently oriented
+    /// (relative to the component's lowest face, which is never flipped). Meaningless inside a
+    /// non-orientable component.
+    pub flip: Vec<bool>,
+    /// Edge-connected component of every face, #F (faces connected through shared edges only),
+    /// numbered in the order of each component's lowest face.
+    pub component: Vec<u32>,
+    /// Number of edge-connected components.
+    pub component_count: usize,
+    /// Labels of the components that cannot be oriented (for example a Mobius strip).
+    pub non_orientable: Vec<u32>,
+    /// Whether no edge with two faces is already traversed twice in the same direction.
+    pub consistent: bool,
+}
+
+/// Orients the faces of every edge-connected component by breadth-first search: a face reached
+/// across an edge that both faces traverse in the same direction gets the opposite flip of its
+/// parent. A component where some edge then still disagrees is non-orientable. Only edges shared
+/// by exactly two face sides constrain the orientation; edges with more faces only connect.
+pub fn orient_faces(triangles: &[[u32; 3]], edge_map: &EdgeMap) -> FaceOrientation {
+    let n = triangles.len();
+    let mut component = vec![u32::MAX; n];
+    let mut flip = vec![false; n];
+    let mut non_orientable = Vec::new();
+    let mut consistent = true;
+    let mut queue = VecDeque::new();
+    let mut count = 0u32;
+    let face_edges = edge_map.face_edges();
+    for seed in 0..n {
+        if component[seed] != u32::MAX {
+            continue;
+        }
+        let label = count;
+        count += 1;
+        let mut ok = true;
+        component[seed] = label;
+        queue.push_back(seed);
+        while let Some(f) = queue.pop_front() {
+            for (c, &e) in face_edges[f].iter().enumerate() {
+                let h = (3 * f + c) as u32;
+                let sides = edge_map.halfedges(e as usize);
+                for &g in sides {
+                    let fg = (g / 3) as usize;
+                    if g == h {
+                        continue;
+                    }
+                    let same = sides.len() == 2 && tail(triangles, g) == tail(triangles, h);
+                    if sides.len() == 2 && same {
+                        consistent = false;
+                    }
+                    if component[fg] == u32::MAX {
+                        component[fg] = label;
+                        flip[fg] = flip[f] ^ same;
+                        queue.push_back(fg);
+                    } else if sides.len() == 2 && flip[fg] != flip[f] ^ same {
+                        ok = false;
+                    }
+                }
+            }
+        }
+        if !ok {
+            non_orientable.push(label);
+        }
+    }
+    FaceOrientation {
+        flip,
+        component,
+        component_count: count as usize,
+        non_orientable,
+        consistent,
+    }
+}
+
+/// Boundary loops from the face sides that have no partner (see [`Topology::boundary_loops`]).
+fn boundary_loops(mesh: &TriMesh, edge_map: &EdgeMap) -> Vec<Vec<u32>> {
+    let triangles = mesh.triangles();
+    // Boundary halfedges, by edge order, with their directed endpoints.
+    let sides: Vec<[u32; 2]> = (0..edge_map.edge_count())
+        .filter(|&e| edge_map.face_count_of(e) == 1)
+        .map(|e| {
+            let h = edge_map.halfedges(e)[0];
+            [tail(triangles, h), head(triangles, h)]
+        })
+        .filter(|s| s[0] != s[1])
+        .collect();
+    if sides.is_empty() {
+        return Vec::new();
+    }
+    // Boundary sides at each vertex (both endpoints), ascending side index.
+    let nv = mesh.vertex_count();
+    let mut start = vec![0u32; nv + 1];
+    for s in &sides {
+        start[s[0] as usize + 1] += 1;
+        start[s[1] as usize + 1] += 1;
+    }
+    prefix_sum(&mut start);
+    let mut at = vec![0u32; 2 * sides.len()];
+    let mut cursor = start.clone();
+    for (i, s) in sides.iter().enumerate() {
+        for &v in s {
+            at[cursor[v as usize] as usize] = i as u32;
+            cursor[v as usize] += 1;
+        }
+    }
+    let mut used = vec![false; sides.len()];
+    let mut loops = Vec::new();
+    for first in 0..sides.len() {
+        if used[first] {
+            continue;
+        }
+        let origin = sides[first][0];
+        let mut lp = vec![origin];
+        used[first] = true;
+        let mut v = sides[first][1];
+        while v != origin {
+            lp.push(v);
+            let here = &at[start[v as usize] as usize..start[v as usize + 1] as usize];
+            // Prefer the side that leaves v along its face's direction; on a non-orientable
+            // surface fall back to one that arrives at v and walk it backwards.
+            let next = here
+                .iter()
+                .copied()
+                .find(|&s| !used[s as usize] && sides[s as usize][0] == v)
+                .or_else(|| here.iter().copied().find(|&s| !used[s as usize]));
+            match next {
+                Some(s) => {
+                    used[s as usize] = true;
+                    let [a, b] = sides[s as usize];
+                    v = if a == v { b } else { a };
+                }
+                None => break,
+            }
+        }
+        loops.push(lp);
+    }
+    loops
+}
+
+/// What a map needs of its input surface, checked by [`require`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TopologyRequirement {
+    /// The genus the surface must have, or `None` for any.
+    pub genus: Option<i64>,
+    /// The smallest number of boundary loops allowed.
+    pub min_boundary_loops: usize,
+    /// The largest number of boundary loops allowed, or `None` for no limit.
+    pub max_boundary_loops: Option<usize>,
+}
+
+impl TopologyRequirement {
+    /// A topological disk: genus 0, one boundary loop.
+    pub fn disk() -> Self {
+        Self::exactly(0, 1)
+    }
+
+    /// A topological sphere: genus 0, closed.
+    pub fn sphere() -> Self {
+        Self::exactly(0, 0)
+    }
+
+    /// A topological annulus: genus 0, two boundary loops.
+    pub fn annulus() -> Self {
+        Self::exactly(0, 2)
+    }
+
+    /// A closed torus: genus 1, no boundary.
+    pub fn torus() -> Self {
+        Self::exactly(1, 0)
+    }
+
+    /// A multiply connected planar domain: genus 0 with at least `min_loops` boundary loops.
+    pub fn planar_domain(min_loops: usize) -> Self {
+        Self {
+            genus: Some(0),
+            min_boundary_loops: min_loops,
+            max_boundary_loops: None,
+        }
+    }
+
+    /// Exactly genus `genus` with exactly `loops` boundary loops.
+    pub fn exactly(genus: i64, loops: usize) -> Self {
+        Self {
+            genus: Some(genus),
+            min_boundary_loops: loops,
+            max_boundary_loops: Some(loops),
+        }
+    }
+
+    /// "genus 0 with one boundary loop", "genus 0 with at least 2 boundary loops", "genus 1 and
+    /// no boundary".
+    pub fn describe(&self) -> String {
+        let genus = match self.genus {
+            Some(g) => format!("genus {g}"),
+            None => "any genus".to_string(),
+        };
+        let loops = match (self.min_boundary_loops, self.max_boundary_loops) {
+            (0, Some(0)) => "and no boundary".to_string(),
+            (1, Some(1)) => "with one boundary loop".to_string(),
+            (a, Some(b)) if a == b => format!("with {a} boundary loops"),
+            (0, None) => "with or without boundary".to_string(),
+            (a, None) => format!("with at least {}", plural(a, "boundary loop")),
+            (a, Some(b)) => format!("with {a} to {b} boundary loops"),
+        };
+        format!("{genus} {loops}")
+    }
+}
+
+/// Checks that `topology` is a connected orientable manifold surface with the genus and number of
+/// boundary loops that `need` asks for; `what` names the algorithm ("disk map").
+///
+/// Fails with [`MeshError::Topology`] saying what is needed and what the mesh has, e.g.
+/// "disk map needs a connected orientable manifold of genus 0 with one boundary loop; this mesh
+/// has genus 1, 2 boundary loops, 1 component".
+pub fn require(
+    topology: &Topology,
+    need: &TopologyRequirement,
+    what: &str,
+) -> Result<(), MeshError> {
+    let loops = topology.boundary_loops.len();
+    let fits = topology.manifold
+        && topology.orientable
+        && topology.components == 1
+        && match (need.genus, topology.genus) {
+            (None, _) => true,
+            (Some(g), Some(h)) => g == h,
+            (Some(_), None) => false,
+        }
+        && loops >= need.min_boundary_loops
+        && need.max_boundary_loops.is_none_or(|m| loops <= m);
+    if fits {
+        Ok(())
+    } else {
+        Err(MeshError::Topology(format!(
+            "{what} needs a connected orientable manifold of {}; this mesh has {}",
+            need.describe(),
+            topology.describe()
+        )))
+    }
+}

@@ -1,0 +1,254 @@
+//! Hand-made meshes with known topology, shared by the topology tests.
+#![allow(dead_code)]
+
+use koebe_mesh::TriMesh;
+use std::f64::consts::PI;
+
+/// Regular tetrahedron, outward-facing.
+pub fn tetrahedron() -> TriMesh {
+    TriMesh::new(
+        vec![
+            [1.0, 1.0, 1.0],
+            [1.0, -1.0, -1.0],
+            [-1.0, 1.0, -1.0],
+            [-1.0, -1.0, 1.0],
+        ],
+        vec![[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]],
+    )
+    .unwrap()
+}
+
+/// Unit cube, two triangles per side, outward-facing.
+pub fn cube() -> TriMesh {
+    let p = (0..8)
+        .map(|i| [(i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64])
+        .collect();
+    // Quads counter-clockwise seen from outside.
+    let quads = [
+        [0, 2, 3, 1], // z = 0
+        [4, 5, 7, 6], // z = 1
+        [0, 1, 5, 4], // y = 0
+        [2, 6, 7, 3], // y = 1
+        [0, 4, 6, 2], // x = 0
+        [1, 3, 7, 5], // x = 1
+    ];
+    let t = quads
+        .iter()
+        .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
+        .collect();
+    TriMesh::new(p, t).unwrap()
+}
+
+/// Icosahedron subdivided `levels` times (each triangle into four), projected to the unit sphere.
+pub fn icosphere(levels: usize) -> TriMesh {
+    let g = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut p: Vec<[f64; 3]> = vec![
+        [-1.0, g, 0.0],
+        [1.0, g, 0.0],
+        [-1.0, -g, 0.0],
+        [1.0, -g, 0.0],
+        [0.0, -1.0, g],
+        [0.0, 1.0, g],
+        [0.0, -1.0, -g],
+        [0.0, 1.0, -g],
+        [g, 0.0, -1.0],
+        [g, 0.0, 1.0],
+        [-g, 0.0, -1.0],
+        [-g, 0.0, 1.0],
+    ];
+    let mut t: Vec<[u32; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..levels {
+        let mut mid = std::collections::BTreeMap::new();
+        let mut midpoint = |a: u32, b: u32, p: &mut Vec<[f64; 3]>| -> u32 {
+            *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                let (x, y) = (p[a as usize], p[b as usize]);
+                p.push([0, 1, 2].map(|k| 0.5 * (x[k] + y[k])));
+                (p.len() - 1) as u32
+            })
+        };
+        let mut next = Vec::new();
+        for &[a, b, c] in &t {
+            let ab = midpoint(a, b, &mut p);
+            let bc = midpoint(b, c, &mut p);
+            let ca = midpoint(c, a, &mut p);
+            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        t = next;
+    }
+    for x in &mut p {
+        let n = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
+        *x = x.map(|c| c / n);
+    }
+    TriMesh::new(p, t).unwrap()
+}
+
+/// Torus of revolution (radii 2 and 1), `n` by `m` grid, outward-facing.
+pub fn torus(n: u32, m: u32) -> TriMesh {
+    let mut p = Vec::new();
+    for i in 0..n {
+        for j in 0..m {
+            let (u, v) = (
+                2.0 * PI * i as f64 / n as f64,
+                2.0 * PI * j as f64 / m as f64,
+            );
+            p.push([
+                (2.0 + v.cos()) * u.cos(),
+                (2.0 + v.cos()) * u.sin(),
+                v.sin(),
+            ]);
+        }
+    }
+    let id = |i: u32, j: u32| (i % n) * m + (j % m);
+    let mut t = Vec::new();
+    for i in 0..n {
+        for j in 0..m {
+            t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    TriMesh::new(p, t).unwrap()
+}
+
+/// Planar grid on `[0, 1]^2` with `n` by `n` squares, counter-clockwise seen from +z.
+pub fn grid(n: u32) -> TriMesh {
+    let mut p = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            p.push([i as f64 / n as f64, j as f64 / n as f64, 0.0]);
+        }
+    }
+    let id = |i: u32, j: u32| j * (n + 1) + i;
+    let mut t = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    TriMesh::new(p, t).unwrap()
+}
+
+/// Planar annulus between radii 1 and 2, `rings` by `sectors` quads, counter-clockwise from +z.
+pub fn annulus(rings: u32, sectors: u32) -> TriMesh {
+    let mut p = Vec::new();
+    for r in 0..=rings {
+        for s in 0..sectors {
+            let (rad, a) = (
+                1.0 + r as f64 / rings as f64,
+                2.0 * PI * s as f64 / sectors as f64,
+            );
+            p.push([rad * a.cos(), rad * a.sin(), 0.0]);
+        }
+    }
+    let id = |r: u32, s: u32| r * sectors + s % sectors;
+    let mut t = Vec::new();
+    for r in 0..rings {
+        for s in 0..sectors {
+            t.push([id(r, s), id(r + 1, s + 1), id(r, s + 1)]);
+            t.push([id(r, s), id(r + 1, s), id(r + 1, s + 1)]);
+        }
+    }
+    TriMesh::new(p, t).unwrap()
+}
+
+/// Mobius strip of `n` quads (two triangles each), the last glued to the first with a half twist.
+pub fn mobius(n: u32) -> TriMesh {
+    let mut p = Vec::new();
+    for i in 0..n {
+        let u = 2.0 * PI * i as f64 / n as f64;
+        for w in [-0.3, 0.3] {
+            let r = 1.0 + w * (u / 2.0).cos();
+            p.push([r * u.cos(), r * u.sin(), w * (u / 2.0).sin()]);
+        }
+    }
+    let mut t = Vec::new();
+    for i in 0..n {
+        let (a, b) = (2 * i, 2 * i + 1);
+        // The half twist swaps the two rails when closing up.
+        let (c, d) = if i + 1 < n {
+            (2 * i + 2, 2 * i + 3)
+        } else {
+            (1, 0)
+        };
+        t.push([a, c, d]);
+        t.push([a, d, b]);
+    }
+    TriMesh::new(p, t).unwrap()
+}
+
+/// Three triangles around the edge (0, 1): a non-manifold edge.
+pub fn three_fins() -> TriMesh {
+    TriMesh::new(
+        vec![
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 0.0],
+            [-0.5, 0.8, 0.0],
+            [-0.5, -0.8, 0.0],
+        ],
+        vec![[0, 1, 2], [0, 1, 3], [1, 0, 4]],
+    )
+    .unwrap()
+}
+
+/// Two triangles that share only vertex 0.
+pub fn bowtie() -> TriMesh {
+    TriMesh::new(
+        vec![
+            [0.0, 0.0, 0.0],
+            [1.0, -0.5, 0.0],
+            [1.0, 0.5, 0.0],
+            [-1.0, 0.5, 0.0],
+            [-1.0, -0.5, 0.0],
+        ],
+        vec![[0, 1, 2], [0, 3, 4]],
+    )
+    .unwrap()
+}
+
+/// `mesh` with extra triangles appended (and extra positions).
+pub fn with_extra(mesh: &TriMesh, positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> TriMesh {
+    let (mut p, mut t) = mesh.clone().into_parts();
+    p.extend_from_slice(positions);
+    t.extend_from_slice(triangles);
+    TriMesh::new(p, t).unwrap()
+}
+
+/// `mesh` with face `f` reversed.
+pub fn flipped(mesh: &TriMesh, f: usize) -> TriMesh {
+    let (p, mut t) = mesh.clone().into_parts();
+    t[f].swap(1, 2);
+    TriMesh::new(p, t).unwrap()
+}
+
+/// Signed area of a closed planar polygon given by vertex indices (shoelace formula).
+pub fn signed_area(mesh: &TriMesh, lp: &[u32]) -> f64 {
+    let p = mesh.positions();
+    (0..lp.len())
+        .map(|i| {
+            let (a, b) = (p[lp[i] as usize], p[lp[(i + 1) % lp.len()] as usize]);
+            0.5 * (a[0] * b[1] - a[1] * b[0])
+        })
+        .sum()
+}
