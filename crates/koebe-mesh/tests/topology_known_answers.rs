@@ -11,66 +11,6 @@ use koebe_mesh::validate::{validate, ProblemKind};
 use koebe_mesh::{MeshError, TriMesh};
 use shapes::*;
 
-/// Checks the halfedge invariants and that the connectivity agrees with the topology.
-pub fn check_halfedges(mesh: &TriMesh) -> HalfedgeMesh {
-    let he = HalfedgeMesh::new(mesh).unwrap();
-    let topo = Topology::new(mesh).unwrap();
-    assert_eq!(he.edge_count(), topo.edges);
-    assert_eq!(he.halfedge_count(), 3 * mesh.face_count());
-    for h in he.halfedges() {
-        assert_eq!(h.next().next().next(), h);
-        assert_eq!(h.prev().next(), h);
-        assert_eq!(he.face(h.next()), he.face(h));
-        assert_eq!(he.head(h), he.vertex(h.next()));
-        match he.twin(h) {
-            Some(g) => {
-                assert_eq!(he.twin(g), Some(h));
-                assert_ne!(g, h);
-                assert_eq!(he.vertex(g), he.head(h));
-                assert_eq!(he.head(g), he.vertex(h));
-                assert_eq!(he.edge(g), he.edge(h));
-            }
-            None => assert!(he.is_boundary_edge(he.edge(h))),
-        }
-        let (a, b) = he.edge_halfedges(he.edge(h));
-        assert!(a == h || b == Some(h));
-    }
-    for e in he.edges() {
-        let (a, _) = he.edge_halfedges(e);
-        let [x, y] = he.edge_vertices()[e.index()];
-        assert_eq!((x, y), (he.vertex(a), he.head(a)));
-    }
-    // Every halfedge leaves exactly one vertex's sweep, once.
-    let mut seen = vec![0u32; he.halfedge_count()];
-    for v in 0..mesh.vertex_count() {
-        for h in he.outgoing(v) {
-            assert_eq!(he.vertex(h) as usize, v);
-            seen[h.index()] += 1;
-        }
-        if let Some(h) = he.vertex_halfedge(v) {
-            assert_eq!(he.is_boundary_vertex(v), he.twin(h).is_none());
-        }
-        let ring = he.vertex_neighbors(v);
-        let faces = he.vertex_faces(v).count();
-        assert_eq!(ring.len(), faces + usize::from(he.is_boundary_vertex(v)));
-    }
-    assert!(seen.iter().all(|&s| s == 1));
-    // Boundary loops agree with the topology's, vertex for vertex up to the starting point.
-    let loops = he.boundary_loops();
-    assert_eq!(loops.len(), topo.boundary_loops.len());
-    for (lp, tl) in loops.iter().zip(&topo.boundary_loops) {
-        let verts: Vec<u32> = lp.iter().map(|&h| he.vertex(h)).collect();
-        assert_eq!(verts.len(), tl.len());
-        let shift = verts.iter().position(|&v| v == tl[0]).unwrap();
-        let rotated: Vec<u32> = (0..verts.len())
-            .map(|i| verts[(i + shift) % verts.len()])
-            .collect();
-        assert_eq!(&rotated, tl);
-    }
-    assert_eq!(he.boundary_vertex_flags(), topo.is_boundary_vertex());
-    he
-}
-
 fn signed_volume(mesh: &TriMesh) -> f64 {
     mesh.triangles()
         .iter()
