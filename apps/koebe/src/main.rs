@@ -1,1 +1,50 @@
-fn main() {}
+//! `koebe`: the command-line program of the Koebe conformal geometry toolkit.
+//!
+//! Exit status: 0 on success (for `info`, whenever the file could be read, even with problems listed),
+//! 1 with a one-line error when the job could not be done, 2 for a usage error.
+
+mod commands;
+mod output;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Conformal maps of triangle meshes: uniformization, distortion measures and pictures.
+#[derive(Parser)]
+#[command(name = "koebe", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Topology, geometry and validation findings of a mesh.
+    Info(commands::info::Args),
+    /// Convert a mesh between formats (chosen by extension; `.gz` allowed).
+    Convert(commands::convert::Args),
+    /// Repair a mesh (weld, drop degenerate and duplicate faces, orient, ...) and say what changed.
+    Repair(commands::repair::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Info(args) => commands::info::run(&args),
+        Command::Convert(args) => commands::convert::run(&args),
+        Command::Repair(args) => commands::repair::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            // One line: the chain of causes joined, outermost first.
+            let message = err
+                .chain()
+                .map(|c| c.to_string())
+                .collect::<Vec<_>>()
+                .join(": ");
+            eprintln!("koebe: error: {message}");
+            ExitCode::from(1)
+        }
+    }
+}

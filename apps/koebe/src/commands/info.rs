@@ -1,0 +1,98 @@
+//! `koebe info MESH [--json]`: topology, geometry and every validation finding.
+
+use crate::output::load;
+use anyhow::Result;
+use koebe_mesh::topology::Topology;
+use koebe_mesh::validate::validate;
+use serde_json::json;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Mesh file (OBJ, OFF, PLY, STL, GIfTI, FreeSurfer; `.gz` allowed).
+    mesh: PathBuf,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let loaded = load(&args.mesh)?;
+    let mesh = &loaded.mesh;
+    let topology = Topology::new(mesh)?;
+    let problems = validate(mesh, loaded.face_lines.as_deref());
+    let loop_lengths = topology
+        .boundary_loop_lengths(mesh.positions())
+        .unwrap_or_default();
+    if args.json {
+        let value = json!({
+            "vertices": topology.vertices,
+            "faces": topology.faces,
+            "edges": topology.edges,
+            "boundary_loops": topology.boundary_loop_count(),
+            "components": topology.components,
+            "euler_characteristic": topology.euler_characteristic,
+            "genus": topology.genus,
+            "orientable": topology.orientable,
+            "manifold": topology.manifold,
+            "problems": problems
+                .iter()
+                .map(|p| json!({"kind": p.kind.as_str(), "message": p.message}))
+                .collect::<Vec<_>>(),
+        });
+        println!("{}", serde_json::to_string_pretty(&value)?);
+        return Ok(());
+    }
+    println!("{}", args.mesh.display());
+    println!("  vertices             {}", topology.vertices);
+    println!("  faces                {}", topology.faces);
+    if loaded.polygons_triangulated > 0 {
+        println!(
+            "                       ({} polygons fan-triangulated)",
+            loaded.polygons_triangulated
+        );
+    }
+    if loaded.welded_vertices > 0 {
+        println!(
+            "                       ({} coincident vertices welded on reading)",
+            loaded.welded_vertices
+        );
+    }
+    println!("  edges                {}", topology.edges);
+    println!("  boundary loops       {}", topology.boundary_loop_count());
+    for (i, (lp, len)) in topology
+        .boundary_loops
+        .iter()
+        .zip(loop_lengths.iter())
+        .enumerate()
+    {
+        println!("    loop {i}: {} vertices, length {len:.6}", lp.len());
+    }
+    println!("  components           {}", topology.components);
+    println!("  Euler characteristic {}", topology.euler_characteristic);
+    match topology.genus {
+        Some(g) => println!("  genus                {g}"),
+        None => {
+            println!("  genus                undefined (needs a connected orientable manifold)")
+        }
+    }
+    println!("  orientable           {}", yes_no(topology.orientable));
+    println!("  manifold             {}", yes_no(topology.manifold));
+    if problems.is_empty() {
+        println!("  problems             none");
+    } else {
+        println!("  problems             {}", problems.len());
+        for p in &problems {
+            println!("    [{}] {}", p.kind.as_str(), p.message);
+        }
+    }
+    Ok(())
+}
+
+fn yes_no(b: bool) -> &'static str {
+    if b {
+        "yes"
+    } else {
+        "no"
+    }
+}

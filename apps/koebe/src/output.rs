@@ -1,0 +1,45 @@
+//! Reading inputs and writing outputs safely: nothing the user gave is overwritten.
+
+use anyhow::{bail, Context, Result};
+use koebe_mesh::io::{read_mesh, LoadedMesh};
+use std::path::Path;
+
+/// Reads a mesh, with the file name in the error.
+pub fn load(path: &Path) -> Result<LoadedMesh> {
+    read_mesh(path).with_context(|| format!("cannot read {}", path.display()))
+}
+
+/// Refuses an output path that names one of the inputs (the same file, also through links).
+pub fn ensure_not_input(output: &Path, inputs: &[&Path]) -> Result<()> {
+    for input in inputs {
+        let same = match (output.canonicalize(), input.canonicalize()) {
+            (Ok(a), Ok(b)) => a == b,
+            _ => output == *input,
+        };
+        if same {
+            bail!(
+                "output {} is the input file; choose another output path (Koebe never overwrites its input)",
+                output.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Writes a JSON value to a file (pretty-printed), creating parent directories.
+pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
+    create_parent(path)?;
+    let text = serde_json::to_string_pretty(value)?;
+    std::fs::write(path, text + "\n").with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Creates the parent directory of `path` if it is missing.
+pub fn create_parent(path: &Path) -> Result<()> {
+    if let Some(parent) = path.parent() {
+        if !parent.as_os_str().is_empty() {
+            std::fs::create_dir_all(parent)
+                .with_context(|| format!("cannot create directory {}", parent.display()))?;
+        }
+    }
+    Ok(())
+}
