@@ -1,0 +1,306 @@
+//! Test meshes generated in code: planar grids and disks, spheres, a torus and a bumpy sheet.
+#![allow(dead_code)]
+
+use std::f64::consts::{PI, TAU};
+
+/// A planar mesh: coordinates and counter-clockwise triangles.
+pub struct Planar {
+    pub coords: Vec<[f64; 2]>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// A mesh in space with per-vertex texture coordinates.
+pub struct Surface {
+    pub positions: Vec<[f64; 3]>,
+    pub triangles: Vec<[u32; 3]>,
+    pub uv: Vec<[f64; 2]>,
+}
+
+/// `n` x `n` squares on `[0, 1]^2`, each cut into two counter-clockwise triangles.
+pub fn square_grid(n: u32) -> Planar {
+    let mut coords = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            coords.push([f64::from(i) / f64::from(n), f64::from(j) / f64::from(n)]);
+        }
+    }
+    let idx = |i: u32, j: u32| j * (n + 1) + i;
+    let mut triangles = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            let (a, b, c, d) = (idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1));
+            triangles.push([a, b, c]);
+            triangles.push([a, c, d]);
+        }
+    }
+    Planar { coords, triangles }
+}
+
+/// The unit disk: a centre vertex and `rings` rings, ring k holding 6k vertices, triangulated between
+/// consecutive rings in angular order.
+pub fn disk(rings: u32) -> Planar {
+    let mut coords = vec![[0.0, 0.0]];
+    let mut starts = vec![0u32];
+    for k in 1..=rings {
+        starts.push(coords.len() as u32);
+        let m = 6 * k;
+        let r = f64::from(k) / f64::from(rings);
+        for i in 0..m {
+            let a = TAU * f64::from(i) / f64::from(m);
+            coords.push([r * a.cos(), r * a.sin()]);
+        }
+    }
+    let mut triangles = Vec::new();
+    for k in 1..=rings {
+        let (inner_n, outer_n) = (if k == 1 { 1 } else { 6 * (k - 1) }, 6 * k);
+        let (is, os) = (starts[k as usize - 1], starts[k as usize]);
+        let (mut i, mut o) = (0u32, 0u32);
+        while i < inner_n || o < outer_n {
+            let inner = is + i % inner_n;
+            let advance_outer = if k == 1 || i >= inner_n {
+                true
+            } else if o >= outer_n {
+                false
+            } else {
+                // Compare the angles of the next vertices on each ring.
+                f64::from(o + 1) / f64::from(outer_n) <= f64::from(i + 1) / f64::from(inner_n)
+            };
+            if advance_outer {
+                triangles.push([os + o % outer_n, os + (o + 1) % outer_n, inner]);
+                o += 1;
+            } else {
+                triangles.push([is + (i + 1) % inner_n, inner, os + o % outer_n]);
+                i += 1;
+            }
+            if k == 1 && o >= outer_n {
+                break;
+            }
+        }
+    }
+    Planar { coords, triangles }
+}
+
+/// The icosahedron subdivided `levels` times, vertices on the unit sphere.
+pub fn icosphere(levels: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut p: Vec<[f64; 3]> = [
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
+    ]
+    .iter()
+    .map(|&v| unit(v))
+    .collect();
+    let mut f: Vec<[u32; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..levels {
+        let mut mid = std::collections::HashMap::new();
+        let mut next = Vec::with_capacity(f.len() * 4);
+        let mut midpoint = |a: u32, b: u32, p: &mut Vec<[f64; 3]>| -> u32 {
+            let key = (a.min(b), a.max(b));
+            *mid.entry(key).or_insert_with(|| {
+                let (x, y) = (p[a as usize], p[b as usize]);
+                p.push(unit([x[0] + y[0], x[1] + y[1], x[2] + y[2]]));
+                (p.len() - 1) as u32
+            })
+        };
+        for &[a, b, c] in &f {
+            let ab = midpoint(a, b, &mut p);
+            let bc = midpoint(b, c, &mut p);
+            let ca = midpoint(c, a, &mut p);
+            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        f = next;
+    }
+    (p, f)
+}
+
+fn unit(v: [f64; 3]) -> [f64; 3] {
+    let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    [v[0] / n, v[1] / n, v[2] / n]
+}
+
+/// A grid over (s, t) in `[0, 1]^2` mapped into space by `f`, with uv = `g(s, t)`; triangles are
+/// oriented so that the first face's normal agrees with `outward(first face centroid)`.
+fn parametric(
+    ns: u32,
+    nt: u32,
+    f: impl Fn(f64, f64) -> [f64; 3],
+    g: impl Fn(f64, f64) -> [f64; 2],
+    outward: impl Fn([f64; 3]) -> [f64; 3],
+) -> Surface {
+    let mut positions = Vec::new();
+    let mut uv = Vec::new();
+    for j in 0..=nt {
+        for i in 0..=ns {
+            let (s, t) = (f64::from(i) / f64::from(ns), f64::from(j) / f64::from(nt));
+            positions.push(f(s, t));
+            uv.push(g(s, t));
+        }
+    }
+    let idx = |i: u32, j: u32| j * (ns + 1) + i;
+    let mut triangles = Vec::new();
+    for j in 0..nt {
+        for i in 0..ns {
+            let (a, b, c, d) = (idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1));
+            triangles.push([a, b, c]);
+            triangles.push([a, c, d]);
+        }
+    }
+    let [a, b, c] = triangles[0].map(|v| positions[v as usize]);
+    let n = cross(sub(b, a), sub(c, a));
+    let centroid = [
+        (a[0] + b[0] + c[0]) / 3.0,
+        (a[1] + b[1] + c[1]) / 3.0,
+        (a[2] + b[2] + c[2]) / 3.0,
+    ];
+    let o = outward(centroid);
+    if n[0] * o[0] + n[1] * o[1] + n[2] * o[2] < 0.0 {
+        for t in &mut triangles {
+            t.swap(1, 2);
+        }
+    }
+    Surface {
+        positions,
+        triangles,
+        uv,
+    }
+}
+
+/// Torus of revolution about the y axis (radii `big` > `small`) with conformal coordinates:
+/// u = big-circle angle, v = integral of small / (big + small cos phi) d phi, so checkerboard squares in
+/// (u, v) stay square on the surface.
+pub fn torus(n_around: u32, n_tube: u32, big: f64, small: f64) -> Surface {
+    let k = ((big - small) / (big + small)).sqrt();
+    let c = 2.0 * small / (big * big - small * small).sqrt();
+    parametric(
+        n_around,
+        n_tube,
+        |s, t| {
+            let (th, ph) = (TAU * s, -PI + TAU * t);
+            let w = big + small * ph.cos();
+            [w * th.cos(), small * ph.sin(), w * th.sin()]
+        },
+        |s, t| {
+            let ph = -PI + TAU * t;
+            let v = c * (k * (ph / 2.0).sin()).atan2((ph / 2.0).cos());
+            [TAU * s, v]
+        },
+        move |p| {
+            let r = (p[0] * p[0] + p[2] * p[2]).sqrt();
+            [p[0] - big * p[0] / r, p[1], p[2] - big * p[2] / r]
+        },
+    )
+}
+
+/// The band of the unit sphere between latitudes +-`max_lat_deg` (axis y), with Mercator coordinates
+/// (longitude, ln tan(pi/4 + lat/2)): conformal, so checkerboard squares stay square.
+pub fn mercator_band(n_lon: u32, n_lat: u32, max_lat_deg: f64) -> Surface {
+    let m = max_lat_deg.to_radians();
+    parametric(
+        n_lon,
+        n_lat,
+        |s, t| {
+            let (lon, lat) = (TAU * s, -m + 2.0 * m * t);
+            [lat.cos() * lon.sin(), lat.sin(), lat.cos() * lon.cos()]
+        },
+        |s, t| {
+            let lat = -m + 2.0 * m * t;
+            [TAU * s, (PI / 4.0 + lat / 2.0).tan().ln()]
+        },
+        |p| p,
+    )
+}
+
+/// A bumpy sheet z = h(x, y) over `[-1, 1]^2` with uv = (x, y).
+pub fn bumpy(n: u32) -> Surface {
+    let h = |x: f64, y: f64| 0.18 * (3.0 * x).sin() * (2.5 * y).cos() + 0.1 * (x * x - y * y);
+    parametric(
+        n,
+        n,
+        |s, t| {
+            let (x, y) = (2.0 * s - 1.0, 2.0 * t - 1.0);
+            [x, y, h(x, y)]
+        },
+        |s, t| [2.0 * s - 1.0, 2.0 * t - 1.0],
+        |_| [0.0, 0.0, 1.0],
+    )
+}
+
+pub fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// Quasiconformal distortion sigma_max / sigma_min of the affine map taking planar triangle `src` to
+/// `dst` (infinite if degenerate).
+pub fn qc_distortion(src: [[f64; 2]; 3], dst: [[f64; 2]; 3]) -> f64 {
+    let e = |t: [[f64; 2]; 3]| {
+        [
+            [t[1][0] - t[0][0], t[2][0] - t[0][0]],
+            [t[1][1] - t[0][1], t[2][1] - t[0][1]],
+        ]
+    };
+    let (s, d) = (e(src), e(dst));
+    let det = s[0][0] * s[1][1] - s[0][1] * s[1][0];
+    let inv = [
+        [s[1][1] / det, -s[0][1] / det],
+        [-s[1][0] / det, s[0][0] / det],
+    ];
+    // J = D S^-1
+    let j = [
+        [
+            d[0][0] * inv[0][0] + d[0][1] * inv[1][0],
+            d[0][0] * inv[0][1] + d[0][1] * inv[1][1],
+        ],
+        [
+            d[1][0] * inv[0][0] + d[1][1] * inv[1][0],
+            d[1][0] * inv[0][1] + d[1][1] * inv[1][1],
+        ],
+    ];
+    // Singular values from f_z and f_zbar: sigma = |f_z| +- |f_zbar|.
+    let fz = (0.5 * (j[0][0] + j[1][1]), 0.5 * (j[1][0] - j[0][1]));
+    let fzb = (0.5 * (j[0][0] - j[1][1]), 0.5 * (j[1][0] + j[0][1]));
+    let (a, b) = (fz.0.hypot(fz.1), fzb.0.hypot(fzb.1));
+    if a <= b {
+        f64::INFINITY
+    } else {
+        (a + b) / (a - b)
+    }
+}
