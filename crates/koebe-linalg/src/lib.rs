@@ -1,8 +1,32 @@
 //! Sparse linear algebra for Koebe (layer 0), on `faer`. Knows nothing of meshes.
 //!
-//! API skeleton: signatures are fixed, bodies are being filled in.
+//! - Assembly: [`TripletBuilder`] (duplicates summed in push order) and [`assemble_par`] (local
+//!   blocks computed in parallel, one build, thread-count independent).
+//! - Operations: [`mul_vec`], [`submatrix`], [`transpose`], [`add_scaled`] (`A + s B` with any
+//!   two patterns) and small helpers.
+//! - Symmetric positive definite solves: [`Cholesky`] keeps its [`SymbolicCholesky`] (ordering
+//!   and elimination tree), so [`Cholesky::refactor`] redoes only the numeric work (DESIGN
+//!   section 3: factor once, solve many).
+//! - Non-symmetric solves: [`Lu`].
+//! - Eigenpairs: [`smallest_generalized_eigenpairs`] for `A x = lambda B x` by shifted inverse
+//!   iteration with one factorization (spectral conformal parameterization).
+
+mod assembly;
+mod cholesky;
+mod eigen;
+mod lu;
+mod ops;
 
 use thiserror::Error;
+
+pub use assembly::{assemble_par, TripletBuilder};
+pub use cholesky::{Cholesky, CholeskyOrdering, SymbolicCholesky};
+pub use eigen::{smallest_eigenpairs, smallest_generalized_eigenpairs, EigenOptions, EigenResult};
+pub use lu::Lu;
+pub use ops::{
+    add_scaled, diagonal, diagonal_of, identity, mul_transpose_vec, mul_vec, mul_vec_complex,
+    quadratic_form, scaled, submatrix, symmetry_error, transpose, triplets, try_submatrix,
+};
 
 /// Complex scalar used for complex right-hand sides (planar maps as complex numbers).
 pub use faer::c64 as Complex64;
@@ -33,83 +57,16 @@ pub enum LinalgError {
     /// The numeric refactorization was given a matrix whose sparsity pattern differs from the symbolic one.
     #[error("sparsity pattern differs from the one the symbolic factorization was built for")]
     PatternMismatch,
+    /// A matrix entry handed to a factorization is NaN or infinite.
+    #[error("entry ({row}, {col}) is not finite")]
+    NonFinite { row: usize, col: usize },
+    /// A custom ordering that is not a permutation of `0..n`.
+    #[error("ordering is not a permutation: position {position} holds {value}, out of range or repeated")]
+    InvalidPermutation { position: usize, value: usize },
+    /// A deflation vector of the eigensolver has zero `B`-norm once the earlier ones are removed.
+    #[error("deflation vector {index} has zero B-norm after removing the earlier ones")]
+    DegenerateDeflation { index: usize },
     /// Anything else faer reports.
     #[error("{0}")]
     Other(String),
-}
-
-/// Builds a sparse matrix from (row, column, value) triplets; duplicates are summed.
-#[derive(Clone, Debug)]
-pub struct TripletBuilder {
-    nrows: usize,
-    ncols: usize,
-    entries: Vec<(usize, usize, f64)>,
-}
-
-impl TripletBuilder {
-    /// An empty `nrows x ncols` builder.
-    pub fn new(nrows: usize, ncols: usize) -> Self {
-        Self {
-            nrows,
-            ncols,
-            entries: Vec::new(),
-        }
-    }
-    /// Adds `value` at `(row, col)`.
-    pub fn push(&mut self, row: usize, col: usize, value: f64) {
-        self.entries.push((row, col, value));
-    }
-    /// The matrix, duplicates summed.
-    pub fn build(self) -> Result<SparseMatrix, LinalgError> {
-        let _ = (self.nrows, self.ncols);
-        todo!()
-    }
-}
-
-/// Sparse Cholesky factorization `A = L L^T` of a symmetric positive definite matrix that keeps its
-/// symbolic factorization (ordering and elimination tree) for later numeric refactorizations of
-/// matrices with the same sparsity pattern (Newton steps, Koebe iterations).
-pub struct Cholesky {
-    _private: (),
-}
-
-impl Cholesky {
-    /// Symbolic and numeric factorization of the full symmetric matrix `a`.
-    pub fn new(a: &SparseMatrix) -> Result<Self, LinalgError> {
-        let _ = a;
-        todo!()
-    }
-    /// Numeric refactorization of `a`, which must have the sparsity pattern of the matrix this
-    /// factorization was built for; the symbolic factorization is reused.
-    pub fn refactor(&mut self, a: &SparseMatrix) -> Result<(), LinalgError> {
-        let _ = a;
-        todo!()
-    }
-    /// Solves `A x = b`.
-    pub fn solve(&self, b: &[f64]) -> Vec<f64> {
-        let _ = b;
-        todo!()
-    }
-    /// Solves `A x = b` for a complex right-hand side (real and imaginary parts at once).
-    pub fn solve_complex(&self, b: &[Complex64]) -> Vec<Complex64> {
-        let _ = b;
-        todo!()
-    }
-    /// Dimension of the factored matrix.
-    pub fn dim(&self) -> usize {
-        todo!()
-    }
-}
-
-/// Restriction of `a` to the given rows and columns (in the given order), e.g. the interior block of
-/// a Laplacian.
-pub fn submatrix(a: &SparseMatrix, rows: &[usize], cols: &[usize]) -> SparseMatrix {
-    let _ = (a, rows, cols);
-    todo!()
-}
-
-/// Sparse matrix times vector, `a x`.
-pub fn mul_vec(a: &SparseMatrix, x: &[f64]) -> Vec<f64> {
-    let _ = (a, x);
-    todo!()
 }

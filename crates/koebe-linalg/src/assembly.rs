@@ -1,0 +1,189 @@
+//! Sparse assembly: triplets to compressed sparse columns, duplicates summed in a fixed order.
+
+use crate::{LinalgError, SparseMatrix};
+use faer::sparse::SymbolicSparseColMat;
+use rayon::prelude::*;
+
+/// Builds a sparse matrix from (row, column, value) triplets; duplicates are summed.
+///
+/// Duplicates are summed in the order they were pushed, so the same sequence of pushes gives the
+/// same bits whatever the number of threads. For assembly from many independent local
+/// contributions (one 3 by 3 block per face, say) see [`assemble_par`], which collects them in
+/// parallel and then builds once.
+#[derive(Clone, Debug)]
+pub struct TripletBuilder {
+    nrows: usize,
+    ncols: usize,
+    entries: Vec<(usize, usize, f64)>,
+}
+
+impl TripletBuilder {
+    /// An empty `nrows x ncols` builder.
+    pub fn new(nrows: usize, ncols: usize) -> Self {
+        Self {
+            nrows,
+            ncols,
+            entries: Vec::new(),
+        }
+    }
+
+    /// An empty `nrows x ncols` builder with room for `capacity` triplets.
+    pub fn with_capacity(nrows: usize, ncols: usize, capacity: usize) -> Self {
+        Self {
+            nrows,
+            ncols,
+            entries: Vec::with_capacity(capacity),
+        }
+    }
+
+    /// Adds `value` at `(row, col)`. Bounds are checked by [`TripletBuilder::build`].
+    pub fn push(&mut self, row: usize, col: usize, value: f64) {
+        self.entries.push((row, col, value));
+    }
+
+    /// Adds every `(row, col, value)` triplet of `triplets`, in order.
+    pub fn extend<T: IntoIterator<Item = (usize, usize, f64)>>(&mut self, triplets: T) {
+        self.entries.extend(triplets);
+    }
+
+    /// Number of rows of the matrix being built.
+    pub fn nrows(&self) -> usize {
+        self.nrows
+    }
+
+    /// Number of columns of the matrix being built.
+    pub fn ncols(&self) -> usize {
+        self.ncols
+    }
+
+    /// Number of triplets pushed so far (duplicates counted separately).
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// Whether no triplet has been pushed.
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+
+    /// The matrix, duplicates summed, row indices sorted within each column.
+    ///
+    /// Fails with [`LinalgError::OutOfBounds`] naming the first triplet outside the shape.
+    pub fn build(self) -> Result<SparseMatrix, LinalgError> {
+        compress(self.nrows, self.ncols, &self.entries)
+    }
+}
+
+/// Assembles an `nrows x ncols` matrix from `count` local contributions of `K` triplets each,
+/// computed in parallel by `local(item)` (for example `K = 9` entries of a face's 3 by 3 block).
+///
+/// Triplets are summed in item order and, within an item, in array order, so the result does not
+/// depend on the number of threads. A local entry may carry a zero value; it still enters the
+/// sparsity pattern, which keeps the pattern a function of the connectivity alone (useful for
+/// [`crate::Cholesky::refactor`]).
+///
+/// Fails with [`LinalgError::OutOfBounds`] naming the first triplet outside the shape.
+pub fn assemble_par<const K: usize, F>(
+    nrows: usize,
+    ncols: usize,
+    count: usize,
+    local: F,
+) -> Result<SparseMatrix, LinalgError>
+where
+    F: Fn(usize) -> [(usize, usize, f64); K] + Sync + Send,
+{
+    let blocks: Vec<[(usize, usize, f64); K]> = (0..count).into_par_iter().map(local).collect();
+    compress(nrows, ncols, blocks.as_flattened())
+}
+
+/// Compresses triplets into a CSC matrix with sorted row indices, summing duplicates in the
+/// order they appear.
+pub(crate) fn compress(
+    nrows: usize,
+    ncols: usize,
+    entries: &[(usize, usize, f64)],
+) -> Result<SparseMatrix, LinalgError> {
+    if let Some(&(row, col, _)) = entries.iter().find(|e| e.0 >= nrows || e.1 >= ncols) {
+        return Err(LinalgError::OutOfBounds {
+            row,
+            col,
+            nrows,
+            ncols,
+        });
+    }
+    // Counting sort by column (stable, so the summation order is the push order).
+    let mut col_start = vec![0usize; ncols + 1];
+    for e in entries {
+        col_start[e.1 + 1] += 1;
+    }
+    for j in 0..ncols {
+        col_start[j + 1] += col_start[j];
+    }
+    let mut next = col_start[..ncols].to_vec();
+    let mut scattered = vec![(0usize, 0.0f64); entries.len()];
+    for &(r, c, v) in entries {
+        scattered[next[c]] = (r, v);
+        next[c] += 1;
+    }
+    drop(next);
+
+    // Sort and merge each column; columns are independent, so blocks of them run in parallel.
+    let mut distinct = vec![0usize; ncols];
+    let target = (entries.len() / (8 * rayon::current_num_threads().max(1))).max(4096);
+    let mut jobs = Vec::new();
+    {
+        let mut rest_vals: &mut [(usize, f64)] = &mut scattered;
+        let mut rest_counts: &mut [usize] = &mut distinct;
+        let mut j0 = 0;
+        while j0 < ncols {
+            let mut j1 = j0 + 1;
+            while j1 < ncols && col_start[j1] - col_start[j0] < target {
+                j1 += 1;
+            }
+            let (vals, tail_vals) = rest_vals.split_at_mut(col_start[j1] - col_start[j0]);
+            let (counts, tail_counts) = rest_counts.split_at_mut(j1 - j0);
+            jobs.push((j0, vals, counts));
+            rest_vals = tail_vals;
+            rest_counts = tail_counts;
+            j0 = j1;
+        }
+    }
+    jobs.into_par_iter().for_each(|(j0, vals, counts)| {
+        let base = col_start[j0];
+        for (k, count) in counts.iter_mut().enumerate() {
+            let j = j0 + k;
+            let seg = &mut vals[col_start[j] - base..col_start[j + 1] - base];
+            *count = merge_sorted_column(seg);
+        }
+    });
+
+    let mut col_ptr = Vec::with_capacity(ncols + 1);
+    col_ptr.push(0usize);
+    let nnz: usize = distinct.iter().sum();
+    let mut row_idx = Vec::with_capacity(nnz);
+    let mut values = Vec::with_capacity(nnz);
+    for j in 0..ncols {
+        let seg = &scattered[col_start[j]..col_start[j] + distinct[j]];
+        row_idx.extend(seg.iter().map(|e| e.0));
+        values.extend(seg.iter().map(|e| e.1));
+        col_ptr.push(row_idx.len());
+    }
+    let symbolic = SymbolicSparseColMat::new_checked(nrows, ncols, col_ptr, None, row_idx);
+    Ok(SparseMatrix::new(symbolic, values))
+}
+
+/// Sorts one column's `(row, value)` pairs by row (stably) and sums runs of equal rows into the
+/// front of the slice; returns the number of distinct rows.
+fn merge_sorted_column(seg: &mut [(usize, f64)]) -> usize {
+    seg.sort_by_key(|e| e.0);
+    let mut w = 0;
+    for k in 0..seg.len() {
+        if w > 0 && seg[w - 1].0 == seg[k].0 {
+            seg[w - 1].1 += seg[k].1;
+        } else {
+            seg[w] = seg[k];
+            w += 1;
+        }
+    }
+    w
+}

@@ -1,0 +1,375 @@
+//! Sparse Cholesky factorization `A = L L^T` with a symbolic part that is kept and shared.
+
+use crate::{Complex64, LinalgError, SparseMatrix};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::perm::PermRef;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholeskyRaw,
+    SymmetricOrdering,
+};
+use faer::{Conj, MatMut, Side};
+use std::sync::Arc;
+
+/// Fill-reducing ordering used by the symbolic Cholesky factorization.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum CholeskyOrdering {
+    /// Approximate minimum degree (faer's AMD), the default.
+    #[default]
+    Amd,
+    /// No reordering (the matrix's own order).
+    Identity,
+    /// A given permutation: `perm[k]` is the original index eliminated `k`-th.
+    Custom(Vec<usize>),
+}
+
+/// The symbolic Cholesky factorization (fill-reducing ordering, elimination tree, pattern of `L`,
+/// simplicial or supernodal layout as faer picks) of a symmetric sparsity pattern.
+///
+/// Cheap to clone (reference counted): build it once and share it between numeric factorizations
+/// of matrices with the same pattern ([`Cholesky::with_symbolic`], [`Cholesky::refactor`]).
+/// Only the lower triangle (with the diagonal) of the matrix is read; that part of the pattern
+/// is what later matrices must match.
+#[derive(Clone, Debug)]
+pub struct SymbolicCholesky {
+    inner: Arc<faer::sparse::linalg::cholesky::SymbolicCholesky<usize>>,
+    pattern: Arc<LowerPattern>,
+}
+
+/// Lower-triangular sparsity pattern (column pointers and row indices) of the analysed matrix.
+#[derive(Debug, PartialEq)]
+struct LowerPattern {
+    n: usize,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+}
+
+impl LowerPattern {
+    fn of(a: &SparseMatrix) -> Self {
+        let n = a.ncols();
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        col_ptr.push(0);
+        let mut row_idx = Vec::new();
+        for j in 0..n {
+            row_idx.extend(lower_rows(a, j));
+            col_ptr.push(row_idx.len());
+        }
+        Self {
+            n,
+            col_ptr,
+            row_idx,
+        }
+    }
+
+    fn matches(&self, a: &SparseMatrix) -> bool {
+        a.nrows() == self.n
+            && a.ncols() == self.n
+            && (0..self.n).all(|j| {
+                let stored = &self.row_idx[self.col_ptr[j]..self.col_ptr[j + 1]];
+                lower_rows(a, j).eq(stored.iter().copied())
+            })
+    }
+}
+
+/// Row indices `>= j` stored in column `j`.
+fn lower_rows(a: &SparseMatrix, j: usize) -> impl Iterator<Item = usize> + '_ {
+    let range = a.symbolic().col_range(j);
+    a.symbolic().row_idx()[range]
+        .iter()
+        .copied()
+        .filter(move |&r| r >= j)
+}
+
+impl SymbolicCholesky {
+    /// Symbolic factorization of the square matrix `a` with the AMD ordering.
+    ///
+    /// Fails with [`LinalgError::Dimension`] if `a` is not square.
+    pub fn new(a: &SparseMatrix) -> Result<Self, LinalgError> {
+        Self::with_ordering(a, &CholeskyOrdering::Amd)
+    }
+
+    /// Symbolic factorization of the square matrix `a` with the given fill-reducing ordering.
+    ///
+    /// Fails with [`LinalgError::Dimension`] if `a` is not square or a custom permutation has the
+    /// wrong length, and with [`LinalgError::InvalidPermutation`] if it is not a permutation.
+    pub fn with_ordering(
+        a: &SparseMatrix,
+        ordering: &CholeskyOrdering,
+    ) -> Result<Self, LinalgError> {
+        let n = check_square(a)?;
+        // faer's `SymmetricOrdering::Identity` analyses the matrix as if its upper triangle were
+        // given, while we hand it the lower one; an explicit identity permutation takes the
+        // permuting path, which handles either side.
+        let identity: Vec<usize>;
+        let (perm, inverse) = match ordering {
+            CholeskyOrdering::Amd => (None, Vec::new()),
+            CholeskyOrdering::Identity => {
+                identity = (0..n).collect();
+                (Some(identity.as_slice()), identity.clone())
+            }
+            CholeskyOrdering::Custom(perm) => {
+                (Some(perm.as_slice()), inverse_permutation(perm, n)?)
+            }
+        };
+        let ord = match perm {
+            None => SymmetricOrdering::Amd,
+            Some(perm) => SymmetricOrdering::Custom(PermRef::new_checked(perm, &inverse, n)),
+        };
+        let inner = factorize_symbolic_cholesky(
+            a.symbolic(),
+            Side::Lower,
+            ord,
+            CholeskySymbolicParams::default(),
+        )
+        .map_err(|e| LinalgError::Other(format!("symbolic Cholesky failed: {e:?}")))?;
+        Ok(Self {
+            inner: Arc::new(inner),
+            pattern: Arc::new(LowerPattern::of(a)),
+        })
+    }
+
+    /// Dimension of the analysed matrix.
+    pub fn dim(&self) -> usize {
+        self.pattern.n
+    }
+
+    /// Number of stored values of the factor `L` (its fill, a measure of the ordering's quality).
+    pub fn factor_len(&self) -> usize {
+        self.inner.len_val()
+    }
+
+    /// Whether faer chose its supernodal (blocked) layout rather than the simplicial one.
+    pub fn is_supernodal(&self) -> bool {
+        matches!(self.inner.raw(), SymbolicCholeskyRaw::Supernodal(_))
+    }
+
+    /// Whether `a` has the (lower-triangular) sparsity pattern this factorization was built for.
+    pub fn matches_pattern(&self, a: &SparseMatrix) -> bool {
+        self.pattern.matches(a)
+    }
+}
+
+/// Sparse Cholesky factorization `A = L L^T` of a symmetric positive definite matrix that keeps its
+/// symbolic factorization (ordering and elimination tree) for later numeric refactorizations of
+/// matrices with the same sparsity pattern (Newton steps, Koebe iterations).
+///
+/// Only the lower triangle (with the diagonal) of the matrix is read: pass the full symmetric
+/// matrix, its upper triangle is ignored.
+#[derive(Clone, Debug)]
+pub struct Cholesky {
+    symbolic: SymbolicCholesky,
+    values: Vec<f64>,
+}
+
+impl Cholesky {
+    /// Symbolic and numeric factorization of the full symmetric matrix `a` (AMD ordering).
+    ///
+    /// Fails with [`LinalgError::NotPositiveDefinite`] if a pivot is not positive,
+    /// [`LinalgError::NonFinite`] if an entry of the lower triangle is NaN or infinite, and
+    /// [`LinalgError::Dimension`] if `a` is not square.
+    pub fn new(a: &SparseMatrix) -> Result<Self, LinalgError> {
+        Self::with_symbolic(&SymbolicCholesky::new(a)?, a)
+    }
+
+    /// Factorization of `a` with the given fill-reducing ordering; fails as [`Cholesky::new`] and
+    /// [`SymbolicCholesky::with_ordering`].
+    pub fn with_ordering(
+        a: &SparseMatrix,
+        ordering: &CholeskyOrdering,
+    ) -> Result<Self, LinalgError> {
+        Self::with_symbolic(&SymbolicCholesky::with_ordering(a, ordering)?, a)
+    }
+
+    /// Numeric factorization of `a` reusing a symbolic factorization built for its pattern.
+    ///
+    /// Fails with [`LinalgError::PatternMismatch`] if the lower triangle of `a` has a different
+    /// pattern, otherwise as [`Cholesky::new`].
+    pub fn with_symbolic(
+        symbolic: &SymbolicCholesky,
+        a: &SparseMatrix,
+    ) -> Result<Self, LinalgError> {
+        let values = factorize_numeric(symbolic, a)?;
+        Ok(Self {
+            symbolic: symbolic.clone(),
+            values,
+        })
+    }
+
+    /// Numeric refactorization of `a`, which must have the sparsity pattern of the matrix this
+    /// factorization was built for; the symbolic factorization is reused.
+    ///
+    /// Fails with [`LinalgError::PatternMismatch`] if the pattern differs, otherwise as
+    /// [`Cholesky::new`]; on failure `self` keeps its previous factorization.
+    pub fn refactor(&mut self, a: &SparseMatrix) -> Result<(), LinalgError> {
+        self.values = factorize_numeric(&self.symbolic, a)?;
+        Ok(())
+    }
+
+    /// The symbolic factorization, to share with other numeric factorizations.
+    pub fn symbolic(&self) -> &SymbolicCholesky {
+        &self.symbolic
+    }
+
+    /// Solves `A x = b`.
+    ///
+    /// Panics if `b.len() != self.dim()`.
+    pub fn solve(&self, b: &[f64]) -> Vec<f64> {
+        let mut x = b.to_vec();
+        self.solve_in_place(&mut x, 1);
+        x
+    }
+
+    /// Solves `A x = b` for a complex right-hand side (real and imaginary parts at once).
+    ///
+    /// Panics if `b.len() != self.dim()`.
+    pub fn solve_complex(&self, b: &[Complex64]) -> Vec<Complex64> {
+        let n = self.dim();
+        assert_eq!(
+            b.len(),
+            n,
+            "Cholesky::solve_complex: right-hand side of length {} for dimension {n}",
+            b.len()
+        );
+        let mut x: Vec<f64> = b
+            .iter()
+            .map(|z| z.re)
+            .chain(b.iter().map(|z| z.im))
+            .collect();
+        self.solve_in_place(&mut x, 2);
+        (0..n).map(|i| Complex64::new(x[i], x[n + i])).collect()
+    }
+
+    /// Solves `A X = B` for several right-hand sides at once (one column each).
+    ///
+    /// Panics if a column's length is not `self.dim()`.
+    pub fn solve_many(&self, columns: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let n = self.dim();
+        let mut x = Vec::with_capacity(n * columns.len());
+        for (k, c) in columns.iter().enumerate() {
+            assert_eq!(
+                c.len(),
+                n,
+                "Cholesky::solve_many: column {k} has length {} for dimension {n}",
+                c.len()
+            );
+            x.extend_from_slice(c);
+        }
+        self.solve_in_place(&mut x, columns.len());
+        x.chunks(n.max(1))
+            .take(columns.len())
+            .map(<[f64]>::to_vec)
+            .collect()
+    }
+
+    /// Solves in place for `ncols` right-hand sides stored column-major in `x` (`dim * ncols`
+    /// values).
+    ///
+    /// Panics if `x.len() != self.dim() * ncols`.
+    pub fn solve_in_place(&self, x: &mut [f64], ncols: usize) {
+        let n = self.dim();
+        assert_eq!(
+            x.len(),
+            n * ncols,
+            "Cholesky::solve_in_place: {} values for {ncols} columns of dimension {n}",
+            x.len()
+        );
+        if n == 0 || ncols == 0 {
+            return;
+        }
+        let par = faer::get_global_parallelism();
+        let inner = &self.symbolic.inner;
+        let mut mem = MemBuffer::new(inner.solve_in_place_scratch::<f64>(ncols, par));
+        LltRef::<usize, f64>::new(inner, &self.values).solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(x, n, ncols),
+            par,
+            MemStack::new(&mut mem),
+        );
+    }
+
+    /// Dimension of the factored matrix.
+    pub fn dim(&self) -> usize {
+        self.symbolic.dim()
+    }
+}
+
+/// Numeric LL^T of `a` on `symbolic`, checking pattern and finiteness first.
+fn factorize_numeric(
+    symbolic: &SymbolicCholesky,
+    a: &SparseMatrix,
+) -> Result<Vec<f64>, LinalgError> {
+    check_square(a)?;
+    if !symbolic.pattern.matches(a) {
+        return Err(LinalgError::PatternMismatch);
+    }
+    for j in 0..a.ncols() {
+        let range = a.symbolic().col_range(j);
+        let rows = &a.symbolic().row_idx()[range.clone()];
+        if let Some((&row, _)) = rows
+            .iter()
+            .zip(&a.val()[range])
+            .find(|(&r, v)| r >= j && !v.is_finite())
+        {
+            return Err(LinalgError::NonFinite { row, col: j });
+        }
+    }
+    let inner = &symbolic.inner;
+    let mut values = Vec::new();
+    values
+        .try_reserve_exact(inner.len_val())
+        .map_err(|_| LinalgError::Other("out of memory for the Cholesky factor".into()))?;
+    values.resize(inner.len_val(), 0.0);
+    let par = faer::get_global_parallelism();
+    let scratch = inner.factorize_numeric_llt_scratch::<f64>(par, Default::default());
+    let mut mem = MemBuffer::try_new(scratch)
+        .map_err(|_| LinalgError::Other("out of memory for the Cholesky workspace".into()))?;
+    let outcome = inner
+        .factorize_numeric_llt::<f64>(
+            &mut values,
+            a.as_ref(),
+            Side::Lower,
+            LltRegularization::default(),
+            par,
+            MemStack::new(&mut mem),
+            Default::default(),
+        )
+        .map(|_| ());
+    match outcome {
+        Ok(()) => Ok(values),
+        // The only numeric failure faer reports is a non-positive pivot.
+        Err(_) => Err(LinalgError::NotPositiveDefinite),
+    }
+}
+
+/// `a.nrows()` if `a` is square, else a dimension error.
+pub(crate) fn check_square(a: &SparseMatrix) -> Result<usize, LinalgError> {
+    if a.nrows() != a.ncols() {
+        return Err(LinalgError::Dimension(format!(
+            "expected a square matrix, got {} x {}",
+            a.nrows(),
+            a.ncols()
+        )));
+    }
+    Ok(a.nrows())
+}
+
+/// Inverse of the permutation `perm` of `0..n`, or the error naming what is wrong with it.
+fn inverse_permutation(perm: &[usize], n: usize) -> Result<Vec<usize>, LinalgError> {
+    if perm.len() != n {
+        return Err(LinalgError::Dimension(format!(
+            "permutation of length {} for a {n} x {n} matrix",
+            perm.len()
+        )));
+    }
+    let mut inverse = vec![usize::MAX; n];
+    for (k, &p) in perm.iter().enumerate() {
+        if p >= n || inverse[p] != usize::MAX {
+            return Err(LinalgError::InvalidPermutation {
+                position: k,
+                value: p,
+            });
+        }
+        inverse[p] = k;
+    }
+    Ok(inverse)
+}
