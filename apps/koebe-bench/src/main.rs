@@ -1,1 +1,197 @@
-fn main() {}
+//! `koebe-bench`: timings of Koebe's building blocks on generated meshes.
+//!
+//! For each size it generates a wavy grid surface (a disk, so every operator is well posed), writes it
+//! as binary PLY and OBJ into a temporary directory and reports the median of repeated runs of:
+//! binary PLY read, OBJ read, halfedge connectivity plus topology, cotan Laplacian assembly, and one
+//! sparse Cholesky factorization (symbolic + numeric) of the Laplacian's interior block. With
+//! `--json` it prints the figures as JSON for the side-by-side comparison with other libraries
+//! (`apps/koebe-bench/peers.py`).
+
+use anyhow::{Context, Result};
+use clap::Parser;
+use koebe_linalg::{submatrix, Cholesky};
+use koebe_mesh::connectivity::HalfedgeMesh;
+use koebe_mesh::io::{read_mesh, write_mesh, WriteOptions};
+use koebe_mesh::topology::Topology;
+use koebe_mesh::TriMesh;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(about = "Benchmarks of Koebe's building blocks on generated meshes")]
+struct Args {
+    /// Approximate face counts to generate.
+    #[arg(long, value_delimiter = ',', default_values_t = vec![10_000usize, 100_000, 1_000_000, 2_000_000])]
+    sizes: Vec<usize>,
+    /// Repetitions per measurement (the median is reported).
+    #[arg(long, default_value_t = 3)]
+    repeat: usize,
+    /// Directory for the generated files (kept, so peers can read the same files).
+    #[arg(long)]
+    dir: Option<PathBuf>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+/// One row of measurements, seconds.
+struct Row {
+    faces: usize,
+    vertices: usize,
+    ply: PathBuf,
+    obj: PathBuf,
+    read_ply: f64,
+    read_obj: f64,
+    connectivity: f64,
+    laplacian: f64,
+    cholesky: f64,
+}
+
+fn main() -> Result<()> {
+    let args = Args::parse();
+    let dir = match &args.dir {
+        Some(d) => d.clone(),
+        None => std::env::temp_dir().join("koebe-bench"),
+    };
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut rows = Vec::new();
+    for &target in &args.sizes {
+        rows.push(measure(target, &dir, args.repeat.max(1))?);
+        if !args.json {
+            eprintln!("measured {} faces", rows.last().map_or(0, |r| r.faces));
+        }
+    }
+    if args.json {
+        print_json(&rows);
+    } else {
+        print_table(&rows);
+    }
+    Ok(())
+}
+
+fn measure(target_faces: usize, dir: &Path, repeat: usize) -> Result<Row> {
+    let mesh = wavy_grid(target_faces);
+    let ply = dir.join(format!("grid_{}.ply", mesh.face_count()));
+    let obj = dir.join(format!("grid_{}.obj", mesh.face_count()));
+    write_mesh(&ply, &mesh, &WriteOptions::default())?;
+    write_mesh(&obj, &mesh, &WriteOptions::default())?;
+
+    let read_ply = median_seconds(repeat, || read_mesh(&ply).map(|_| ()))?;
+    let read_obj = median_seconds(repeat, || read_mesh(&obj).map(|_| ()))?;
+    let connectivity = median_seconds(repeat, || {
+        let halfedges = HalfedgeMesh::new(&mesh)?;
+        let topology = Topology::new(&mesh)?;
+        std::hint::black_box((halfedges.edge_count(), topology.genus));
+        Ok::<(), koebe_mesh::MeshError>(())
+    })?;
+    let laplacian = median_seconds(repeat, || {
+        std::hint::black_box(koebe_discrete::cotan_laplacian(&mesh));
+        Ok::<(), anyhow::Error>(())
+    })?;
+    let l = koebe_discrete::cotan_laplacian(&mesh);
+    let topology = Topology::new(&mesh)?;
+    let boundary = topology.is_boundary_vertex();
+    let interior: Vec<usize> = (0..mesh.vertex_count()).filter(|&v| !boundary[v]).collect();
+    let block = submatrix(&l, &interior, &interior);
+    let cholesky = median_seconds(repeat, || Cholesky::new(&block).map(|_| ()))?;
+    Ok(Row {
+        faces: mesh.face_count(),
+        vertices: mesh.vertex_count(),
+        ply,
+        obj,
+        read_ply,
+        read_obj,
+        connectivity,
+        laplacian,
+        cholesky,
+    })
+}
+
+/// Median wall-clock seconds of `repeat` runs of `f`.
+fn median_seconds<E: Into<anyhow::Error>>(
+    repeat: usize,
+    mut f: impl FnMut() -> Result<(), E>,
+) -> Result<f64> {
+    let mut times = Vec::with_capacity(repeat);
+    for _ in 0..repeat {
+        let start = Instant::now();
+        f().map_err(Into::into)?;
+        times.push(start.elapsed().as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    Ok(times[times.len() / 2])
+}
+
+/// A height-field grid of about `target_faces` triangles over the unit square, z = 0.1 sin(2 pi x) cos(2 pi y),
+/// with alternating diagonals.
+pub fn wavy_grid(target_faces: usize) -> TriMesh {
+    let n = ((target_faces as f64 / 2.0).sqrt().round() as usize).max(2);
+    let mut positions = Vec::with_capacity((n + 1) * (n + 1));
+    for j in 0..=n {
+        for i in 0..=n {
+            let (x, y) = (i as f64 / n as f64, j as f64 / n as f64);
+            let z = 0.1
+                * (2.0 * std::f64::consts::PI * x).sin()
+                * (2.0 * std::f64::consts::PI * y).cos();
+            positions.push([x, y, z]);
+        }
+    }
+    let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
+    let mut triangles = Vec::with_capacity(2 * n * n);
+    for j in 0..n {
+        for i in 0..n {
+            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            if (i + j) % 2 == 0 {
+                triangles.push([a, b, c]);
+                triangles.push([a, c, d]);
+            } else {
+                triangles.push([a, b, d]);
+                triangles.push([b, c, d]);
+            }
+        }
+    }
+    TriMesh::new(positions, triangles).expect("grid indices are in range")
+}
+
+fn print_table(rows: &[Row]) {
+    println!("| faces | vertices | read binary PLY | read OBJ | connectivity + topology | cotan Laplacian | Cholesky (interior) | connectivity / PLY read | Laplacian / Cholesky |");
+    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    for r in rows {
+        println!(
+            "| {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2} |",
+            r.faces,
+            r.vertices,
+            ms(r.read_ply),
+            ms(r.read_obj),
+            ms(r.connectivity),
+            ms(r.laplacian),
+            ms(r.cholesky),
+            r.connectivity / r.read_ply,
+            r.laplacian / r.cholesky
+        );
+    }
+}
+
+fn ms(seconds: f64) -> String {
+    format!("{:.1} ms", seconds * 1e3)
+}
+
+fn print_json(rows: &[Row]) {
+    let items: Vec<serde_json::Value> = rows
+        .iter()
+        .map(|r| {
+            serde_json::json!({
+                "faces": r.faces,
+                "vertices": r.vertices,
+                "ply": r.ply,
+                "obj": r.obj,
+                "read_ply": r.read_ply,
+                "read_obj": r.read_obj,
+                "connectivity": r.connectivity,
+                "laplacian": r.laplacian,
+                "cholesky": r.cholesky,
+            })
+        })
+        .collect();
+    println!("{}", serde_json::Value::Array(items));
+}
