@@ -25,6 +25,8 @@ enum Command {
     Convert(commands::convert::Args),
     /// Repair a mesh (weld, drop degenerate and duplicate faces, orient, ...) and say what changed.
     Repair(commands::repair::Args),
+    /// Conformal map of a topological disk to the plane (Tutte, harmonic, LSCM, SCP, BFF).
+    Disk(commands::disk::Args),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +35,7 @@ fn main() -> ExitCode {
         Command::Info(args) => commands::info::run(&args),
         Command::Convert(args) => commands::convert::run(&args),
         Command::Repair(args) => commands::repair::run(&args),
+        Command::Disk(args) => commands::disk::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -43,3 +43,28 @@ pub fn create_parent(path: &Path) -> Result<()> {
     }
     Ok(())
 }
+
+/// Writes a planar map of `mesh`: OBJ (the surface with one `vt` per vertex), PLY (with `u`, `v`) or
+/// CSV (`vertex,u,v`), by the extension of `path`.
+pub fn write_planar_map(
+    path: &std::path::Path,
+    mesh: &koebe_mesh::TriMesh,
+    uv: &[[f64; 2]],
+) -> Result<()> {
+    create_parent(path)?;
+    let name = path.to_string_lossy().to_lowercase();
+    if name.ends_with(".csv") {
+        let mut text = String::from("vertex,u,v\n");
+        for (i, p) in uv.iter().enumerate() {
+            text.push_str(&format!("{i},{:.17e},{:.17e}\n", p[0], p[1]));
+        }
+        return std::fs::write(path, text)
+            .with_context(|| format!("cannot write {}", path.display()));
+    }
+    let options = koebe_mesh::io::WriteOptions {
+        uv: Some(uv),
+        ..Default::default()
+    };
+    koebe_mesh::io::write_mesh(path, mesh, &options)
+        .with_context(|| format!("cannot write {}", path.display()))
+}
