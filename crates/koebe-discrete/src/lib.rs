@@ -1,24 +1,34 @@
-//! Discrete operators on triangle meshes for Koebe (layer 1).
+//! Discrete operators on triangle meshes for Koebe (layer 1), on `koebe-mesh` and `koebe-linalg`.
 //!
-//! API skeleton: signatures are fixed, bodies are being filled in.
+//! - Laplacians: [`cotan_laplacian`] from positions, [`cotan_laplacian_from_lengths`] from an
+//!   intrinsic metric, [`uniform_laplacian`] (graph, Tutte); positive semidefinite convention
+//!   `L_ij = -(cot a_ij + cot b_ij) / 2`, `L_ii = -sum_j L_ij` (DESIGN section 4).
+//! - Mass: [`lumped_mass`] (barycentric, `A/3` per corner), [`galerkin_mass`] (`A/6`, `A/12`),
+//!   [`boundary_mass`] on boundary loops (the `B` of spectral conformal parameterization).
+//! - Gradients: [`face_gradients`], [`gradient_operator`], [`divergence`], [`divergence_operator`].
+//!
+//! Conventions of `koebe_mesh::geometry`: in face `[i, j, k]` corner 0 is at `i`, and
+//! `lengths[f][c]` is the length of the edge opposite corner `c`.
+//!
+//! Degenerate faces (zero area) have infinite cotangents. The infallible Laplacians give such a
+//! face explicit zero weights (pattern kept, matrix finite); the `try_` versions and every
+//! gradient report it as [`DiscreteError::DegenerateFace`] naming the face.
 
-use koebe_linalg::SparseMatrix;
-use koebe_mesh::TriMesh;
+mod error;
+mod gradient;
+mod laplacian;
+mod mass;
 
-/// Cotan Laplacian, positive semidefinite convention (DESIGN section 4):
-/// `L_ij = -(cot a_ij + cot b_ij) / 2` for an edge ij, `L_ii = -sum_j L_ij`. #V by #V.
-pub fn cotan_laplacian(mesh: &TriMesh) -> SparseMatrix {
-    let _ = mesh;
-    todo!()
-}
-
-/// Cotan Laplacian from edge lengths alone (intrinsic metric): `lengths[f][c]` is the length of
-/// the edge of `triangles[f]` opposite corner `c`.
-pub fn cotan_laplacian_from_lengths(
-    vertex_count: usize,
-    triangles: &[[u32; 3]],
-    lengths: &[[f64; 3]],
-) -> SparseMatrix {
-    let _ = (vertex_count, triangles, lengths);
-    todo!()
-}
+pub use error::DiscreteError;
+pub use gradient::{
+    divergence, divergence_operator, face_gradients, gradient_basis, gradient_operator,
+};
+pub use laplacian::{
+    cotan_laplacian, cotan_laplacian_from_lengths, face_cotangents, face_cotangents_from_lengths,
+    face_cotangents_from_positions, try_cotan_laplacian, try_cotan_laplacian_from_lengths,
+    uniform_laplacian, uniform_laplacian_from_triangles, FaceDefect,
+};
+pub use mass::{
+    boundary_mass, boundary_mass_from_lengths, galerkin_mass, galerkin_mass_from_lengths,
+    lumped_mass, lumped_mass_from_lengths, lumped_mass_matrix, MassKind,
+};

@@ -1,0 +1,91 @@
+//! Generated meshes and helpers shared by the tests and the measurement example.
+#![allow(dead_code)]
+
+use koebe_mesh::TriMesh;
+
+/// Deterministic uniform numbers in [0, 1) (xorshift64*).
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn vec(&mut self, n: usize) -> Vec<f64> {
+        (0..n).map(|_| self.next() - 0.5).collect()
+    }
+}
+
+/// The unit square cut into `n x n` cells, each split into two counter-clockwise triangles
+/// (alternating diagonals), interior vertices moved by up to `jitter` cell widths.
+/// Returns the mesh and the boundary loop (counter-clockwise, surface on its left).
+pub fn jittered_grid(n: usize, jitter: f64, seed: u64) -> (TriMesh, Vec<u32>) {
+    let mut rng = Rng(seed);
+    let h = 1.0 / n as f64;
+    let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
+    let mut points = Vec::with_capacity((n + 1) * (n + 1));
+    for j in 0..=n {
+        for i in 0..=n {
+            let (mut x, mut y) = (i as f64 * h, j as f64 * h);
+            if i > 0 && i < n && j > 0 && j < n {
+                x += jitter * h * (2.0 * rng.next() - 1.0);
+                y += jitter * h * (2.0 * rng.next() - 1.0);
+            }
+            points.push([x, y]);
+        }
+    }
+    let mut triangles = Vec::with_capacity(2 * n * n);
+    for j in 0..n {
+        for i in 0..n {
+            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            if (i + j) % 2 == 0 {
+                triangles.push([a, b, c]);
+                triangles.push([a, c, d]);
+            } else {
+                triangles.push([a, b, d]);
+                triangles.push([b, c, d]);
+            }
+        }
+    }
+    let mut boundary = Vec::with_capacity(4 * n);
+    boundary.extend((0..n).map(|i| id(i, 0)));
+    boundary.extend((0..n).map(|j| id(n, j)));
+    boundary.extend((0..n).map(|i| id(n - i, n)));
+    boundary.extend((0..n).map(|j| id(0, n - j)));
+    (TriMesh::from_planar(&points, triangles).unwrap(), boundary)
+}
+
+/// A torus of revolution (radii `big > small`), `m x n` grid of vertices, closed, genus 1.
+pub fn torus(m: usize, n: usize, big: f64, small: f64) -> TriMesh {
+    use std::f64::consts::TAU;
+    let mut positions = Vec::with_capacity(m * n);
+    for i in 0..m {
+        for j in 0..n {
+            let (u, v) = (TAU * i as f64 / m as f64, TAU * j as f64 / n as f64);
+            positions.push([
+                (big + small * v.cos()) * u.cos(),
+                (big + small * v.cos()) * u.sin(),
+                small * v.sin(),
+            ]);
+        }
+    }
+    let id = |i: usize, j: usize| ((i % m) * n + (j % n)) as u32;
+    let mut triangles = Vec::with_capacity(2 * m * n);
+    for i in 0..m {
+        for j in 0..n {
+            triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    TriMesh::new(positions, triangles).unwrap()
+}
+
+pub fn dot(x: &[f64], y: &[f64]) -> f64 {
+    x.iter().zip(y).map(|(a, b)| a * b).sum()
+}
+
+pub fn max_abs(x: &[f64]) -> f64 {
+    x.iter().fold(0.0, |m, v| m.max(v.abs()))
+}
