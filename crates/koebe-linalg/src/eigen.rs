@@ -12,7 +12,7 @@ use crate::{Cholesky, LinalgError, Lu, SparseMatrix};
 use faer::{Mat, Side};
 
 /// Options of [`smallest_generalized_eigenpairs`]; `Default` gives one eigenpair, an automatic
-/// shift, relative residual `1e-10`, at most 1000 iterations, two guard vectors and no deflation.
+/// shift, backward error `1e-10`, at most 1000 iterations, two guard vectors and no deflation.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EigenOptions {
     /// Number of eigenpairs wanted (those nearest the shift; the smallest for the default shift).
@@ -23,8 +23,9 @@ pub struct EigenOptions {
     /// inside the spectrum is allowed: the operator is then factored by LU and the eigenvalues
     /// nearest the shift are returned.
     pub shift: Option<f64>,
-    /// Convergence threshold on each relative residual
-    /// `|A x - lambda B x| / (|A x| + |lambda| |B x|)`.
+    /// Convergence threshold on each normwise backward error
+    /// `|A x - lambda B x| / ((|A|_1 + |lambda| |B|_1) |x|)` (2-norms of vectors, largest column
+    /// sums of matrices); well defined at `lambda = 0`.
     pub tolerance: f64,
     /// Iteration limit; the result says whether it converged before it.
     pub max_iterations: usize,
@@ -90,7 +91,7 @@ pub struct EigenResult {
     /// Eigenvectors, `count` vectors of length `n`, `B`-orthonormal (`x_i^T B x_j = delta_ij`),
     /// each with its largest-magnitude entry positive.
     pub eigenvectors: Vec<Vec<f64>>,
-    /// Relative residuals `|A x - lambda B x| / (|A x| + |lambda| |B x|)` of each pair.
+    /// Normwise backward errors `|A x - lambda B x| / ((|A|_1 + |lambda| |B|_1) |x|)` of each pair.
     pub residuals: Vec<f64>,
     /// Iterations done (one block solve each).
     pub iterations: usize,
@@ -168,6 +169,7 @@ pub fn smallest_generalized_eigenpairs(
         Err(e) => return Err(e),
     };
 
+    let (norm_a, norm_b) = (one_norm(a), one_norm(b));
     let p = (k + options.guard_vectors).min(n - nd);
     let mut rng = SplitMix(options.seed);
     let mut block: Vec<Vec<f64>> = (0..p)
@@ -217,7 +219,7 @@ pub fn smallest_generalized_eigenpairs(
             if slot < k {
                 let ax = combine(&ay, col);
                 let bx = combine(&by, col);
-                residuals[slot] = relative_residual(&ax, &bx, theta[col]);
+                residuals[slot] = backward_error(&ax, &bx, &x, theta[col], norm_a, norm_b);
             }
             next.push(x);
         }
@@ -378,20 +380,31 @@ fn b_orthonormalize(
     }
 }
 
-/// `|A x - lambda B x| / (|A x| + |lambda| |B x|)`, or the absolute residual if both are zero.
-fn relative_residual(ax: &[f64], bx: &[f64], lambda: f64) -> f64 {
+/// `|A x - lambda B x| / ((|A|_1 + |lambda| |B|_1) |x|)`, or the absolute residual if the scale
+/// is zero.
+fn backward_error(ax: &[f64], bx: &[f64], x: &[f64], lambda: f64, norm_a: f64, norm_b: f64) -> f64 {
     let r: f64 = ax
         .iter()
         .zip(bx)
         .map(|(p, q)| (p - lambda * q).powi(2))
         .sum::<f64>()
         .sqrt();
-    let scale = dot(ax, ax).sqrt() + lambda.abs() * dot(bx, bx).sqrt();
+    let scale = (norm_a + lambda.abs() * norm_b) * dot(x, x).sqrt();
     if scale > 0.0 {
         r / scale
     } else {
         r
     }
+}
+
+/// Largest column sum of absolute values, `|A|_1`.
+fn one_norm(a: &SparseMatrix) -> f64 {
+    (0..a.ncols())
+        .map(|j| {
+            let range = a.symbolic().col_range(j);
+            a.val()[range].iter().map(|v| v.abs()).sum::<f64>()
+        })
+        .fold(0.0, f64::max)
 }
 
 fn dot(x: &[f64], y: &[f64]) -> f64 {
