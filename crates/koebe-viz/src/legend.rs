@@ -105,7 +105,7 @@ impl<'a> ColorBar<'a> {
         let frame = Rect::from_xywh(
             xa as f32 - 0.5,
             top as f32 - 0.5,
-            (xb - xa) as f32 + 1.0,
+            xb.saturating_sub(xa) as f32 + 1.0,
             rows as f32 + 1.0,
         );
         let stroke = Stroke {

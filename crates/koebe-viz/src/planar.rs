@@ -350,9 +350,7 @@ where
 
 /// Blends the edge colour over `c` near the face's edges (coverage measured at the sample).
 pub(crate) fn apply_edges(c: [f32; 3], frag: &Fragment, e: &EdgeStyle, ss: u32) -> [f32; 3] {
-    let d = frag.edge_distance[0]
-        .min(frag.edge_distance[1])
-        .min(frag.edge_distance[2]);
+    let d = frag.edge_distance();
     // Each face draws half the line; the neighbour draws the other half.
     let half = 0.5 * e.width;
     let coverage = ((half - d) * f64::from(ss) + 0.5).clamp(0.0, 1.0) * e.opacity.clamp(0.0, 1.0);

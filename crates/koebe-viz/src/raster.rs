@@ -19,8 +19,31 @@ pub(crate) struct Fragment {
     pub face: usize,
     /// Barycentric coordinates of the sample centre in the face (vertex order of the triangle).
     pub bary: [f64; 3],
-    /// Distance of the sample centre to the edge opposite each vertex, in output pixels.
-    pub edge_distance: [f64; 3],
+    /// The face's corners in sample coordinates, and the sample spacing in output pixels.
+    corners: [[f64; 3]; 3],
+    area2: f64,
+    pixel_per_sample: f64,
+}
+
+impl Fragment {
+    /// Distance of the sample centre to the nearest edge of its face, in output pixels.
+    pub(crate) fn edge_distance(&self) -> f64 {
+        let [a, b, c] = self.corners;
+        let len = |p: [f64; 3], q: [f64; 3]| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
+        let lengths = [len(b, c), len(c, a), len(a, b)];
+        let mut d = f64::INFINITY;
+        for (b, l) in self.bary.iter().zip(lengths) {
+            if l > 0.0 {
+                // bary_k * 2 * area / |opposite edge| is the height over that edge.
+                d = d.min((b * self.area2).abs() / l);
+            }
+        }
+        if d.is_finite() {
+            d * self.pixel_per_sample
+        } else {
+            0.0
+        }
+    }
 }
 
 /// Triangles placed on the sample grid.
@@ -120,26 +143,18 @@ fn fragment(
     sy: usize,
     s: f64,
 ) -> Fragment {
-    let [a, b, c] = corners(samples, triangles[face]);
+    let corners = corners(samples, triangles[face]);
+    let [a, b, c] = corners;
     let (px, py) = (sx as f64 + 0.5, sy as f64 + 0.5);
     let w = [edge(b, c, px, py), edge(c, a, px, py), edge(a, b, px, py)];
     let area2 = w[0] + w[1] + w[2];
     let inv = if area2 != 0.0 { 1.0 / area2 } else { 0.0 };
-    let bary = [w[0] * inv, w[1] * inv, w[2] * inv];
-    let len = |p: [f64; 3], q: [f64; 3]| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt();
-    let lengths = [len(b, c), len(c, a), len(a, b)];
-    let mut edge_distance = [0.0; 3];
-    for k in 0..3 {
-        edge_distance[k] = if lengths[k] > 0.0 {
-            w[k].abs() / lengths[k] / s
-        } else {
-            0.0
-        };
-    }
     Fragment {
         face,
-        bary,
-        edge_distance,
+        bary: [w[0] * inv, w[1] * inv, w[2] * inv],
+        corners,
+        area2,
+        pixel_per_sample: 1.0 / s,
     }
 }
 
@@ -155,8 +170,8 @@ fn row_range(t: &[[f64; 3]; 3], sh: usize) -> Option<(usize, usize)> {
         lo = lo.min(v[1]);
         hi = hi.max(v[1]);
     }
-    let first = (lo - 0.5).ceil().max(0.0);
-    let last = (hi - 0.5).floor().min(sh as f64 - 1.0);
+    let first = ceil_i64(lo - 0.5).max(0);
+    let last = floor_i64(hi - 0.5).min(sh as i64 - 1);
     if first > last {
         return None;
     }
@@ -243,20 +258,19 @@ fn draw_face(
     let inv = 1.0 / area2;
     let xmin = a[0].min(b[0]).min(c[0]);
     let xmax = a[0].max(b[0]).max(c[0]);
-    let c0 = (xmin - 0.5).ceil().max(0.0);
-    let c1 = (xmax - 0.5).floor().min(sw as f64 - 1.0);
+    let c0 = ceil_i64(xmin - 0.5).max(0);
+    let c1 = floor_i64(xmax - 0.5).min(sw as i64 - 1);
     if c0 > c1 {
         return;
     }
-    let (c0, c1) = (c0 as usize, c1 as usize);
     let ymin = a[1].min(b[1]).min(c[1]);
     let ymax = a[1].max(b[1]).max(c[1]);
-    let r0 = ((ymin - 0.5).ceil().max(rows.0 as f64)) as usize;
-    let r1 = ((ymax - 0.5).floor().min(rows.1 as f64 - 1.0)).max(-1.0);
-    if r1 < 0.0 || (r1 as usize) < r0 {
+    let r0 = ceil_i64(ymin - 0.5).max(rows.0 as i64);
+    let r1 = floor_i64(ymax - 0.5).min(rows.1 as i64 - 1);
+    if r0 > r1 {
         return;
     }
-    let r1 = r1 as usize;
+    let (r0, r1) = (r0 as usize, r1 as usize);
     let edges = [(b, c), (c, a), (a, b)];
     for y in r0..=r1 {
         let py = y as f64 + 0.5;
@@ -278,8 +292,12 @@ fn draw_face(
         if lo.is_nan() || hi.is_nan() || lo > hi {
             continue;
         }
-        let x0 = lo.max(c0 as f64).floor() as usize;
-        let x1 = (hi.min(c1 as f64).ceil() as usize).min(c1);
+        let x0 = floor_i64(lo).max(c0);
+        let x1 = ceil_i64(hi).min(c1);
+        if x0 > x1 {
+            continue;
+        }
+        let (x0, x1) = (x0 as usize, x1 as usize);
         let row = (y - rows.0) * sw;
         for x in x0..=x1 {
             let px = x as f64 + 0.5;
@@ -299,5 +317,28 @@ fn draw_face(
             }
             ids[i] = f;
         }
+    }
+}
+
+/// `floor(x)` as an integer (saturating; NaN gives 0), without a library call on targets lacking a
+/// rounding instruction.
+#[inline]
+pub(crate) fn floor_i64(x: f64) -> i64 {
+    let i = x as i64;
+    if (i as f64) > x {
+        i - 1
+    } else {
+        i
+    }
+}
+
+/// `ceil(x)` as an integer (saturating; NaN gives 0).
+#[inline]
+pub(crate) fn ceil_i64(x: f64) -> i64 {
+    let i = x as i64;
+    if (i as f64) < x {
+        i + 1
+    } else {
+        i
     }
 }

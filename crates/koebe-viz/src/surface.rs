@@ -78,7 +78,7 @@ pub struct Lighting {
     pub diffuse: f64,
     /// Strength of the white highlight (default 0.1; 0 for pure Lambert).
     pub specular: f64,
-    /// Sharpness of the highlight (default 40).
+    /// Sharpness of the highlight, an exponent rounded to an integer in 1..=1000 (default 40).
     pub shininess: f64,
     /// Brightness factor of back faces (default 0.5).
     pub back_face: f64,
@@ -531,6 +531,7 @@ fn draw_view(
     let light = shading.lighting;
     let to_viewer = [-frame.forward[0], -frame.forward[1], -frame.forward[2]];
     let triangles = model.triangles;
+    let shininess = light.shininess.round().clamp(1.0, 1000.0) as i32;
     draw_scene(
         pixmap,
         area,
@@ -568,7 +569,11 @@ fn draw_view(
             }
             let ndl = dot(n, to_viewer).max(0.0);
             let mut k = light.ambient + light.diffuse * ndl;
-            let mut spec = light.specular * ndl.powf(light.shininess);
+            let mut spec = if light.specular > 0.0 {
+                light.specular * ndl.powi(shininess)
+            } else {
+                0.0
+            };
             if !front && flipped.is_none() {
                 k *= light.back_face;
                 spec *= light.back_face;

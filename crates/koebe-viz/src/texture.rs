@@ -1,5 +1,6 @@
 //! Procedural textures evaluated at texture coordinates: checkerboards and polar grids.
 
+use crate::raster::floor_i64;
 use crate::{Rgb, VizError};
 
 /// The pattern of a [`Texture`].
@@ -168,8 +169,8 @@ impl ResolvedTexture {
     pub(crate) fn eval(&self, p: [f64; 2]) -> [f32; 3] {
         let odd = match self.kind {
             Kind::Checker { origin, side } => {
-                let i = ((p[0] - origin[0]) / side).floor() as i64;
-                let j = ((p[1] - origin[1]) / side).floor() as i64;
+                let i = floor_i64((p[0] - origin[0]) / side);
+                let j = floor_i64((p[1] - origin[1]) / side);
                 (i + j).rem_euclid(2) == 1
             }
             Kind::Polar {
@@ -182,14 +183,15 @@ impl ResolvedTexture {
                 let (dx, dy) = (p[0] - centre[0], p[1] - centre[1]);
                 let r = dx.hypot(dy);
                 let theta = dy.atan2(dx).rem_euclid(std::f64::consts::TAU);
-                let sector = (theta / std::f64::consts::TAU * rays).floor() as i64;
+                let sector = floor_i64(theta / std::f64::consts::TAU * rays);
                 // Ring index counted from the centre: 0 is the innermost.
                 let ring = if logarithmic {
                     let step = std::f64::consts::TAU / rays;
-                    let k = ((rmax / r.max(f64::MIN_POSITIVE)).ln() / step).floor();
-                    (rings - 1.0 - k.min(rings - 1.0)) as i64
+                    let k = floor_i64((rmax / r.max(f64::MIN_POSITIVE)).ln() / step);
+                    let last = rings as i64 - 1;
+                    last - k.min(last)
                 } else {
-                    ((r / rmax * rings).floor()).min(rings - 1.0) as i64
+                    floor_i64(r / rmax * rings).min(rings as i64 - 1)
                 };
                 if logarithmic && ring == 0 {
                     false

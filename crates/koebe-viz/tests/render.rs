@@ -475,3 +475,35 @@ fn png_file_round_trips() {
         .join("x.png");
     assert!(matches!(pic.save_png(missing), Err(VizError::Io { .. })));
 }
+
+#[test]
+fn tiny_pictures_draw_without_failing() {
+    let disk = common::disk(4);
+    let values: Vec<f64> = (0..disk.triangles.len())
+        .map(|f| 1.0 + f as f64 / 100.0)
+        .collect();
+    let (sphere, faces) = common::icosphere(1);
+    for (w, h) in [(1, 1), (5, 5), (40, 30), (30, 400)] {
+        let options = LayoutOptions {
+            width: w,
+            height: h,
+            edges: Some(Default::default()),
+            title: "TITLE".into(),
+            ..LayoutOptions::default()
+        };
+        let pic = render_layout_heat_map(&disk.coords, &disk.triangles, &values, &options)
+            .expect("renders");
+        assert_eq!((pic.width(), pic.height()), (w, h));
+        let options = SphereOptions {
+            surface: SurfaceOptions {
+                width: w,
+                height: h,
+                ..SphereOptions::default().surface
+            },
+            ..SphereOptions::default()
+        };
+        let values: Vec<f64> = sphere.iter().map(|p| p[0]).collect();
+        render_sphere(&sphere, &faces, &Coloring::VertexScalar(&values), &options)
+            .expect("renders");
+    }
+}
