@@ -16,10 +16,25 @@
 //! | [`render_circles`] | circles (a circle domain, a packing), optionally over a layout |
 //! | [`render_poincare_disk`] | the unit circle and polygons in the Poincare disk, optionally over a layout |
 //!
+//! ```
+//! use koebe_viz::{render_layout_texture, LayoutOptions, Texture};
+//!
+//! // Two triangles making the unit square, drawn with the checkerboard of their own coordinates.
+//! let coords = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+//! let triangles = [[0, 1, 2], [0, 2, 3]];
+//! let options = LayoutOptions { width: 256, height: 256, ..LayoutOptions::default() };
+//! let picture = render_layout_texture(&coords, &triangles, &Texture::checkerboard(4), &options)?;
+//! let png = picture.to_png_bytes()?;
+//! assert_eq!(&png[1..4], b"PNG");
+//! # Ok::<(), koebe_viz::VizError>(())
+//! ```
+//!
 //! Triangles are rasterized per pixel by the crate itself (supersampled, z-buffered in space), so that
 //! textures and interpolated scalars are exact at every pixel and adjacent faces leave no seams; strokes
 //! and text are drawn with `tiny-skia` on top. All output is deterministic: the same input and options give
 //! the same bytes, whatever the number of threads.
+
+#![warn(missing_docs)]
 
 mod colormap;
 mod error;
