@@ -434,3 +434,14 @@ fn fsaverage5_gifti_matches_obj_and_text() {
     .unwrap();
     assert_eq!(curv.len(), 10242);
 }
+
+#[test]
+fn obj_with_materials_normals_and_smoothing_groups() {
+    let text = b"mtllib missing.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nvt 0 0\n\
+        usemtl skin\ns 1\nf 1/1/1 2/1/1 3/1/1\nusemtl other\ns off\nf 1//1 3//1 4//1\nl 1 2\n";
+    let loaded = read_mesh_from_bytes(text, MeshFormat::Obj).unwrap();
+    assert_eq!(loaded.mesh.triangles(), &[[0, 1, 2], [0, 2, 3]]);
+    assert_eq!(loaded.mesh.vertex_count(), 4);
+    // Corners without vt: no per-vertex uv.
+    assert!(loaded.uv.is_none());
+}

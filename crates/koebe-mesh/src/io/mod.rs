@@ -249,8 +249,9 @@ pub fn detect_overlay_format(path: &Path, content: &[u8]) -> OverlayFormat {
 /// magic bytes), decompressing a `.gz` file (or any content starting with the gzip magic).
 ///
 /// Fails with [`IoError::Os`] if the file cannot be read, [`IoError::UnknownFormat`] if the format
-/// cannot be told, [`IoError::Parse`] naming the line or byte offset of malformed content, and
-/// [`IoError::Mesh`] if a face refers to a vertex that does not exist.
+/// cannot be told, [`IoError::Parse`] naming the line or byte offset of malformed content (also for
+/// an empty file and for one that holds no faces), and [`IoError::Mesh`] if a face refers to a vertex
+/// that does not exist. NaN coordinates are read as they are: they are a validation finding.
 pub fn read_mesh(path: &Path) -> Result<LoadedMesh, IoError> {
     let bytes = read_file(path)?;
     let file = path.display().to_string();

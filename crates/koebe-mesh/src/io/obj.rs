@@ -257,7 +257,7 @@ fn coordinates_through_tobj(
 fn locate_tobj_error(content: &[u8], e: tobj::LoadError) -> ParseError {
     let (keyword, count, what) = match e {
         tobj::LoadError::PositionParseError => ("v", 3, "a vertex position (3 numbers)"),
-        tobj::LoadError::TexcoordParseError => ("vt", 1, "a texture coordinate (numbers)"),
+        tobj::LoadError::TexcoordParseError => ("vt", 2, "a texture coordinate (2 numbers)"),
         tobj::LoadError::NormalParseError => ("vn", 3, "a normal (3 numbers)"),
         _ => return ParseError::file(format!("cannot parse: {e}")),
     };
