@@ -507,3 +507,122 @@ fn tiny_pictures_draw_without_failing() {
             .expect("renders");
     }
 }
+
+#[test]
+fn checkerboard_pulled_back_onto_a_tilted_square_in_space() {
+    // The unit square in the plane x + z = const tilted 60 degrees about the y axis, seen from the
+    // front: its checkerboard squares appear as rectangles, each with the expected colour.
+    let grid = common::square_grid(6);
+    let (c, s) = (60f64.to_radians().cos(), 60f64.to_radians().sin());
+    let positions: Vec<[f64; 3]> = grid
+        .coords
+        .iter()
+        .map(|p| [p[0] * c, p[1], -p[0] * s])
+        .collect();
+    let texture = Texture::checkerboard(3);
+    let options = SurfaceOptions {
+        width: 300,
+        height: 300,
+        lighting: Lighting {
+            back_face: 1.0,
+            ..flat_light()
+        },
+        ..SurfaceOptions::default()
+    };
+    let pic = render_surface(
+        &positions,
+        &grid.triangles,
+        &Coloring::Texture {
+            uv: &grid.coords,
+            texture,
+        },
+        &options,
+    )
+    .expect("renders");
+    for j in 0..3 {
+        for i in 0..3 {
+            let (u, v) = ((f64::from(i) + 0.5) / 3.0, (f64::from(j) + 0.5) / 3.0);
+            let expected = if (i + j) % 2 == 0 {
+                texture.light
+            } else {
+                texture.dark
+            };
+            assert_eq!(
+                pixel_at(&pic, 0, [u * c, v, -u * s]),
+                expected,
+                "square ({i}, {j})"
+            );
+        }
+    }
+    // Foreshortening: the square is drawn cos(60) = 1/2 as wide as tall.
+    let f = pic.frames()[0];
+    let (a, b) = (f.to_pixel([0.0, 0.0, 0.0]), f.to_pixel([c, 1.0, -s]));
+    assert!(((b[0] - a[0]) / (a[1] - b[1]) - 0.5).abs() < 1e-9);
+}
+
+#[test]
+fn every_picture_is_deterministic() {
+    let disk = common::disk(10);
+    let values: Vec<f64> = disk
+        .coords
+        .iter()
+        .map(|p| 1.0 + p[0] * p[0] + 0.5 * p[1])
+        .collect();
+    let (sphere, faces) = common::icosphere(3);
+    let overlay: Vec<f64> = sphere.iter().map(|p| p[0] * p[1]).collect();
+    let layout = LayoutOptions {
+        edges: Some(Default::default()),
+        ..small_layout()
+    };
+    let sphere_options = SphereOptions {
+        surface: SurfaceOptions {
+            width: 300,
+            height: 150,
+            ..SphereOptions::default().surface
+        },
+        ..SphereOptions::default()
+    };
+    let render = || -> Vec<Vec<u8>> {
+        let pictures = [
+            render_layout(
+                &disk.coords,
+                &disk.triangles,
+                &Coloring::VertexScalar(&values),
+                &layout,
+            ),
+            render_sphere(
+                &sphere,
+                &faces,
+                &Coloring::VertexScalar(&overlay),
+                &sphere_options,
+            ),
+            render_circles(
+                &[Circle {
+                    centre: [0.2, 0.1],
+                    radius: 0.3,
+                }],
+                Some(&koebe_viz::Layout {
+                    coords: &disk.coords,
+                    triangles: &disk.triangles,
+                    coloring: Coloring::Solid(Rgb::hex(0xdddddd)),
+                }),
+                &CirclesOptions {
+                    base: small_layout(),
+                    ..CirclesOptions::default()
+                },
+            ),
+        ];
+        pictures
+            .into_iter()
+            .map(|p| p.and_then(|p| p.to_png_bytes()).expect("renders"))
+            .collect()
+    };
+    let first = render();
+    let single = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("pool")
+        .install(render);
+    assert_eq!(first, single);
+    assert_eq!(first, render());
+}
