@@ -13,8 +13,9 @@ pub enum Pattern {
         /// Squares across the larger side of the uv bounding box (at least 1).
         squares: u32,
     },
-    /// Cells between `rings` circles and `rays` rays around `centre`, coloured alternately, out to the
-    /// largest distance of any texture coordinate from `centre`. With `logarithmic` the rings are spaced
+    /// Cells between `rings` circles and `rays` rays around `centre`, coloured alternately. The rings
+    /// split evenly the range of distances of the texture coordinates from `centre` (from 0 for a disk,
+    /// from the inner radius for an annulus). With `logarithmic` the rings are spaced
     /// evenly in log r with ratio `exp(2 pi / rays)`, so that every cell is a conformal square (the image
     /// of a square under the exponential map); inside the innermost ring one colour fills the disk.
     PolarGrid {
@@ -119,13 +120,15 @@ impl Texture {
                         ),
                     });
                 }
-                let rmax = uv
+                let (rmin, rmax) = uv
                     .iter()
                     .map(|p| (p[0] - centre[0]).hypot(p[1] - centre[1]))
-                    .fold(0.0f64, f64::max);
+                    .fold((f64::INFINITY, 0.0f64), |(lo, hi), r| (lo.min(r), hi.max(r)));
                 let rmax = if rmax > 0.0 { rmax } else { 1.0 };
+                let rmin = if rmin < rmax { rmin } else { 0.0 };
                 Kind::Polar {
                     centre,
+                    rmin,
                     rmax,
                     rings: f64::from(rings),
                     rays: f64::from(rays),
@@ -149,6 +152,7 @@ enum Kind {
     },
     Polar {
         centre: [f64; 2],
+        rmin: f64,
         rmax: f64,
         rings: f64,
         rays: f64,
@@ -175,6 +179,7 @@ impl ResolvedTexture {
             }
             Kind::Polar {
                 centre,
+                rmin,
                 rmax,
                 rings,
                 rays,
@@ -191,7 +196,7 @@ impl ResolvedTexture {
                     let last = rings as i64 - 1;
                     last - k.min(last)
                 } else {
-                    floor_i64(r / rmax * rings).min(rings as i64 - 1)
+                    floor_i64((r - rmin) / (rmax - rmin) * rings).clamp(0, rings as i64 - 1)
                 };
                 if logarithmic && ring == 0 {
                     false
@@ -247,5 +252,18 @@ mod tests {
     #[test]
     fn zero_squares_is_an_error() {
         assert!(Texture::checkerboard(0).resolve(&[[0.0, 0.0]]).is_err());
+    }
+
+    #[test]
+    fn linear_rings_span_an_annulus() {
+        // Texture coordinates in the annulus 0.5 <= r <= 1: two rings split it at r = 0.75.
+        let t = Texture::polar_grid(2, 4)
+            .resolve(&[[0.5, 0.0], [1.0, 0.0]])
+            .expect("valid");
+        let at = |r: f64| t.eval([r * 0.3f64.cos(), r * 0.3f64.sin()]);
+        assert_eq!(at(0.6), Texture::LIGHT.to_f32());
+        assert_eq!(at(0.74), Texture::LIGHT.to_f32());
+        assert_eq!(at(0.76), Texture::DARK.to_f32());
+        assert_eq!(at(0.95), Texture::DARK.to_f32());
     }
 }
