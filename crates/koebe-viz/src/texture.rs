@@ -123,7 +123,9 @@ impl Texture {
                 let (rmin, rmax) = uv
                     .iter()
                     .map(|p| (p[0] - centre[0]).hypot(p[1] - centre[1]))
-                    .fold((f64::INFINITY, 0.0f64), |(lo, hi), r| (lo.min(r), hi.max(r)));
+                    .fold((f64::INFINITY, 0.0f64), |(lo, hi), r| {
+                        (lo.min(r), hi.max(r))
+                    });
                 let rmax = if rmax > 0.0 { rmax } else { 1.0 };
                 let rmin = if rmin < rmax { rmin } else { 0.0 };
                 Kind::Polar {
