@@ -1,1 +1,13 @@
-//! placeholder
+//! Conformal maps of triangle meshes for Koebe (layer 2): disk maps (harmonic, Tutte, LSCM, SCP,
+//! BFF), normalization of planar maps, and the distortion measures every map reports
+//! (DESIGN sections 4 and 5).
+
+pub mod disk;
+pub mod distortion;
+pub mod error;
+pub mod normalize;
+pub mod sphere;
+
+pub use disk::{disk_map, DiskBoundary, DiskMap, DiskMethod, DiskOptions};
+pub use distortion::{planar_distortion, spatial_distortion, DistortionReport, Summary};
+pub use error::ConformalError;

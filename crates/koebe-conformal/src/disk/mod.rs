@@ -1,0 +1,408 @@
+//! Conformal and harmonic maps of a topological disk (genus 0, one boundary loop) into the plane
+//! (DESIGN section 4, "Disk").
+//!
+//! | method | boundary | what it computes |
+//! |---|---|---|
+//! | [`DiskMethod::Tutte`] | [`DiskBoundary::Disk`] (only) | uniform-weight harmonic map, boundary on the unit circle by arc length; bijective (Floater) |
+//! | [`DiskMethod::Harmonic`] | [`DiskBoundary::Disk`] (only) | cotan-weight harmonic map, boundary on the unit circle by arc length |
+//! | [`DiskMethod::Lscm`] | [`DiskBoundary::Free`] (only) | least squares conformal map with two pinned vertices |
+//! | [`DiskMethod::Scp`] | [`DiskBoundary::Free`] (only) | spectral conformal parameterization |
+//! | [`DiskMethod::Bff`] | all four | boundary first flattening: free (minimal area distortion), disk, polygon, prescribed exterior angles |
+//!
+//! A boundary that does not fit the method is refused with [`ConformalError::InvalidArgument`]
+//! (a prescribed boundary shape cannot be honored by LSCM or SCP, and Tutte/harmonic maps need a
+//! fixed convex boundary). Every method returns a counter-clockwise map (positive total signed
+//! area) as a [`DiskMap`].
+
+pub mod bff;
+pub mod harmonic;
+pub mod lscm;
+pub mod scp;
+
+pub use bff::{bff_map, Bff, BffExtension, BffOptions, BffTarget};
+pub use harmonic::{harmonic_map, tutte_map, HarmonicWeights};
+pub use lscm::{far_boundary_pair, lscm_map, Pin};
+pub use scp::{scp_map, ScpOptions};
+
+use crate::error::ConformalError;
+use koebe_linalg::{mul_vec, mul_vec_complex, submatrix, Cholesky, Complex64, SparseMatrix};
+use koebe_mesh::geometry::{face_areas, norm, sub};
+use koebe_mesh::topology::{require, Topology, TopologyRequirement};
+use koebe_mesh::TriMesh;
+use serde::Serialize;
+
+/// The disk map methods, as named on the command line (`koebe disk --method ...`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DiskMethod {
+    /// Harmonic map with uniform (graph Laplacian) weights, boundary on the unit circle.
+    Tutte,
+    /// Harmonic map with cotan weights, boundary on the unit circle.
+    Harmonic,
+    /// Least squares conformal map (Levy et al. 2002) with two pinned vertices.
+    Lscm,
+    /// Spectral conformal parameterization (Mullen et al. 2008).
+    Scp,
+    /// Boundary first flattening (Sawhney and Crane 2017).
+    Bff,
+}
+
+/// What the boundary of a disk map should be (see the module table for which methods accept
+/// which).
+#[derive(Clone, Debug, PartialEq)]
+pub enum DiskBoundary {
+    /// The method chooses the boundary (LSCM, SCP; BFF with zero boundary scale factors, the map
+    /// of minimal area distortion).
+    Free,
+    /// The unit circle.
+    Disk,
+    /// A closed counter-clockwise polygon, `points[k]` being the image of boundary vertex
+    /// `corners[k]`; corners must be distinct boundary vertices listed in the order of the
+    /// boundary loop (surface on the left), at least three.
+    Polygon {
+        /// Polygon vertices, counter-clockwise.
+        points: Vec<[f64; 2]>,
+        /// The boundary vertex mapped to each polygon vertex.
+        corners: Vec<usize>,
+    },
+    /// Prescribed exterior (turning) angles in radians at boundary vertices, `(vertex, angle)`;
+    /// unlisted boundary vertices get 0 (a straight boundary there). The angles must sum to `2 pi`
+    /// (four `pi / 2` corners give a rectangle).
+    Angles(Vec<(usize, f64)>),
+}
+
+/// Options of [`disk_map`]; `Default` is BFF with a free boundary.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DiskOptions {
+    /// The method.
+    pub method: DiskMethod,
+    /// The boundary; `None` takes the method's natural one (disk for Tutte and harmonic, free
+    /// otherwise).
+    pub boundary: Option<DiskBoundary>,
+    /// LSCM only: the two pinned vertices and their images; `None` pins the (approximately)
+    /// farthest pair of boundary vertices, see [`far_boundary_pair`].
+    pub pins: Option<[Pin; 2]>,
+    /// SCP only: eigensolver settings.
+    pub scp: ScpOptions,
+    /// BFF only: extension and iteration settings.
+    pub bff: BffOptions,
+}
+
+impl Default for DiskOptions {
+    fn default() -> Self {
+        Self {
+            method: DiskMethod::Bff,
+            boundary: None,
+            pins: None,
+            scp: ScpOptions::default(),
+            bff: BffOptions::default(),
+        }
+    }
+}
+
+impl DiskOptions {
+    /// Default options for `method`.
+    pub fn new(method: DiskMethod) -> Self {
+        Self {
+            method,
+            ..Self::default()
+        }
+    }
+
+    /// These options with the given boundary.
+    pub fn with_boundary(mut self, boundary: DiskBoundary) -> Self {
+        self.boundary = Some(boundary);
+        self
+    }
+}
+
+/// How the solves of a map went.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SolveInfo {
+    /// Sparse Cholesky factorizations computed (each reused for all solves that need it).
+    pub factorizations: usize,
+    /// Iterations of the iterative part (inverse iteration for SCP, curvature iteration for BFF
+    /// to the disk); 0 for direct methods.
+    pub iterations: usize,
+    /// Whether the iterative part met its tolerance (true for direct methods).
+    pub converged: bool,
+    /// Final residual of the iterative part (relative eigen-residual for SCP, largest change of
+    /// the boundary scale factors for BFF to the disk); 0 for direct methods.
+    pub residual: f64,
+}
+
+impl SolveInfo {
+    pub(crate) fn direct(factorizations: usize) -> Self {
+        Self {
+            factorizations,
+            iterations: 0,
+            converged: true,
+            residual: 0.0,
+        }
+    }
+}
+
+/// A planar map of a disk-like mesh: plain data.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DiskMap {
+    /// Image of every vertex, #V by 2, counter-clockwise.
+    pub uv: Vec<[f64; 2]>,
+    /// The method that made it.
+    pub method: DiskMethod,
+    /// The boundary loop as vertex indices, oriented with the surface on its left.
+    pub boundary_loop: Vec<u32>,
+    /// How the solves went.
+    pub solve: SolveInfo,
+}
+
+/// Computes the disk map that `options` asks for (see the module table for the method/boundary
+/// combinations).
+///
+/// Fails with [`ConformalError::Topology`] unless the mesh is a connected orientable manifold of
+/// genus 0 with one boundary loop, with [`ConformalError::NonFiniteVertex`] or
+/// [`ConformalError::DegenerateFace`] naming a bad vertex or face, with
+/// [`ConformalError::InvalidArgument`] for a boundary the method does not support, and with the
+/// method's own errors.
+pub fn disk_map(mesh: &TriMesh, options: &DiskOptions) -> Result<DiskMap, ConformalError> {
+    let boundary = options.boundary.clone().unwrap_or(match options.method {
+        DiskMethod::Tutte | DiskMethod::Harmonic => DiskBoundary::Disk,
+        _ => DiskBoundary::Free,
+    });
+    let unsupported = |what: &str| {
+        Err(ConformalError::InvalidArgument(format!(
+            "{:?} does not support a {what} boundary",
+            options.method
+        )))
+    };
+    match (options.method, boundary) {
+        (DiskMethod::Tutte, DiskBoundary::Disk) => tutte_map(mesh),
+        (DiskMethod::Harmonic, DiskBoundary::Disk) => harmonic_map(mesh),
+        (DiskMethod::Lscm, DiskBoundary::Free) => lscm_map(mesh, options.pins),
+        (DiskMethod::Scp, DiskBoundary::Free) => scp_map(mesh, &options.scp),
+        (DiskMethod::Bff, b) => {
+            let target = match b {
+                DiskBoundary::Free => BffTarget::MinimalAreaDistortion,
+                DiskBoundary::Disk => BffTarget::Disk,
+                DiskBoundary::Polygon { points, corners } => BffTarget::Polygon { points, corners },
+                DiskBoundary::Angles(a) => BffTarget::ExteriorAngles(a),
+            };
+            bff_map(mesh, &target, &options.bff)
+        }
+        (_, DiskBoundary::Free) => unsupported("free"),
+        (_, DiskBoundary::Disk) => unsupported("disk"),
+        (_, DiskBoundary::Polygon { .. }) => unsupported("polygon"),
+        (_, DiskBoundary::Angles(_)) => unsupported("prescribed-angle"),
+    }
+}
+
+/// The vertices of a disk-like mesh split into its boundary loop and its interior.
+pub(crate) struct DiskDomain {
+    /// Boundary loop, surface on the left; boundary edge `k` runs from `boundary[k]` to
+    /// `boundary[k + 1]` (cyclically).
+    pub boundary: Vec<usize>,
+    /// Interior vertices, ascending.
+    pub interior: Vec<usize>,
+    /// Per vertex: its position in `boundary` (if on the boundary) or in `interior`.
+    pub slot: Vec<Slot>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Slot {
+    Boundary(usize),
+    Interior(usize),
+}
+
+impl DiskDomain {
+    /// Checks that `mesh` is a disk with finite coordinates and no zero-area face, and finds its
+    /// boundary loop.
+    pub fn new(mesh: &TriMesh) -> Result<Self, ConformalError> {
+        check_geometry(mesh)?;
+        let boundary = disk_boundary_loop(mesh)?;
+        let n = mesh.vertex_count();
+        let mut slot = vec![Slot::Interior(0); n];
+        for (k, &v) in boundary.iter().enumerate() {
+            slot[v] = Slot::Boundary(k);
+        }
+        let mut interior = Vec::with_capacity(n - boundary.len());
+        for (v, s) in slot.iter_mut().enumerate() {
+            if let Slot::Interior(_) = s {
+                *s = Slot::Interior(interior.len());
+                interior.push(v);
+            }
+        }
+        Ok(Self {
+            boundary,
+            interior,
+            slot,
+        })
+    }
+
+    /// Lengths of the boundary edges, `lengths[k] = |x(boundary[k+1]) - x(boundary[k])|`.
+    pub fn boundary_edge_lengths(&self, mesh: &TriMesh) -> Vec<f64> {
+        let m = self.boundary.len();
+        (0..m)
+            .map(|k| {
+                norm(sub(
+                    mesh.position(self.boundary[(k + 1) % m]),
+                    mesh.position(self.boundary[k]),
+                ))
+            })
+            .collect()
+    }
+
+    /// Boundary loop as stored `u32` indices.
+    pub fn boundary_u32(&self) -> Vec<u32> {
+        self.boundary.iter().map(|&v| v as u32).collect()
+    }
+
+    /// Puts interior and boundary values back into one per-vertex array.
+    pub fn scatter<T: Copy>(&self, interior: &[T], boundary: &[T]) -> Vec<T> {
+        self.slot
+            .iter()
+            .map(|s| match *s {
+                Slot::Boundary(k) => boundary[k],
+                Slot::Interior(k) => interior[k],
+            })
+            .collect()
+    }
+}
+
+/// The Dirichlet problem on the interior of a disk: `L_II x_I = f_I - L_IB g_B` for boundary
+/// values `g_B`, with one Cholesky factorization of the interior block `L_II` kept for every solve.
+pub(crate) struct InteriorDirichlet {
+    factor: Option<Cholesky>,
+    interior_boundary: SparseMatrix,
+}
+
+impl InteriorDirichlet {
+    /// Factors the interior block of the symmetric positive semidefinite Laplacian `laplacian`.
+    pub fn new(laplacian: &SparseMatrix, domain: &DiskDomain) -> Result<Self, ConformalError> {
+        let ii = &domain.interior;
+        let factor = if ii.is_empty() {
+            None
+        } else {
+            Some(Cholesky::new(&submatrix(laplacian, ii, ii))?)
+        };
+        Ok(Self {
+            factor,
+            interior_boundary: submatrix(laplacian, ii, &domain.boundary),
+        })
+    }
+
+    /// Interior values of the solution with boundary values `g` (in boundary loop order) and
+    /// interior source `f` (in interior order; `None` for zero).
+    pub fn solve(&self, g: &[f64], f: Option<&[f64]>) -> Vec<f64> {
+        let mut rhs = mul_vec(&self.interior_boundary, g);
+        for (k, r) in rhs.iter_mut().enumerate() {
+            *r = f.map_or(0.0, |f| f[k]) - *r;
+        }
+        match &self.factor {
+            Some(c) => c.solve(&rhs),
+            None => Vec::new(),
+        }
+    }
+
+    /// Interior values of the harmonic extension of complex boundary values `g` (both coordinates
+    /// of a planar boundary at once).
+    pub fn solve_complex(&self, g: &[Complex64]) -> Vec<Complex64> {
+        let rhs: Vec<Complex64> = mul_vec_complex(&self.interior_boundary, g)
+            .into_iter()
+            .map(|z| -z)
+            .collect();
+        match &self.factor {
+            Some(c) => c.solve_complex(&rhs),
+            None => Vec::new(),
+        }
+    }
+}
+
+/// Harmonic extension of the boundary positions `boundary_uv` (loop order) into the interior.
+pub(crate) fn extend_harmonically(
+    dirichlet: &InteriorDirichlet,
+    domain: &DiskDomain,
+    boundary_uv: &[[f64; 2]],
+) -> Vec<[f64; 2]> {
+    let g: Vec<Complex64> = boundary_uv
+        .iter()
+        .map(|p| Complex64::new(p[0], p[1]))
+        .collect();
+    let inner: Vec<[f64; 2]> = dirichlet
+        .solve_complex(&g)
+        .into_iter()
+        .map(|z| [z.re, z.im])
+        .collect();
+    domain.scatter(&inner, boundary_uv)
+}
+
+/// Points on the unit circle at polar angles proportional to the cumulative `lengths`
+/// (`lengths[k]` between point `k` and `k + 1`), starting at angle 0, counter-clockwise.
+pub(crate) fn circle_by_arc_length(lengths: &[f64]) -> Vec<[f64; 2]> {
+    let total: f64 = lengths.iter().sum();
+    let mut s = 0.0;
+    lengths
+        .iter()
+        .map(|l| {
+            let t = std::f64::consts::TAU * s / total;
+            s += l;
+            [t.cos(), t.sin()]
+        })
+        .collect()
+}
+
+/// Fails with [`ConformalError::NonFiniteResult`] naming the first vertex with a non-finite
+/// image.
+pub(crate) fn check_result(uv: &[[f64; 2]], method: &'static str) -> Result<(), ConformalError> {
+    match uv
+        .iter()
+        .position(|p| !(p[0].is_finite() && p[1].is_finite()))
+    {
+        Some(vertex) => Err(ConformalError::NonFiniteResult { method, vertex }),
+        None => Ok(()),
+    }
+}
+
+/// Finite coordinates and no zero-area face.
+fn check_geometry(mesh: &TriMesh) -> Result<(), ConformalError> {
+    if let Some(vertex) = mesh
+        .positions()
+        .iter()
+        .position(|p| !p.iter().all(|x| x.is_finite()))
+    {
+        return Err(ConformalError::NonFiniteVertex { vertex });
+    }
+    if let Some(face) = face_areas(mesh).iter().position(|&a| !(a > 0.0)) {
+        return Err(ConformalError::DegenerateFace { face });
+    }
+    Ok(())
+}
+
+/// The single boundary loop of a disk-like mesh, surface on the left, starting at its lowest
+/// vertex index.
+fn disk_boundary_loop(mesh: &TriMesh) -> Result<Vec<usize>, ConformalError> {
+    let topology = Topology::new(mesh)?;
+    let wrong = |found: String| ConformalError::Topology {
+        map: "disk map",
+        needs: "a connected orientable manifold of genus 0 with one boundary loop",
+        found,
+    };
+    if require(&topology, &TopologyRequirement::disk(), "disk map").is_err() {
+        return Err(wrong(topology.describe()));
+    }
+    if !topology.consistently_oriented {
+        return Err(wrong(format!(
+            "{}, and faces that traverse a shared edge in the same direction (orient them first)",
+            topology.describe()
+        )));
+    }
+    if topology.isolated_vertices > 0 {
+        return Err(wrong(topology.describe()));
+    }
+    let lp = topology
+        .boundary_loops
+        .first()
+        .ok_or_else(|| wrong(topology.describe()))?;
+    let first = (0..lp.len()).min_by_key(|&k| lp[k]).unwrap_or(0);
+    Ok((0..lp.len())
+        .map(|k| lp[(first + k) % lp.len()] as usize)
+        .collect())
+}

@@ -1,0 +1,83 @@
+//! Errors of the conformal maps, naming the element at fault.
+
+use koebe_discrete::DiscreteError;
+use koebe_linalg::LinalgError;
+use koebe_mesh::MeshError;
+use thiserror::Error;
+
+/// What went wrong in a map or a measure.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum ConformalError {
+    /// The mesh does not have the topology the map needs, e.g. "disk map needs a connected
+    /// orientable manifold of genus 0 with one boundary loop; this mesh has genus 1, 2 boundary
+    /// loops, 1 component".
+    #[error("{map} needs {needs}; this mesh has {found}")]
+    Topology {
+        /// The map that was asked for ("disk map").
+        map: &'static str,
+        /// What it needs ("a connected orientable manifold of genus 0 with one boundary loop").
+        needs: &'static str,
+        /// What the mesh has, as [`koebe_mesh::topology::Topology::describe`] says it.
+        found: String,
+    },
+    /// A vertex coordinate that is NaN or infinite.
+    #[error("vertex {vertex} has a non-finite coordinate")]
+    NonFiniteVertex {
+        /// Index of the vertex.
+        vertex: usize,
+    },
+    /// A triangle of zero area (its cotangent weights are undefined).
+    #[error("face {face} has zero area")]
+    DegenerateFace {
+        /// Index of the face.
+        face: usize,
+    },
+    /// An array whose length does not fit the mesh.
+    #[error("expected {expected} {what}, found {found}")]
+    CountMismatch {
+        /// What the array holds.
+        what: &'static str,
+        /// The length the mesh requires.
+        expected: usize,
+        /// The length given.
+        found: usize,
+    },
+    /// A vertex index that is out of range or does not satisfy what the argument needs.
+    #[error("vertex {vertex} cannot be used as {role}: {reason}")]
+    InvalidVertex {
+        /// Index of the vertex.
+        vertex: usize,
+        /// What the vertex was given for ("pinned vertex", "polygon corner").
+        role: &'static str,
+        /// Why it cannot be used.
+        reason: String,
+    },
+    /// An argument that is not valid for the map, with the reason.
+    #[error("invalid argument: {0}")]
+    InvalidArgument(String),
+    /// Prescribed boundary curvatures that violate Gauss-Bonnet for a disk.
+    #[error(
+        "prescribed boundary curvatures sum to {sum} rad; a flat disk needs 2 pi (6.283185307179586)"
+    )]
+    GaussBonnet {
+        /// The sum of the prescribed exterior angles, radians.
+        sum: f64,
+    },
+    /// A solve produced a non-finite value at a vertex.
+    #[error("{method}: the solve produced a non-finite coordinate at vertex {vertex}")]
+    NonFiniteResult {
+        /// The map that was computed.
+        method: &'static str,
+        /// The first vertex with a NaN or infinite coordinate.
+        vertex: usize,
+    },
+    /// A linear algebra failure (factorization of a matrix that is not positive definite, ...).
+    #[error("linear algebra: {0}")]
+    Linalg(#[from] LinalgError),
+    /// An operator failure reported by `koebe-discrete`.
+    #[error("operator: {0}")]
+    Discrete(#[from] DiscreteError),
+    /// A mesh failure reported by `koebe-mesh`.
+    #[error("mesh: {0}")]
+    Mesh(#[from] MeshError),
+}
