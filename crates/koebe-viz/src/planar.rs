@@ -68,7 +68,8 @@ pub struct LayoutOptions {
     pub margin: u32,
     /// Background colour (default white).
     pub background: Rgb,
-    /// Samples per pixel along each axis for anti-aliasing (default 3, 1..=8).
+    /// Samples per pixel along each axis for anti-aliasing (default 3, 1..=8; width x height x
+    /// supersample^2 must stay below 2^27).
     pub supersample: u32,
     /// Mesh edges drawn over the faces, or `None` (the default).
     pub edges: Option<EdgeStyle>,
@@ -322,6 +323,18 @@ where
     let [x, y, w, h] = area;
     if w == 0 || h == 0 {
         return Ok(());
+    }
+    // The visibility buffer holds one face index per sample; keep it within a few hundred megabytes.
+    const MAX_SAMPLES: u64 = 1 << 27;
+    let samples = u64::from(w) * u64::from(h) * u64::from(supersample) * u64::from(supersample);
+    if samples > MAX_SAMPLES {
+        return Err(VizError::InvalidOption {
+            name: "supersample",
+            reason: format!(
+                "{w} x {h} pixels at {supersample} x {supersample} samples each is {samples} samples, \
+                 more than {MAX_SAMPLES}; lower the supersampling or the image size"
+            ),
+        });
     }
     let shifted: Vec<[f64; 3]> = scene
         .vertices

@@ -110,7 +110,8 @@ pub struct SurfaceOptions {
     pub margin: u32,
     /// Background colour (default white).
     pub background: Rgb,
-    /// Samples per pixel along each axis (default 2, 1..=8).
+    /// Samples per pixel along each axis (default 2, 1..=8; width x height x supersample^2 must stay
+    /// below 2^27).
     pub supersample: u32,
     /// Viewing direction (default: front, looking down -z).
     pub view: View,

@@ -626,3 +626,26 @@ fn every_picture_is_deterministic() {
     assert_eq!(first, single);
     assert_eq!(first, render());
 }
+
+#[test]
+fn oversized_sampling_is_refused() {
+    let grid = common::square_grid(1);
+    let options = LayoutOptions {
+        width: 2000,
+        height: 2000,
+        supersample: 8,
+        ..LayoutOptions::default()
+    };
+    match render_layout(
+        &grid.coords,
+        &grid.triangles,
+        &Coloring::Solid(Rgb::BLACK),
+        &options,
+    ) {
+        Err(VizError::InvalidOption {
+            name: "supersample",
+            ..
+        }) => {}
+        other => panic!("expected a supersample error, got {other:?}"),
+    }
+}
