@@ -11,6 +11,7 @@ use crate::error::MeshError;
 use crate::topology::{check_face_count, check_indices, has_repeated_vertex, VertexStars};
 use crate::trimesh::TriMesh;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicU32, Ordering};
 
 /// The "no element" value in the plain `u32` arrays of [`HalfedgeMesh`] (a boundary side's twin,
 /// a boundary edge's second halfedge, an isolated vertex's halfedge).
@@ -115,49 +116,26 @@ impl HalfedgeMesh {
             });
         }
         let stars = VertexStars::new(vertex_count, triangles);
-        let twins: Vec<u32> = (0..3 * triangles.len() as u32)
+        // Each vertex pairs its leaving sides with its arriving ones (all in its own star), sets
+        // the twins of the leaving ones and checks that its faces form one fan.
+        let twins: Vec<AtomicU32> = (0..3 * triangles.len())
             .into_par_iter()
-            .with_min_len(4096)
-            .map(|h| {
-                let t = &triangles[(h / 3) as usize];
-                let c = (h % 3) as usize;
-                let (a, b) = (t[(c + 1) % 3], t[(c + 2) % 3]);
-                match find_twin(&stars, a, b) {
-                    Ok(g) => g,
-                    Err(()) => FAULT,
-                }
-            })
+            .map(|_| AtomicU32::new(NONE))
             .collect();
-        if let Some(h) = twins.iter().position(|&g| g == FAULT) {
-            return Err(edge_fault(&stars, triangles, h as u32));
-        }
-        // One fan per vertex; start each vertex at its boundary side when it has one.
         let vertex_halfedges: Vec<u32> = (0..vertex_count)
             .into_par_iter()
             .with_min_len(1024)
-            .map(|v| vertex_start(&stars, &twins, v))
+            .map_init(
+                || (Vec::new(), Vec::new()),
+                |scratch, v| pair_sides(stars.of(v), &twins, scratch),
+            )
             .collect();
         if let Some(v) = vertex_halfedges.iter().position(|&h| h == FAULT) {
-            return Err(MeshError::NonManifoldVertex {
-                vertex: v,
-                fans: count_fans(&stars, &twins, v),
-            });
+            return Err(vertex_fault(&stars, v));
         }
-        // Each edge once, numbered in the order of its lower halfedge.
-        let mut face_edges = vec![[0u32; 3]; triangles.len()];
-        let mut edge_halfedges = Vec::with_capacity(3 * triangles.len() / 2 + 1);
-        let mut edge_vertices = Vec::with_capacity(3 * triangles.len() / 2 + 1);
-        for (h, &g) in twins.iter().enumerate() {
-            let (f, c) = (h / 3, h % 3);
-            if g == NONE || (h as u32) < g {
-                face_edges[f][c] = edge_halfedges.len() as u32;
-                edge_halfedges.push([h as u32, g]);
-                let t = &triangles[f];
-                edge_vertices.push([t[(c + 1) % 3], t[(c + 2) % 3]]);
-            } else {
-                face_edges[f][c] = face_edges[(g / 3) as usize][(g % 3) as usize];
-            }
-        }
+        // A sequential map between types of one layout reuses the allocation.
+        let twins: Vec<u32> = twins.into_iter().map(AtomicU32::into_inner).collect();
+        let (face_edges, edge_halfedges, edge_vertices) = number_edges(triangles, &twins);
         Ok(Self {
             triangles: triangles.to_vec(),
             twins,
@@ -396,112 +374,173 @@ impl Iterator for Outgoing<'_> {
     }
 }
 
-/// The side `b -> a` opposite `a -> b`, or `NONE` on the boundary; `Err` when the edge has more
-/// than two sides or two sides running the same way.
-fn find_twin(stars: &VertexStars, a: u32, b: u32) -> Result<u32, ()> {
-    let mut twin = NONE;
-    let mut opposite = 0;
-    for &[x, g] in stars.of(b as usize) {
-        if x == a {
-            twin = g;
-            opposite += 1;
-        }
-    }
-    let same = stars.of(a as usize).iter().filter(|e| e[0] == b).count();
-    if opposite > 1 || same > 1 {
-        Err(())
-    } else {
-        Ok(twin)
-    }
-}
-
-/// The error for halfedge `h`, whose edge failed [`find_twin`].
-fn edge_fault(stars: &VertexStars, triangles: &[[u32; 3]], h: u32) -> MeshError {
-    let t = &triangles[(h / 3) as usize];
-    let c = (h % 3) as usize;
-    let (a, b) = (t[(c + 1) % 3], t[(c + 2) % 3]);
-    let same: Vec<u32> = stars
-        .of(a as usize)
-        .iter()
-        .filter(|e| e[0] == b)
-        .map(|e| e[1] / 3)
+/// Numbers each edge once, in the order of its lower halfedge: returns the edge of every face
+/// side (#F by 3), the halfedges of every edge and its endpoints. In parallel over fixed-size
+/// blocks of faces, so the numbering does not depend on the thread count.
+#[allow(clippy::type_complexity)]
+fn number_edges(
+    triangles: &[[u32; 3]],
+    twins: &[u32],
+) -> (Vec<[u32; 3]>, Vec<[u32; 2]>, Vec<[u32; 2]>) {
+    const BLOCK: usize = 3 << 14; // halfedges per block, whole faces
+    let is_first = |h: usize| twins[h] == NONE || (h as u32) < twins[h];
+    let blocks = twins.len().div_ceil(BLOCK);
+    let range = |b: usize| b * BLOCK..((b + 1) * BLOCK).min(twins.len());
+    let counts: Vec<u32> = (0..blocks)
+        .into_par_iter()
+        .map(|b| range(b).filter(|&h| is_first(h)).count() as u32)
         .collect();
-    let opposite = stars.of(b as usize).iter().filter(|e| e[0] == a).count();
-    if same.len() + opposite > 2 {
-        MeshError::NonManifoldEdge {
-            a: a.min(b) as usize,
-            b: a.max(b) as usize,
-            faces: same.len() + opposite,
-        }
-    } else {
-        MeshError::InconsistentOrientation {
-            f0: same[0] as usize,
-            f1: same[1] as usize,
-            a: a as usize,
-            b: b as usize,
-        }
+    let mut offsets = vec![0u32; blocks + 1];
+    for (i, c) in counts.iter().enumerate() {
+        offsets[i + 1] = offsets[i] + c;
     }
+    // Each edge's id is written by the block of its first halfedge, to both of its sides.
+    let ids: Vec<[AtomicU32; 3]> = (0..triangles.len())
+        .into_par_iter()
+        .map(|_| [0, 0, 0].map(AtomicU32::new))
+        .collect();
+    let store = |h: usize, id: u32| ids[h / 3][h % 3].store(id, Ordering::Relaxed);
+    let per_block: Vec<(Vec<[u32; 2]>, Vec<[u32; 2]>)> = (0..blocks)
+        .into_par_iter()
+        .map(|b| {
+            let mut id = offsets[b];
+            let mut halfedges = Vec::with_capacity(counts[b] as usize);
+            let mut vertices = Vec::with_capacity(counts[b] as usize);
+            for h in range(b) {
+                if is_first(h) {
+                    let g = twins[h];
+                    store(h, id);
+                    if g != NONE {
+                        store(g as usize, id);
+                    }
+                    id += 1;
+                    halfedges.push([h as u32, g]);
+                    let (f, c) = (h / 3, h % 3);
+                    let t = &triangles[f];
+                    vertices.push([t[(c + 1) % 3], t[(c + 2) % 3]]);
+                }
+            }
+            (halfedges, vertices)
+        })
+        .collect();
+    let total = offsets[blocks] as usize;
+    let mut edge_halfedges = Vec::with_capacity(total);
+    let mut edge_vertices = Vec::with_capacity(total);
+    for (halfedges, vertices) in per_block {
+        edge_halfedges.extend(halfedges);
+        edge_vertices.extend(vertices);
+    }
+    let face_edges = ids
+        .into_iter()
+        .map(|c| c.map(AtomicU32::into_inner))
+        .collect();
+    (face_edges, edge_halfedges, edge_vertices)
 }
 
-/// The starting halfedge of `v` (its boundary side, else its first), `NONE` if isolated, `FAULT`
-/// if its faces form more than one fan.
-fn vertex_start(stars: &VertexStars, twins: &[u32], v: usize) -> u32 {
-    let star = stars.of(v);
-    let Some(first) = star.first() else {
+/// For a vertex with star `star` (`[head, third, h]`): sets the twin of each leaving side
+/// `v -> w` to the arriving side `w -> v` of the same star, and returns the vertex's starting
+/// halfedge (its boundary side, else its first), `NONE` if the star is empty, or `FAULT` if an
+/// edge at `v` has more than two sides or two running the same way, or the faces form more
+/// than one fan. `scratch` is reused space.
+fn pair_sides(
+    star: &[[u32; 3]],
+    twins: &[AtomicU32],
+    (heads, turn): &mut (Vec<(u32, u32)>, Vec<u32>),
+) -> u32 {
+    if star.is_empty() {
         return NONE;
-    };
-    let mut boundary = star.iter().filter(|e| twins[e[1] as usize] == NONE);
-    let start = match (boundary.next(), boundary.next()) {
-        (Some(b), None) => b[1],
-        (None, _) => first[1],
-        (Some(_), Some(_)) => return FAULT,
-    };
-    // Sweep the fan from `start`; one fan covers the whole star.
-    let mut steps = 1;
-    let mut h = start;
-    loop {
-        let g = twins[Halfedge(h).prev().index()];
-        if g == NONE || g == start || steps > star.len() {
-            break;
+    }
+    let k = star.len();
+    // Leaving sides sorted by head.
+    heads.clear();
+    heads.extend(star.iter().enumerate().map(|(i, e)| (e[0], i as u32)));
+    heads.sort_unstable();
+    if heads.windows(2).any(|p| p[0].0 == p[1].0) {
+        return FAULT; // two sides v -> w
+    }
+    // `turn[j]`: the leaving side that follows face j counter-clockwise around v, across the
+    // side arriving at v in face j.
+    turn.clear();
+    turn.resize(k, NONE);
+    let mut matched = 0;
+    for (j, &[_, b, h]) in star.iter().enumerate() {
+        if let Ok(p) = heads.binary_search_by_key(&b, |e| e.0) {
+            let i = heads[p].1;
+            let arriving = h - h % 3 + (h % 3 + 2) % 3;
+            // Two arrivals from the same b would both claim this leaving side.
+            if twins[star[i as usize][2] as usize]
+                .compare_exchange(NONE, arriving, Ordering::Relaxed, Ordering::Relaxed)
+                .is_err()
+            {
+                return FAULT;
+            }
+            matched += 1;
+            turn[j] = i;
         }
-        h = g;
+    }
+    // A leaving side without a twin starts an open fan; there may be one at most.
+    if k - matched > 1 {
+        return FAULT;
+    }
+    let start = (0..k)
+        .find(|&i| twins[star[i][2] as usize].load(Ordering::Relaxed) == NONE)
+        .unwrap_or(0);
+    // Sweep from `start`; one fan covers the whole star.
+    let mut steps = 1;
+    let mut i = start;
+    while turn[i] != NONE && turn[i] as usize != start && steps <= k {
+        i = turn[i] as usize;
         steps += 1;
     }
-    if steps == star.len() {
-        start
+    if steps == k {
+        star[start][2]
     } else {
         FAULT
     }
 }
 
-/// Number of fans around `v` (only called on a vertex that failed [`vertex_start`]).
-fn count_fans(stars: &VertexStars, twins: &[u32], v: usize) -> usize {
+/// The error for vertex `v`, which failed [`pair_sides`]: an edge at `v` with more than two
+/// sides, two faces running an edge the same way, or several fans.
+fn vertex_fault(stars: &VertexStars, v: usize) -> MeshError {
     let star = stars.of(v);
-    let mut seen = vec![false; star.len()];
-    let position = |h: u32| star.iter().position(|e| e[1] == h);
-    let mut fans = 0;
-    // Open fans first (each starts at its boundary side), then the closed ones.
-    let order: Vec<usize> = (0..star.len())
-        .filter(|&i| twins[star[i][1] as usize] == NONE)
-        .chain(0..star.len())
-        .collect();
-    for i in order {
-        if seen[i] {
-            continue;
+    let mut neighbours: Vec<u32> = star.iter().flat_map(|e| [e[0], e[1]]).collect();
+    neighbours.sort_unstable();
+    neighbours.dedup();
+    for &x in &neighbours {
+        let leaving: Vec<u32> = star
+            .iter()
+            .filter(|e| e[0] == x)
+            .map(|e| e[2] / 3)
+            .collect();
+        let arriving: Vec<u32> = star
+            .iter()
+            .filter(|e| e[1] == x)
+            .map(|e| e[2] / 3)
+            .collect();
+        if leaving.len() + arriving.len() > 2 {
+            return MeshError::NonManifoldEdge {
+                a: v.min(x as usize),
+                b: v.max(x as usize),
+                faces: leaving.len() + arriving.len(),
+            };
         }
-        fans += 1;
-        let mut h = star[i][1];
-        while let Some(p) = position(h) {
-            if seen[p] {
-                break;
-            }
-            seen[p] = true;
-            let g = twins[Halfedge(h).prev().index()];
-            if g == NONE {
-                break;
-            }
-            h = g;
+        let (same, a, b) = if leaving.len() == 2 {
+            (&leaving, v, x as usize)
+        } else {
+            (&arriving, x as usize, v)
+        };
+        if same.len() == 2 {
+            return MeshError::InconsistentOrientation {
+                f0: same[0] as usize,
+                f1: same[1] as usize,
+                a,
+                b,
+            };
         }
     }
-    fans
+    let (mut nodes, mut parent) = (Vec::new(), Vec::new());
+    MeshError::NonManifoldVertex {
+        vertex: v,
+        fans: crate::topology::fan_count(v as u32, star, &mut nodes, &mut parent) as usize,
+    }
 }

@@ -2,9 +2,9 @@
 //! characteristic, orientability, manifoldness and genus, plus the checks that maps use to refuse
 //! a surface of the wrong kind.
 //!
-//! Everything here is counted on the undirected edge map ([`EdgeMap`]), not on the halfedge
-//! structure, so it works on non-manifold and non-orientable input too (where the boundary loops
-//! lose their meaning, see [`Topology::boundary_loops`]).
+//! Everything here is counted on the undirected edges (sorted vertex pairs, found per vertex from
+//! its star), not on the halfedge structure, so it works on non-manifold and non-orientable input
+//! too (where the boundary loops lose their meaning, see [`Topology::boundary_loops`]).
 //!
 //! Counting conventions (they match the test data inventory):
 //! - `V` counts every vertex, referenced or not; `E` counts distinct unordered vertex pairs;
@@ -16,13 +16,16 @@
 //!   and is given only for a connected, orientable, manifold surface.
 
 mod edge_map;
+mod scan;
 
 pub(crate) use edge_map::{
     check_face_count, check_indices, find, has_repeated_vertex, head, prefix_sum, tail,
     vertex_fan_counts, VertexStars,
 };
 pub use edge_map::{EdgeMap, MAX_FACES};
+pub(crate) use scan::fan_count;
 
+use crate::connectivity::{Halfedge, HalfedgeMesh, NONE};
 use crate::error::MeshError;
 use crate::trimesh::TriMesh;
 use std::collections::VecDeque;
@@ -73,113 +76,105 @@ pub struct Topology {
 
 impl Topology {
     /// Computes the topology of `mesh` (any mesh: non-manifold, non-orientable, with isolated
-    /// vertices or repeated-vertex faces). Cost: linear in the mesh size.
+    /// vertices or repeated-vertex faces). Cost: linear in the mesh size: a counting sort of the
+    /// sides by vertex, one parallel pass over the vertex stars, a concurrent union-find for the
+    /// components, and a search over the faces only when some edge is traversed twice the same way.
     ///
     /// Fails only with [`MeshError::TooManyFaces`] beyond [`MAX_FACES`] faces.
     pub fn new(mesh: &TriMesh) -> Result<Self, MeshError> {
-        let edge_map = EdgeMap::new(mesh)?;
-        Ok(Self::from_edge_map(mesh, &edge_map))
-    }
-
-    /// Computes the topology of `mesh` from its already built `edge_map`.
-    pub fn from_edge_map(mesh: &TriMesh, edge_map: &EdgeMap) -> Self {
+        check_face_count(mesh.face_count())?;
         let triangles = mesh.triangles();
         let stars = VertexStars::new(mesh.vertex_count(), triangles);
-        let fans = vertex_fan_counts(&stars, triangles);
-        let isolated_vertices = (0..mesh.vertex_count())
-            .filter(|&v| stars.of(v).is_empty())
-            .count();
-        let non_manifold_vertices = fans.iter().filter(|&&n| n > 1).count();
-        let non_manifold_edges = (0..edge_map.edge_count())
-            .filter(|&e| edge_map.face_count_of(e) > 2)
-            .count();
-        let repeated = triangles.iter().any(has_repeated_vertex);
-        let manifold = non_manifold_edges == 0 && non_manifold_vertices == 0 && !repeated;
-
-        let orientation = orient_faces(triangles, edge_map);
-        let mut face_component = orientation.component;
-        let mut components = orientation.component_count;
-        // Faces that meet only at a vertex (a bowtie) are one component: merge the edge-connected
-        // components at vertices with several fans.
-        if non_manifold_vertices > 0 || repeated {
-            let mut parent: Vec<u32> = (0..components as u32).collect();
-            for (v, &n) in fans.iter().enumerate() {
-                let star = stars.of(v);
-                if n > 1
-                    || star
-                        .iter()
-                        .any(|&[_, h]| has_repeated_vertex(&triangles[(h / 3) as usize]))
-                {
-                    let first = face_component[(star[0][1] / 3) as usize];
-                    for &[_, h] in star {
-                        let (a, b) = (
-                            find(&mut parent, first),
-                            find(&mut parent, face_component[(h / 3) as usize]),
-                        );
-                        if a != b {
-                            parent[a.max(b) as usize] = a.min(b);
-                        }
-                    }
-                }
-            }
-            // Components are already numbered by lowest face, and a root is its set's lowest label.
-            let mut relabel = vec![u32::MAX; components];
-            let mut next = 0u32;
-            for c in 0..components as u32 {
-                let r = find(&mut parent, c) as usize;
-                if relabel[r] == u32::MAX {
-                    relabel[r] = next;
-                    next += 1;
-                }
-                relabel[c as usize] = relabel[r];
-            }
-            for label in &mut face_component {
-                *label = relabel[*label as usize];
-            }
-            let mut bad: Vec<u32> = orientation
-                .non_orientable
-                .iter()
-                .map(|&c| relabel[c as usize])
-                .collect();
-            bad.sort_unstable();
-            bad.dedup();
-            components = next as usize;
-            return Self::assemble(
-                mesh,
-                edge_map,
-                Parts {
-                    face_component,
-                    components,
-                    non_orientable: bad,
-                    consistently_oriented: orientation.consistent,
-                    isolated_vertices,
-                    manifold,
-                    non_manifold_edges,
-                    non_manifold_vertices,
-                },
-            );
-        }
-        Self::assemble(
-            mesh,
-            edge_map,
+        let found = scan::scan(&stars, triangles.len());
+        let (face_component, components) = scan::face_components(mesh.vertex_count(), triangles);
+        // Orientability needs a search only when some edge is traversed twice the same way.
+        let mut non_orientable: Vec<u32> = if found.consistent {
+            Vec::new()
+        } else {
+            non_orientable_seeds(triangles, &found.partner)
+                .into_iter()
+                .map(|f| face_component[f as usize])
+                .collect()
+        };
+        non_orientable.sort_unstable();
+        non_orientable.dedup();
+        let boundary_loops = chain_boundary(mesh.vertex_count(), triangles, &found.boundary_sides);
+        let manifold = found.non_manifold_edges == 0
+            && found.non_manifold_vertices == 0
+            && !found.repeated_faces;
+        Ok(Self::assemble(
+            mesh.vertex_count(),
+            mesh.face_count(),
+            found.edges,
+            boundary_loops,
             Parts {
                 face_component,
                 components,
-                non_orientable: orientation.non_orientable,
-                consistently_oriented: orientation.consistent,
-                isolated_vertices,
+                non_orientable,
+                consistently_oriented: found.consistent,
+                isolated_vertices: found.isolated_vertices,
                 manifold,
-                non_manifold_edges,
-                non_manifold_vertices,
+                non_manifold_edges: found.non_manifold_edges,
+                non_manifold_vertices: found.non_manifold_vertices,
+            },
+        ))
+    }
+
+    /// The topology of a mesh whose halfedge connectivity is already built (so it is a manifold,
+    /// consistently oriented): the same result as [`Topology::new`] on its mesh, cheaper.
+    pub fn from_halfedges(mesh: &HalfedgeMesh) -> Self {
+        let (face_component, components) =
+            scan::face_components(mesh.vertex_count(), mesh.triangles());
+        // Same order as `new`: each loop starts at its lexicographically smallest edge, and loops
+        // are sorted by it.
+        let mut keyed: Vec<([u32; 2], Vec<u32>)> = mesh
+            .boundary_loops()
+            .into_iter()
+            .map(|lp| {
+                let key = |h: &Halfedge| {
+                    let (a, b) = (mesh.vertex(*h), mesh.head(*h));
+                    [a.min(b), a.max(b)]
+                };
+                let first = (0..lp.len()).min_by_key(|&i| key(&lp[i])).unwrap_or(0);
+                let k = lp.get(first).map(key).unwrap_or_default();
+                let verts = (0..lp.len())
+                    .map(|i| mesh.vertex(lp[(first + i) % lp.len()]))
+                    .collect();
+                (k, verts)
+            })
+            .collect();
+        keyed.sort_unstable();
+        let boundary_loops = keyed.into_iter().map(|(_, lp)| lp).collect();
+        let isolated_vertices = mesh
+            .vertex_halfedge_array()
+            .iter()
+            .filter(|&&h| h == NONE)
+            .count();
+        Self::assemble(
+            mesh.vertex_count(),
+            mesh.face_count(),
+            mesh.edge_count(),
+            boundary_loops,
+            Parts {
+                face_component,
+                components,
+                non_orientable: Vec::new(),
+                consistently_oriented: true,
+                isolated_vertices,
+                manifold: true,
+                non_manifold_edges: 0,
+                non_manifold_vertices: 0,
             },
         )
     }
 
-    fn assemble(mesh: &TriMesh, edge_map: &EdgeMap, parts: Parts) -> Self {
-        let boundary_loops = boundary_loops(mesh, edge_map);
-        let vertices = mesh.vertex_count();
-        let faces = mesh.face_count();
-        let edges = edge_map.edge_count();
+    fn assemble(
+        vertices: usize,
+        faces: usize,
+        edges: usize,
+        boundary_loops: Vec<Vec<u32>>,
+        parts: Parts,
+    ) -> Self {
         let euler_characteristic = vertices as i64 - edges as i64 + faces as i64;
         let orientable = parts.non_orientable.is_empty();
         let genus = if parts.manifold && orientable && parts.components == 1 {
@@ -296,6 +291,49 @@ impl Topology {
     }
 }
 
+/// Depth-first search over the faces across the sides with a partner (`partner`, `3 #F`, `NONE`
+/// where there is none): a face reached across a side that runs the same way as its partner is
+/// flipped relative to its parent, and a component where some pair then still disagrees cannot
+/// be oriented. Returns the lowest face of each such (edge-connected) component.
+fn non_orientable_seeds(triangles: &[[u32; 3]], partner: &[u32]) -> Vec<u32> {
+    let n = triangles.len();
+    let mut seen = vec![false; n];
+    let mut flip = vec![false; n];
+    let mut seeds = Vec::new();
+    let mut stack = Vec::new();
+    for seed in 0..n {
+        if seen[seed] {
+            continue;
+        }
+        let mut orientable = true;
+        seen[seed] = true;
+        stack.push(seed as u32);
+        while let Some(f) = stack.pop() {
+            let f = f as usize;
+            for c in 0..3 {
+                let h = (3 * f + c) as u32;
+                let g = partner[h as usize];
+                if g == NONE {
+                    continue;
+                }
+                let fg = (g / 3) as usize;
+                let want = flip[f] ^ (tail(triangles, g) == tail(triangles, h));
+                if !seen[fg] {
+                    seen[fg] = true;
+                    flip[fg] = want;
+                    stack.push(fg as u32);
+                } else if flip[fg] != want {
+                    orientable = false;
+                }
+            }
+        }
+        if !orientable {
+            seeds.push(seed as u32);
+        }
+    }
+    seeds
+}
+
 /// "1 boundary loop", "2 boundary loops", "3 non-manifold vertices".
 fn plural(n: usize, word: &str) -> String {
     if n == 1 {
@@ -394,23 +432,19 @@ pub fn orient_faces(triangles: &[[u32; 3]], edge_map: &EdgeMap) -> FaceOrientati
     }
 }
 
-/// Boundary loops from the face sides that have no partner (see [`Topology::boundary_loops`]).
-fn boundary_loops(mesh: &TriMesh, edge_map: &EdgeMap) -> Vec<Vec<u32>> {
-    let triangles = mesh.triangles();
-    // Boundary halfedges, by edge order, with their directed endpoints.
-    let sides: Vec<[u32; 2]> = (0..edge_map.edge_count())
-        .filter(|&e| edge_map.face_count_of(e) == 1)
-        .map(|e| {
-            let h = edge_map.halfedges(e)[0];
-            [tail(triangles, h), head(triangles, h)]
-        })
+/// Chains the sides that are alone on their edge into boundary loops (see
+/// [`Topology::boundary_loops`]); `boundary` lists them in lexicographic edge order.
+fn chain_boundary(vertex_count: usize, triangles: &[[u32; 3]], boundary: &[u32]) -> Vec<Vec<u32>> {
+    let sides: Vec<[u32; 2]> = boundary
+        .iter()
+        .map(|&h| [tail(triangles, h), head(triangles, h)])
         .filter(|s| s[0] != s[1])
         .collect();
     if sides.is_empty() {
         return Vec::new();
     }
     // Boundary sides at each vertex (both endpoints), ascending side index.
-    let nv = mesh.vertex_count();
+    let nv = vertex_count;
     let mut start = vec![0u32; nv + 1];
     for s in &sides {
         start[s[0] as usize + 1] += 1;

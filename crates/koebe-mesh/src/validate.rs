@@ -201,7 +201,7 @@ pub fn validate_with_limit(
     list.finish(&mut out);
 
     let stars = VertexStars::new(mesh.vertex_count(), triangles);
-    let fans = vertex_fan_counts(&stars, triangles);
+    let fans = vertex_fan_counts(&stars);
     let mut list = Listing::new(ProblemKind::NonManifoldVertex, limit);
     for (v, &n) in fans.iter().enumerate() {
         if n > 1 {

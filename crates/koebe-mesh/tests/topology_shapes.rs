@@ -312,5 +312,18 @@ pub fn check_halfedges(mesh: &TriMesh) -> HalfedgeMesh {
         assert_eq!(&rotated, tl);
     }
     assert_eq!(he.boundary_vertex_flags(), topo.is_boundary_vertex());
+    let fast = Topology::from_halfedges(&he);
+    assert!(
+        fast == topo,
+        "from_halfedges differs: loops {:?} vs {:?}",
+        fast.boundary_loops
+            .iter()
+            .map(|l| l.first())
+            .collect::<Vec<_>>(),
+        topo.boundary_loops
+            .iter()
+            .map(|l| l.first())
+            .collect::<Vec<_>>()
+    );
     he
 }

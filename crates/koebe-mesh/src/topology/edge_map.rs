@@ -221,38 +221,74 @@ pub(crate) fn check_indices(vertex_count: usize, triangles: &[[u32; 3]]) -> Resu
 }
 
 /// The halfedges leaving each vertex, as compressed rows: `out[start[v]..start[v + 1]]` holds
-/// `[head, h]` for every halfedge `h` with tail `v`, in ascending `h`.
+/// `[head, third, h]` for every halfedge `h` with tail `v` (`third` is the face's remaining
+/// vertex, the tail of the side `prev(h)` that arrives at `v`), in ascending `h`. So the star of
+/// a vertex alone tells all its sides: leaving ones `v -> head` and arriving ones `third -> v`.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct VertexStars {
     pub start: Vec<u32>,
-    pub out: Vec<[u32; 2]>,
+    pub out: Vec<[u32; 3]>,
 }
 
 impl VertexStars {
     /// Counting sort of the halfedges by tail. `triangles` must be index-checked.
+    ///
+    /// In parallel over vertex ranges: every task scans all faces and keeps the corners of its own
+    /// vertices, so each vertex's list is in ascending `h` whatever the number of threads.
     pub fn new(vertex_count: usize, triangles: &[[u32; 3]]) -> Self {
+        let tasks = rayon::current_num_threads().clamp(1, 64);
+        let chunk = vertex_count.div_ceil(tasks).max(1 << 12);
         let mut start = vec![0u32; vertex_count + 1];
-        for t in triangles {
-            for &v in t {
-                start[v as usize + 1] += 1;
-            }
-        }
+        start[1..]
+            .par_chunks_mut(chunk)
+            .enumerate()
+            .for_each(|(i, counts)| {
+                let lo = (i * chunk) as u32;
+                let len = counts.len() as u32;
+                for t in triangles {
+                    for &v in t {
+                        let k = v.wrapping_sub(lo);
+                        if k < len {
+                            counts[k as usize] += 1;
+                        }
+                    }
+                }
+            });
         prefix_sum(&mut start);
-        let mut out = vec![[0u32; 2]; 3 * triangles.len()];
-        let mut cursor = start.clone();
-        for (f, t) in triangles.iter().enumerate() {
-            for c in 0..3 {
-                let slot = &mut cursor[t[(c + 1) % 3] as usize];
-                out[*slot as usize] = [t[(c + 2) % 3], (3 * f + c) as u32];
-                *slot += 1;
-            }
+        let mut out = vec![[0u32; 3]; 3 * triangles.len()];
+        // Split `out` at the vertex-range boundaries.
+        let mut pieces = Vec::new();
+        let mut rest: &mut [[u32; 3]] = &mut out;
+        let mut lo = 0;
+        while lo < vertex_count {
+            let hi = (lo + chunk).min(vertex_count);
+            let len = (start[hi] - start[lo]) as usize;
+            let (piece, tail) = std::mem::take(&mut rest).split_at_mut(len);
+            pieces.push((lo, hi, piece));
+            rest = tail;
+            lo = hi;
         }
+        pieces.into_par_iter().for_each(|(lo, hi, piece)| {
+            let base = start[lo];
+            let mut cursor: Vec<u32> = start[lo..hi].iter().map(|&s| s - base).collect();
+            let (lo32, len) = (lo as u32, (hi - lo) as u32);
+            for (f, t) in triangles.iter().enumerate() {
+                for c in 0..3 {
+                    let k = t[(c + 1) % 3].wrapping_sub(lo32);
+                    if k < len {
+                        let slot = &mut cursor[k as usize];
+                        piece[*slot as usize] = [t[(c + 2) % 3], t[c], (3 * f + c) as u32];
+                        *slot += 1;
+                    }
+                }
+            }
+        });
         Self { start, out }
     }
 
-    /// `[head, h]` of the halfedges leaving `v`.
+    /// `[head, third, h]` of the halfedges leaving `v`.
     #[inline]
-    pub fn of(&self, v: usize) -> &[[u32; 2]] {
+    pub fn of(&self, v: usize) -> &[[u32; 3]] {
         &self.out[self.start[v] as usize..self.start[v + 1] as usize]
     }
 
@@ -265,44 +301,13 @@ impl VertexStars {
 /// Number of fans of faces around every vertex: the connected components of its link, where two
 /// faces at `v` are joined when they share an edge through `v`. 0 for an unreferenced vertex,
 /// 1 for a manifold vertex. Faces that repeat a vertex are left out (they are reported on their own).
-pub(crate) fn vertex_fan_counts(stars: &VertexStars, triangles: &[[u32; 3]]) -> Vec<u32> {
+pub(crate) fn vertex_fan_counts(stars: &VertexStars) -> Vec<u32> {
     (0..stars.vertex_count())
         .into_par_iter()
         .with_min_len(256)
         .map_init(
             || (Vec::<u32>::new(), Vec::<u32>::new()),
-            |(nodes, parent), v| {
-                let star = stars.of(v);
-                nodes.clear();
-                for &[a, h] in star {
-                    let t = &triangles[(h / 3) as usize];
-                    if !has_repeated_vertex(t) {
-                        nodes.push(a);
-                        nodes.push(t[(h % 3) as usize]);
-                    }
-                }
-                nodes.sort_unstable();
-                nodes.dedup();
-                parent.clear();
-                parent.extend(0..nodes.len() as u32);
-                let mut components = nodes.len() as u32;
-                let index = |x: u32| nodes.binary_search(&x).unwrap_or(0) as u32;
-                for &[a, h] in star {
-                    let t = &triangles[(h / 3) as usize];
-                    if has_repeated_vertex(t) {
-                        continue;
-                    }
-                    let (ra, rb) = (
-                        find(parent, index(a)),
-                        find(parent, index(t[(h % 3) as usize])),
-                    );
-                    if ra != rb {
-                        parent[ra.max(rb) as usize] = ra.min(rb);
-                        components -= 1;
-                    }
-                }
-                components
-            },
+            |(nodes, parent), v| super::scan::fan_count(v as u32, stars.of(v), nodes, parent),
         )
         .collect()
 }
