@@ -31,7 +31,11 @@ fn grid(n: u32) -> TriMesh {
 fn read_one_million_faces() {
     let mesh = grid(709);
     assert!(mesh.face_count() > 1_000_000);
-    for (format, label) in [(MeshFormat::Ply, "binary PLY"), (MeshFormat::Obj, "OBJ")] {
+    for (format, label) in [
+        (MeshFormat::Ply, "binary PLY"),
+        (MeshFormat::Obj, "OBJ"),
+        (MeshFormat::Off, "OFF"),
+    ] {
         let bytes = encode_mesh(&mesh, format, &WriteOptions::default()).unwrap();
         let mut best = f64::INFINITY;
         for _ in 0..3 {

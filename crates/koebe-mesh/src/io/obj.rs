@@ -5,7 +5,8 @@
 //! `tobj`: one polygon through every position in file order and one through every texture coordinate
 //! in file order. Their first-use order is the file order, so `tobj`'s output for them is exactly the
 //! file's `v` and `vt` lists. The faces are read here, from the `f` lines, keeping their source line
-//! numbers (which `tobj` does not report) for error messages and validation.
+//! numbers (which `tobj` does not report) for error messages and validation; `tobj` is handed only
+//! the coordinate lines, so it does not parse the faces a second time.
 
 use super::{content_lines, fan, parse_f64, push_f64, ParseError, RawMesh};
 use crate::trimesh::TriMesh;
@@ -22,7 +23,7 @@ struct FaceLine {
 }
 
 pub(crate) fn read(content: &[u8]) -> Result<RawMesh, ParseError> {
-    let scan = scan(content)?;
+    let mut scan = scan(content)?;
     // Before tobj, which would report an out-of-range index without saying where.
     for face in &scan.faces {
         let corners = scan
@@ -40,7 +41,7 @@ pub(crate) fn read(content: &[u8]) -> Result<RawMesh, ParseError> {
             ));
         }
     }
-    let (positions, texcoords) = coordinates_through_tobj(content, &scan)?;
+    let (positions, texcoords) = coordinates_through_tobj(content, &mut scan)?;
     if positions.len() != scan.position_count {
         return Err(ParseError::file(format!(
             "the file has {} `v` lines but {} positions were parsed",
@@ -85,6 +86,8 @@ struct Scan {
     faces: Vec<FaceLine>,
     /// Corners of all faces, flattened: (position index, texture index or `usize::MAX`).
     corners: Vec<(usize, usize)>,
+    /// The `v`, `vt` and `vn` lines, for `tobj` (faces are read here, so tobj need not).
+    coordinate_lines: Vec<u8>,
 }
 
 /// Reads the `f` lines (resolving negative, relative indices against the counts so far) and counts
@@ -95,11 +98,17 @@ fn scan(content: &[u8]) -> Result<Scan, ParseError> {
         texcoord_count: 0,
         faces: Vec::new(),
         corners: Vec::new(),
+        coordinate_lines: Vec::new(),
     };
     for item in content_lines(content) {
         let (line, text) = item?;
         let mut words = text.split_ascii_whitespace();
-        match words.next() {
+        let keyword = words.next();
+        if matches!(keyword, Some("v" | "vt" | "vn")) {
+            scan.coordinate_lines.extend_from_slice(text.as_bytes());
+            scan.coordinate_lines.push(b'\n');
+        }
+        match keyword {
             Some("v") => scan.position_count += 1,
             Some("vt") => scan.texcoord_count += 1,
             Some("f") => {
@@ -190,11 +199,10 @@ fn resolve_index(
 #[allow(clippy::type_complexity)]
 fn coordinates_through_tobj(
     content: &[u8],
-    scan: &Scan,
+    scan: &mut Scan,
 ) -> Result<(Vec<[f64; 3]>, Vec<[f64; 2]>), ParseError> {
-    let mut buffer =
-        Vec::with_capacity(content.len() + 8 * (scan.position_count + scan.texcoord_count) + 128);
-    buffer.extend_from_slice(content);
+    let mut buffer = std::mem::take(&mut scan.coordinate_lines);
+    buffer.reserve(8 * (scan.position_count + scan.texcoord_count) + 128);
     if scan.position_count > 0 {
         let _ = write!(buffer, "\no {POSITIONS_OBJECT}\nf");
         for i in 1..=scan.position_count {
