@@ -510,3 +510,32 @@ fn halfedge_handles_follow_the_corner_convention() {
     assert!(!he.is_boundary_edge(he.edge(Halfedge(1))));
     assert!(he.is_boundary_vertex(0));
 }
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    // Large enough that the vertex stars are sorted in several ranges.
+    let mesh = flipped(&grid(100), 777);
+    let fixed = shapes::flipped(&mesh, 777);
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            (
+                HalfedgeMesh::new(&fixed).unwrap(),
+                Topology::new(&mesh).unwrap(),
+                validate(&mesh, None),
+                repair(&mesh, &RepairOptions::default()).unwrap(),
+            )
+        })
+    };
+    let (he1, t1, v1, r1) = run(1);
+    let (he3, t3, v3, r3) = run(3);
+    assert!(he1 == he3);
+    assert!(t1 == t3);
+    assert_eq!(v1, v3);
+    assert!(r1 == r3);
+    assert_eq!(r1.report.flipped_faces, 1);
+    assert_eq!(t1.edges, 101 * 101 + 2 * 100 * 100 - 1);
+}
