@@ -177,7 +177,6 @@ pub(crate) struct RawMesh {
     pub polygons_triangulated: usize,
     pub welded_vertices: usize,
     pub face_lines: Option<Vec<u32>>,
-    pub face_offsets: Option<Vec<u64>>,
     pub uv: Option<Vec<[f64; 2]>>,
 }
 
@@ -314,7 +313,6 @@ fn read_decompressed(
         polygons_triangulated,
         welded_vertices,
         face_lines,
-        face_offsets,
         uv,
     } = raw;
     let mesh = TriMesh::new(positions, triangles).map_err(|source| {
@@ -322,8 +320,6 @@ fn read_decompressed(
             MeshError::IndexOutOfRange { face, .. } => {
                 if let Some(line) = face_lines.as_ref().and_then(|l| l.get(*face)) {
                     Location::Line(*line as usize)
-                } else if let Some(off) = face_offsets.as_ref().and_then(|o| o.get(*face)) {
-                    Location::Byte(*off as usize)
                 } else {
                     Location::File
                 }

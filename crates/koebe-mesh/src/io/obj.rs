@@ -75,7 +75,6 @@ pub(crate) fn read(content: &[u8]) -> Result<RawMesh, ParseError> {
         polygons_triangulated,
         welded_vertices: 0,
         face_lines: Some(face_lines),
-        face_offsets: None,
         uv,
     })
 }

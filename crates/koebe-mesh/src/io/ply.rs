@@ -170,7 +170,6 @@ pub(crate) fn read(content: &[u8]) -> Result<RawMesh, ParseError> {
         polygons_triangulated: state.polygons_triangulated,
         welded_vertices: 0,
         face_lines: state.face_lines,
-        face_offsets: None,
         uv: state.uv,
     })
 }

@@ -23,7 +23,6 @@ pub(crate) fn read(content: &[u8]) -> Result<RawMesh, ParseError> {
         triangles,
         polygons_triangulated: 0,
         face_lines,
-        face_offsets: None,
         uv: None,
     })
 }
