@@ -350,6 +350,15 @@ fn stl_ascii_and_binary_weld_coincident_corners() {
         }
         bin.extend_from_slice(&[0u8; 2]);
     }
+    // Several solids in one ASCII file: corners shared across them are welded too.
+    let two = String::from_utf8(ascii.to_vec()).unwrap().replacen(
+        "endfacet\nfacet",
+        "endfacet\nendsolid t\nsolid u\nfacet",
+        1,
+    );
+    let c = read_mesh_from_bytes(two.as_bytes(), MeshFormat::Stl).unwrap();
+    assert_eq!(c.mesh, a.mesh);
+
     let b = read_mesh_from_bytes(&bin, MeshFormat::Stl).unwrap();
     assert_eq!(b.mesh, a.mesh);
     assert!(b.face_lines.is_none());

@@ -81,7 +81,7 @@ fn read_ascii(content: &[u8], corners: &mut Vec<[f64; 3]>) -> Result<Vec<u32>, P
         let (line, text) = item?;
         let mut words = text.split_ascii_whitespace();
         match words.next() {
-            Some("solid") if !seen_solid => seen_solid = true,
+            Some("solid") => seen_solid = true,
             Some("facet") => {
                 if in_facet.is_some() {
                     return Err(ParseError::line(
