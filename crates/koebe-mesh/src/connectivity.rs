@@ -126,7 +126,7 @@ impl HalfedgeMesh {
             .into_par_iter()
             .with_min_len(1024)
             .map_init(
-                || (Vec::new(), Vec::new()),
+                || (Vec::new(), Vec::new(), Vec::new()),
                 |scratch, v| pair_sides(stars.of(v), &twins, scratch),
             )
             .collect();
@@ -445,7 +445,7 @@ fn number_edges(
 fn pair_sides(
     star: &[[u32; 3]],
     twins: &[AtomicU32],
-    (heads, turn): &mut (Vec<(u32, u32)>, Vec<u32>),
+    (heads, turn, claimed): &mut (Vec<(u32, u32)>, Vec<u32>, Vec<bool>),
 ) -> u32 {
     if star.is_empty() {
         return NONE;
@@ -460,31 +460,31 @@ fn pair_sides(
     }
     // `turn[j]`: the leaving side that follows face j counter-clockwise around v, across the
     // side arriving at v in face j.
+    // `claimed[i]`: leaving side i has found its twin. Only this vertex writes the twins of its
+    // leaving sides, so plain (relaxed) stores suffice.
     turn.clear();
     turn.resize(k, NONE);
+    claimed.clear();
+    claimed.resize(k, false);
     let mut matched = 0;
     for (j, &[_, b, h]) in star.iter().enumerate() {
         if let Ok(p) = heads.binary_search_by_key(&b, |e| e.0) {
-            let i = heads[p].1;
-            let arriving = h - h % 3 + (h % 3 + 2) % 3;
-            // Two arrivals from the same b would both claim this leaving side.
-            if twins[star[i as usize][2] as usize]
-                .compare_exchange(NONE, arriving, Ordering::Relaxed, Ordering::Relaxed)
-                .is_err()
-            {
-                return FAULT;
+            let i = heads[p].1 as usize;
+            if claimed[i] {
+                return FAULT; // two arrivals from the same b
             }
+            claimed[i] = true;
+            let arriving = h - h % 3 + (h % 3 + 2) % 3;
+            twins[star[i][2] as usize].store(arriving, Ordering::Relaxed);
             matched += 1;
-            turn[j] = i;
+            turn[j] = i as u32;
         }
     }
     // A leaving side without a twin starts an open fan; there may be one at most.
     if k - matched > 1 {
         return FAULT;
     }
-    let start = (0..k)
-        .find(|&i| twins[star[i][2] as usize].load(Ordering::Relaxed) == NONE)
-        .unwrap_or(0);
+    let start = claimed.iter().position(|&c| !c).unwrap_or(0);
     // Sweep from `start`; one fan covers the whole star.
     let mut steps = 1;
     let mut i = start;
