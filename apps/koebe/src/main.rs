@@ -27,6 +27,10 @@ enum Command {
     Repair(commands::repair::Args),
     /// Conformal map of a topological disk to the plane (Tutte, harmonic, LSCM, SCP, BFF).
     Disk(commands::disk::Args),
+    /// Conformal map of a closed genus-0 surface onto the unit sphere.
+    Sphere(commands::sphere::Args),
+    /// The main job on the bundled meshes: every disk method and the sphere map, with pictures.
+    Demo(commands::demo::Args),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +40,8 @@ fn main() -> ExitCode {
         Command::Convert(args) => commands::convert::run(&args),
         Command::Repair(args) => commands::repair::run(&args),
         Command::Disk(args) => commands::disk::run(&args),
+        Command::Sphere(args) => commands::sphere::run(&args),
+        Command::Demo(args) => commands::demo::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

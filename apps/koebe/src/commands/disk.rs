@@ -3,12 +3,15 @@
 use crate::commands::pictures;
 use crate::output::{ensure_not_input, load, write_json, write_planar_map};
 use anyhow::{bail, Context, Result};
-use koebe_conformal::{disk_map, planar_distortion, DiskBoundary, DiskMethod, DiskOptions};
+use koebe_conformal::{
+    disk_map, planar_distortion, DiskBoundary, DiskMethod, DiskOptions, DistortionReport,
+};
+use koebe_mesh::TriMesh;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-#[derive(Clone, Copy, clap::ValueEnum)]
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Method {
     /// Harmonic map with uniform weights, boundary on the unit circle (Tutte; bijective).
     Tutte,
@@ -62,42 +65,27 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    for out in [
-        Some(&args.output),
-        args.png.as_ref(),
-        args.render.as_ref(),
-        args.report.as_ref(),
-    ]
-    .into_iter()
-    .flatten()
-    {
+    let outputs = Outputs {
+        map: args.output.clone(),
+        png: args.png.clone(),
+        render: args.render.clone(),
+        report: args.report.clone(),
+    };
+    for out in outputs.paths() {
         ensure_not_input(out, &[&args.mesh])?;
     }
     let loaded = load(&args.mesh)?;
-    let mesh = &loaded.mesh;
-    let mut options = DiskOptions::new(args.method.into());
-    if let Some(spec) = &args.boundary {
-        options = options.with_boundary(parse_boundary(spec)?);
-    }
-    let start = Instant::now();
-    let map = disk_map(mesh, &options).with_context(|| {
-        format!(
-            "{} map of {}",
-            method_name(args.method),
-            args.mesh.display()
-        )
-    })?;
-    let seconds = start.elapsed().as_secs_f64();
-    let distortion = planar_distortion(mesh, &map.uv)?;
-    write_planar_map(&args.output, mesh, &map.uv)?;
-    let d = &distortion.report;
+    let boundary = args.boundary.as_deref().map(parse_boundary).transpose()?;
+    let label = args.mesh.display().to_string();
+    let outcome = map_disk(&loaded.mesh, &label, args.method, boundary, &outputs)?;
+    let d = &outcome.distortion;
     println!(
         "{} map of {} ({} vertices, {} faces) in {:.3} s",
         method_name(args.method),
-        args.mesh.display(),
-        mesh.vertex_count(),
-        mesh.face_count(),
-        seconds
+        label,
+        loaded.mesh.vertex_count(),
+        loaded.mesh.face_count(),
+        outcome.seconds
     );
     println!(
         "  flipped faces {}   quasiconformal distortion mean {:.4} p95 {:.4} max {:.4}",
@@ -107,19 +95,72 @@ pub fn run(args: &Args) -> Result<()> {
         "  angle error (deg) mean {:.4} max {:.3}   log area ratio mean {:.4} max {:.3}",
         d.angle_error_deg.mean, d.angle_error_deg.max, d.log_area_ratio.mean, d.log_area_ratio.max
     );
-    println!("  wrote {}", args.output.display());
-    if let Some(png) = &args.png {
+    for out in outputs.paths() {
+        println!("  wrote {}", out.display());
+    }
+    Ok(())
+}
+
+/// Where a map's results go.
+pub struct Outputs {
+    /// The map itself (OBJ, PLY or CSV).
+    pub map: PathBuf,
+    /// The layout picture.
+    pub png: Option<PathBuf>,
+    /// The checkerboard picture of the surface.
+    pub render: Option<PathBuf>,
+    /// The JSON report.
+    pub report: Option<PathBuf>,
+}
+
+impl Outputs {
+    /// Every path that will be written.
+    pub fn paths(&self) -> impl Iterator<Item = &PathBuf> {
+        std::iter::once(&self.map)
+            .chain(self.png.iter())
+            .chain(self.render.iter())
+            .chain(self.report.iter())
+    }
+}
+
+/// What a map run measured.
+pub struct Outcome {
+    /// Wall-clock seconds of the map (not of the measures, pictures or writing).
+    pub seconds: f64,
+    /// The distortion summary.
+    pub distortion: DistortionReport,
+}
+
+/// Maps `mesh` with `method`, measures it and writes everything `outputs` asks for; `label` names the
+/// mesh in errors and the report.
+pub fn map_disk(
+    mesh: &TriMesh,
+    label: &str,
+    method: Method,
+    boundary: Option<DiskBoundary>,
+    outputs: &Outputs,
+) -> Result<Outcome> {
+    let mut options = DiskOptions::new(method.into());
+    if let Some(boundary) = boundary {
+        options = options.with_boundary(boundary);
+    }
+    let start = Instant::now();
+    let map = disk_map(mesh, &options)
+        .with_context(|| format!("{} map of {label}", method_name(method)))?;
+    let seconds = start.elapsed().as_secs_f64();
+    let distortion = planar_distortion(mesh, &map.uv)?;
+    write_planar_map(&outputs.map, mesh, &map.uv)?;
+    if let Some(png) = &outputs.png {
         pictures::layout_distortion(png, mesh, &map.uv, &distortion.per_face.qc_distortion)?;
-        println!("  wrote {}", png.display());
     }
-    if let Some(render) = &args.render {
+    if let Some(render) = &outputs.render {
         pictures::surface_checkerboard(render, mesh, &map.uv)?;
-        println!("  wrote {}", render.display());
     }
-    if let Some(report) = &args.report {
+    let d = distortion.report;
+    if let Some(report) = &outputs.report {
         let value = json!({
-            "method": method_name(args.method),
-            "input": args.mesh.display().to_string(),
+            "method": method_name(method),
+            "input": label,
             "vertices": mesh.vertex_count(),
             "faces": mesh.face_count(),
             "seconds": seconds,
@@ -131,9 +172,11 @@ pub fn run(args: &Args) -> Result<()> {
             "solve": map.solve,
         });
         write_json(report, &value)?;
-        println!("  wrote {}", report.display());
     }
-    Ok(())
+    Ok(Outcome {
+        seconds,
+        distortion: d,
+    })
 }
 
 /// The method's name as on the command line.

@@ -3,7 +3,8 @@
 use anyhow::{Context, Result};
 use koebe_mesh::TriMesh;
 use koebe_viz::{
-    render_layout_heat_map, render_surface, Coloring, LayoutOptions, SurfaceOptions, Texture,
+    render_layout_heat_map, render_sphere, render_surface, ColorScale, Coloring, Colormap,
+    LayoutOptions, SphereOptions, SurfaceOptions, Texture,
 };
 use std::path::Path;
 
@@ -55,4 +56,54 @@ fn bounds(uv: &[[f64; 2]]) -> ([f64; 2], [f64; 2]) {
             )
         },
     )
+}
+
+/// The sphere from two opposite sides, faces coloured by quasiconformal distortion.
+pub fn sphere_faces(path: &Path, mesh: &TriMesh, sphere: &[[f64; 3]], qc: &[f64]) -> Result<()> {
+    let picture = render_sphere(
+        sphere,
+        mesh.triangles(),
+        &Coloring::FaceScalar(qc),
+        &SphereOptions::default(),
+    )?;
+    save(&picture, path)
+}
+
+/// The sphere from two opposite sides, coloured by a per-vertex overlay over its 2nd..98th
+/// percentile range.
+pub fn sphere_overlay(
+    path: &Path,
+    mesh: &TriMesh,
+    sphere: &[[f64; 3]],
+    values: &[f64],
+) -> Result<()> {
+    let mut finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+    finite.sort_by(f64::total_cmp);
+    let pick = |q: f64| {
+        finite
+            .get(((finite.len().saturating_sub(1)) as f64 * q) as usize)
+            .copied()
+            .unwrap_or(0.0)
+    };
+    let (mut lo, mut hi) = (pick(0.02), pick(0.98));
+    if !(hi > lo) {
+        hi = lo + 1.0;
+        lo -= 0.0;
+    }
+    let mut options = SphereOptions::default();
+    options.surface.scale = ColorScale::new(Colormap::Diverging, lo, hi, "OVERLAY");
+    let picture = render_sphere(
+        sphere,
+        mesh.triangles(),
+        &Coloring::VertexScalar(values),
+        &options,
+    )?;
+    save(&picture, path)
+}
+
+fn save(picture: &koebe_viz::Picture, path: &Path) -> Result<()> {
+    crate::output::create_parent(path)?;
+    picture
+        .save_png(path)
+        .with_context(|| format!("cannot write {}", path.display()))
 }
