@@ -68,7 +68,7 @@ pub fn linear_sphere_map(mesh: &TriMesh) -> Result<LinearSphereMap, ConformalErr
     ];
     let z = pinned_harmonic(&laplacian, n, &pins, "linear sphere map")?;
 
-    // Second solve: the face nearest z = 0 that does not touch T1, pinned at w = 1/z.
+    // Second solve: the face nearest z = 0 that does not touch T1.
     let mut second = None;
     let mut best = f64::INFINITY;
     for (f, t) in triangles.iter().enumerate() {
@@ -76,8 +76,7 @@ pub fn linear_sphere_map(mesh: &TriMesh) -> Result<LinearSphereMap, ConformalErr
             continue;
         }
         let r = t.iter().map(|&v| z[v as usize].norm()).fold(0.0, f64::max);
-        let nonzero = t.iter().all(|&v| z[v as usize].norm() > 0.0);
-        if nonzero && r < best {
+        if r < best {
             best = r;
             second = Some(f);
         }
@@ -85,9 +84,17 @@ pub fn linear_sphere_map(mesh: &TriMesh) -> Result<LinearSphereMap, ConformalErr
     let second = second.ok_or(ConformalError::InvalidArgument(
         "linear sphere map needs a face that does not touch the first puncture".into(),
     ))?;
+    // The chart of the opposite pole is w = 1 / (z - z_c), z_c the centroid of T2 in z, so that
+    // the pole of w lies inside T2 and the pinned values surround it (with z_c outside T2 the
+    // pinned triangle would come out with the wrong orientation).
+    let z_c = triangles[second]
+        .iter()
+        .map(|&v| z[v as usize])
+        .sum::<Complex64>()
+        / 3.0;
     let pins2: Vec<(usize, Complex64)> = triangles[second]
         .iter()
-        .map(|&v| (v as usize, z[v as usize].inv()))
+        .map(|&v| (v as usize, (z[v as usize] - z_c).inv()))
         .collect();
     let w = pinned_harmonic(&laplacian, n, &pins2, "linear sphere map")?;
     let positions: Vec<[f64; 3]> = w.iter().map(|&w| sphere_from_south_chart(w)).collect();
@@ -128,7 +135,10 @@ fn pinned_harmonic(
     for (&v, s) in free.iter().zip(&solution) {
         values[v] = *s;
     }
-    if let Some(v) = values.iter().position(|z| !(z.re.is_finite() && z.im.is_finite())) {
+    if let Some(v) = values
+        .iter()
+        .position(|z| !(z.re.is_finite() && z.im.is_finite()))
+    {
         return Err(ConformalError::NonFiniteResult { method, vertex: v });
     }
     Ok(values)

@@ -219,7 +219,11 @@ fn chart(x: [f64; 3]) -> (Complex64, Complex64) {
 fn point(u: Complex64, v: Complex64) -> [f64; 3] {
     let p = u * v.conj();
     let s = u.norm_sqr() + v.norm_sqr();
-    [2.0 * p.re / s, -2.0 * p.im / s, (u.norm_sqr() - v.norm_sqr()) / s]
+    [
+        2.0 * p.re / s,
+        -2.0 * p.im / s,
+        (u.norm_sqr() - v.norm_sqr()) / s,
+    ]
 }
 
 /// The Mobius transformation fitted by [`fit_mobius_to_landmarks`] and how well it fits.

@@ -50,7 +50,8 @@ pub enum SphereRefine {
     /// ([`refine_conformal`]); the default.
     #[default]
     Conformal,
-    /// Least squares of the corner angle errors of the chordal triangles ([`refine_angles`]).
+    /// Least squares of the corner angle errors of the chordal triangles ([`refine_angles`]),
+    /// started from the conformal refinement (the reported iterations are the sum of both).
     Angles,
 }
 
@@ -189,7 +190,16 @@ pub fn spherical_conformal_map(
     let report = match options.refine {
         SphereRefine::None => None,
         SphereRefine::Conformal => Some(refine_conformal(mesh, &mut positions, &options.settings)?),
-        SphereRefine::Angles => Some(refine_angles(mesh, &mut positions, &options.settings)?),
+        SphereRefine::Angles => {
+            // The angle objective has poor local minima far from conformal; start it from the
+            // harmonic map, which is close to its optimum.
+            let first = refine_conformal(mesh, &mut positions, &options.settings)?;
+            let mut second = refine_angles(mesh, &mut positions, &options.settings)?;
+            second.iterations += first.iterations;
+            second.flip_rejections += first.flip_rejections;
+            second.converged &= first.converged;
+            Some(second)
+        }
     };
     let landmark_rms = if options.landmarks.is_empty() {
         None
@@ -266,7 +276,9 @@ pub fn check_sphere_topology(mesh: &TriMesh) -> Result<(), ConformalError> {
     let mut i = 0;
     while i < halfedges.len() {
         let mut j = i + 1;
-        while j < halfedges.len() && halfedges[j].0 == halfedges[i].0 && halfedges[j].1 == halfedges[i].1
+        while j < halfedges.len()
+            && halfedges[j].0 == halfedges[i].0
+            && halfedges[j].1 == halfedges[i].1
         {
             j += 1;
         }
@@ -317,10 +329,7 @@ pub fn check_sphere_topology(mesh: &TriMesh) -> Result<(), ConformalError> {
     for e in &boundary {
         loops.union(e[0] as usize, e[1] as usize);
     }
-    let mut loop_roots: Vec<usize> = boundary
-        .iter()
-        .map(|e| loops.find(e[0] as usize))
-        .collect();
+    let mut loop_roots: Vec<usize> = boundary.iter().map(|e| loops.find(e[0] as usize)).collect();
     loop_roots.sort_unstable();
     loop_roots.dedup();
     let loop_count = loop_roots.len() as i64;

@@ -153,7 +153,11 @@ pub(crate) fn minimize_on_spheres(
         }
         let new_energy = objective.energy_gradient(&trial, &mut new_gradient);
         project_tangent(&trial, &mut new_gradient);
-        let s: Vec<[f64; 3]> = trial.iter().zip(x.iter()).map(|(a, b)| sub3(*a, *b)).collect();
+        let s: Vec<[f64; 3]> = trial
+            .iter()
+            .zip(x.iter())
+            .map(|(a, b)| sub3(*a, *b))
+            .collect();
         let y: Vec<[f64; 3]> = new_gradient
             .iter()
             .zip(&gradient)
@@ -307,8 +311,7 @@ impl Preconditioner {
         face_weights: &[f64],
         shift: &[f64],
     ) -> Result<Self, ConformalError> {
-        let mut builder =
-            koebe_linalg::TripletBuilder::new(vertex_count, vertex_count);
+        let mut builder = koebe_linalg::TripletBuilder::new(vertex_count, vertex_count);
         for ((t, cot), &w) in triangles.iter().zip(cotangents).zip(face_weights) {
             for c in 0..3 {
                 let (i, j) = (t[(c + 1) % 3] as usize, t[(c + 2) % 3] as usize);
@@ -331,7 +334,10 @@ impl Preconditioner {
     /// `H^{-1} g`, coordinate by coordinate.
     pub(crate) fn apply(&self, g: &[[f64; 3]]) -> Vec<[f64; 3]> {
         let columns: Vec<Vec<f64>> = (0..3)
-            .map(|k| self.factor.solve(&g.iter().map(|v| v[k]).collect::<Vec<_>>()))
+            .map(|k| {
+                self.factor
+                    .solve(&g.iter().map(|v| v[k]).collect::<Vec<_>>())
+            })
             .collect();
         (0..g.len())
             .map(|i| [columns[0][i], columns[1][i], columns[2][i]])

@@ -137,10 +137,10 @@ impl SphereObjective for AngleObjective<'_> {
     fn energy_gradient(&self, x: &[[f64; 3]], gradient: &mut [[f64; 3]]) -> f64 {
         gradient.iter_mut().for_each(|g| *g = [0.0; 3]);
         let mut energy = 0.0;
-        for (t, (e, g)) in self
-            .triangles
-            .iter()
-            .zip(face_terms(self.triangles, &self.target, x, true))
+        for (t, (e, g)) in
+            self.triangles
+                .iter()
+                .zip(face_terms(self.triangles, &self.target, x, true))
         {
             energy += e;
             for c in 0..3 {
