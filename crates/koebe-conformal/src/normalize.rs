@@ -164,7 +164,10 @@ pub fn normalize_disk(
 ) -> Result<(Vec<[f64; 2]>, DiskNormalization), ConformalError> {
     check_triangles(uv, triangles)?;
     // Round-off may put boundary points a few ulps outside; anything more is not a disk map.
-    if let Some(v) = uv.iter().position(|p| !(p[0].hypot(p[1]) <= 1.0 + 1e-9)) {
+    if let Some(v) = uv.iter().position(|p| {
+        let r = p[0].hypot(p[1]);
+        r.is_nan() || r > 1.0 + 1e-9
+    }) {
         return Err(ConformalError::InvalidArgument(format!(
             "vertex {v} lies outside the unit disk"
         )));
@@ -198,7 +201,7 @@ pub fn normalize_disk(
                     info.converged = true;
                     break;
                 }
-                if it == max_iterations || !(info.residual < 1.0) {
+                if it == max_iterations || info.residual >= 1.0 || info.residual.is_nan() {
                     break;
                 }
                 apply_all(

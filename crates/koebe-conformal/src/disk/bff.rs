@@ -227,7 +227,8 @@ impl Bff {
         self.check_boundary_len(kappa_target.len(), "boundary curvatures")?;
         let sum: f64 = kappa_target.iter().sum();
         let scale: f64 = kappa_target.iter().map(|k| k.abs()).sum::<f64>().max(1.0);
-        if !((sum - TAU).abs() <= 1e-8 * scale) {
+        let satisfied = (sum - TAU).abs() <= 1e-8 * scale; // false for NaN too
+        if !satisfied {
             return Err(ConformalError::GaussBonnet { sum });
         }
         let minus_k: Vec<f64> = self.interior_curvature.iter().map(|k| -k).collect();
@@ -601,7 +602,7 @@ fn remove_first_modes(u: &mut [f64], modes: &[[f64; 2]], weights: &[f64]) {
         }
     }
     let det = g[0][0] * g[1][1] - g[0][1] * g[1][0];
-    if !(det.abs() > 0.0) {
+    if det == 0.0 || !det.is_finite() {
         return;
     }
     let alpha = (g[1][1] * r[0] - g[0][1] * r[1]) / det;

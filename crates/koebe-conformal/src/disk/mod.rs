@@ -370,7 +370,10 @@ fn check_geometry(mesh: &TriMesh) -> Result<(), ConformalError> {
     {
         return Err(ConformalError::NonFiniteVertex { vertex });
     }
-    if let Some(face) = face_areas(mesh).iter().position(|&a| !(a > 0.0)) {
+    if let Some(face) = face_areas(mesh)
+        .iter()
+        .position(|&a| a.is_nan() || a <= 0.0)
+    {
         return Err(ConformalError::DegenerateFace { face });
     }
     Ok(())
