@@ -1,7 +1,8 @@
 //! Cotan and uniform (graph) Laplacians, and the per-face cotangents they are built from.
 
+use crate::assembly::{assemble_face_blocks, assemble_valid_faces};
 use crate::error::DiscreteError;
-use koebe_linalg::{assemble_par, SparseMatrix};
+use koebe_linalg::SparseMatrix;
 use koebe_mesh::geometry::{area_from_lengths, cross, dot, norm, sub};
 use koebe_mesh::TriMesh;
 use rayon::prelude::*;
@@ -54,13 +55,12 @@ pub fn cotan_laplacian_from_lengths(
     triangles: &[[u32; 3]],
     lengths: &[[f64; 3]],
 ) -> SparseMatrix {
-    let (kept, cotangents): (Vec<[u32; 3]>, Vec<[f64; 3]>) = triangles
+    let faces = triangles.len().min(lengths.len());
+    let cotangents: Vec<[f64; 3]> = lengths[..faces]
         .par_iter()
-        .zip(lengths.par_iter())
-        .filter(|(t, _)| t.iter().all(|&v| (v as usize) < vertex_count))
-        .map(|(t, l)| (*t, face_cotangents_from_lengths(*l).unwrap_or([0.0; 3])))
-        .unzip();
-    assemble_unchecked(vertex_count, &kept, &cotangents)
+        .map(|&l| face_cotangents_from_lengths(l).unwrap_or([0.0; 3]))
+        .collect();
+    assemble_unchecked(vertex_count, &triangles[..faces], &cotangents)
 }
 
 /// [`cotan_laplacian_from_lengths`] that reports bad input: [`DiscreteError::CountMismatch`] if
@@ -94,20 +94,7 @@ pub fn uniform_laplacian_from_triangles(
 ) -> Result<SparseMatrix, DiscreteError> {
     check_triangles(vertex_count, triangles)?;
     // Assemble the adjacency pattern (an edge seen from one or two faces), then set the values.
-    let mut l = assemble_par(vertex_count, vertex_count, triangles.len(), |f| {
-        let [i, j, k] = triangles[f].map(|v| v as usize);
-        [
-            (i, i, 0.0),
-            (j, j, 0.0),
-            (k, k, 0.0),
-            (i, j, 1.0),
-            (j, i, 1.0),
-            (j, k, 1.0),
-            (k, j, 1.0),
-            (k, i, 1.0),
-            (i, k, 1.0),
-        ]
-    })?;
+    let mut l = assemble_face_blocks(vertex_count, triangles, |_| [[1.0; 3]; 3])?;
     let col_ptr = l.symbolic().col_ptr().to_vec();
     let row_idx = l.symbolic().row_idx().to_vec();
     let values = l.val_mut();
@@ -249,7 +236,8 @@ pub(crate) fn check_triangles(
     }
 }
 
-/// Assembles the cotan Laplacian from per-face corner cotangents; indices must be in range.
+/// Assembles the cotan Laplacian from per-face corner cotangents, skipping faces with an
+/// out-of-range vertex.
 ///
 /// Per face, the edge opposite corner `c` gets weight `w_c = cot_c / 2`: off-diagonal entries
 /// `-w_c` at both of its ends, and each corner's diagonal gets the weights of its two edges.
@@ -258,23 +246,18 @@ fn assemble_unchecked(
     triangles: &[[u32; 3]],
     cotangents: &[[f64; 3]],
 ) -> SparseMatrix {
-    let result = assemble_par(vertex_count, vertex_count, triangles.len(), |f| {
-        let t = triangles[f].map(|v| v as usize);
+    assemble_valid_faces(vertex_count, triangles, |f| {
         let w = cotangents[f].map(|c| 0.5 * c);
-        [
-            (t[0], t[0], w[1] + w[2]),
-            (t[1], t[1], w[2] + w[0]),
-            (t[2], t[2], w[0] + w[1]),
-            (t[1], t[2], -w[0]),
-            (t[2], t[1], -w[0]),
-            (t[2], t[0], -w[1]),
-            (t[0], t[2], -w[1]),
-            (t[0], t[1], -w[2]),
-            (t[1], t[0], -w[2]),
-        ]
-    });
-    match result {
-        Ok(l) => l,
-        Err(e) => unreachable!("triangle indices were checked against the vertex count: {e}"),
-    }
+        let mut k = [[0.0; 3]; 3];
+        for a in 0..3 {
+            for b in 0..3 {
+                k[a][b] = if a == b {
+                    w[(a + 1) % 3] + w[(a + 2) % 3]
+                } else {
+                    -w[3 - a - b]
+                };
+            }
+        }
+        k
+    })
 }

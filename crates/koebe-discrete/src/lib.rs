@@ -5,6 +5,7 @@
 //!   `L_ij = -(cot a_ij + cot b_ij) / 2`, `L_ii = -sum_j L_ij` (DESIGN section 4).
 //! - Mass: [`lumped_mass`] (barycentric, `A/3` per corner), [`galerkin_mass`] (`A/6`, `A/12`),
 //!   [`boundary_mass`] on boundary loops (the `B` of spectral conformal parameterization).
+//! - Assembly of per-face 3 by 3 blocks: [`assemble_face_blocks`] (parallel, deterministic).
 //! - Gradients: [`face_gradients`], [`gradient_operator`], [`divergence`], [`divergence_operator`].
 //!
 //! Conventions of `koebe_mesh::geometry`: in face `[i, j, k]` corner 0 is at `i`, and
@@ -14,11 +15,13 @@
 //! face explicit zero weights (pattern kept, matrix finite); the `try_` versions and every
 //! gradient report it as [`DiscreteError::DegenerateFace`] naming the face.
 
+mod assembly;
 mod error;
 mod gradient;
 mod laplacian;
 mod mass;
 
+pub use assembly::assemble_face_blocks;
 pub use error::DiscreteError;
 pub use gradient::{
     divergence, divergence_operator, face_gradients, gradient_basis, gradient_operator,

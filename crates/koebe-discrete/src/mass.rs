@@ -1,8 +1,9 @@
 //! Mass matrices: lumped (barycentric) and Galerkin on faces, and on boundary loops.
 
+use crate::assembly::assemble_valid_faces;
 use crate::error::DiscreteError;
 use crate::laplacian::check_triangles;
-use koebe_linalg::{assemble_par, diagonal, SparseMatrix, TripletBuilder};
+use koebe_linalg::{diagonal, SparseMatrix, TripletBuilder};
 use koebe_mesh::geometry::{area_from_lengths, face_areas, norm, sub};
 use koebe_mesh::TriMesh;
 use rayon::prelude::*;
@@ -184,23 +185,8 @@ fn lumped_from_areas(vertex_count: usize, triangles: &[[u32; 3]], areas: &[f64])
 }
 
 fn galerkin_from_areas(vertex_count: usize, triangles: &[[u32; 3]], areas: &[f64]) -> SparseMatrix {
-    let result = assemble_par(vertex_count, vertex_count, triangles.len(), |f| {
-        let [i, j, k] = triangles[f].map(|v| v as usize);
+    assemble_valid_faces(vertex_count, triangles, |f| {
         let (d, o) = (areas[f] / 6.0, areas[f] / 12.0);
-        [
-            (i, i, d),
-            (j, j, d),
-            (k, k, d),
-            (i, j, o),
-            (j, i, o),
-            (j, k, o),
-            (k, j, o),
-            (k, i, o),
-            (i, k, o),
-        ]
-    });
-    match result {
-        Ok(m) => m,
-        Err(e) => unreachable!("triangle indices were checked against the vertex count: {e}"),
-    }
+        [[d, o, o], [o, d, o], [o, o, d]]
+    })
 }

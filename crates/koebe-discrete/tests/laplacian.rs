@@ -255,3 +255,39 @@ fn uniform_laplacian_counts_neighbours() {
         }
     );
 }
+
+#[test]
+fn face_block_assembly_equals_triplet_assembly() {
+    let t = torus(14, 9, 2.0, 0.7);
+    let cot = face_cotangents(&t).unwrap();
+    let mut b = koebe_linalg::TripletBuilder::new(t.vertex_count(), t.vertex_count());
+    for (tri, c) in t.triangles().iter().zip(&cot) {
+        for k in 0..3 {
+            let (i, j) = (tri[(k + 1) % 3] as usize, tri[(k + 2) % 3] as usize);
+            let w = 0.5 * c[k];
+            b.extend([(i, j, -w), (j, i, -w), (i, i, w), (j, j, w)]);
+        }
+    }
+    let reference = b.build().unwrap();
+    let l = cotan_laplacian(&t);
+    assert_eq!(l.symbolic().row_idx(), reference.symbolic().row_idx());
+    let d = relative_difference(&l, &reference);
+    assert!(d < 1e-15, "{d:e}");
+    // A general block: entries land at (t[a], t[b]).
+    let m = assemble_face_blocks(3, &[[2, 0, 1]], |_| {
+        [[1.0, 2.0, 3.0], [4.0, 5.0, 6.0], [7.0, 8.0, 9.0]]
+    })
+    .unwrap();
+    let dense = m.to_dense();
+    assert_eq!(dense[(2, 0)], 2.0);
+    assert_eq!(dense[(1, 2)], 7.0);
+    assert_eq!(dense[(0, 0)], 5.0);
+    assert!(matches!(
+        assemble_face_blocks(2, &[[0, 1, 2]], |_| [[0.0; 3]; 3]),
+        Err(DiscreteError::VertexOutOfRange {
+            face: 0,
+            vertex: 2,
+            vertex_count: 2
+        })
+    ));
+}

@@ -60,7 +60,7 @@ fn mass_matrices_integrate_exactly() {
         let interior = (0..n).find(|v| !boundary.contains(&(*v as u32))).unwrap();
         assert_eq!(mul_vec(&b, &ones)[interior], 0.0);
     }
-    let b = boundary_mass(&mesh, &[boundary.clone()], MassKind::Galerkin).unwrap();
+    let b = boundary_mass(&mesh, std::slice::from_ref(&boundary), MassKind::Galerkin).unwrap();
     assert!((quadratic_form(&b, &x) - 5.0 / 3.0).abs() < 1e-14);
     assert_eq!(
         boundary_mass(&mesh, &[vec![0, 1, n as u32]], MassKind::Lumped).unwrap_err(),

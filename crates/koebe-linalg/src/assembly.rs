@@ -96,6 +96,73 @@ where
     compress(nrows, ncols, blocks.as_flattened())
 }
 
+/// Assembles an `nrows x ncols` matrix column by column, in parallel: `column(j, buffer)` pushes
+/// the `(row, value)` contributions of column `j` into `buffer` (any order, duplicates allowed;
+/// the buffer arrives empty). Duplicates are summed in push order, so the result does not depend
+/// on the number of threads. Suited to operators whose columns are easy to enumerate, e.g. a
+/// vertex's incident faces; cheaper in memory than collecting all triplets first.
+///
+/// Fails with [`LinalgError::OutOfBounds`] naming the first (lowest column) entry with a row
+/// `>= nrows`.
+pub fn assemble_columns<F>(
+    nrows: usize,
+    ncols: usize,
+    column: F,
+) -> Result<SparseMatrix, LinalgError>
+where
+    F: Fn(usize, &mut Vec<(usize, f64)>) + Sync + Send,
+{
+    let chunk = (ncols / (8 * rayon::current_num_threads().max(1))).clamp(256, 16384);
+    let chunks = ncols.div_ceil(chunk);
+    let parts: Vec<Result<ColumnChunk, LinalgError>> = (0..chunks)
+        .into_par_iter()
+        .map(|k| {
+            let mut part = ColumnChunk::default();
+            let mut buffer = Vec::new();
+            for j in k * chunk..((k + 1) * chunk).min(ncols) {
+                buffer.clear();
+                column(j, &mut buffer);
+                if let Some(&(row, _)) = buffer.iter().find(|e| e.0 >= nrows) {
+                    return Err(LinalgError::OutOfBounds {
+                        row,
+                        col: j,
+                        nrows,
+                        ncols,
+                    });
+                }
+                let count = merge_sorted_column(&mut buffer);
+                part.rows.extend(buffer[..count].iter().map(|e| e.0));
+                part.values.extend(buffer[..count].iter().map(|e| e.1));
+                part.counts.push(count);
+            }
+            Ok(part)
+        })
+        .collect();
+    let mut col_ptr = Vec::with_capacity(ncols + 1);
+    col_ptr.push(0usize);
+    let mut row_idx = Vec::new();
+    let mut values = Vec::new();
+    for part in parts {
+        let part = part?;
+        for c in part.counts {
+            let last = col_ptr.last().copied().unwrap_or(0);
+            col_ptr.push(last + c);
+        }
+        row_idx.extend(part.rows);
+        values.extend(part.values);
+    }
+    let symbolic = SymbolicSparseColMat::new_checked(nrows, ncols, col_ptr, None, row_idx);
+    Ok(SparseMatrix::new(symbolic, values))
+}
+
+/// Merged columns of one parallel chunk of [`assemble_columns`].
+#[derive(Default)]
+struct ColumnChunk {
+    rows: Vec<usize>,
+    values: Vec<f64>,
+    counts: Vec<usize>,
+}
+
 /// Compresses triplets into a CSC matrix with sorted row indices, summing duplicates in the
 /// order they appear.
 pub(crate) fn compress(

@@ -1,7 +1,8 @@
 //! Sparse linear algebra for Koebe (layer 0), on `faer`. Knows nothing of meshes.
 //!
-//! - Assembly: [`TripletBuilder`] (duplicates summed in push order) and [`assemble_par`] (local
-//!   blocks computed in parallel, one build, thread-count independent).
+//! - Assembly: [`TripletBuilder`] (duplicates summed in push order), [`assemble_par`] (local
+//!   blocks computed in parallel, one build) and [`assemble_columns`] (columns enumerated in
+//!   parallel); all thread-count independent.
 //! - Operations: [`mul_vec`], [`submatrix`], [`transpose`], [`add_scaled`] (`A + s B` with any
 //!   two patterns) and small helpers.
 //! - Symmetric positive definite solves: [`Cholesky`] keeps its [`SymbolicCholesky`] (ordering
@@ -19,7 +20,7 @@ mod ops;
 
 use thiserror::Error;
 
-pub use assembly::{assemble_par, TripletBuilder};
+pub use assembly::{assemble_columns, assemble_par, TripletBuilder};
 pub use cholesky::{Cholesky, CholeskyOrdering, SymbolicCholesky};
 pub use eigen::{smallest_eigenpairs, smallest_generalized_eigenpairs, EigenOptions, EigenResult};
 pub use lu::Lu;

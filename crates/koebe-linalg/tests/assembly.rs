@@ -128,3 +128,49 @@ fn submatrix_mul_transpose_and_sums_match_dense() {
         vec![1.0, 2.0, 3.0]
     );
 }
+
+#[test]
+fn column_assembly_equals_triplet_assembly() {
+    let mut rng = Rng(13);
+    let (m, n) = (40, 70);
+    let entries: Vec<(usize, usize, f64)> = (0..600)
+        .map(|_| {
+            (
+                ((rng.next() * m as f64) as usize).min(m - 1),
+                ((rng.next() * n as f64) as usize).min(n - 1),
+                rng.next(),
+            )
+        })
+        .collect();
+    let mut t = TripletBuilder::new(m, n);
+    t.extend(entries.iter().copied());
+    let reference = t.build().unwrap();
+    let by_columns = assemble_columns(m, n, |j, out| {
+        out.extend(entries.iter().filter(|e| e.1 == j).map(|e| (e.0, e.2)));
+    })
+    .unwrap();
+    assert_eq!(
+        by_columns.symbolic().col_ptr(),
+        reference.symbolic().col_ptr()
+    );
+    assert_eq!(
+        by_columns.symbolic().row_idx(),
+        reference.symbolic().row_idx()
+    );
+    assert_eq!(by_columns.val(), reference.val());
+    let err = assemble_columns(3, 4, |j, out| {
+        if j == 2 {
+            out.push((3, 1.0));
+        }
+    })
+    .unwrap_err();
+    assert_eq!(
+        err,
+        LinalgError::OutOfBounds {
+            row: 3,
+            col: 2,
+            nrows: 3,
+            ncols: 4
+        }
+    );
+}
