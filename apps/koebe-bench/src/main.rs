@@ -80,7 +80,7 @@ fn measure(target_faces: usize, dir: &Path, repeat: usize) -> Result<Row> {
     let read_obj = median_seconds(repeat, || read_mesh(&obj).map(|_| ()))?;
     let connectivity = median_seconds(repeat, || {
         let halfedges = HalfedgeMesh::new(&mesh)?;
-        let topology = Topology::new(&mesh)?;
+        let topology = Topology::from_halfedges(&halfedges);
         std::hint::black_box((halfedges.edge_count(), topology.genus));
         Ok::<(), koebe_mesh::MeshError>(())
     })?;

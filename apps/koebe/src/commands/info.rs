@@ -21,14 +21,19 @@ pub fn run(args: &Args) -> Result<()> {
     let mesh = &loaded.mesh;
     let topology = Topology::new(mesh)?;
     let problems = validate(mesh, loaded.face_lines.as_deref());
+    // Counts are of the file's faces: fan triangulation of polygons adds one triangle and one
+    // interior diagonal per extra corner, which cancel in the Euler characteristic.
+    let added_triangles = topology.faces.saturating_sub(loaded.source_faces);
+    let faces = loaded.source_faces;
+    let edges = topology.edges.saturating_sub(added_triangles);
     let loop_lengths = topology
         .boundary_loop_lengths(mesh.positions())
         .unwrap_or_default();
     if args.json {
         let value = json!({
             "vertices": topology.vertices,
-            "faces": topology.faces,
-            "edges": topology.edges,
+            "faces": faces,
+            "edges": edges,
             "boundary_loops": topology.boundary_loop_count(),
             "components": topology.components,
             "euler_characteristic": topology.euler_characteristic,
@@ -45,11 +50,11 @@ pub fn run(args: &Args) -> Result<()> {
     }
     println!("{}", args.mesh.display());
     println!("  vertices             {}", topology.vertices);
-    println!("  faces                {}", topology.faces);
+    println!("  faces                {faces}");
     if loaded.polygons_triangulated > 0 {
         println!(
-            "                       ({} polygons fan-triangulated)",
-            loaded.polygons_triangulated
+            "                       ({} polygons fan-triangulated: {} triangles)",
+            loaded.polygons_triangulated, topology.faces
         );
     }
     if loaded.welded_vertices > 0 {
@@ -58,7 +63,7 @@ pub fn run(args: &Args) -> Result<()> {
             loaded.welded_vertices
         );
     }
-    println!("  edges                {}", topology.edges);
+    println!("  edges                {edges}");
     println!("  boundary loops       {}", topology.boundary_loop_count());
     for (i, (lp, len)) in topology
         .boundary_loops

@@ -175,6 +175,8 @@ pub(crate) struct RawMesh {
     pub positions: Vec<[f64; 3]>,
     pub triangles: Vec<[u32; 3]>,
     pub polygons_triangulated: usize,
+    /// Faces (polygons) in the file, for formats that may hold polygons; `None` means one per triangle.
+    pub source_faces: Option<usize>,
     pub welded_vertices: usize,
     pub face_lines: Option<Vec<u32>>,
     pub uv: Option<Vec<[f64; 2]>>,
@@ -189,6 +191,9 @@ pub struct LoadedMesh {
     pub format: MeshFormat,
     /// How many polygons with more than three corners were fan-triangulated.
     pub polygons_triangulated: usize,
+    /// How many faces (polygons of any size) the file holds; equals the triangle count unless
+    /// polygons were fan-triangulated.
+    pub source_faces: usize,
     /// How many corners were merged into an earlier vertex at the same position (STL only; 0 otherwise).
     pub welded_vertices: usize,
     /// For text formats, the 1-based source line of each triangle (#F entries; the triangles of one
@@ -307,10 +312,12 @@ fn read_decompressed(
             )),
         ));
     }
+    let source_faces = raw.source_faces.unwrap_or(raw.triangles.len());
     let RawMesh {
         positions,
         triangles,
         polygons_triangulated,
+        source_faces: _,
         welded_vertices,
         face_lines,
         uv,
@@ -336,6 +343,7 @@ fn read_decompressed(
         mesh,
         format,
         polygons_triangulated,
+        source_faces,
         welded_vertices,
         face_lines,
         uv,

@@ -73,6 +73,7 @@ pub(crate) fn read(content: &[u8]) -> Result<RawMesh, ParseError> {
         positions,
         triangles,
         polygons_triangulated,
+        source_faces: Some(scan.faces.len()),
         welded_vertices: 0,
         face_lines: Some(face_lines),
         uv,

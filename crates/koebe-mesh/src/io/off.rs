@@ -127,6 +127,7 @@ pub(crate) fn read(content: &[u8]) -> Result<RawMesh, ParseError> {
         positions,
         triangles,
         polygons_triangulated,
+        source_faces: Some(face_count),
         welded_vertices: 0,
         face_lines: Some(face_lines),
         uv: None,

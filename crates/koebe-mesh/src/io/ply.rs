@@ -158,6 +158,7 @@ pub(crate) fn read(content: &[u8]) -> Result<RawMesh, ParseError> {
         triangles: Vec::new(),
         face_lines: (header.encoding == Encoding::Ascii).then(Vec::new),
         polygons_triangulated: 0,
+        source_faces: 0,
     };
     match header.encoding {
         Encoding::Ascii => read_ascii(content, &header, &mut state)?,
@@ -168,6 +169,7 @@ pub(crate) fn read(content: &[u8]) -> Result<RawMesh, ParseError> {
         positions: state.positions,
         triangles: state.triangles,
         polygons_triangulated: state.polygons_triangulated,
+        source_faces: Some(state.source_faces),
         welded_vertices: 0,
         face_lines: state.face_lines,
         uv: state.uv,
@@ -181,6 +183,8 @@ struct State {
     triangles: Vec<[u32; 3]>,
     face_lines: Option<Vec<u32>>,
     polygons_triangulated: usize,
+    /// Faces read so far (polygons of any size).
+    source_faces: usize,
 }
 
 fn read_header(content: &[u8]) -> Result<Header, ParseError> {
@@ -450,6 +454,7 @@ fn read_binary(
                                 poly.push(v as u32);
                             }
                             fan(&poly, &mut state.triangles);
+                            state.source_faces += 1;
                             if n > 3 {
                                 state.polygons_triangulated += 1;
                             }
@@ -626,6 +631,7 @@ fn read_ascii(content: &[u8], header: &Header, state: &mut State) -> Result<(), 
                                 poly.push(v as u32);
                             }
                             let added = fan(&poly, &mut state.triangles);
+                            state.source_faces += 1;
                             if let Some(fl) = state.face_lines.as_mut() {
                                 fl.extend(std::iter::repeat_n(line as u32, added));
                             }

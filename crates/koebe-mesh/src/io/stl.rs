@@ -22,6 +22,7 @@ pub(crate) fn read(content: &[u8]) -> Result<RawMesh, ParseError> {
         positions,
         triangles,
         polygons_triangulated: 0,
+        source_faces: None,
         face_lines,
         uv: None,
     })

@@ -1,0 +1,248 @@
+//! End-to-end tests of the `koebe` program: exit codes, the JSON shape of `info`, errors for wrong
+//! topology and bad files, refusal to overwrite inputs, and the extended inventory check.
+
+use koebe_testdata::{bundled, extended, extended_dir};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn koebe(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_koebe"))
+        .args(args)
+        .output()
+        .expect("the koebe binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("koebe-cli-test-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn info_json(path: &Path) -> serde_json::Value {
+    let out = koebe(&["info", "--json", path.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "koebe info {} failed: {}",
+        path.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("info --json prints one JSON object")
+}
+
+#[test]
+fn info_json_has_exactly_the_documented_keys() {
+    let v = info_json(&bundled("meshes/gc_cat_head.obj"));
+    let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+    keys.sort();
+    assert_eq!(
+        keys,
+        [
+            "boundary_loops",
+            "components",
+            "edges",
+            "euler_characteristic",
+            "faces",
+            "genus",
+            "manifold",
+            "orientable",
+            "problems",
+            "vertices"
+        ]
+    );
+    assert_eq!(v["vertices"], 131);
+    assert_eq!(v["faces"], 248);
+    assert_eq!(v["edges"], 378);
+    assert_eq!(v["boundary_loops"], 1);
+    assert_eq!(v["euler_characteristic"], 1);
+    assert_eq!(v["genus"], 0);
+    assert_eq!(v["problems"], serde_json::json!([]));
+}
+
+#[test]
+fn info_lists_problems_and_still_exits_zero() {
+    let dir = scratch("problems");
+    let path = dir.join("bad.obj");
+    // Three triangles on the edge (0, 1) and an unreferenced vertex 5.
+    std::fs::write(
+        &path,
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 9 9 9\nf 1 2 3\nf 2 1 4\nf 1 2 5\n",
+    )
+    .unwrap();
+    let v = info_json(&path);
+    assert_eq!(v["manifold"], false);
+    assert_eq!(v["genus"], serde_json::Value::Null);
+    let kinds: Vec<&str> = v["problems"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["kind"].as_str().unwrap())
+        .collect();
+    assert!(kinds.contains(&"non_manifold_edge"), "{kinds:?}");
+    assert!(kinds.contains(&"unreferenced_vertex"), "{kinds:?}");
+    let message = v["problems"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["kind"] == "non_manifold_edge")
+        .unwrap()["message"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert!(
+        message.contains("(0, 1)") && message.contains("line 7"),
+        "{message}"
+    );
+}
+
+#[test]
+fn unreadable_file_exits_one_with_a_one_line_error() {
+    let dir = scratch("unreadable");
+    let path = dir.join("truncated.off");
+    std::fs::write(&path, "OFF\n4 2 0\n0 0 0\n1 0 0\n").unwrap();
+    let out = koebe(&["info", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("truncated.off"), "{err}");
+    let missing = koebe(&["info", dir.join("nope.obj").to_str().unwrap()]);
+    assert_eq!(missing.status.code(), Some(1));
+}
+
+#[test]
+fn usage_errors_exit_two() {
+    assert_eq!(koebe(&["info"]).status.code(), Some(2));
+    assert_eq!(koebe(&["no-such-command"]).status.code(), Some(2));
+    let cat = bundled("meshes/gc_cat_head.obj");
+    let out = koebe(&[
+        "disk",
+        cat.to_str().unwrap(),
+        "--method",
+        "magic",
+        "-o",
+        "x.obj",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn disk_map_of_a_torus_says_what_it_needs() {
+    let dir = scratch("torus");
+    let torus = bundled("meshes/odedstein_torus.obj");
+    let out = koebe(&[
+        "disk",
+        torus.to_str().unwrap(),
+        "-o",
+        dir.join("t.obj").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("genus 0") && err.contains("genus 1"), "{err}");
+    assert!(!dir.join("t.obj").exists());
+}
+
+#[test]
+fn disk_map_writes_uv_and_a_report() {
+    let dir = scratch("disk");
+    let face = bundled("face/cfwen_face.off");
+    let out_obj = dir.join("face.obj");
+    let report = dir.join("report.json");
+    let out = koebe(&[
+        "disk",
+        face.to_str().unwrap(),
+        "--method",
+        "bff",
+        "-o",
+        out_obj.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&out_obj).unwrap();
+    assert_eq!(text.lines().filter(|l| l.starts_with("vt ")).count(), 1180);
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    for key in ["method", "vertices", "faces", "seconds", "flipped_faces"] {
+        assert!(!r[key].is_null(), "report lacks {key}");
+    }
+    for key in ["qc_distortion", "angle_error_deg", "log_area_ratio"] {
+        for s in ["mean", "p95", "max"] {
+            assert!(r[key][s].is_number(), "report lacks {key}.{s}");
+        }
+    }
+    assert_eq!(r["flipped_faces"], 0);
+    assert!(r["qc_distortion"]["mean"].as_f64().unwrap() < 1.05);
+}
+
+#[test]
+fn outputs_never_overwrite_the_input() {
+    let dir = scratch("overwrite");
+    let input = dir.join("cat.obj");
+    std::fs::copy(bundled("meshes/gc_cat_head.obj"), &input).unwrap();
+    let before = std::fs::read(&input).unwrap();
+    for args in [
+        vec!["convert", input.to_str().unwrap(), input.to_str().unwrap()],
+        vec!["repair", input.to_str().unwrap(), input.to_str().unwrap()],
+        vec![
+            "disk",
+            input.to_str().unwrap(),
+            "-o",
+            input.to_str().unwrap(),
+        ],
+    ] {
+        let out = koebe(&args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("input"));
+    }
+    assert_eq!(std::fs::read(&input).unwrap(), before);
+}
+
+#[test]
+fn convert_round_trips_through_gifti() {
+    let dir = scratch("convert");
+    let gii = dir.join("cat.surf.gii");
+    let src = bundled("meshes/gc_cat_head.obj");
+    assert!(
+        koebe(&["convert", src.to_str().unwrap(), gii.to_str().unwrap()])
+            .status
+            .success()
+    );
+    let a = info_json(&src);
+    let b = info_json(&gii);
+    assert_eq!(a, b);
+}
+
+/// `koebe info` agrees with the data set's inventory on every mesh there.
+#[test]
+#[ignore = "extended: needs KOEBE_DATA"]
+fn info_agrees_with_the_inventory() {
+    let inventory = std::fs::read_to_string(extended("INVENTORY.tsv")).unwrap();
+    let mut lines = inventory.lines();
+    let header: Vec<&str> = lines.next().unwrap().split('\t').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let mut checked = 0;
+    for line in lines.filter(|l| !l.trim().is_empty()) {
+        let f: Vec<&str> = line.split('\t').collect();
+        let path = extended_dir().join(f[col("file")]);
+        let v = info_json(&path);
+        let int = |name: &str| f[col(name)].parse::<i64>().unwrap();
+        let ctx = f[col("file")];
+        assert_eq!(v["vertices"], int("vertices"), "{ctx}");
+        assert_eq!(v["faces"], int("faces"), "{ctx}");
+        assert_eq!(v["edges"], int("edges"), "{ctx}");
+        assert_eq!(v["boundary_loops"], int("boundary_loops"), "{ctx}");
+        assert_eq!(
+            v["euler_characteristic"],
+            int("euler_characteristic"),
+            "{ctx}"
+        );
+        assert_eq!(v["genus"], int("genus"), "{ctx}");
+        assert_eq!(v["components"], int("components"), "{ctx}");
+        assert_eq!(v["manifold"], f[col("manifold")] == "yes", "{ctx}");
+        checked += 1;
+    }
+    assert!(checked >= 30, "only {checked} meshes in the inventory");
+}
