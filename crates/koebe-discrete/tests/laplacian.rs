@@ -291,3 +291,70 @@ fn face_block_assembly_equals_triplet_assembly() {
         })
     ));
 }
+
+#[test]
+fn dirichlet_solve_reproduces_linear_functions() {
+    // The cotan Laplacian is exact on linear functions, so the harmonic extension of linear
+    // boundary data is that linear function: a known answer for a mesh-sized Cholesky.
+    let (mesh, boundary) = jittered_grid(48, 0.3, 12);
+    let n = mesh.vertex_count();
+    let l = cotan_laplacian(&mesh);
+    let mut on_boundary = vec![false; n];
+    boundary
+        .iter()
+        .for_each(|&v| on_boundary[v as usize] = true);
+    let interior: Vec<usize> = (0..n).filter(|&v| !on_boundary[v]).collect();
+    let bnd: Vec<usize> = boundary.iter().map(|&v| v as usize).collect();
+    let exact: Vec<f64> = mesh
+        .positions()
+        .iter()
+        .map(|p| 2.0 * p[0] - 0.5 * p[1] + 1.0)
+        .collect();
+    let lii = koebe_linalg::submatrix(&l, &interior, &interior);
+    let lib = koebe_linalg::submatrix(&l, &interior, &bnd);
+    let ub: Vec<f64> = bnd.iter().map(|&v| exact[v]).collect();
+    let rhs: Vec<f64> = mul_vec(&lib, &ub).iter().map(|v| -v).collect();
+    let mut chol = koebe_linalg::Cholesky::new(&lii).unwrap();
+    let ui = chol.solve(&rhs);
+    let err = interior
+        .iter()
+        .zip(&ui)
+        .map(|(&v, u)| (u - exact[v]).abs())
+        .fold(0.0, f64::max);
+    assert!(err < 1e-12, "max error {err:e}");
+    // A new metric on the same connectivity: refactor with the kept symbolic factorization.
+    let moved = mesh
+        .with_positions(
+            mesh.positions()
+                .iter()
+                .map(|p| {
+                    [
+                        p[0] + 0.02 * (7.0 * p[1]).sin() * p[0] * (1.0 - p[0]),
+                        p[1],
+                        0.0,
+                    ]
+                })
+                .collect(),
+        )
+        .unwrap();
+    let l2 = cotan_laplacian(&moved);
+    let lii2 = koebe_linalg::submatrix(&l2, &interior, &interior);
+    chol.refactor(&lii2).unwrap();
+    let exact2: Vec<f64> = moved
+        .positions()
+        .iter()
+        .map(|p| 2.0 * p[0] - 0.5 * p[1] + 1.0)
+        .collect();
+    let ub2: Vec<f64> = bnd.iter().map(|&v| exact2[v]).collect();
+    let rhs2: Vec<f64> = mul_vec(&koebe_linalg::submatrix(&l2, &interior, &bnd), &ub2)
+        .iter()
+        .map(|v| -v)
+        .collect();
+    let ui2 = chol.solve(&rhs2);
+    let err2 = interior
+        .iter()
+        .zip(&ui2)
+        .map(|(&v, u)| (u - exact2[v]).abs())
+        .fold(0.0, f64::max);
+    assert!(err2 < 1e-12, "after refactor: max error {err2:e}");
+}

@@ -42,18 +42,16 @@ pub fn try_submatrix(
         next[p] = first[r];
         first[r] = p;
     }
-    let mut triplets = Vec::new();
-    for (k, &c) in cols.iter().enumerate() {
-        let (ri, vi) = column(a, c);
+    crate::assembly::assemble_columns(rows.len(), cols.len(), |k, out| {
+        let (ri, vi) = column(a, cols[k]);
         for (&r, &v) in ri.iter().zip(vi) {
             let mut p = first[r];
             while p != usize::MAX {
-                triplets.push((p, k, v));
+                out.push((p, v));
                 p = next[p];
             }
         }
-    }
-    compress(rows.len(), cols.len(), &triplets)
+    })
 }
 
 /// Sparse matrix times vector, `a x`.
