@@ -3,7 +3,8 @@
 //! Run with `cargo run --release -p koebe-discrete --example laplacian_speed [-- CELLS]`: a jittered
 //! grid of `2 CELLS^2` faces (default 708 cells, about one million faces), the cotan Laplacian
 //! from positions and from lengths, then the interior (Dirichlet) block factored with AMD, with
-//! the identity ordering and with a coordinate nested-dissection ordering.
+//! a coordinate nested-dissection ordering and (with a second argument `all`, slow: about ten
+//! times the fill) the identity ordering.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
