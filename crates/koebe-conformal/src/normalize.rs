@@ -145,9 +145,10 @@ pub fn normalize_similarity(
 }
 
 /// Normalizes a map into the closed unit disk by a disk automorphism: `anchor` goes to the origin
-/// (for [`Anchor::AreaCentroid`], the automorphism is found by iterating: move the current image's
-/// area centroid `c` to the origin by `z -> (z - c) / (1 - conj(c) z)` until `|c| < tolerance` or
-/// `max_iterations`), then a rotation makes `align` hold (if given). `uv` is #V by 2 with
+/// (for [`Anchor::AreaCentroid`], the automorphism is found by Newton's method on the area
+/// centroid `c` of the current image as a function of the parameter `a` of
+/// `z -> (z - a) / (1 - conj(a) z)`, its Jacobian by finite differences, composing one
+/// automorphism per step until `|c| < tolerance` or `max_iterations`), then a rotation makes `align` hold (if given). `uv` is #V by 2 with
 /// `|uv| <= 1`, `triangles` #F by 3.
 ///
 /// Returns the normalized coordinates and how the iteration ended. Fails with
@@ -204,10 +205,11 @@ pub fn normalize_disk(
                 if it == max_iterations || info.residual >= 1.0 || info.residual.is_nan() {
                     break;
                 }
+                let step = centroid_newton_step(&out, triangles, c);
                 apply_all(
                     &mut out,
                     DiskAutomorphism {
-                        a: c,
+                        a: step,
                         rotation: 0.0,
                     },
                 );
@@ -218,6 +220,38 @@ pub fn normalize_disk(
         rotate_to(&mut out, al)?;
     }
     Ok((out, info))
+}
+
+/// Newton step for the area-centroid normalization: the `a` of `z -> (z - a) / (1 - conj(a) z)`
+/// that moves the centroid `c` of `uv` to the origin to first order, with the 2 by 2 Jacobian of
+/// the centroid with respect to `a` by finite differences (falling back to `a = c` where the
+/// Jacobian is singular).
+fn centroid_newton_step(uv: &[[f64; 2]], triangles: &[[u32; 3]], c: [f64; 2]) -> [f64; 2] {
+    let h = 1e-7;
+    let mut jac = [[0.0; 2]; 2];
+    for (col, a) in [[h, 0.0], [0.0, h]].into_iter().enumerate() {
+        let m = DiskAutomorphism { a, rotation: 0.0 };
+        let moved: Vec<[f64; 2]> = uv.iter().map(|&z| m.apply(z)).collect();
+        let ca = area_centroid(&moved, triangles);
+        jac[0][col] = (ca[0] - c[0]) / h;
+        jac[1][col] = (ca[1] - c[1]) / h;
+    }
+    let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+    if det == 0.0 || !det.is_finite() {
+        return c;
+    }
+    // Solve J a = -c.
+    let a = [
+        -(jac[1][1] * c[0] - jac[0][1] * c[1]) / det,
+        -(jac[0][0] * c[1] - jac[1][0] * c[0]) / det,
+    ];
+    let r = a[0].hypot(a[1]);
+    // Stay well inside the disk: a long step is shortened (the iteration then continues).
+    if r < 0.5 {
+        a
+    } else {
+        [0.5 * a[0] / r, 0.5 * a[1] / r]
+    }
 }
 
 fn triangle_signed_area(uv: &[[f64; 2]], t: &[u32; 3]) -> f64 {
