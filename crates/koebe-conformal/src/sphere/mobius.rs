@@ -9,6 +9,9 @@
 //!   `zeta = (x - i y) / (1 - z)`, kept in homogeneous coordinates `(u : v)` so that no point of the
 //!   sphere, the pole included, is special ([`SphereMobius`]).
 
+// Fixed-size dense kernels read best with explicit indices.
+#![allow(clippy::needless_range_loop)]
+
 use super::weighted_centroid;
 use crate::error::ConformalError;
 use koebe_linalg::Complex64;

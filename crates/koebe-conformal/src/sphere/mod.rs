@@ -9,8 +9,8 @@
 //!    repeat the solve in the chart of the opposite pole with a triangle there pinned at the positions
 //!    the first solve gave it. Two sparse Cholesky factorizations.
 //! 2. An optional refinement ([`SphereRefine`]): harmonic energy descent on the sphere
-//!    ([`refine_conformal`]) or a direct minimization of the corner angle errors of the chordal
-//!    triangles ([`refine_angles`]). Both are Riemannian L-BFGS on the product of spheres with a
+//!    ([`refine_conformal`]) or, after it, a direct minimization of the corner angle errors of the
+//!    chordal triangles ([`refine_angles`]). Both are Riemannian L-BFGS on the product of spheres with a
 //!    sparse preconditioner that is factored once, a backtracking line search that rejects every step
 //!    that would flip a face, and the area centroid held at the origin.
 //! 3. Mobius normalization ([`mobius`]): the Mobius transformation that puts the area-weighted
@@ -20,6 +20,9 @@
 //! Positions are unit vectors; faces are counter-clockwise seen from outside the sphere, like the
 //! input. A face is *flipped* when its chordal triangle faces inward, `det[x_i, x_j, x_k] <= 0`
 //! (DESIGN section 5).
+
+// `!(x > 0.0)` is meant: a NaN must fail every check.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod linear;
 pub mod mobius;
@@ -32,7 +35,7 @@ pub use mobius::{
     center_by_area, fit_mobius_to_landmarks, CenteringReport, LandmarkFit, SphereMobius,
 };
 pub use refine::{RefineReport, RefineSettings};
-pub use refine_angles::{angle_energy, refine_angles};
+pub use refine_angles::{angle_energy, refine_angles, refine_angles_with, AnglePenalty};
 pub use refine_conformal::{dirichlet_energy, refine_conformal};
 
 use crate::error::ConformalError;
@@ -50,7 +53,7 @@ pub enum SphereRefine {
     /// ([`refine_conformal`]); the default.
     #[default]
     Conformal,
-    /// Least squares of the corner angle errors of the chordal triangles ([`refine_angles`]),
+    /// Smoothed absolute corner angle errors of the chordal triangles ([`refine_angles`]),
     /// started from the conformal refinement (the reported iterations are the sum of both).
     Angles,
 }
@@ -78,7 +81,7 @@ pub struct SphereLandmark {
 
 /// Options of [`spherical_conformal_map`]. `Default`: conformal refinement, area centering, no
 /// landmarks, at most 500 iterations, relative energy change 1e-9, L-BFGS memory 8.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct SphereOptions {
     /// Refinement after the linear map.
     pub refine: SphereRefine,
@@ -89,17 +92,6 @@ pub struct SphereOptions {
     pub landmarks: Vec<SphereLandmark>,
     /// Stopping rule and line search of the refinement.
     pub settings: RefineSettings,
-}
-
-impl Default for SphereOptions {
-    fn default() -> Self {
-        Self {
-            refine: SphereRefine::default(),
-            center: SphereCenter::default(),
-            landmarks: Vec::new(),
-            settings: RefineSettings::default(),
-        }
-    }
 }
 
 impl SphereOptions {
@@ -148,7 +140,8 @@ pub struct SphereMap {
     pub converged: bool,
     /// Refinement objective at the start and at the end (cotan Dirichlet energy for
     /// [`SphereRefine::Conformal`], sum of squared corner angle errors in rad^2 for
-    /// [`SphereRefine::Angles`]); both are the Dirichlet energy of the linear map without refinement.
+    /// [`SphereRefine::Angles`], at the start of its angle stage); both are the Dirichlet energy of
+    /// the linear map without refinement.
     pub initial_energy: f64,
     /// See [`SphereMap::initial_energy`].
     pub final_energy: f64,

@@ -73,6 +73,9 @@ pub(crate) trait SphereObjective: Sync {
     fn precondition(&self, g: &[[f64; 3]]) -> Vec<[f64; 3]>;
 }
 
+/// An L-BFGS correction pair `(s, y, 1 / s.y)`.
+type CurvaturePair = (Vec<[f64; 3]>, Vec<[f64; 3]>, f64);
+
 /// Minimizes `objective` over `x` (#V unit vectors, changed in place) holding the `weights` centroid.
 pub(crate) fn minimize_on_spheres(
     objective: &dyn SphereObjective,
@@ -88,7 +91,7 @@ pub(crate) fn minimize_on_spheres(
     let mut energy = objective.energy_gradient(x, &mut gradient);
     project_tangent(x, &mut gradient);
     let initial_energy = energy;
-    let mut pairs: VecDeque<(Vec<[f64; 3]>, Vec<[f64; 3]>, f64)> = VecDeque::new();
+    let mut pairs: VecDeque<CurvaturePair> = VecDeque::new();
     let mut iterations = 0;
     let mut converged = false;
     let mut flip_rejections = 0;
@@ -199,7 +202,7 @@ fn two_loop(
     objective: &dyn SphereObjective,
     x: &[[f64; 3]],
     gradient: &[[f64; 3]],
-    pairs: &VecDeque<(Vec<[f64; 3]>, Vec<[f64; 3]>, f64)>,
+    pairs: &VecDeque<CurvaturePair>,
 ) -> Vec<[f64; 3]> {
     let mut q = gradient.to_vec();
     let mut alphas = Vec::with_capacity(pairs.len());

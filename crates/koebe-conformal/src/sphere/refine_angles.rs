@@ -1,11 +1,12 @@
 //! Angle-based refinement: the spherical counterpart of angle-based flattening (Sheffer and de
 //! Sturler 2001), done directly on vertex positions.
 //!
-//! Minimizes `E(x) = sum over corners (theta_c(x) - theta_c^0)^2`, `theta_c(x)` the corner angle of
-//! the chordal triangle of the mapped vertices and `theta_c^0` the angle of the input triangle, over
-//! maps into the unit sphere. With `u = x_j - x_i`, `v = x_k - x_i` and `n` the unit normal of
+//! Minimizes `E(x) = sum over corners penalty(theta_c(x) - theta_c^0)`, `theta_c(x)` the corner angle
+//! of the chordal triangle of the mapped vertices and `theta_c^0` the angle of the input triangle,
+//! over maps into the unit sphere; the penalty is the square or a smoothed absolute value
+//! ([`AnglePenalty`]). With `u = x_j - x_i`, `v = x_k - x_i` and `n` the unit normal of
 //! `u x v`, the corner angle at `i` has gradient `-(n x u)/|u|^2` in `x_j`, `(n x v)/|v|^2` in `x_k`
-//! and minus their sum in `x_i`. The objective is blind to flips (a flipped chordal triangle has the
+//! and minus their sum in `x_i`; the chain rule multiplies them by the penalty's slope. The objective is blind to flips (a flipped chordal triangle has the
 //! same unsigned angles as its mirror image), which is why the line search of the shared L-BFGS
 //! rejects them. The preconditioner is the cotan stiffness with the input angles and face weights
 //! `2 / A_f` (`A_f` the area of the face on the starting map): the objective is scale free, so its
@@ -21,8 +22,67 @@ use koebe_mesh::geometry::{corner_angles, cross, dot, norm, sub};
 use koebe_mesh::TriMesh;
 use rayon::prelude::*;
 
-/// Refines a map of a closed genus-0 mesh onto the sphere by minimizing the squared corner angle
-/// errors of its chordal triangles against the input triangles (module docs), holding the area
+/// The per-corner penalty of the angle refinement, a function of the error `r = theta - theta^0`
+/// (radians).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum AnglePenalty {
+    /// `r^2`: least squares.
+    Squared,
+    /// `sqrt(r^2 + epsilon^2) - epsilon`: a smoothed absolute value, so the sum approximates the
+    /// total (and the mean) absolute angle error, the figure maps are compared by; `epsilon` in
+    /// radians.
+    SmoothAbsolute {
+        /// Smoothing radius, radians.
+        epsilon: f64,
+    },
+}
+
+impl AnglePenalty {
+    /// The penalty and its derivative at `r`.
+    fn value_slope(self, r: f64) -> (f64, f64) {
+        match self {
+            AnglePenalty::Squared => (r * r, 2.0 * r),
+            AnglePenalty::SmoothAbsolute { epsilon } => {
+                let h = (r * r + epsilon * epsilon).sqrt();
+                (h - epsilon, r / h)
+            }
+        }
+    }
+}
+
+/// Smoothing radius of [`refine_angles`]: 0.05 degrees.
+const SMOOTH_ABSOLUTE_EPSILON: f64 = 0.05 * std::f64::consts::PI / 180.0;
+
+/// Refines a map of a closed genus-0 mesh onto the sphere by minimizing the smoothed absolute corner
+/// angle errors of its chordal triangles ([`refine_angles_with`] with
+/// [`AnglePenalty::SmoothAbsolute`], `epsilon` = 0.05 degrees), so the sum that is minimized is close
+/// to the mean angle error that maps are compared by. On the fsaverage5 pial surface, least squares
+/// ([`AnglePenalty::Squared`]) converges to a corner mean of 2.02 degrees, the smoothed absolute
+/// value reaches 1.84 from the same start. The report's energies are sums of squared errors (rad^2)
+/// at the start and at the end, for comparison with least squares.
+///
+/// Fails like [`refine_angles_with`].
+pub fn refine_angles(
+    mesh: &TriMesh,
+    positions: &mut Vec<[f64; 3]>,
+    settings: &RefineSettings,
+) -> Result<RefineReport, ConformalError> {
+    let initial = angle_energy(mesh, positions)?;
+    let mut report = refine_angles_with(
+        mesh,
+        positions,
+        settings,
+        AnglePenalty::SmoothAbsolute {
+            epsilon: SMOOTH_ABSOLUTE_EPSILON,
+        },
+    )?;
+    report.initial_energy = initial;
+    report.final_energy = angle_energy(mesh, positions)?;
+    Ok(report)
+}
+
+/// Refines a map of a closed genus-0 mesh onto the sphere by minimizing `sum over corners
+/// penalty(theta_c - theta_c^0)` for the chordal triangles against the input triangles (module docs), holding the area
 /// centroid ([`super::vertex_areas`] weights) where it is (exactly, by Mobius recentering, when it
 /// starts at the origin) and never letting a face flip.
 ///
@@ -31,10 +91,11 @@ use rayon::prelude::*;
 /// for the preconditioner; per iteration one pass over the faces (in parallel) and three solves.
 ///
 /// Fails like [`super::refine_conformal`].
-pub fn refine_angles(
+pub fn refine_angles_with(
     mesh: &TriMesh,
     positions: &mut Vec<[f64; 3]>,
     settings: &RefineSettings,
+    penalty: AnglePenalty,
 ) -> Result<RefineReport, ConformalError> {
     let weights = check_refine_input(mesh, positions)?;
     let n = mesh.vertex_count();
@@ -59,6 +120,7 @@ pub fn refine_angles(
         triangles,
         target,
         preconditioner,
+        penalty,
     };
     minimize_on_spheres(&objective, triangles, &weights, positions, settings)
 }
@@ -75,7 +137,13 @@ pub fn angle_energy(mesh: &TriMesh, positions: &[[f64; 3]]) -> Result<f64, Confo
         });
     }
     let target = corner_angles(mesh);
-    let per_face = face_terms(mesh.triangles(), &target, positions, false);
+    let per_face = face_terms(
+        mesh.triangles(),
+        &target,
+        positions,
+        AnglePenalty::Squared,
+        false,
+    );
     Ok(per_face.iter().map(|(e, _)| e).sum())
 }
 
@@ -83,6 +151,7 @@ struct AngleObjective<'a> {
     triangles: &'a [[u32; 3]],
     target: Vec<[f64; 3]>,
     preconditioner: Preconditioner,
+    penalty: AnglePenalty,
 }
 
 /// Per face: the objective and (when asked) its gradient in the three corner positions.
@@ -90,6 +159,7 @@ fn face_terms(
     triangles: &[[u32; 3]],
     target: &[[f64; 3]],
     x: &[[f64; 3]],
+    penalty: AnglePenalty,
     with_gradient: bool,
 ) -> Vec<(f64, [[f64; 3]; 3])> {
     triangles
@@ -106,8 +176,8 @@ fn face_terms(
                 let w = cross(u, v);
                 let s = norm(w);
                 let theta = s.atan2(dot(u, v));
-                let r = theta - a0[c];
-                energy += r * r;
+                let (value, slope) = penalty.value_slope(theta - a0[c]);
+                energy += value;
                 if with_gradient && s > 0.0 {
                     let nrm = w.map(|q| q / s);
                     let (uu, vv) = (dot(u, u), dot(v, v));
@@ -116,9 +186,9 @@ fn face_terms(
                     for d in 0..3 {
                         let dj = -gu[d] / uu;
                         let dk = gv[d] / vv;
-                        grad[j][d] += 2.0 * r * dj;
-                        grad[k][d] += 2.0 * r * dk;
-                        grad[c][d] -= 2.0 * r * (dj + dk);
+                        grad[j][d] += slope * dj;
+                        grad[k][d] += slope * dk;
+                        grad[c][d] -= slope * (dj + dk);
                     }
                 }
             }
@@ -129,7 +199,7 @@ fn face_terms(
 
 impl SphereObjective for AngleObjective<'_> {
     fn energy(&self, x: &[[f64; 3]]) -> f64 {
-        face_terms(self.triangles, &self.target, x, false)
+        face_terms(self.triangles, &self.target, x, self.penalty, false)
             .iter()
             .map(|(e, _)| e)
             .sum()
@@ -137,11 +207,13 @@ impl SphereObjective for AngleObjective<'_> {
     fn energy_gradient(&self, x: &[[f64; 3]], gradient: &mut [[f64; 3]]) -> f64 {
         gradient.iter_mut().for_each(|g| *g = [0.0; 3]);
         let mut energy = 0.0;
-        for (t, (e, g)) in
-            self.triangles
-                .iter()
-                .zip(face_terms(self.triangles, &self.target, x, true))
-        {
+        for (t, (e, g)) in self.triangles.iter().zip(face_terms(
+            self.triangles,
+            &self.target,
+            x,
+            self.penalty,
+            true,
+        )) {
             energy += e;
             for c in 0..3 {
                 let gi = &mut gradient[t[c] as usize];
