@@ -8,7 +8,8 @@
 //! with no hashing; the result does not depend on the number of threads.
 
 use crate::error::MeshError;
-use crate::topology::{check_face_count, check_indices, has_repeated_vertex, VertexStars};
+use crate::topology::pairing::{pair, Failure};
+use crate::topology::{check_face_count, check_indices};
 use crate::trimesh::TriMesh;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU32, Ordering};
@@ -16,9 +17,6 @@ use std::sync::atomic::{AtomicU32, Ordering};
 /// The "no element" value in the plain `u32` arrays of [`HalfedgeMesh`] (a boundary side's twin,
 /// a boundary edge's second halfedge, an isolated vertex's halfedge).
 pub const NONE: u32 = u32::MAX;
-
-/// Marks a halfedge whose edge is at fault, while twins are searched in parallel.
-const FAULT: u32 = u32::MAX - 1;
 
 /// A halfedge handle: the side of face `index() / 3` opposite corner `index() % 3`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -99,50 +97,48 @@ impl HalfedgeMesh {
     /// [`HalfedgeMesh::new`] does, and with [`MeshError::IndexOutOfRange`] for a bad index.
     pub fn from_triangles(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<Self, MeshError> {
         check_face_count(triangles.len())?;
-        check_indices(vertex_count, triangles)?;
-        if let Some((face, t)) = triangles
-            .iter()
-            .enumerate()
-            .find(|(_, t)| has_repeated_vertex(t))
-        {
-            let vertex = if t[0] == t[1] || t[0] == t[2] {
-                t[0]
-            } else {
-                t[1]
-            };
-            return Err(MeshError::RepeatedVertex {
-                face,
-                vertex: vertex as usize,
-            });
-        }
-        let stars = VertexStars::new(vertex_count, triangles);
-        // Each vertex pairs its leaving sides with its arriving ones (all in its own star), sets
-        // the twins of the leaving ones and checks that its faces form one fan.
-        let twins: Vec<AtomicU32> = (0..3 * triangles.len())
-            .into_par_iter()
-            .map(|_| AtomicU32::new(NONE))
-            .collect();
-        let vertex_halfedges: Vec<u32> = (0..vertex_count)
-            .into_par_iter()
-            .with_min_len(1024)
-            .map_init(
-                || (Vec::new(), Vec::new(), Vec::new()),
-                |scratch, v| pair_sides(stars.of(v), &twins, scratch),
-            )
-            .collect();
-        if let Some(v) = vertex_halfedges.iter().position(|&h| h == FAULT) {
-            return Err(vertex_fault(&stars, v));
-        }
-        // A sequential map between types of one layout reuses the allocation.
-        let twins: Vec<u32> = twins.into_iter().map(AtomicU32::into_inner).collect();
-        let (face_edges, edge_halfedges, edge_vertices) = number_edges(triangles, &twins);
+        let pairing = match pair(vertex_count, triangles) {
+            Ok(p) => p,
+            Err(Failure::IndexOutOfRange(face)) => {
+                return Err(check_indices(vertex_count, &triangles[face..=face])
+                    .err()
+                    .map(|e| match e {
+                        MeshError::IndexOutOfRange { vertex, .. } => MeshError::IndexOutOfRange {
+                            face,
+                            vertex,
+                            vertex_count,
+                        },
+                        other => other,
+                    })
+                    .unwrap_or(MeshError::IndexOutOfRange {
+                        face,
+                        vertex: vertex_count,
+                        vertex_count,
+                    }));
+            }
+            Err(Failure::RepeatedVertex(face)) => {
+                let t = triangles[face];
+                let vertex = if t[0] == t[1] || t[0] == t[2] {
+                    t[0]
+                } else {
+                    t[1]
+                };
+                return Err(MeshError::RepeatedVertex {
+                    face,
+                    vertex: vertex as usize,
+                });
+            }
+            Err(Failure::Vertex(v)) => return Err(vertex_fault(triangles, v)),
+        };
+        let (face_edges, edge_halfedges, edge_vertices) =
+            number_edges(triangles, &pairing.twins, pairing.spare);
         Ok(Self {
-            triangles: triangles.to_vec(),
-            twins,
+            triangles: triangles.par_iter().copied().collect(),
+            twins: pairing.twins,
             face_edges,
             edge_halfedges,
             edge_vertices,
-            vertex_halfedges,
+            vertex_halfedges: pairing.vertex_halfedges,
         })
     }
 
@@ -376,36 +372,47 @@ impl Iterator for Outgoing<'_> {
 
 /// Numbers each edge once, in the order of its lower halfedge: returns the edge of every face
 /// side (#F by 3), the halfedges of every edge and its endpoints. In parallel over fixed-size
-/// blocks of faces, so the numbering does not depend on the thread count.
+/// blocks of faces, each writing its own stretch of the edge arrays, so the numbering does not
+/// depend on the thread count.
 #[allow(clippy::type_complexity)]
 fn number_edges(
     triangles: &[[u32; 3]],
     twins: &[u32],
+    ids: Vec<[AtomicU32; 3]>,
 ) -> (Vec<[u32; 3]>, Vec<[u32; 2]>, Vec<[u32; 2]>) {
     const BLOCK: usize = 3 << 14; // halfedges per block, whole faces
-    let is_first = |h: usize| twins[h] == NONE || (h as u32) < twins[h];
+    let is_first = |h: usize| {
+        let g = twins[h];
+        g == NONE || (h as u32) < g
+    };
     let blocks = twins.len().div_ceil(BLOCK);
     let range = |b: usize| b * BLOCK..((b + 1) * BLOCK).min(twins.len());
-    let counts: Vec<u32> = (0..blocks)
+    let counts: Vec<usize> = (0..blocks)
         .into_par_iter()
-        .map(|b| range(b).filter(|&h| is_first(h)).count() as u32)
+        .map(|b| range(b).filter(|&h| is_first(h)).count())
         .collect();
-    let mut offsets = vec![0u32; blocks + 1];
-    for (i, c) in counts.iter().enumerate() {
-        offsets[i + 1] = offsets[i] + c;
+    let total: usize = counts.iter().sum();
+    // Zeroed allocations come as untouched pages: each block touches only its own stretch.
+    let mut edge_halfedges = vec![[0u32; 2]; total];
+    let mut edge_vertices = vec![[0u32; 2]; total];
+    let mut pieces = Vec::with_capacity(blocks);
+    let (mut eh, mut ev): (&mut [[u32; 2]], &mut [[u32; 2]]) =
+        (&mut edge_halfedges, &mut edge_vertices);
+    let mut first_id = 0u32;
+    for (b, &n) in counts.iter().enumerate() {
+        let (h0, h1) = std::mem::take(&mut eh).split_at_mut(n);
+        let (v0, v1) = std::mem::take(&mut ev).split_at_mut(n);
+        pieces.push((b, first_id, h0, v0));
+        (eh, ev) = (h1, v1);
+        first_id += n as u32;
     }
-    // Each edge's id is written by the block of its first halfedge, to both of its sides.
-    let ids: Vec<[AtomicU32; 3]> = (0..triangles.len())
-        .into_par_iter()
-        .map(|_| [0, 0, 0].map(AtomicU32::new))
-        .collect();
+    // Each edge's id is written by the block of its first halfedge, to both of its sides, so
+    // every slot of `ids` (#F, reused space) is overwritten.
     let store = |h: usize, id: u32| ids[h / 3][h % 3].store(id, Ordering::Relaxed);
-    let per_block: Vec<(Vec<[u32; 2]>, Vec<[u32; 2]>)> = (0..blocks)
+    pieces
         .into_par_iter()
-        .map(|b| {
-            let mut id = offsets[b];
-            let mut halfedges = Vec::with_capacity(counts[b] as usize);
-            let mut vertices = Vec::with_capacity(counts[b] as usize);
+        .for_each(|(b, mut id, halfedges, vertices)| {
+            let mut slot = 0;
             for h in range(b) {
                 if is_first(h) {
                     let g = twins[h];
@@ -414,22 +421,18 @@ fn number_edges(
                         store(g as usize, id);
                     }
                     id += 1;
-                    halfedges.push([h as u32, g]);
                     let (f, c) = (h / 3, h % 3);
                     let t = &triangles[f];
-                    vertices.push([t[(c + 1) % 3], t[(c + 2) % 3]]);
+                    if let (Some(eh), Some(ev)) = (halfedges.get_mut(slot), vertices.get_mut(slot))
+                    {
+                        *eh = [h as u32, g];
+                        *ev = [t[(c + 1) % 3], t[(c + 2) % 3]];
+                    }
+                    slot += 1;
                 }
             }
-            (halfedges, vertices)
-        })
-        .collect();
-    let total = offsets[blocks] as usize;
-    let mut edge_halfedges = Vec::with_capacity(total);
-    let mut edge_vertices = Vec::with_capacity(total);
-    for (halfedges, vertices) in per_block {
-        edge_halfedges.extend(halfedges);
-        edge_vertices.extend(vertices);
-    }
+        });
+    // In-place: a sequential map between types of one layout reuses the allocation.
     let face_edges = ids
         .into_iter()
         .map(|c| c.map(AtomicU32::into_inner))
@@ -437,72 +440,18 @@ fn number_edges(
     (face_edges, edge_halfedges, edge_vertices)
 }
 
-/// For a vertex with star `star` (`[head, third, h]`): sets the twin of each leaving side
-/// `v -> w` to the arriving side `w -> v` of the same star, and returns the vertex's starting
-/// halfedge (its boundary side, else its first), `NONE` if the star is empty, or `FAULT` if an
-/// edge at `v` has more than two sides or two running the same way, or the faces form more
-/// than one fan. `scratch` is reused space.
-fn pair_sides(
-    star: &[[u32; 3]],
-    twins: &[AtomicU32],
-    (heads, turn, claimed): &mut (Vec<(u32, u32)>, Vec<u32>, Vec<bool>),
-) -> u32 {
-    if star.is_empty() {
-        return NONE;
-    }
-    let k = star.len();
-    // Leaving sides sorted by head.
-    heads.clear();
-    heads.extend(star.iter().enumerate().map(|(i, e)| (e[0], i as u32)));
-    heads.sort_unstable();
-    if heads.windows(2).any(|p| p[0].0 == p[1].0) {
-        return FAULT; // two sides v -> w
-    }
-    // `turn[j]`: the leaving side that follows face j counter-clockwise around v, across the
-    // side arriving at v in face j.
-    // `claimed[i]`: leaving side i has found its twin. Only this vertex writes the twins of its
-    // leaving sides, so plain (relaxed) stores suffice.
-    turn.clear();
-    turn.resize(k, NONE);
-    claimed.clear();
-    claimed.resize(k, false);
-    let mut matched = 0;
-    for (j, &[_, b, h]) in star.iter().enumerate() {
-        if let Ok(p) = heads.binary_search_by_key(&b, |e| e.0) {
-            let i = heads[p].1 as usize;
-            if claimed[i] {
-                return FAULT; // two arrivals from the same b
-            }
-            claimed[i] = true;
-            let arriving = h - h % 3 + (h % 3 + 2) % 3;
-            twins[star[i][2] as usize].store(arriving, Ordering::Relaxed);
-            matched += 1;
-            turn[j] = i as u32;
-        }
-    }
-    // A leaving side without a twin starts an open fan; there may be one at most.
-    if k - matched > 1 {
-        return FAULT;
-    }
-    let start = claimed.iter().position(|&c| !c).unwrap_or(0);
-    // Sweep from `start`; one fan covers the whole star.
-    let mut steps = 1;
-    let mut i = start;
-    while turn[i] != NONE && turn[i] as usize != start && steps <= k {
-        i = turn[i] as usize;
-        steps += 1;
-    }
-    if steps == k {
-        star[start][2]
-    } else {
-        FAULT
-    }
-}
-
-/// The error for vertex `v`, which failed [`pair_sides`]: an edge at `v` with more than two
-/// sides, two faces running an edge the same way, or several fans.
-fn vertex_fault(stars: &VertexStars, v: usize) -> MeshError {
-    let star = stars.of(v);
+/// The error for vertex `v`, where the pairing of sides failed: an edge at `v` with more than two
+/// sides, two faces running an edge the same way, or several fans. Only on failure, so it simply
+/// scans the faces for the star of `v` (`[head, third, h]` in ascending `h`).
+fn vertex_fault(triangles: &[[u32; 3]], v: usize) -> MeshError {
+    let star: Vec<[u32; 3]> = triangles
+        .iter()
+        .enumerate()
+        .flat_map(|(f, t)| (0..3).map(move |c| (f, c, *t)))
+        .filter(|&(_, c, t)| t[(c + 1) % 3] as usize == v)
+        .map(|(f, c, t)| [t[(c + 2) % 3], t[c], (3 * f + c) as u32])
+        .collect();
+    let star = &star[..];
     let mut neighbours: Vec<u32> = star.iter().flat_map(|e| [e[0], e[1]]).collect();
     neighbours.sort_unstable();
     neighbours.dedup();

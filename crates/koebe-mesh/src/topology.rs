@@ -16,6 +16,7 @@
 //!   and is given only for a connected, orientable, manifold surface.
 
 mod edge_map;
+pub(crate) mod pairing;
 mod scan;
 
 pub(crate) use edge_map::{
