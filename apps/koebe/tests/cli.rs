@@ -246,3 +246,39 @@ fn info_agrees_with_the_inventory() {
     }
     assert!(checked >= 30, "only {checked} meshes in the inventory");
 }
+
+/// The sphere of the fsaverage5 pial surface, written as GIfTI, loads back with the input's vertex
+/// order and faces, lies on the unit sphere, and has no flipped faces.
+#[test]
+#[ignore = "extended: needs KOEBE_DATA"]
+fn sphere_gifti_output_keeps_vertex_order_and_faces() {
+    let dir = scratch("sphere");
+    let pial = extended("brain/fsaverage5/pial_left.gii.gz");
+    let out = dir.join("lh.conformal.surf.gii");
+    let report = dir.join("report.json");
+    let run = koebe(&[
+        "sphere",
+        pial.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let input = koebe_mesh::io::read_mesh(&pial).unwrap().mesh;
+    let sphere = koebe_mesh::io::read_mesh(&out).unwrap().mesh;
+    assert_eq!(sphere.triangles(), input.triangles());
+    for p in sphere.positions() {
+        let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+        assert!((r - 1.0).abs() < 1e-6, "{r}"); // float32 in the file
+    }
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(r["flipped_faces"], 0);
+    assert!(r["centroid_norm"].as_f64().unwrap() < 1e-9);
+    assert!(r["angle_error_deg"]["mean"].as_f64().unwrap() < 2.10);
+}
