@@ -300,16 +300,17 @@ impl HalfedgeMesh {
     /// Boundary loops as halfedge sequences, each oriented with the surface on its left; loops
     /// are listed in the order of their lowest halfedge, each starting there.
     pub fn boundary_loops(&self) -> Vec<Vec<Halfedge>> {
-        let mut seen = vec![false; self.twins.len()];
+        // A boundary side is the only one leaving its tail, so marking tails marks sides.
+        let mut seen = vec![false; self.vertex_count()];
         let mut loops = Vec::new();
         for (h, &g) in self.twins.iter().enumerate() {
-            if g != NONE || seen[h] {
+            if g != NONE || seen[self.vertex(Halfedge(h as u32)) as usize] {
                 continue;
             }
             let mut lp = Vec::new();
             let mut cur = h as u32;
-            while !seen[cur as usize] {
-                seen[cur as usize] = true;
+            while !seen[self.vertex(Halfedge(cur)) as usize] {
+                seen[self.vertex(Halfedge(cur)) as usize] = true;
                 lp.push(Halfedge(cur));
                 cur = self.vertex_halfedges[self.head(Halfedge(cur)) as usize];
             }

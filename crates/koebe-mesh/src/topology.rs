@@ -26,9 +26,10 @@ pub(crate) use edge_map::{
 pub use edge_map::{EdgeMap, MAX_FACES};
 pub(crate) use scan::fan_count;
 
-use crate::connectivity::{Halfedge, HalfedgeMesh, NONE};
+use crate::connectivity::{HalfedgeMesh, NONE};
 use crate::error::MeshError;
 use crate::trimesh::TriMesh;
+use rayon::prelude::*;
 use std::collections::VecDeque;
 
 /// The topological summary of a mesh. Plain data; see the module documentation for how each
@@ -85,6 +86,15 @@ impl Topology {
     pub fn new(mesh: &TriMesh) -> Result<Self, MeshError> {
         check_face_count(mesh.face_count())?;
         let triangles = mesh.triangles();
+        // Most meshes are manifold and consistently oriented: then the twins tell everything.
+        if let Ok(p) = pairing::pair(mesh.vertex_count(), triangles) {
+            return Ok(Self::from_pairing(
+                mesh.vertex_count(),
+                triangles,
+                &p.twins,
+                &p.vertex_halfedges,
+            ));
+        }
         let stars = VertexStars::new(mesh.vertex_count(), triangles);
         let found = scan::scan(&stars, triangles.len());
         let (face_component, components) = scan::face_components(mesh.vertex_count(), triangles);
@@ -122,39 +132,43 @@ impl Topology {
     }
 
     /// The topology of a mesh whose halfedge connectivity is already built (so it is a manifold,
-    /// consistently oriented): the same result as [`Topology::new`] on its mesh, cheaper.
+    /// consistently oriented): the same result as [`Topology::new`] on its mesh, cheaper: the
+    /// components follow the twins and the boundary loops the vertices' boundary sides.
     pub fn from_halfedges(mesh: &HalfedgeMesh) -> Self {
-        let (face_component, components) =
-            scan::face_components(mesh.vertex_count(), mesh.triangles());
-        // Same order as `new`: each loop starts at its lexicographically smallest edge, and loops
-        // are sorted by it.
-        let mut keyed: Vec<([u32; 2], Vec<u32>)> = mesh
-            .boundary_loops()
-            .into_iter()
-            .map(|lp| {
-                let key = |h: &Halfedge| {
-                    let (a, b) = (mesh.vertex(*h), mesh.head(*h));
-                    [a.min(b), a.max(b)]
-                };
-                let first = (0..lp.len()).min_by_key(|&i| key(&lp[i])).unwrap_or(0);
-                let k = lp.get(first).map(key).unwrap_or_default();
-                let verts = (0..lp.len())
-                    .map(|i| mesh.vertex(lp[(first + i) % lp.len()]))
-                    .collect();
-                (k, verts)
-            })
-            .collect();
-        keyed.sort_unstable();
-        let boundary_loops = keyed.into_iter().map(|(_, lp)| lp).collect();
-        let isolated_vertices = mesh
-            .vertex_halfedge_array()
-            .iter()
-            .filter(|&&h| h == NONE)
-            .count();
-        Self::assemble(
+        Self::from_pairing(
             mesh.vertex_count(),
-            mesh.face_count(),
-            mesh.edge_count(),
+            mesh.triangles(),
+            mesh.twins(),
+            mesh.vertex_halfedge_array(),
+        )
+    }
+
+    /// The topology of a manifold, consistently oriented triangle list from the twin of every
+    /// halfedge (`3 #F`, `NONE` on the boundary) and every vertex's starting halfedge (#V, its
+    /// boundary side on the boundary, `NONE` when unreferenced).
+    fn from_pairing(
+        vertex_count: usize,
+        triangles: &[[u32; 3]],
+        twins: &[u32],
+        vertex_halfedges: &[u32],
+    ) -> Self {
+        let boundary: Vec<u32> = twins
+            .par_iter()
+            .enumerate()
+            .with_min_len(1 << 14)
+            .filter(|(_, &g)| g == NONE)
+            .map(|(h, _)| h as u32)
+            .collect();
+        // Every edge has two sides but a boundary edge, which has one.
+        let edges = (twins.len() + boundary.len()) / 2;
+        let (face_component, components) = twin_components(twins);
+        let boundary_loops =
+            chain_boundary_sides(vertex_count, triangles, vertex_halfedges, &boundary);
+        let isolated_vertices = vertex_halfedges.par_iter().filter(|&&h| h == NONE).count();
+        Self::assemble(
+            vertex_count,
+            triangles.len(),
+            edges,
             boundary_loops,
             Parts {
                 face_component,
@@ -333,6 +347,82 @@ fn non_orientable_seeds(triangles: &[[u32; 3]], partner: &[u32]) -> Vec<u32> {
         }
     }
     seeds
+}
+
+/// Edge-connected components of the faces of a manifold from the twins (`3 #F`): the label of
+/// every face, numbered in the order of each component's lowest face, and the count. A
+/// union-find in which every face points to a lower one (roots are the lowest faces), turned into
+/// labels in place.
+fn twin_components(twins: &[u32]) -> (Vec<u32>, usize) {
+    let n = twins.len() / 3;
+    let mut parent: Vec<u32> = (0..n as u32).collect();
+    for f in 0..n {
+        for &g in &twins[3 * f..3 * f + 3] {
+            let fg = g / 3;
+            if g != NONE && (fg as usize) < f {
+                let (a, b) = (find(&mut parent, f as u32), find(&mut parent, fg));
+                if a != b {
+                    parent[a.max(b) as usize] = a.min(b);
+                }
+            }
+        }
+    }
+    // Parents are lower faces, already relabelled when their children are reached.
+    let mut count = 0u32;
+    for f in 0..n {
+        let p = parent[f] as usize;
+        parent[f] = if p == f {
+            count += 1;
+            count - 1
+        } else {
+            parent[p]
+        };
+    }
+    (parent, count as usize)
+}
+
+/// Boundary loops of a manifold, consistently oriented triangle list (see
+/// [`Topology::boundary_loops`]) from its boundary sides `boundary` (ascending) and the starting
+/// halfedge of every vertex (its boundary side on the boundary): each loop starts at the tail of
+/// its lexicographically smallest edge, loops sorted by that edge, as [`chain_boundary`] gives them.
+fn chain_boundary_sides(
+    vertex_count: usize,
+    triangles: &[[u32; 3]],
+    vertex_halfedges: &[u32],
+    boundary: &[u32],
+) -> Vec<Vec<u32>> {
+    let mut seen = vec![false; if boundary.is_empty() { 0 } else { vertex_count }];
+    let mut keyed: Vec<([u32; 2], Vec<u32>)> = Vec::new();
+    for &first in boundary {
+        if seen[tail(triangles, first) as usize] {
+            continue;
+        }
+        let mut lp = Vec::new();
+        let mut key = [u32::MAX; 2];
+        let mut start = 0;
+        let mut h = first;
+        loop {
+            let (a, b) = (tail(triangles, h), head(triangles, h));
+            if seen[a as usize] {
+                break;
+            }
+            seen[a as usize] = true;
+            let k = [a.min(b), a.max(b)];
+            if k < key {
+                key = k;
+                start = lp.len();
+            }
+            lp.push(a);
+            match vertex_halfedges.get(b as usize) {
+                Some(&g) if g != NONE => h = g,
+                _ => break,
+            }
+        }
+        lp.rotate_left(start);
+        keyed.push((key, lp));
+    }
+    keyed.sort_unstable();
+    keyed.into_iter().map(|(_, lp)| lp).collect()
 }
 
 /// "1 boundary loop", "2 boundary loops", "3 non-manifold vertices".
