@@ -21,6 +21,9 @@ mod gradient;
 mod laplacian;
 mod mass;
 
+pub mod forms;
+pub mod homology;
+
 pub use assembly::assemble_face_blocks;
 pub use error::DiscreteError;
 pub use gradient::{
