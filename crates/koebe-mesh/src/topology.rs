@@ -95,6 +95,12 @@ impl Topology {
                 &p.vertex_halfedges,
             ));
         }
+        Ok(Self::counted(mesh))
+    }
+
+    /// [`Topology::new`] by counting on the undirected edges, for any mesh.
+    fn counted(mesh: &TriMesh) -> Self {
+        let triangles = mesh.triangles();
         let stars = VertexStars::new(mesh.vertex_count(), triangles);
         let found = scan::scan(&stars, triangles.len());
         let (face_component, components) = scan::face_components(mesh.vertex_count(), triangles);
@@ -113,7 +119,7 @@ impl Topology {
         let manifold = found.non_manifold_edges == 0
             && found.non_manifold_vertices == 0
             && !found.repeated_faces;
-        Ok(Self::assemble(
+        Self::assemble(
             mesh.vertex_count(),
             mesh.face_count(),
             found.edges,
@@ -128,7 +134,7 @@ impl Topology {
                 non_manifold_edges: found.non_manifold_edges,
                 non_manifold_vertices: found.non_manifold_vertices,
             },
-        ))
+        )
     }
 
     /// The topology of a mesh whose halfedge connectivity is already built (so it is a manifold,
@@ -683,5 +689,54 @@ pub fn require(
             need.describe(),
             topology.describe()
         )))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A strip of `n` quads in the plane, two triangles each, closed into an annulus when
+    /// `closed`; `twisted` glues the ends with a half turn (a Mobius strip).
+    fn strip(n: u32, closed: bool, twisted: bool) -> TriMesh {
+        let columns = if closed { n } else { n + 1 };
+        let positions = (0..2 * columns)
+            .map(|i| [f64::from(i / 2), f64::from(i % 2), 0.0])
+            .collect();
+        let id = |i: u32, j: u32| {
+            if closed && i == n {
+                if twisted {
+                    1 - j
+                } else {
+                    j
+                }
+            } else {
+                2 * i + j
+            }
+        };
+        let triangles = (0..n)
+            .flat_map(|i| {
+                [
+                    [id(i, 0), id(i + 1, 0), id(i + 1, 1)],
+                    [id(i, 0), id(i + 1, 1), id(i, 1)],
+                ]
+            })
+            .collect();
+        TriMesh::new(positions, triangles).unwrap()
+    }
+
+    #[test]
+    fn the_pairing_path_agrees_with_counting_on_edges() {
+        let pillow = TriMesh::new(vec![[0.0; 3]; 4], vec![[0, 1, 2], [0, 2, 1]]).unwrap();
+        let two = TriMesh::new(vec![[0.0; 3]; 7], vec![[0, 1, 2], [4, 5, 6], [0, 2, 3]]).unwrap();
+        for mesh in [strip(7, false, false), strip(7, true, false), pillow, two] {
+            assert!(pairing::pair(mesh.vertex_count(), mesh.triangles()).is_ok());
+            let (fast, counted) = (Topology::new(&mesh).unwrap(), Topology::counted(&mesh));
+            assert_eq!(fast, counted);
+        }
+        // The Mobius strip cannot be paired; both ways agree that it is not orientable.
+        let mobius = strip(7, true, true);
+        assert!(pairing::pair(mobius.vertex_count(), mobius.triangles()).is_err());
+        assert!(!Topology::new(&mobius).unwrap().orientable);
     }
 }

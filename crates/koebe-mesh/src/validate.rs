@@ -4,7 +4,9 @@
 //! Each kind of problem is listed in full up to [`LISTED_PER_KIND`] instances; beyond that one
 //! summary problem gives the remaining count, so a million bad faces give 21 lines, not a million.
 
+use crate::connectivity::NONE;
 use crate::geometry::{cross, dot, norm, sub};
+use crate::topology::pairing::pair;
 use crate::topology::{
     has_repeated_vertex, orient_faces, tail, vertex_fan_counts, EdgeMap, VertexStars, MAX_FACES,
 };
@@ -161,20 +163,34 @@ pub fn validate_with_limit(
     }
     list.finish(&mut out);
 
+    // A manifold, consistently oriented mesh (the common case) has none of the problems below
+    // but duplicate faces and unreferenced vertices, and its twins show those.
+    if let Ok(p) = pair(mesh.vertex_count(), triangles) {
+        let mut list = Listing::new(ProblemKind::DuplicateFace, limit);
+        for (dup, orig) in twin_duplicates(&p.twins) {
+            list.push(|| duplicate_message(&names, triangles, dup, orig));
+        }
+        list.finish(&mut out);
+        let mut list = Listing::new(ProblemKind::UnreferencedVertex, limit);
+        for (v, _) in p
+            .vertex_halfedges
+            .iter()
+            .enumerate()
+            .filter(|(_, &h)| h == NONE)
+        {
+            list.push(|| format!("vertex {v} is used by no face"));
+        }
+        list.finish(&mut out);
+        return out;
+    }
+
     let Ok(edge_map) = EdgeMap::new(mesh) else {
         return out; // unreachable: the face count was checked above
     };
 
     let mut list = Listing::new(ProblemKind::DuplicateFace, limit);
     for (dup, orig) in duplicate_faces(triangles, &edge_map) {
-        list.push(|| {
-            format!(
-                "{} duplicates {}: same vertices {:?}",
-                names.face(dup as usize),
-                names.face(orig as usize),
-                triangles[dup as usize]
-            )
-        });
+        list.push(|| duplicate_message(&names, triangles, dup, orig));
     }
     list.finish(&mut out);
 
@@ -277,6 +293,37 @@ fn longest_edge(p: &[[f64; 3]; 3]) -> f64 {
         .max(norm(sub(p[0], p[1])))
 }
 
+/// "face 7 duplicates face 3: same vertices [..]".
+fn duplicate_message(names: &FaceNames, triangles: &[[u32; 3]], dup: u32, orig: u32) -> String {
+    format!(
+        "{} duplicates {}: same vertices {:?}",
+        names.face(dup as usize),
+        names.face(orig as usize),
+        triangles[dup as usize]
+    )
+}
+
+/// The duplicate faces of a manifold, consistently oriented mesh from its twins (`3 #F`), as
+/// [`duplicate_faces`] gives them: there two faces on one vertex set face each other across all
+/// three of their edges, and no third one can join them.
+fn twin_duplicates(twins: &[u32]) -> Vec<(u32, u32)> {
+    twins
+        .par_chunks(3)
+        .enumerate()
+        .with_min_len(1 << 12)
+        .filter_map(|(f, t)| {
+            let g = t[0] / 3;
+            (t[0] != NONE
+                && t[1] != NONE
+                && t[2] != NONE
+                && t[1] / 3 == g
+                && t[2] / 3 == g
+                && (g as usize) < f)
+                .then_some((f as u32, g))
+        })
+        .collect()
+}
+
 /// Faces with the same vertex set as a lower-numbered face, as `(duplicate, original)` pairs
 /// sorted by duplicate (the original being the lowest face of its set). Faces that repeat a
 /// vertex are left out.
@@ -372,5 +419,40 @@ impl Listing {
                 count: rest,
             });
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn duplicates_from_the_twins_match_those_from_the_edges() {
+        // Two faces on one vertex set facing each other close a manifold pillow; a third
+        // component is a single face.
+        let triangles = vec![[0, 1, 2], [3, 4, 5], [0, 2, 1]];
+        let positions = vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 1.0],
+            [0.0, 1.0, 1.0],
+        ];
+        let mesh = TriMesh::new(positions, triangles).unwrap();
+        let p = pair(mesh.vertex_count(), mesh.triangles()).unwrap();
+        let edge_map = EdgeMap::new(&mesh).unwrap();
+        assert_eq!(twin_duplicates(&p.twins), vec![(2, 0)]);
+        assert_eq!(
+            twin_duplicates(&p.twins),
+            duplicate_faces(mesh.triangles(), &edge_map)
+        );
+        let problems = validate(&mesh, None);
+        assert_eq!(problems.len(), 1);
+        assert_eq!(problems[0].kind, ProblemKind::DuplicateFace);
+        assert_eq!(
+            problems[0].message,
+            "face 2 duplicates face 0: same vertices [0, 2, 1]"
+        );
     }
 }
