@@ -2,11 +2,14 @@
 //! BFF), normalization of planar maps, and the distortion measures every map reports
 //! (DESIGN sections 4 and 5).
 
+pub mod annulus;
 pub mod disk;
 pub mod distortion;
 pub mod error;
 pub mod normalize;
+pub mod quadrilateral;
 pub mod sphere;
+pub mod torus;
 
 pub use disk::{disk_map, DiskBoundary, DiskMap, DiskMethod, DiskOptions};
 pub use distortion::{planar_distortion, spatial_distortion, DistortionReport, Summary};
