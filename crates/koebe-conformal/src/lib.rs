@@ -9,6 +9,7 @@ pub mod error;
 pub mod normalize;
 pub mod quadrilateral;
 pub mod sphere;
+pub mod topology_check;
 pub mod torus;
 
 pub use disk::{disk_map, DiskBoundary, DiskMap, DiskMethod, DiskOptions};

@@ -402,7 +402,7 @@ fn wrong_topology_is_named() {
     let err = spherical_conformal_map(&torus, &SphereOptions::default()).unwrap_err();
     assert_eq!(
         err.to_string(),
-        "sphere map needs a closed genus-0 surface; this mesh has genus 1, 0 loops"
+        "sphere map needs a closed genus-0 surface; this mesh has genus 1, 0 boundary loops, 1 component"
     );
     // An icosphere with one face removed is a disk.
     let s = icosphere(1);
@@ -412,7 +412,7 @@ fn wrong_topology_is_named() {
     let err = spherical_conformal_map(&disk, &SphereOptions::default()).unwrap_err();
     assert_eq!(
         err.to_string(),
-        "sphere map needs a closed genus-0 surface; this mesh has genus 0, 1 loops"
+        "sphere map needs a closed genus-0 surface; this mesh has genus 0, 1 boundary loop, 1 component"
     );
     // Too few landmarks.
     let err = spherical_conformal_map(

@@ -25,9 +25,10 @@ pub use lscm::{far_boundary_pair, lscm_map, Pin};
 pub use scp::{scp_map, ScpOptions};
 
 use crate::error::ConformalError;
+use crate::topology_check::{check_geometry, require_topology};
 use koebe_linalg::{mul_vec, mul_vec_complex, submatrix, Cholesky, Complex64, SparseMatrix};
-use koebe_mesh::geometry::{face_areas, norm, sub};
-use koebe_mesh::topology::{require, Topology, TopologyRequirement};
+use koebe_mesh::geometry::{norm, sub};
+use koebe_mesh::topology::TopologyRequirement;
 use koebe_mesh::TriMesh;
 use serde::Serialize;
 
@@ -361,45 +362,16 @@ pub(crate) fn check_result(uv: &[[f64; 2]], method: &'static str) -> Result<(), 
     }
 }
 
-/// Finite coordinates and no zero-area face.
-fn check_geometry(mesh: &TriMesh) -> Result<(), ConformalError> {
-    if let Some(vertex) = mesh
-        .positions()
-        .iter()
-        .position(|p| !p.iter().all(|x| x.is_finite()))
-    {
-        return Err(ConformalError::NonFiniteVertex { vertex });
-    }
-    if let Some(face) = face_areas(mesh)
-        .iter()
-        .position(|&a| a.is_nan() || a <= 0.0)
-    {
-        return Err(ConformalError::DegenerateFace { face });
-    }
-    Ok(())
-}
-
 /// The single boundary loop of a disk-like mesh, surface on the left, starting at its lowest
 /// vertex index.
 fn disk_boundary_loop(mesh: &TriMesh) -> Result<Vec<usize>, ConformalError> {
-    let topology = Topology::new(mesh)?;
+    let needs = "a connected orientable manifold of genus 0 with one boundary loop";
+    let topology = require_topology(mesh, &TopologyRequirement::disk(), "disk map", needs)?;
     let wrong = |found: String| ConformalError::Topology {
         map: "disk map",
-        needs: "a connected orientable manifold of genus 0 with one boundary loop",
+        needs,
         found,
     };
-    if require(&topology, &TopologyRequirement::disk(), "disk map").is_err() {
-        return Err(wrong(topology.describe()));
-    }
-    if !topology.consistently_oriented {
-        return Err(wrong(format!(
-            "{}, and faces that traverse a shared edge in the same direction (orient them first)",
-            topology.describe()
-        )));
-    }
-    if topology.isolated_vertices > 0 {
-        return Err(wrong(topology.describe()));
-    }
     let lp = topology
         .boundary_loops
         .first()

@@ -39,7 +39,9 @@ pub use refine_angles::{angle_energy, refine_angles, refine_angles_with, AnglePe
 pub use refine_conformal::{dirichlet_energy, refine_conformal};
 
 use crate::error::ConformalError;
+use crate::topology_check::{check_geometry, require_topology};
 use koebe_mesh::geometry::{cross, dot, face_areas, norm};
+use koebe_mesh::topology::TopologyRequirement;
 use koebe_mesh::TriMesh;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -240,107 +242,14 @@ pub fn spherical_conformal_map(
 /// [`koebe_mesh::MeshError::InconsistentOrientation`], and [`ConformalError::Topology`] naming the
 /// genus, boundary loop count (and component count when there are several) otherwise.
 pub fn check_sphere_topology(mesh: &TriMesh) -> Result<(), ConformalError> {
-    use koebe_mesh::MeshError;
-    let n = mesh.vertex_count();
-    if let Some(v) = mesh
-        .positions()
-        .iter()
-        .position(|p| p.iter().any(|c| !c.is_finite()))
-    {
-        return Err(ConformalError::NonFiniteVertex { vertex: v });
-    }
-    let areas = face_areas(mesh);
-    for (f, t) in mesh.triangles().iter().enumerate() {
-        if t[0] == t[1] || t[1] == t[2] || t[2] == t[0] || areas[f] <= 0.0 {
-            return Err(ConformalError::DegenerateFace { face: f });
-        }
-    }
-    // Directed halfedges (tail, head, face), sorted by their undirected key.
-    let mut halfedges: Vec<(u32, u32, u32, usize)> = Vec::with_capacity(3 * mesh.face_count());
-    for (f, t) in mesh.triangles().iter().enumerate() {
-        for c in 0..3 {
-            let (a, b) = (t[c], t[(c + 1) % 3]);
-            halfedges.push((a.min(b), a.max(b), a, f));
-        }
-    }
-    halfedges.sort_unstable();
-    let mut edges = 0usize;
-    let mut boundary: Vec<[u32; 2]> = Vec::new();
-    let mut i = 0;
-    while i < halfedges.len() {
-        let mut j = i + 1;
-        while j < halfedges.len()
-            && halfedges[j].0 == halfedges[i].0
-            && halfedges[j].1 == halfedges[i].1
-        {
-            j += 1;
-        }
-        let (lo, hi) = (halfedges[i].0 as usize, halfedges[i].1 as usize);
-        match j - i {
-            1 => boundary.push([halfedges[i].0, halfedges[i].1]),
-            2 => {
-                if halfedges[i].2 == halfedges[i + 1].2 {
-                    return Err(MeshError::InconsistentOrientation {
-                        f0: halfedges[i].3,
-                        f1: halfedges[i + 1].3,
-                        a: lo,
-                        b: hi,
-                    }
-                    .into());
-                }
-            }
-            faces => {
-                return Err(MeshError::NonManifoldEdge {
-                    a: lo,
-                    b: hi,
-                    faces,
-                }
-                .into())
-            }
-        }
-        edges += 1;
-        i = j;
-    }
-    let mut used = vec![false; n];
-    let mut components = DisjointSets::new(n);
-    for t in mesh.triangles() {
-        for c in 0..3 {
-            used[t[c] as usize] = true;
-        }
-        components.union(t[0] as usize, t[1] as usize);
-        components.union(t[0] as usize, t[2] as usize);
-    }
-    if let Some(v) = used.iter().position(|&u| !u) {
-        return Err(ConformalError::InvalidVertex {
-            vertex: v,
-            role: "sphere map vertex",
-            reason: "no face uses it".into(),
-        });
-    }
-    let component_count = (0..n).filter(|&v| components.find(v) == v).count();
-    let mut loops = DisjointSets::new(n);
-    for e in &boundary {
-        loops.union(e[0] as usize, e[1] as usize);
-    }
-    let mut loop_roots: Vec<usize> = boundary.iter().map(|e| loops.find(e[0] as usize)).collect();
-    loop_roots.sort_unstable();
-    loop_roots.dedup();
-    let loop_count = loop_roots.len() as i64;
-    let chi = n as i64 - edges as i64 + mesh.face_count() as i64;
-    if component_count == 1 && loop_count == 0 && chi == 2 {
-        return Ok(());
-    }
-    // chi = sum over components of (2 - 2 g - b).
-    let genus = (2 * component_count as i64 - loop_count - chi) / 2;
-    let mut found = format!("genus {genus}, {loop_count} loops");
-    if component_count > 1 {
-        found.push_str(&format!(", {component_count} components"));
-    }
-    Err(ConformalError::Topology {
-        map: "sphere map",
-        needs: "a closed genus-0 surface",
-        found,
-    })
+    check_geometry(mesh)?;
+    require_topology(
+        mesh,
+        &TopologyRequirement::sphere(),
+        "sphere map",
+        "a closed genus-0 surface",
+    )?;
+    Ok(())
 }
 
 fn check_landmarks(mesh: &TriMesh, landmarks: &[SphereLandmark]) -> Result<(), ConformalError> {
@@ -431,31 +340,4 @@ pub(crate) fn orientation(positions: &[[f64; 3]], t: &[u32; 3]) -> f64 {
 pub(crate) fn normalized(x: [f64; 3]) -> [f64; 3] {
     let n = norm(x);
     x.map(|v| v / n)
-}
-
-/// Union-find with path halving and union by index (deterministic roots: the smaller index).
-struct DisjointSets {
-    parent: Vec<usize>,
-}
-
-impl DisjointSets {
-    fn new(n: usize) -> Self {
-        Self {
-            parent: (0..n).collect(),
-        }
-    }
-    fn find(&mut self, mut v: usize) -> usize {
-        while self.parent[v] != v {
-            self.parent[v] = self.parent[self.parent[v]];
-            v = self.parent[v];
-        }
-        v
-    }
-    fn union(&mut self, a: usize, b: usize) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra != rb {
-            let (lo, hi) = (ra.min(rb), ra.max(rb));
-            self.parent[hi] = lo;
-        }
-    }
 }
