@@ -413,23 +413,26 @@ fn number_edges(
     pieces
         .into_par_iter()
         .for_each(|(b, mut id, halfedges, vertices)| {
-            let mut slot = 0;
-            for h in range(b) {
-                if is_first(h) {
-                    let g = twins[h];
-                    store(h, id);
+            let faces = range(b).start / 3..range(b).end / 3;
+            let mut out = halfedges.iter_mut().zip(vertices.iter_mut());
+            for (f, (t, tw)) in faces
+                .clone()
+                .zip(triangles[faces].iter().zip(twins[range(b)].chunks_exact(3)))
+            {
+                for (c, &g) in tw.iter().enumerate() {
+                    let h = (3 * f + c) as u32;
+                    if g != NONE && g < h {
+                        continue; // numbered with its twin
+                    }
+                    ids[f][c].store(id, Ordering::Relaxed);
                     if g != NONE {
                         store(g as usize, id);
                     }
                     id += 1;
-                    let (f, c) = (h / 3, h % 3);
-                    let t = &triangles[f];
-                    if let (Some(eh), Some(ev)) = (halfedges.get_mut(slot), vertices.get_mut(slot))
-                    {
-                        *eh = [h as u32, g];
+                    if let Some((eh, ev)) = out.next() {
+                        *eh = [h, g];
                         *ev = [t[(c + 1) % 3], t[(c + 2) % 3]];
                     }
-                    slot += 1;
                 }
             }
         });

@@ -163,6 +163,9 @@ fn pair_star(star: &mut [[u32; 3]], twins: &[AtomicU32]) -> u32 {
     if k == 0 {
         return NONE;
     }
+    if k <= SMALL_STAR {
+        return pair_small_star(star, twins);
+    }
     if k > SMALL_STAR {
         star.sort_unstable();
         if star.windows(2).any(|p| p[0][0] == p[1][0]) {
@@ -215,6 +218,64 @@ fn pair_star(star: &mut [[u32; 3]], twins: &[AtomicU32]) -> u32 {
     while turn[i] != NONE && turn[i] as usize != start && steps <= k {
         i = turn[i] as usize;
         steps += 1;
+    }
+    if steps == k {
+        star[start][2]
+    } else {
+        FAULT
+    }
+}
+
+/// [`pair_star`] for a star of at most [`SMALL_STAR`] faces: the same decisions, made by
+/// comparing every pair of sides with few branches (the stars of most vertices are this small).
+fn pair_small_star(star: &[[u32; 3]], twins: &[AtomicU32]) -> u32 {
+    let k = star.len();
+    let mut repeated = false;
+    for i in 1..k {
+        let w = star[i][0];
+        repeated |= star[..i].iter().fold(false, |a, e| a | (e[0] == w));
+    }
+    if repeated {
+        return FAULT;
+    }
+    // `turn[j]`: the leaving side across the side arriving at v in face j (`k` for none).
+    let mut turn = [SMALL_STAR as u8; SMALL_STAR];
+    let mut claimed = 0u32;
+    let mut twice = false;
+    for j in 0..k {
+        let b = star[j][1];
+        let found = star
+            .iter()
+            .enumerate()
+            .fold(SMALL_STAR, |f, (i, e)| if e[0] == b { i } else { f });
+        if found < SMALL_STAR {
+            twice |= claimed >> found & 1 == 1;
+            claimed |= 1 << found;
+            let h = star[j][2];
+            let arriving = h - h % 3 + (h % 3 + 2) % 3;
+            // Only this vertex writes the twins of its leaving sides.
+            twins[star[found][2] as usize].store(arriving, Ordering::Relaxed);
+            turn[j] = found as u8;
+        }
+    }
+    let unclaimed = k as u32 - claimed.count_ones();
+    if twice || unclaimed > 1 {
+        return FAULT;
+    }
+    let start = if unclaimed == 1 {
+        (!claimed).trailing_zeros() as usize
+    } else {
+        (0..k).min_by_key(|&i| star[i][2]).unwrap_or(0)
+    };
+    // One fan covers the whole star: the sweep from `start` meets every side before it stops.
+    let (mut i, mut steps, mut going) = (start, 1, true);
+    for _ in 1..k {
+        let t = turn[i] as usize;
+        going &= t != SMALL_STAR && t != start;
+        if going {
+            i = t;
+            steps += 1;
+        }
     }
     if steps == k {
         star[start][2]
