@@ -4,8 +4,9 @@
 //! `c` (from corner `c + 1` to corner `c + 2`), so per-corner arrays such as the edge lengths of
 //! [`crate::geometry::face_edge_lengths`] are also per-halfedge arrays. A side on the boundary has
 //! no twin; there are no face-less boundary halfedges. Construction is a counting sort of the
-//! halfedges by tail vertex followed by a twin search in each head's short list (in parallel),
-//! with no hashing; the result does not depend on the number of threads.
+//! halfedges by tail vertex followed by a twin search in each vertex's own faces (both in
+//! parallel, see `topology::pairing`), with no hashing; the result does not depend on the number
+//! of threads.
 
 use crate::error::MeshError;
 use crate::topology::pairing::{pair, Failure};

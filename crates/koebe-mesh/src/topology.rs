@@ -78,9 +78,12 @@ pub struct Topology {
 
 impl Topology {
     /// Computes the topology of `mesh` (any mesh: non-manifold, non-orientable, with isolated
-    /// vertices or repeated-vertex faces). Cost: linear in the mesh size: a counting sort of the
-    /// sides by vertex, one parallel pass over the vertex stars, a concurrent union-find for the
-    /// components, and a search over the faces only when some edge is traversed twice the same way.
+    /// vertices or repeated-vertex faces). Cost: linear in the mesh size. A manifold, consistently
+    /// oriented mesh is recognised by pairing its sides into twins (a counting sort of the sides
+    /// by vertex and one parallel pass over the vertex stars), and its topology then follows from
+    /// the twins as in [`Topology::from_halfedges`]. Any other mesh is counted on its undirected
+    /// edges: a second pass over the vertex stars, a concurrent union-find for the components,
+    /// and a search over the faces only when some edge is traversed twice the same way.
     ///
     /// Fails only with [`MeshError::TooManyFaces`] beyond [`MAX_FACES`] faces.
     pub fn new(mesh: &TriMesh) -> Result<Self, MeshError> {
@@ -362,13 +365,17 @@ fn non_orientable_seeds(triangles: &[[u32; 3]], partner: &[u32]) -> Vec<u32> {
 fn twin_components(twins: &[u32]) -> (Vec<u32>, usize) {
     let n = twins.len() / 3;
     let mut parent: Vec<u32> = (0..n as u32).collect();
-    for f in 0..n {
-        for &g in &twins[3 * f..3 * f + 3] {
-            let fg = g / 3;
-            if g != NONE && (fg as usize) < f {
-                let (a, b) = (find(&mut parent, f as u32), find(&mut parent, fg));
-                if a != b {
-                    parent[a.max(b) as usize] = a.min(b);
+    for (f, sides) in twins.chunks_exact(3).enumerate() {
+        // No face above f has been linked yet, so f starts as its own root.
+        let mut root = f as u32;
+        for &g in sides {
+            if g != NONE && ((g / 3) as usize) < f {
+                let other = find(&mut parent, g / 3);
+                if other < root {
+                    parent[root as usize] = other;
+                    root = other;
+                } else if other > root {
+                    parent[other as usize] = root;
                 }
             }
         }
