@@ -10,16 +10,16 @@
 //!    conjugate `g` around the annulus is `P = lambda` (`omega` has period 1).
 //! 3. `phi = exp(2 pi (f - 1 + i g) / |P|)`: the outer loop goes to the unit circle, the inner
 //!    loop to the circle of radius `r = exp(-2 pi / |P|)`; the conformal modulus is
-//!    `(1 / 2 pi) log(1 / r) = 1 / |P|`. `g` is integrated on the annulus cut open to a disk,
-//!    but `phi` is single valued (the jump of `g` across the cut is the period), so the image is
-//!    given per vertex of the original mesh.
+//!    `(1 / 2 pi) log(1 / r) = 1 / |P|`. `g` is integrated on the annulus cut open to a disk
+//!    along the shortest seam joining the loops, but `phi` is single valued (the jump of `g`
+//!    across the seam is the period), so the image is given per vertex of the original mesh.
 
 use crate::error::ConformalError;
 use koebe_discrete::forms::{
     closed_forms_dual, exterior_derivative, inner_product, integrate_on_cut, wedge_integral,
     FormError, HarmonicProjector,
 };
-use koebe_discrete::homology::{cut_along, cut_graph, homology_basis_of, CutMesh};
+use koebe_discrete::homology::{cut_along, homology_basis_of, shortest_seam, CutMesh};
 use koebe_discrete::try_cotan_laplacian;
 use koebe_linalg::{mul_vec, submatrix, Cholesky, SparseMatrix};
 use koebe_mesh::connectivity::HalfedgeMesh;
@@ -40,10 +40,13 @@ pub struct AnnulusOptions {
 pub struct AnnulusMap {
     /// Image of every vertex of the input mesh, #V by 2 (the planar annulus).
     pub uv: Vec<[f64; 2]>,
-    /// The mesh cut open along a path joining the two loops (a topological disk).
+    /// The mesh cut open along the shortest edge path joining the two loops (a topological
+    /// disk).
     pub cut: CutMesh,
     /// Log-polar coordinates per vertex of `cut.mesh`: `log|z|` in `[log r, 0]` and the angle,
-    /// continuous across every face (the angle jumps by `2 pi` across the cut).
+    /// continuous across every face (the angle jumps by `2 pi` across the seam). This is the
+    /// conformal map of the tube cut open along the seam onto a rectangle of width `log(1 / r)`
+    /// and height `2 pi`.
     pub log_polar: Vec<[f64; 2]>,
     /// Radius `r` of the inner circle.
     pub inner_radius: f64,
@@ -125,7 +128,7 @@ pub fn annulus_map(mesh: &TriMesh, options: &AnnulusOptions) -> Result<AnnulusMa
     let period = lambda.abs();
     let conjugate: Vec<f64> = omega.form.iter().map(|w| lambda * w).collect();
 
-    let cut_edges = cut_graph(&he, &basis)?;
+    let cut_edges = shortest_seam(mesh, &he, &loops[inner], &loops[outer])?;
     let cut = cut_along(mesh, &he, &cut_edges)?;
     let g = integrate_on_cut(&cut, &he, &conjugate).map_err(from_form_error)?;
     let scale = 2.0 * PI / period;

@@ -168,3 +168,35 @@ fn head_neck_annulus_has_no_flipped_faces() {
     );
     assert_eq!(d.report.flipped_faces, 0);
 }
+
+/// The tube cut open along its shortest seam maps onto the rectangle [log r, 0] x [0, 2 pi]
+/// (log-polar coordinates): on a cylinder the seam is one straight column of edges, the two
+/// copies of each seam vertex differ by exactly the period 2 pi, and no face flips.
+#[test]
+fn cylinder_cut_along_its_seam_maps_onto_a_rectangle() {
+    let (n, m, h) = (32usize, 7usize, 1.0);
+    let mesh = cylinder(n, m, h);
+    let map = annulus_map(&mesh, &AnnulusOptions::default()).unwrap();
+    let cut_count = map.cut.is_cut_edge.iter().filter(|&&c| c).count();
+    assert_eq!(cut_count, m, "the seam has one edge per row");
+    let copies = map.cut.mesh.vertex_count() - mesh.vertex_count();
+    assert_eq!(copies, m + 1);
+    let t = koebe_mesh::topology::Topology::new(&map.cut.mesh).unwrap();
+    assert_eq!((t.genus, t.boundary_loops.len()), (Some(0), 1), "{}", t.describe());
+    let d = planar_distortion(&map.cut.mesh, &map.log_polar).unwrap();
+    assert_eq!(d.report.flipped_faces, 0);
+    let log_r = map.inner_radius.ln();
+    for (k, &v) in map.cut.original_vertex.iter().enumerate() {
+        let [rho, _] = map.log_polar[k];
+        assert!(rho >= log_r - 1e-12 && rho <= 1e-12);
+        if k >= mesh.vertex_count() {
+            let jump = map.log_polar[k][1] - map.log_polar[v as usize][1];
+            assert!(
+                (jump.abs() - 2.0 * PI).abs() < 1e-9,
+                "vertex {v}: jump {jump}"
+            );
+        }
+    }
+    // The rectangle's aspect is the modulus: width log(1/r) over height 2 pi.
+    assert!((-log_r / (2.0 * PI) - map.modulus).abs() < 1e-12);
+}

@@ -367,6 +367,77 @@ pub fn cut_along(
     })
 }
 
+/// The shortest edge path (by 3D length) from any vertex of `from` to any vertex of `to`, as
+/// cut flags per edge (#E): cutting a genus-0 surface with two boundary loops along the path from
+/// one loop to the other leaves a topological disk (the "seam" of a tube). The path leaves
+/// `from` at its last vertex there and stops at the first vertex of `to`, so every edge on it is
+/// an interior edge.
+///
+/// Fails with [`MeshError::Topology`] if `to` cannot be reached from `from` or a vertex index is
+/// out of range.
+pub fn shortest_seam(
+    mesh: &TriMesh,
+    he: &HalfedgeMesh,
+    from: &[u32],
+    to: &[u32],
+) -> Result<Vec<bool>, MeshError> {
+    let nv = he.vertex_count();
+    if let Some(&v) = from.iter().chain(to).find(|&&v| v as usize >= nv) {
+        return Err(MeshError::Topology(format!(
+            "seam endpoint vertex {v} does not exist ({nv} vertices)"
+        )));
+    }
+    let lengths = edge_lengths(mesh, he);
+    let adjacency = vertex_edges(he);
+    let ev = he.edge_vertices();
+    let mut target = vec![false; nv];
+    for &v in to {
+        target[v as usize] = true;
+    }
+    let mut dist = vec![f64::INFINITY; nv];
+    let mut parent = vec![NONE; nv];
+    let mut done = vec![false; nv];
+    let mut heap = BinaryHeap::new();
+    for &v in from {
+        dist[v as usize] = 0.0;
+        heap.push(Entry(0.0, v));
+    }
+    let mut reached = None;
+    while let Some(Entry(d, v)) = heap.pop() {
+        let v = v as usize;
+        if done[v] {
+            continue;
+        }
+        done[v] = true;
+        if target[v] {
+            reached = Some(v);
+            break;
+        }
+        for &e in &adjacency[v] {
+            let w = other_end(ev, e, v);
+            let l = lengths[e as usize];
+            let nd = d + if l.is_finite() { l } else { f64::MAX };
+            if !done[w] && nd < dist[w] {
+                dist[w] = nd;
+                parent[w] = e;
+                heap.push(Entry(nd, w as u32));
+            }
+        }
+    }
+    let Some(mut v) = reached else {
+        return Err(MeshError::Topology(
+            "no edge path joins the two vertex sets of the seam".into(),
+        ));
+    };
+    let mut cut = vec![false; he.edge_count()];
+    while parent[v] != NONE {
+        let e = parent[v];
+        cut[e as usize] = true;
+        v = other_end(ev, e, v);
+    }
+    Ok(cut)
+}
+
 /// 3D length of every edge, #E.
 pub fn edge_lengths(mesh: &TriMesh, he: &HalfedgeMesh) -> Vec<f64> {
     he.edge_vertices()
