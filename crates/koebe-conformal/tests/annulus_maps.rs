@@ -182,7 +182,12 @@ fn cylinder_cut_along_its_seam_maps_onto_a_rectangle() {
     let copies = map.cut.mesh.vertex_count() - mesh.vertex_count();
     assert_eq!(copies, m + 1);
     let t = koebe_mesh::topology::Topology::new(&map.cut.mesh).unwrap();
-    assert_eq!((t.genus, t.boundary_loops.len()), (Some(0), 1), "{}", t.describe());
+    assert_eq!(
+        (t.genus, t.boundary_loops.len()),
+        (Some(0), 1),
+        "{}",
+        t.describe()
+    );
     let d = planar_distortion(&map.cut.mesh, &map.log_polar).unwrap();
     assert_eq!(d.report.flipped_faces, 0);
     let log_r = map.inner_radius.ln();
