@@ -208,3 +208,42 @@ fn disconnected_mesh_is_refused() {
     let err = homology_basis(&mesh).unwrap_err().to_string();
     assert!(err.contains("connected"), "{err}");
 }
+
+/// A surface with boundary: 2 g + b - 1 generators, and the cut mesh is a disk.
+fn bounded_mesh_checks(mesh: &TriMesh, generators: usize) {
+    let basis = homology_basis(mesh).unwrap();
+    assert_eq!(basis.generators.len(), generators);
+    check_loops(mesh, &basis);
+    let (cut, he, basis) = cut_to_disk(mesh).unwrap();
+    check_disk(&cut, mesh);
+    let forms = closed_forms_dual(&he, &basis).unwrap();
+    for (i, w) in forms.iter().enumerate() {
+        for (j, lp) in basis.generators.iter().enumerate() {
+            let expected = if i == j { 1.0 } else { 0.0 };
+            assert!((lp.integrate(w).unwrap() - expected).abs() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn punctured_torus_has_two_generators() {
+    let mesh = read_mesh(&koebe_testdata::bundled(
+        "meshes/bff_punctured-torus.obj.gz",
+    ))
+    .unwrap()
+    .mesh;
+    bounded_mesh_checks(&mesh, 2);
+}
+
+#[test]
+#[ignore = "extended: needs KOEBE_DATA"]
+fn extended_genus_three_and_three_loop_meshes() {
+    let mesh = read_mesh(&koebe_testdata::extended("meshes/libigl_3holes.off"))
+        .unwrap()
+        .mesh;
+    closed_mesh_checks(&mesh, 3);
+    let mesh = read_mesh(&koebe_testdata::extended("meshes/libigl_halftunnel.off"))
+        .unwrap()
+        .mesh;
+    bounded_mesh_checks(&mesh, 2);
+}
