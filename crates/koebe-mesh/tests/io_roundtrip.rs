@@ -80,16 +80,9 @@ fn bundled_meshes_survive_every_writer() {
                 assert!(err <= 6.0e-8, "{name} via {file}: relative error {err}");
             }
             if with_uv {
+                // Full double precision in every format that carries uv.
                 let back_uv = back.uv.expect("uv written");
-                let tol = if file.ends_with(".ply") { 6.0e-8 } else { 0.0 };
-                for (a, b) in uv.iter().zip(&back_uv) {
-                    for k in 0..2 {
-                        assert!(
-                            (a[k] - b[k]).abs() <= tol * a[k].abs(),
-                            "{name} via {file}: uv {a:?} {b:?}"
-                        );
-                    }
-                }
+                assert_eq!(back_uv, uv, "{name} via {file}");
             } else {
                 assert!(back.uv.is_none(), "{name} via {file}");
             }

@@ -673,7 +673,9 @@ pub(crate) fn write(mesh: &TriMesh, uv: Option<&[[f64; 2]]>, ascii: bool) -> Vec
         mesh.vertex_count()
     );
     if uv.is_some() {
-        out.extend_from_slice(b"property float u\nproperty float v\n");
+        // Full double precision: float32 texture coordinates collapse small parameter-domain
+        // triangles of large maps into flipped or degenerate ones.
+        out.extend_from_slice(b"property double u\nproperty double v\n");
     }
     let _ = write!(
         out,
@@ -690,9 +692,9 @@ pub(crate) fn write(mesh: &TriMesh, uv: Option<&[[f64; 2]]>, ascii: bool) -> Vec
             push_f64(&mut out, p[2]);
             if let Some(t) = t {
                 out.push(b' ');
-                push_f64(&mut out, t[0] as f32 as f64);
+                push_f64(&mut out, t[0]);
                 out.push(b' ');
-                push_f64(&mut out, t[1] as f32 as f64);
+                push_f64(&mut out, t[1]);
             }
             out.push(b'\n');
         } else {
@@ -700,8 +702,8 @@ pub(crate) fn write(mesh: &TriMesh, uv: Option<&[[f64; 2]]>, ascii: bool) -> Vec
                 out.extend_from_slice(&c.to_le_bytes());
             }
             if let Some(t) = t {
-                out.extend_from_slice(&(t[0] as f32).to_le_bytes());
-                out.extend_from_slice(&(t[1] as f32).to_le_bytes());
+                out.extend_from_slice(&t[0].to_le_bytes());
+                out.extend_from_slice(&t[1].to_le_bytes());
             }
         }
     }
