@@ -63,9 +63,10 @@ pub enum FormError {
     },
 }
 
-/// The value of the 1-form `form` (#E) along halfedge `h`.
+/// The value of the 1-form `form` (#E) along halfedge `h` (0 for an edge beyond the end of a
+/// short `form`).
 pub fn halfedge_value(he: &HalfedgeMesh, form: &[f64], h: Halfedge) -> f64 {
-    let x = form[he.edge(h).index()];
+    let x = form.get(he.edge(h).index()).copied().unwrap_or(0.0);
     if is_forward(he, h) {
         x
     } else {
@@ -87,24 +88,27 @@ pub fn edge_cotan_weights(mesh: &TriMesh, he: &HalfedgeMesh) -> Result<Vec<f64>,
     Ok(w)
 }
 
-/// The exterior derivative `d f` (#E) of vertex values `f` (#V): `f[head] - f[tail]` per edge.
+/// The exterior derivative `d f` (#E) of vertex values `f` (#V): `f[head] - f[tail]` per edge
+/// (a vertex beyond the end of a short `f` reads as 0).
 pub fn exterior_derivative(he: &HalfedgeMesh, f: &[f64]) -> Vec<f64> {
+    let at = |v: u32| f.get(v as usize).copied().unwrap_or(0.0);
     he.edge_halfedge_array()
         .iter()
         .map(|&[h, _]| {
             let h = Halfedge(h);
-            f[he.head(h) as usize] - f[he.vertex(h) as usize]
+            at(he.head(h)) - at(he.vertex(h))
         })
         .collect()
 }
 
 /// The codifferential `d^T W omega` (#V) of `form` under edge weights `weights` (both #E):
-/// the discrete divergence of the form, zero at every vertex for a co-closed form.
+/// the discrete divergence of the form, zero at every vertex for a co-closed form. Edges beyond
+/// the end of a short `weights` or `form` are skipped.
 pub fn codifferential(he: &HalfedgeMesh, weights: &[f64], form: &[f64]) -> Vec<f64> {
     let mut out = vec![0.0; he.vertex_count()];
-    for (e, &[h, _]) in he.edge_halfedge_array().iter().enumerate() {
+    for ((&[h, _], w), x) in he.edge_halfedge_array().iter().zip(weights).zip(form) {
         let h = Halfedge(h);
-        let y = weights[e] * form[e];
+        let y = w * x;
         out[he.head(h) as usize] += y;
         out[he.vertex(h) as usize] -= y;
     }
@@ -303,8 +307,8 @@ pub fn coclosedness_residual(he: &HalfedgeMesh, weights: &[f64], form: &[f64]) -
     }
 }
 
-/// `int_M a ^ b` for closed forms `a`, `b` (#E each), summed face by face with the exact
-/// per-face formula of the module documentation.
+/// `int_M a ^ b` for closed forms `a`, `b` (#E each; missing entries read as 0), summed face by
+/// face with the exact per-face formula of the module documentation.
 pub fn wedge_integral(he: &HalfedgeMesh, a: &[f64], b: &[f64]) -> f64 {
     (0..he.face_count())
         .map(|f| {
