@@ -35,11 +35,21 @@ pub fn extended_dir() -> PathBuf {
              (the folder holding INVENTORY.tsv)"
         )
     });
-    let dir = PathBuf::from(dir);
+    let given = PathBuf::from(dir);
+    // Cargo runs each test in its package's folder; a relative KOEBE_DATA is meant from wherever
+    // the user typed it, which for `cargo test` is usually the workspace root.
+    let from_root = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(&given);
+    let dir = if given.is_relative() && !given.is_dir() {
+        from_root
+    } else {
+        given.clone()
+    };
     assert!(
         dir.is_dir(),
         "KOEBE_DATA={} is not a directory",
-        dir.display()
+        given.display()
     );
     dir
 }
