@@ -276,7 +276,10 @@ impl Cholesky {
         if n == 0 || ncols == 0 {
             return;
         }
-        let par = faer::get_global_parallelism();
+        // Triangular solves are memory-bound: splitting one across threads costs more in
+        // synchronization than it gains (measured on a 500k-vertex Laplacian), so they run on the
+        // calling thread; the factorization keeps faer's global parallelism.
+        let par = faer::Par::Seq;
         let inner = &self.symbolic.inner;
         let mut mem = MemBuffer::new(inner.solve_in_place_scratch::<f64>(ncols, par));
         LltRef::<usize, f64>::new(inner, &self.values).solve_in_place_with_conj(
