@@ -56,6 +56,21 @@ def main():
              None,
              None),
         ]
+        maps = r.get("maps", {})
+        if maps:
+            import numpy as np
+
+            def harmonic():
+                b = igl.boundary_loop(f)
+                return igl.harmonic(v, f, b, igl.map_vertices_to_circle(v, b), 1)
+
+            def lscm():
+                b = igl.boundary_loop(f)
+                pins = np.array([b[0], b[len(b) // 2]])
+                return igl.lscm(v, f, pins, np.array([[0.0, 0.0], [1.0, 0.0]]))
+
+            ops.append(("harmonic disk map", maps["harmonic"], harmonic, None, None))
+            ops.append(("LSCM", maps["lscm"], lscm, None, None))
         for name, koebe, *peers in ops:
             cells = []
             for p in peers:

@@ -9,6 +9,7 @@
 
 use anyhow::{Context, Result};
 use clap::Parser;
+use koebe_conformal::{disk_map, DiskMethod, DiskOptions};
 use koebe_linalg::{submatrix, Cholesky};
 use koebe_mesh::connectivity::HalfedgeMesh;
 use koebe_mesh::io::{read_mesh, write_mesh, WriteOptions};
@@ -32,6 +33,16 @@ struct Args {
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
+    /// Also time every disk map (Tutte, harmonic, LSCM, SCP, BFF) on each grid.
+    #[arg(long)]
+    maps: bool,
+    /// Instead of the grids, time the sphere maps on subdivided icospheres with a bump, at these
+    /// subdivision levels (level 5 has 10k vertices, level 8 has 655k).
+    #[arg(long, value_delimiter = ',')]
+    sphere_levels: Vec<u32>,
+    /// With `--sphere-levels`: the largest vertex count on which the angles refinement is timed.
+    #[arg(long, default_value_t = 200_000)]
+    angles_up_to: usize,
 }
 
 /// One row of measurements, seconds.
@@ -45,6 +56,8 @@ struct Row {
     connectivity: f64,
     laplacian: f64,
     cholesky: f64,
+    /// Seconds of each disk map, by method name (empty unless `--maps`).
+    maps: Vec<(&'static str, f64)>,
 }
 
 fn main() -> Result<()> {
@@ -54,9 +67,12 @@ fn main() -> Result<()> {
         None => std::env::temp_dir().join("koebe-bench"),
     };
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    if !args.sphere_levels.is_empty() {
+        return sphere_table(&args.sphere_levels, args.angles_up_to);
+    }
     let mut rows = Vec::new();
     for &target in &args.sizes {
-        rows.push(measure(target, &dir, args.repeat.max(1))?);
+        rows.push(measure(target, &dir, args.repeat.max(1), args.maps)?);
         if !args.json {
             eprintln!("measured {} faces", rows.last().map_or(0, |r| r.faces));
         }
@@ -69,7 +85,7 @@ fn main() -> Result<()> {
     Ok(())
 }
 
-fn measure(target_faces: usize, dir: &Path, repeat: usize) -> Result<Row> {
+fn measure(target_faces: usize, dir: &Path, repeat: usize, maps: bool) -> Result<Row> {
     let mesh = wavy_grid(target_faces);
     let ply = dir.join(format!("grid_{}.ply", mesh.face_count()));
     let obj = dir.join(format!("grid_{}.obj", mesh.face_count()));
@@ -94,6 +110,14 @@ fn measure(target_faces: usize, dir: &Path, repeat: usize) -> Result<Row> {
     let interior: Vec<usize> = (0..mesh.vertex_count()).filter(|&v| !boundary[v]).collect();
     let block = submatrix(&l, &interior, &interior);
     let cholesky = median_seconds(repeat, || Cholesky::new(&block).map(|_| ()))?;
+    let mut map_times = Vec::new();
+    if maps {
+        for (name, method) in DISK_METHODS {
+            let options = DiskOptions::new(method);
+            let t = median_seconds(repeat, || disk_map(&mesh, &options).map(|_| ()))?;
+            map_times.push((name, t));
+        }
+    }
     Ok(Row {
         faces: mesh.face_count(),
         vertices: mesh.vertex_count(),
@@ -104,8 +128,18 @@ fn measure(target_faces: usize, dir: &Path, repeat: usize) -> Result<Row> {
         connectivity,
         laplacian,
         cholesky,
+        maps: map_times,
     })
 }
+
+/// The disk methods timed with `--maps`, by their command-line names.
+const DISK_METHODS: [(&str, DiskMethod); 5] = [
+    ("tutte", DiskMethod::Tutte),
+    ("harmonic", DiskMethod::Harmonic),
+    ("lscm", DiskMethod::Lscm),
+    ("scp", DiskMethod::Scp),
+    ("bff", DiskMethod::Bff),
+];
 
 /// Median wall-clock seconds of `repeat` runs of `f`.
 fn median_seconds<E: Into<anyhow::Error>>(
@@ -170,6 +204,27 @@ fn print_table(rows: &[Row]) {
             r.laplacian / r.cholesky
         );
     }
+    if rows.iter().any(|r| !r.maps.is_empty()) {
+        println!();
+        println!(
+            "| faces | Cholesky (interior) | {} |",
+            DISK_METHODS.map(|(n, _)| n).join(" | ")
+        );
+        println!("|---:|---:|{}", "---:|".repeat(DISK_METHODS.len()));
+        for r in rows {
+            let cells: Vec<String> = r
+                .maps
+                .iter()
+                .map(|(_, t)| format!("{} ({:.1}x)", ms(*t), t / r.cholesky))
+                .collect();
+            println!(
+                "| {} | {} | {} |",
+                r.faces,
+                ms(r.cholesky),
+                cells.join(" | ")
+            );
+        }
+    }
 }
 
 fn ms(seconds: f64) -> String {
@@ -190,8 +245,125 @@ fn print_json(rows: &[Row]) {
                 "connectivity": r.connectivity,
                 "laplacian": r.laplacian,
                 "cholesky": r.cholesky,
+                "maps": r.maps.iter().map(|(n, t)| (n.to_string(), *t)).collect::<std::collections::BTreeMap<_, _>>(),
             })
         })
         .collect();
     println!("{}", serde_json::Value::Array(items));
+}
+
+/// Times the linear sphere map and both refinements on bumpy icospheres, each also as a ratio to one
+/// Cholesky factorization (symbolic + numeric) of the mesh's cotan Laplacian with one vertex removed.
+fn sphere_table(levels: &[u32], angles_up_to: usize) -> Result<()> {
+    use koebe_conformal::sphere::{spherical_conformal_map, SphereOptions, SphereRefine};
+    println!("| vertices | faces | Cholesky | linear | conformal | angles |");
+    println!("|---:|---:|---:|---:|---:|---:|");
+    for &level in levels {
+        let mesh = bumpy_icosphere(level);
+        let n = mesh.vertex_count();
+        let l = koebe_discrete::cotan_laplacian(&mesh);
+        let keep: Vec<usize> = (1..n).collect();
+        let block = submatrix(&l, &keep, &keep);
+        let cholesky = median_seconds(1, || Cholesky::new(&block).map(|_| ()))?;
+        let mut cells = Vec::new();
+        for refine in [
+            SphereRefine::None,
+            SphereRefine::Conformal,
+            SphereRefine::Angles,
+        ] {
+            if refine == SphereRefine::Angles && n > angles_up_to {
+                cells.push("-".to_string());
+                continue;
+            }
+            let options = SphereOptions::new().with_refine(refine);
+            let start = Instant::now();
+            let map = spherical_conformal_map(&mesh, &options)?;
+            let t = start.elapsed().as_secs_f64();
+            cells.push(format!(
+                "{} ({:.1}x, {} it.)",
+                ms(t),
+                t / cholesky,
+                map.iterations
+            ));
+        }
+        println!(
+            "| {} | {} | {} | {} |",
+            n,
+            mesh.face_count(),
+            ms(cholesky),
+            cells.join(" | ")
+        );
+    }
+    Ok(())
+}
+
+/// An icosphere subdivided `level` times, pushed out by a smooth bump r = 1 + 0.1 x y z.
+fn bumpy_icosphere(level: u32) -> TriMesh {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut positions: Vec<[f64; 3]> = [
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
+    ]
+    .to_vec();
+    let mut triangles: Vec<[u32; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..level {
+        let mut midpoint = std::collections::HashMap::new();
+        let mut next = Vec::with_capacity(triangles.len() * 4);
+        let mut mid = |a: u32, b: u32, positions: &mut Vec<[f64; 3]>| -> u32 {
+            *midpoint.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                let (p, q) = (positions[a as usize], positions[b as usize]);
+                positions.push([
+                    (p[0] + q[0]) / 2.0,
+                    (p[1] + q[1]) / 2.0,
+                    (p[2] + q[2]) / 2.0,
+                ]);
+                (positions.len() - 1) as u32
+            })
+        };
+        for &[a, b, c] in &triangles {
+            let ab = mid(a, b, &mut positions);
+            let bc = mid(b, c, &mut positions);
+            let ca = mid(c, a, &mut positions);
+            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        triangles = next;
+    }
+    for p in &mut positions {
+        let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+        let (x, y, z) = (p[0] / r, p[1] / r, p[2] / r);
+        let bump = 1.0 + 0.1 * x * y * z * 5.0;
+        *p = [x * bump, y * bump, z * bump];
+    }
+    TriMesh::new(positions, triangles).expect("icosphere indices are in range")
 }
