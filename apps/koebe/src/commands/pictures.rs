@@ -85,10 +85,10 @@ pub fn sphere_overlay(
             .copied()
             .unwrap_or(0.0)
     };
-    let (mut lo, mut hi) = (pick(0.02), pick(0.98));
-    if !(hi > lo) {
+    let (lo, mut hi) = (pick(0.02), pick(0.98));
+    if hi.is_nan() || hi <= lo {
+        // A constant overlay: any range around it shows it in one colour.
         hi = lo + 1.0;
-        lo -= 0.0;
     }
     let mut options = SphereOptions::default();
     options.surface.scale = ColorScale::new(Colormap::Diverging, lo, hi, "OVERLAY");
