@@ -9,6 +9,23 @@
 //! | [`discrete`] | `koebe-discrete` | cotan Laplacian, mass matrices, gradients |
 //! | [`conformal`] | `koebe-conformal` | the conformal maps and the distortion measures |
 //! | [`viz`] | `koebe-viz` | pictures of maps |
+//!
+//! A disk map of a face scan and how good it is:
+//!
+//! ```
+//! use koebe::conformal::{disk_map, planar_distortion, DiskMethod, DiskOptions};
+//! use koebe::mesh::io::read_mesh;
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/data/face/cfwen_face.off");
+//! let mesh = read_mesh(path.as_ref())?.mesh;
+//! let map = disk_map(&mesh, &DiskOptions::new(DiskMethod::Bff))?;
+//! let report = planar_distortion(&mesh, &map.uv)?.report;
+//! assert_eq!(report.flipped_faces, 0);
+//! assert!(report.qc_distortion.mean < 1.03); // sigma_max / sigma_min, area-weighted
+//! # Ok(())
+//! # }
+//! ```
 
 pub use koebe_conformal as conformal;
 pub use koebe_discrete as discrete;
