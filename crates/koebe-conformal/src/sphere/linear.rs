@@ -20,7 +20,7 @@
 
 use super::check_sphere_topology;
 use crate::error::ConformalError;
-use koebe_linalg::{mul_vec_complex, submatrix, Cholesky, Complex64, SparseMatrix};
+use koebe_linalg::{mul_vec_complex, Cholesky, Complex64, SparseMatrix, SymbolicCholesky};
 use koebe_mesh::geometry::corner_angles;
 use koebe_mesh::TriMesh;
 use serde::{Deserialize, Serialize};
@@ -66,7 +66,8 @@ pub fn linear_sphere_map(mesh: &TriMesh) -> Result<LinearSphereMap, ConformalErr
         (c as usize, corner(1.0)),
         (b as usize, corner(2.0)),
     ];
-    let z = pinned_harmonic(&laplacian, n, &pins, "linear sphere map")?;
+    let mut symbolic = None;
+    let z = pinned_harmonic(&laplacian, n, &pins, "linear sphere map", &mut symbolic)?;
 
     // Second solve: the face nearest z = 0 that does not touch T1.
     let mut second = None;
@@ -96,7 +97,7 @@ pub fn linear_sphere_map(mesh: &TriMesh) -> Result<LinearSphereMap, ConformalErr
         .iter()
         .map(|&v| (v as usize, (z[v as usize] - z_c).inv()))
         .collect();
-    let w = pinned_harmonic(&laplacian, n, &pins2, "linear sphere map")?;
+    let w = pinned_harmonic(&laplacian, n, &pins2, "linear sphere map", &mut symbolic)?;
     let positions: Vec<[f64; 3]> = w.iter().map(|&w| sphere_from_south_chart(w)).collect();
 
     // Both charts are orientation preserving, so a face of the output that faces inward is a genuine
@@ -112,12 +113,15 @@ fn min3(a: [f64; 3]) -> f64 {
 }
 
 /// Solves the Laplace problem `L z = 0` at every vertex but the pinned ones, which take the given
-/// complex values. One Cholesky factorization of the free block.
+/// complex values. The pinned rows and columns are replaced by those of the identity in place (their
+/// entries kept as explicit zeros), so every pinning of one mesh has the same sparsity pattern and the
+/// second solve of the linear map reuses the first one's symbolic factorization (`symbolic`).
 fn pinned_harmonic(
     laplacian: &SparseMatrix,
     n: usize,
     pins: &[(usize, Complex64)],
     method: &'static str,
+    symbolic: &mut Option<SymbolicCholesky>,
 ) -> Result<Vec<Complex64>, ConformalError> {
     let mut pinned = vec![false; n];
     let mut values = vec![Complex64::new(0.0, 0.0); n];
@@ -125,16 +129,32 @@ fn pinned_harmonic(
         pinned[v] = true;
         values[v] = z;
     }
-    let free: Vec<usize> = (0..n).filter(|&v| !pinned[v]).collect();
-    // Right-hand side -L_fp z_p: the Laplacian applied to the pinned values alone.
+    // Right-hand side -L_fp z_p at free vertices: the Laplacian applied to the pinned values
+    // alone; the pinned rows of the identity return the pinned values themselves.
     let coupling = mul_vec_complex(laplacian, &values);
-    let rhs: Vec<Complex64> = free.iter().map(|&v| -coupling[v]).collect();
-    let block = submatrix(laplacian, &free, &free);
-    let factor = Cholesky::new(&block)?;
-    let solution = factor.solve_complex(&rhs);
-    for (&v, s) in free.iter().zip(&solution) {
-        values[v] = *s;
+    let rhs: Vec<Complex64> = (0..n)
+        .map(|v| if pinned[v] { values[v] } else { -coupling[v] })
+        .collect();
+    let structure = laplacian.symbolic();
+    let mut system = laplacian.clone();
+    let entries = system.val_mut();
+    for j in 0..n {
+        let range = structure.col_range(j);
+        for (k, &i) in range.clone().zip(structure.row_idx()[range].iter()) {
+            if pinned[i] || pinned[j] {
+                entries[k] = if i == j { 1.0 } else { 0.0 };
+            }
+        }
     }
+    let factor = match symbolic {
+        Some(sym) => Cholesky::with_symbolic(sym, &system)?,
+        None => {
+            let factor = Cholesky::new(&system)?;
+            *symbolic = Some(factor.symbolic().clone());
+            factor
+        }
+    };
+    let values = factor.solve_complex(&rhs);
     if let Some(v) = values
         .iter()
         .position(|z| !(z.re.is_finite() && z.im.is_finite()))
