@@ -297,73 +297,12 @@ fn sphere_table(levels: &[u32], angles_up_to: usize) -> Result<()> {
     Ok(())
 }
 
-/// An icosphere subdivided `level` times, pushed out by a smooth bump r = 1 + 0.1 x y z.
+/// An icosphere subdivided `level` times, pushed out by a smooth bump r = 1 + 0.5 x y z.
 fn bumpy_icosphere(level: u32) -> TriMesh {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let mut positions: Vec<[f64; 3]> = [
-        [-1.0, t, 0.0],
-        [1.0, t, 0.0],
-        [-1.0, -t, 0.0],
-        [1.0, -t, 0.0],
-        [0.0, -1.0, t],
-        [0.0, 1.0, t],
-        [0.0, -1.0, -t],
-        [0.0, 1.0, -t],
-        [t, 0.0, -1.0],
-        [t, 0.0, 1.0],
-        [-t, 0.0, -1.0],
-        [-t, 0.0, 1.0],
-    ]
-    .to_vec();
-    let mut triangles: Vec<[u32; 3]> = vec![
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    for _ in 0..level {
-        let mut midpoint = std::collections::HashMap::new();
-        let mut next = Vec::with_capacity(triangles.len() * 4);
-        let mut mid = |a: u32, b: u32, positions: &mut Vec<[f64; 3]>| -> u32 {
-            *midpoint.entry((a.min(b), a.max(b))).or_insert_with(|| {
-                let (p, q) = (positions[a as usize], positions[b as usize]);
-                positions.push([
-                    (p[0] + q[0]) / 2.0,
-                    (p[1] + q[1]) / 2.0,
-                    (p[2] + q[2]) / 2.0,
-                ]);
-                (positions.len() - 1) as u32
-            })
-        };
-        for &[a, b, c] in &triangles {
-            let ab = mid(a, b, &mut positions);
-            let bc = mid(b, c, &mut positions);
-            let ca = mid(c, a, &mut positions);
-            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-        }
-        triangles = next;
-    }
+    let (mut positions, triangles) = koebe_testdata::icosphere(level);
     for p in &mut positions {
-        let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
-        let (x, y, z) = (p[0] / r, p[1] / r, p[2] / r);
-        let bump = 1.0 + 0.1 * x * y * z * 5.0;
-        *p = [x * bump, y * bump, z * bump];
+        let bump = 1.0 + 0.5 * p[0] * p[1] * p[2];
+        *p = p.map(|c| c * bump);
     }
     TriMesh::new(positions, triangles).expect("icosphere indices are in range")
 }

@@ -10,72 +10,11 @@ use koebe_conformal::sphere::{
 };
 use koebe_linalg::Complex64;
 use koebe_mesh::TriMesh;
-use std::collections::HashMap;
 
 /// Icosahedron subdivided `level` times (edge midpoints pushed to the unit sphere), faces
 /// counter-clockwise seen from outside.
 fn icosphere(level: usize) -> TriMesh {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let mut positions: Vec<[f64; 3]> = [
-        [-1.0, t, 0.0],
-        [1.0, t, 0.0],
-        [-1.0, -t, 0.0],
-        [1.0, -t, 0.0],
-        [0.0, -1.0, t],
-        [0.0, 1.0, t],
-        [0.0, -1.0, -t],
-        [0.0, 1.0, -t],
-        [t, 0.0, -1.0],
-        [t, 0.0, 1.0],
-        [-t, 0.0, -1.0],
-        [-t, 0.0, 1.0],
-    ]
-    .iter()
-    .map(|p| unit(*p))
-    .collect();
-    let mut faces: Vec<[u32; 3]> = vec![
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    for _ in 0..level {
-        let mut midpoint: HashMap<(u32, u32), u32> = HashMap::new();
-        let mut next = Vec::with_capacity(faces.len() * 4);
-        for f in &faces {
-            let mut m = [0u32; 3];
-            for c in 0..3 {
-                let (a, b) = (f[c], f[(c + 1) % 3]);
-                let key = (a.min(b), a.max(b));
-                m[c] = *midpoint.entry(key).or_insert_with(|| {
-                    let (p, q) = (positions[a as usize], positions[b as usize]);
-                    positions.push(unit([p[0] + q[0], p[1] + q[1], p[2] + q[2]]));
-                    (positions.len() - 1) as u32
-                });
-            }
-            next.push([f[0], m[0], m[2]]);
-            next.push([f[1], m[1], m[0]]);
-            next.push([f[2], m[2], m[1]]);
-            next.push([m[0], m[1], m[2]]);
-        }
-        faces = next;
-    }
+    let (positions, faces) = koebe_testdata::icosphere(level as u32);
     TriMesh::new(positions, faces).unwrap()
 }
 

@@ -4,6 +4,8 @@
 //! - [`extended`]: files in the directory named by the environment variable `KOEBE_DATA`, used by the
 //!   extended suite (tests marked `#[ignore = "extended: needs KOEBE_DATA"]`, run with `--ignored`).
 //!   A test that needs it fails with a clear message when it is missing; it never passes silently.
+//! - [`icosphere`]: the standard generated closed surface, as plain arrays (this crate depends on no
+//!   other Koebe crate, so every crate's tests can use it).
 
 use std::path::PathBuf;
 
@@ -90,4 +92,74 @@ fn collect(dir: &std::path::Path, out: &mut Vec<PathBuf>) {
             }
         }
     }
+}
+
+/// The icosahedron subdivided `levels` times, each edge midpoint pushed to the unit sphere as it is
+/// made: #V = 10 * 4^levels + 2, faces counter-clockwise seen from outside. Returns (positions, triangles).
+pub fn icosphere(levels: u32) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut p: Vec<[f64; 3]> = [
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
+    ]
+    .iter()
+    .map(|&v| unit(v))
+    .collect();
+    let mut f: Vec<[u32; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..levels {
+        let mut mid = std::collections::HashMap::new();
+        let mut next = Vec::with_capacity(f.len() * 4);
+        let mut midpoint = |a: u32, b: u32, p: &mut Vec<[f64; 3]>| -> u32 {
+            let key = (a.min(b), a.max(b));
+            *mid.entry(key).or_insert_with(|| {
+                let (x, y) = (p[a as usize], p[b as usize]);
+                p.push(unit([x[0] + y[0], x[1] + y[1], x[2] + y[2]]));
+                (p.len() - 1) as u32
+            })
+        };
+        for &[a, b, c] in &f {
+            let ab = midpoint(a, b, &mut p);
+            let bc = midpoint(b, c, &mut p);
+            let ca = midpoint(c, a, &mut p);
+            next.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        f = next;
+    }
+    (p, f)
+}
+
+fn unit(v: [f64; 3]) -> [f64; 3] {
+    let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    [v[0] / n, v[1] / n, v[2] / n]
 }
