@@ -1,12 +1,13 @@
 //! Twins of a manifold, consistently oriented triangle list, found without sorting or hashing.
 //!
-//! The vertices are split into a few contiguous ranges, one task each. A task counts the
-//! halfedges leaving its own vertices (a scan of all faces), places them side by side (a counting
-//! sort into its own stretch of one shared buffer, a second scan), and then, without waiting for
-//! the other tasks, pairs every vertex's leaving sides with the arriving ones of its own faces and
-//! checks that its faces form a single fan. Each vertex's leaving sides come in ascending order and
-//! every decision depends on one vertex's faces only, so the outcome does not depend on the number
-//! of threads.
+//! A counting sort by tail vertex puts every vertex's leaving sides side by side: the faces are
+//! split into a few contiguous blocks, one task each, and every task counts its block's sides per
+//! vertex (one scan of its faces), then, after a parallel prefix sum over vertices and blocks,
+//! places them in one shared buffer (a second scan of its faces). Then the vertices are split into
+//! ranges, one task each, and every vertex's leaving sides are paired with the arriving ones of its
+//! own faces, and its faces checked to form a single fan. Each vertex's leaving sides come in
+//! ascending order and every decision depends on one vertex's faces only, so the outcome does not
+//! depend on the number of threads.
 
 use crate::connectivity::NONE;
 use rayon::prelude::*;
@@ -15,7 +16,7 @@ use std::sync::atomic::{AtomicU32, Ordering};
 /// Below this many faces a single task does all the work.
 const MIN_PARALLEL_FACES: usize = 1 << 15;
 
-/// At most this many tasks: each scans every face twice.
+/// At most this many tasks (each keeps a count per vertex).
 const MAX_TASKS: usize = 8;
 
 /// The twins and starting halfedges of a manifold, consistently oriented triangle list.
@@ -68,109 +69,120 @@ pub(crate) fn pair(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<Pairin
     } else {
         rayon::current_num_threads().clamp(1, MAX_TASKS)
     };
-    let chunk = vertex_count.div_ceil(tasks);
-    // Zeroed allocations come as untouched pages: each task touches only its own stretch.
-    let mut cursors = vec![0u32; vertex_count];
-    let n = vertex_count as u32;
-    let counted: Vec<(usize, bool)> = cursors
-        .par_chunks_mut(chunk)
-        .enumerate()
-        .map(|(r, counts)| {
-            let (lo, len) = ((r * chunk) as u32, counts.len() as u32);
-            let mut bad = false;
-            for t in triangles {
-                bad |= (t[0] >= n) | (t[1] >= n) | (t[2] >= n);
-                bad |= (t[0] == t[1]) | (t[1] == t[2]) | (t[2] == t[0]);
-                for &v in t {
-                    // Indices out of range (reported below) wrap to beyond `len` too.
-                    let k = v.wrapping_sub(lo);
-                    if k < len {
-                        counts[k as usize] += 1;
-                    }
-                }
-            }
-            // Exclusive offsets within the task's stretch.
-            let mut total = 0u32;
-            for c in counts.iter_mut() {
-                let here = *c;
-                *c = total;
-                total += here;
-            }
-            (total as usize, bad)
-        })
+    let face_chunk = faces.div_ceil(tasks).max(1);
+    let vertex_chunk = vertex_count.div_ceil(tasks);
+    // Every block of faces counts the sides it has leaving each vertex.
+    let counted: Vec<(Vec<u32>, bool)> = triangles
+        .par_chunks(face_chunk)
+        .map(|block| count_leaving(vertex_count, block))
         .collect();
-    // Every task saw every face; only then are the faces looked at again, in order.
     if counted.iter().any(|&(_, bad)| bad) {
         return Err(first_bad_face(vertex_count, triangles));
     }
-    let mut slots = vec![[0u32; 3]; faces];
-    let mut pieces = Vec::with_capacity(tasks);
-    let mut rest: &mut [u32] = slots.as_flattened_mut();
-    let mut base = 0u32;
-    for &(total, _) in &counted {
-        let (piece, tail) = std::mem::take(&mut rest).split_at_mut(total);
-        pieces.push((base, piece));
-        rest = tail;
-        base += total as u32;
-    }
+    let mut cursors: Vec<Vec<u32>> = counted.into_iter().map(|(c, _)| c).collect();
+    let ends = block_offsets(vertex_count, &mut cursors, vertex_chunk);
+    // Block `b` writes the sides leaving `v` after those of the blocks before it, so every
+    // vertex's leaving sides come out in ascending order.
+    let slots: Vec<[AtomicU32; 3]> = (0..faces)
+        .into_par_iter()
+        .with_min_len(1 << 14)
+        .map(|_| Default::default())
+        .collect();
+    triangles
+        .par_chunks(face_chunk)
+        .zip(cursors.par_iter_mut())
+        .enumerate()
+        .for_each(|(b, (block, cursor))| {
+            place(block, (b * face_chunk) as u32, cursor, slots.as_flattened())
+        });
+    drop(cursors);
     let twins: Vec<AtomicU32> = (0..3 * faces)
         .into_par_iter()
         .with_min_len(1 << 14)
         .map(|_| AtomicU32::new(NONE))
         .collect();
     let mut vertex_halfedges = vec![NONE; vertex_count];
-    let found: Vec<Found> = cursors
-        .par_chunks_mut(chunk)
-        .zip(vertex_halfedges.par_chunks_mut(chunk))
-        .zip(pieces)
+    let found: Vec<Found> = vertex_halfedges
+        .par_chunks_mut(vertex_chunk)
         .enumerate()
-        .map(|(r, ((cursor, starts), (base, piece)))| {
-            let lo = (r * chunk) as u32;
-            place(triangles, lo, cursor, piece);
-            // After placing, `cursor[i]` is where the star of vertex `lo + i` ends.
-            let mut stamps = Stamps::new(vertex_count);
-            let mut star = Vec::new();
-            let mut found = Found {
-                fault: None,
-                boundary_halfedges: 0,
-            };
-            let mut begin = 0;
-            for (i, (&end, start)) in cursor.iter().zip(starts.iter_mut()).enumerate() {
-                let sides = &piece[begin as usize..end as usize];
-                star.clear();
-                star.extend(sides.iter().map(|&h| {
-                    let t = triangles[(h / 3) as usize];
-                    let c = (h % 3) as usize;
-                    [t[(c + 2) % 3], t[c], h]
-                }));
-                match pair_star(&star, base + begin, &mut stamps, &twins) {
-                    Star::Fault => {
-                        found.fault = Some(lo as usize + i);
-                        break;
-                    }
-                    Star::Empty => {}
-                    Star::Interior(h) => *start = h,
-                    Star::Boundary(h) => {
-                        *start = h;
-                        found.boundary_halfedges += 1;
-                    }
-                }
-                begin = end;
-            }
-            found
+        .map(|(r, starts)| {
+            let lo = r * vertex_chunk;
+            pair_stars(triangles, slots.as_flattened(), &ends, lo, starts, &twins)
         })
         .collect();
     if let Some(v) = found.iter().find_map(|f| f.fault) {
         return Err(Failure::Vertex(v));
     }
-    // In-place: a sequential map between types of one layout reuses the allocation.
+    // In-place: sequential maps between types of one layout reuse the allocations.
     let twins: Vec<u32> = twins.into_iter().map(AtomicU32::into_inner).collect();
+    let spare: Vec<[u32; 3]> = slots
+        .into_iter()
+        .map(|s| s.map(AtomicU32::into_inner))
+        .collect();
     Ok(Pairing {
         twins,
         vertex_halfedges,
         boundary_halfedges: found.iter().map(|f| f.boundary_halfedges).sum(),
-        spare: slots,
+        spare,
     })
+}
+
+/// Per vertex, the number of sides of `block` leaving it, and whether a face of `block` has an
+/// index out of range or repeats a vertex.
+fn count_leaving(vertex_count: usize, block: &[[u32; 3]]) -> (Vec<u32>, bool) {
+    let n = vertex_count as u32;
+    let mut counts = vec![0u32; vertex_count];
+    let mut bad = false;
+    for t in block {
+        bad |= (t[0] >= n) | (t[1] >= n) | (t[2] >= n);
+        bad |= (t[0] == t[1]) | (t[1] == t[2]) | (t[2] == t[0]);
+        if !bad {
+            for &v in t {
+                counts[v as usize] += 1;
+            }
+        }
+    }
+    (counts, bad)
+}
+
+/// Turns the per-block counts `cursors[b][v]` into the slot where block `b` puts its first side
+/// leaving `v`: the sides leaving lower vertices come first, then those of lower blocks. Returns,
+/// per vertex, the slot after its last leaving side. Vertex ranges of `chunk` run in parallel.
+fn block_offsets(vertex_count: usize, cursors: &mut [Vec<u32>], chunk: usize) -> Vec<u32> {
+    let ranges = vertex_count.div_ceil(chunk);
+    let mut by_range: Vec<Vec<&mut [u32]>> = (0..ranges).map(|_| Vec::new()).collect();
+    for c in cursors.iter_mut() {
+        for (r, piece) in c.chunks_mut(chunk).enumerate() {
+            by_range[r].push(piece);
+        }
+    }
+    let totals: Vec<u32> = by_range
+        .par_iter()
+        .map(|pieces| pieces.iter().map(|p| p.iter().sum::<u32>()).sum())
+        .collect();
+    let mut base = 0u32;
+    let bases: Vec<u32> = totals
+        .iter()
+        .map(|&t| {
+            base += t;
+            base - t
+        })
+        .collect();
+    let mut ends = vec![0u32; vertex_count];
+    ends.par_chunks_mut(chunk)
+        .zip(by_range.par_iter_mut())
+        .zip(bases)
+        .for_each(|((ends, pieces), mut slot)| {
+            for (i, end) in ends.iter_mut().enumerate() {
+                for piece in pieces.iter_mut() {
+                    let here = piece[i];
+                    piece[i] = slot;
+                    slot += here;
+                }
+                *end = slot;
+            }
+        });
+    ends
 }
 
 /// The failure for a face list with a bad face: the lowest face with an index out of range, else
@@ -188,23 +200,62 @@ fn first_bad_face(vertex_count: usize, triangles: &[[u32; 3]]) -> Failure {
     }
 }
 
-/// Counting sort of the halfedges leaving vertices `lo..lo + cursor.len()` into `piece`, in
-/// ascending halfedge order per vertex; `cursor` holds each vertex's first slot and ends with
-/// the slot after its last.
-fn place(triangles: &[[u32; 3]], lo: u32, cursor: &mut [u32], piece: &mut [u32]) {
-    let len = cursor.len() as u32;
-    for (f, t) in triangles.iter().enumerate() {
-        let h = 3 * f as u32;
+/// Counting sort of the halfedges of `block` (faces `first_face..`) by their tail into `slots`:
+/// `cursor[v]` is where the block's next side leaving `v` goes, and is advanced past it.
+fn place(block: &[[u32; 3]], first_face: u32, cursor: &mut [u32], slots: &[AtomicU32]) {
+    for (f, t) in block.iter().enumerate() {
+        let h = 3 * (first_face + f as u32);
         // Corner i is the tail of the side opposite corner i + 2.
         for (i, c) in [(0, 2), (1, 0), (2, 1)] {
-            let k = t[i].wrapping_sub(lo);
-            if k < len {
-                let slot = &mut cursor[k as usize];
-                piece[*slot as usize] = h + c;
-                *slot += 1;
-            }
+            let slot = &mut cursor[t[i] as usize];
+            // Slots are disjoint between blocks: relaxed stores are plain stores.
+            slots[*slot as usize].store(h + c, Ordering::Relaxed);
+            *slot += 1;
         }
     }
+}
+
+/// Pairs the stars of the vertices `lo..lo + starts.len()`, whose leaving sides sit in
+/// `slots[ends[v - 1]..ends[v]]`, and sets each one's starting halfedge in `starts`.
+fn pair_stars(
+    triangles: &[[u32; 3]],
+    slots: &[AtomicU32],
+    ends: &[u32],
+    lo: usize,
+    starts: &mut [u32],
+    twins: &[AtomicU32],
+) -> Found {
+    let mut stamps = Stamps::new(ends.len());
+    let mut star = Vec::new();
+    let mut found = Found {
+        fault: None,
+        boundary_halfedges: 0,
+    };
+    let mut begin = if lo == 0 { 0 } else { ends[lo - 1] };
+    for (i, start) in starts.iter_mut().enumerate() {
+        let end = ends[lo + i];
+        star.clear();
+        star.extend(slots[begin as usize..end as usize].iter().map(|h| {
+            let h = h.load(Ordering::Relaxed);
+            let t = triangles[(h / 3) as usize];
+            let c = (h % 3) as usize;
+            [t[(c + 2) % 3], t[c], h]
+        }));
+        match pair_star(&star, begin, &mut stamps, twins) {
+            Star::Fault => {
+                found.fault = Some(lo + i);
+                break;
+            }
+            Star::Empty => {}
+            Star::Interior(h) => *start = h,
+            Star::Boundary(h) => {
+                *start = h;
+                found.boundary_halfedges += 1;
+            }
+        }
+        begin = end;
+    }
+    found
 }
 
 /// The outcome for one vertex star.
