@@ -42,7 +42,7 @@ use super::{
 };
 use crate::error::ConformalError;
 use koebe_discrete::cotan_laplacian;
-use koebe_linalg::{minimum_degree_ordering, mul_vec, SparseMatrix};
+use koebe_linalg::{mul_vec, SparseMatrix};
 use koebe_mesh::geometry::angle_defects;
 use koebe_mesh::TriMesh;
 use std::f64::consts::{PI, TAU};
@@ -164,12 +164,10 @@ impl Bff {
     /// [`ConformalError::NonFiniteVertex`] / [`ConformalError::DegenerateFace`] for bad geometry
     /// and with [`ConformalError::Linalg`] if a factorization fails.
     pub fn new(mesh: &TriMesh) -> Result<Self, ConformalError> {
-        let domain = DiskDomain::new(mesh)?;
-        let laplacian = cotan_laplacian(mesh);
-        // The interior is eliminated in the order a minimum degree analysis of all of L induces
-        // on it (no more fill than L itself has in it), the boundary last.
-        let order = minimum_degree_ordering(&laplacian)?;
-        let dirichlet = InteriorDirichlet::with_neumann(&laplacian, &domain, &order)?;
+        // The topology check and the assembly are independent: side by side.
+        let (domain, laplacian) = rayon::join(|| DiskDomain::new(mesh), || cotan_laplacian(mesh));
+        let domain = domain?;
+        let dirichlet = InteriorDirichlet::with_neumann(&laplacian, &domain)?;
         let is_boundary: Vec<bool> = domain
             .slot
             .iter()

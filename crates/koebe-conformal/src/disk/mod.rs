@@ -27,7 +27,8 @@ pub use scp::{scp_map, ScpOptions};
 use crate::error::ConformalError;
 use crate::topology_check::{check_geometry, require_topology};
 use koebe_linalg::{
-    mul_vec, mul_vec_complex, submatrix, Cholesky, CholeskyOrdering, Complex64, SparseMatrix,
+    minimum_degree_ordering, mul_vec, mul_vec_complex, submatrix, Cholesky, CholeskyOrdering,
+    Complex64, SparseMatrix,
 };
 use koebe_mesh::geometry::{norm, sub};
 use koebe_mesh::topology::TopologyRequirement;
@@ -321,20 +322,20 @@ impl InteriorDirichlet {
         })
     }
 
-    /// Dirichlet and Neumann problems (type documentation) from the minimum degree ordering
-    /// `order` of all of `L` (`order[k]` the vertex eliminated `k`-th). The Neumann problems
-    /// factor `L` without the first boundary loop vertex. With a short boundary (`m` vertices,
+    /// Dirichlet and Neumann problems (type documentation). The Neumann problems factor `L`
+    /// without the first boundary loop vertex. With a short boundary (`m` vertices,
     /// `m^2 <= 4 #V`: the factor's boundary block, the dense discrete Dirichlet-to-Neumann
     /// operator, and the boundary rows filled by the interior are then a fraction of the
-    /// interior's fill) that factorization eliminates the interior first, in the order `order`
-    /// induces on it, then the boundary in loop order, and serves both kinds of problem. With a
-    /// long boundary (a square grid has `m^2 = 16 #V`, where that factor holds as much as two
-    /// factors of `L_II`) `L_II` is factored on its own in the induced order as well, and the
-    /// Neumann factorization follows `order`.
+    /// interior's fill) that factorization eliminates the interior first, in the order one
+    /// minimum degree analysis of all of `L` induces on it (no more fill than `L` itself has in
+    /// it), then the boundary in loop order, and serves both kinds of problem. With a long
+    /// boundary (a square grid has `m^2 = 16 #V`, where that factor holds as much as two factors
+    /// of `L_II`) `L_II` and `L` are factored on their own, each in its own minimum degree
+    /// order, side by side: two independent factorizations on two threads take about the time
+    /// of one, which the parallel supernodal factorization of one matrix does not halve.
     pub fn with_neumann(
         laplacian: &SparseMatrix,
         domain: &DiskDomain,
-        order: &[usize],
     ) -> Result<Self, ConformalError> {
         let n = laplacian.nrows();
         let pinned = domain.boundary[0];
@@ -343,43 +344,36 @@ impl InteriorDirichlet {
         for (k, &v) in kept.iter().enumerate() {
             unknown[v] = k;
         }
-        let interior_order: Vec<usize> = order
-            .iter()
-            .filter(|&&v| matches!(domain.slot.get(v), Some(Slot::Interior(_))))
-            .copied()
-            .collect();
-        if interior_order.len() != domain.interior.len() || order.len() != n {
-            return Err(ConformalError::InvalidArgument(format!(
-                "the elimination order lists {} of the {} vertices and {} of the {} interior \
-                 vertices",
-                order.len(),
-                n,
-                interior_order.len(),
-                domain.interior.len()
-            )));
-        }
         let m = domain.boundary.len();
-        let shared = m * m <= 4 * n;
-        let (perm, interior) = if shared {
-            let mut perm: Vec<usize> = interior_order.iter().map(|&v| unknown[v]).collect();
-            perm.extend(domain.boundary[1..].iter().map(|&v| unknown[v]));
-            (perm, None)
-        } else {
-            let perm = order
+        let (factor, interior) = if m * m <= 4 * n {
+            let order = minimum_degree_ordering(laplacian)?;
+            let mut perm: Vec<usize> = order
                 .iter()
-                .filter(|&&v| v != pinned)
+                .filter(|&&v| matches!(domain.slot.get(v), Some(Slot::Interior(_))))
                 .map(|&v| unknown[v])
                 .collect();
-            let interior = match Self::new_ordered(laplacian, domain, &interior_order)?.factor {
+            perm.extend(domain.boundary[1..].iter().map(|&v| unknown[v]));
+            let factor = Cholesky::with_ordering(
+                &submatrix(laplacian, &kept, &kept),
+                &CholeskyOrdering::Custom(perm),
+            )?;
+            (factor, None)
+        } else {
+            let (interior, factor) = rayon::join(
+                || Self::new(laplacian, domain),
+                || {
+                    Cholesky::with_ordering(
+                        &submatrix(laplacian, &kept, &kept),
+                        &CholeskyOrdering::Amd,
+                    )
+                },
+            );
+            let interior = match interior?.factor {
                 DirichletFactor::Interior(c) => Some(c),
                 _ => None,
             };
-            (perm, interior)
+            (factor?, interior)
         };
-        let factor = Cholesky::with_ordering(
-            &submatrix(laplacian, &kept, &kept),
-            &CholeskyOrdering::Custom(perm),
-        )?;
         let interior_unknown = domain.interior.iter().map(|&v| unknown[v]).collect();
         Ok(Self {
             factor: DirichletFactor::BoundaryLast {
@@ -390,35 +384,6 @@ impl InteriorDirichlet {
                 pinned,
             },
             interior_boundary: submatrix(laplacian, &domain.interior, &domain.boundary),
-        })
-    }
-
-    /// [`InteriorDirichlet::new`] with the interior eliminated in the order `interior_order`
-    /// (vertices).
-    fn new_ordered(
-        laplacian: &SparseMatrix,
-        domain: &DiskDomain,
-        interior_order: &[usize],
-    ) -> Result<Self, ConformalError> {
-        let ii = &domain.interior;
-        let factor = if ii.is_empty() {
-            DirichletFactor::Empty
-        } else {
-            let perm = interior_order
-                .iter()
-                .filter_map(|&v| match domain.slot.get(v) {
-                    Some(Slot::Interior(k)) => Some(*k),
-                    _ => None,
-                })
-                .collect();
-            DirichletFactor::Interior(Cholesky::with_ordering(
-                &submatrix(laplacian, ii, ii),
-                &CholeskyOrdering::Custom(perm),
-            )?)
-        };
-        Ok(Self {
-            factor,
-            interior_boundary: submatrix(laplacian, ii, &domain.boundary),
         })
     }
 
@@ -575,4 +540,77 @@ fn disk_boundary_loop(mesh: &TriMesh) -> Result<Vec<usize>, ConformalError> {
     Ok((0..lp.len())
         .map(|k| lp[(first + k) % lp.len()] as usize)
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use koebe_discrete::cotan_laplacian;
+    use koebe_linalg::mul_vec;
+
+    /// A unit square grid (`m^2 = 16 #V` roughly: the boundary is long) lifted onto a bump.
+    fn long_boundary() -> TriMesh {
+        let (points, triangles) = koebe_testdata::unit_square_grid(24);
+        let positions = points
+            .iter()
+            .map(|p| [p[0], p[1], 0.2 * (3.0 * p[0]).sin() * (2.0 * p[1]).cos()])
+            .collect();
+        TriMesh::new(positions, triangles).unwrap()
+    }
+
+    /// An icosphere without vertex 0 and its faces: a disk with a boundary of 5 vertices.
+    fn short_boundary() -> TriMesh {
+        let (positions, triangles) = koebe_testdata::icosphere(3);
+        let triangles = triangles
+            .into_iter()
+            .filter(|t| !t.contains(&0))
+            .map(|t| t.map(|v| v - 1))
+            .collect();
+        TriMesh::new(positions[1..].to_vec(), triangles).unwrap()
+    }
+
+    #[test]
+    fn both_factorizations_solve_the_dirichlet_and_neumann_problems() {
+        for (mesh, shared) in [(long_boundary(), false), (short_boundary(), true)] {
+            let domain = DiskDomain::new(&mesh).unwrap();
+            let l = cotan_laplacian(&mesh);
+            let solver = InteriorDirichlet::with_neumann(&l, &domain).unwrap();
+            let DirichletFactor::BoundaryLast { interior, .. } = &solver.factor else {
+                panic!("with_neumann keeps a Neumann factorization");
+            };
+            assert_eq!(
+                interior.is_none(),
+                shared,
+                "{} boundary vertices",
+                domain.boundary.len()
+            );
+            // Dirichlet: against the interior block factored on its own.
+            let g: Vec<f64> = (0..domain.boundary.len())
+                .map(|k| (0.3 * k as f64).sin())
+                .collect();
+            let f: Vec<f64> = (0..domain.interior.len())
+                .map(|k| (k % 7) as f64 - 3.0)
+                .collect();
+            let want = InteriorDirichlet::new(&l, &domain)
+                .unwrap()
+                .solve(&g, Some(&f));
+            let got = solver.solve(&g, Some(&f));
+            let scale = want.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            for (a, b) in got.iter().zip(&want) {
+                assert!((a - b).abs() <= 1e-11 * scale, "{a} against {b}");
+            }
+            // Neumann: the residual of L u = rhs at every vertex, with the pinned vertex at 0.
+            let n = mesh.vertex_count();
+            let mut rhs: Vec<f64> = (0..n).map(|v| ((v * 37) % 11) as f64 - 5.0).collect();
+            let mean = rhs.iter().sum::<f64>() / n as f64;
+            rhs.iter_mut().for_each(|r| *r -= mean);
+            let u = solver.neumann_solve(&rhs).unwrap();
+            assert_eq!(u[domain.boundary[0]], 0.0);
+            let residual = mul_vec(&l, &u)
+                .iter()
+                .zip(&rhs)
+                .fold(0.0f64, |a, (x, r)| a.max((x - r).abs()));
+            assert!(residual < 1e-9, "Neumann residual {residual}");
+        }
+    }
 }
