@@ -41,7 +41,6 @@ use super::{
     InteriorDirichlet, Slot, SolveInfo,
 };
 use crate::error::ConformalError;
-use koebe_discrete::cotan_laplacian;
 use koebe_linalg::{mul_vec, SparseMatrix};
 use koebe_mesh::geometry::angle_defects;
 use koebe_mesh::TriMesh;
@@ -164,9 +163,7 @@ impl Bff {
     /// [`ConformalError::NonFiniteVertex`] / [`ConformalError::DegenerateFace`] for bad geometry
     /// and with [`ConformalError::Linalg`] if a factorization fails.
     pub fn new(mesh: &TriMesh) -> Result<Self, ConformalError> {
-        // The topology check and the assembly are independent: side by side.
-        let (domain, laplacian) = rayon::join(|| DiskDomain::new(mesh), || cotan_laplacian(mesh));
-        let domain = domain?;
+        let (domain, laplacian) = DiskDomain::with_laplacian(mesh)?;
         let dirichlet = InteriorDirichlet::with_neumann(&laplacian, &domain)?;
         let is_boundary: Vec<bool> = domain
             .slot

@@ -21,7 +21,6 @@
 
 use super::{check_result, DiskDomain, DiskMap, DiskMethod, SolveInfo};
 use crate::error::ConformalError;
-use koebe_discrete::cotan_laplacian;
 use koebe_linalg::{
     complex_from_parts, mul_vec, mul_vec_complex, submatrix, triplets, Cholesky, Complex64,
     HermitianCholesky, SparseMatrix, TripletBuilder,
@@ -71,7 +70,7 @@ pub fn lscm_map_with(
     pins: Option<[Pin; 2]>,
     system: LscmSystem,
 ) -> Result<DiskMap, ConformalError> {
-    let domain = DiskDomain::new(mesh)?;
+    let (domain, laplacian) = DiskDomain::with_laplacian(mesh)?;
     let n = mesh.vertex_count();
     let pins = match pins {
         Some(p) => {
@@ -113,7 +112,6 @@ pub fn lscm_map_with(
             ]
         }
     };
-    let laplacian = cotan_laplacian(mesh);
     let uv = match system {
         LscmSystem::Complex => solve_complex_form(&laplacian, &domain.boundary, &pins)?,
         LscmSystem::Real => solve_real_form(&laplacian, &domain.boundary, &pins)?,

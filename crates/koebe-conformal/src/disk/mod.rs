@@ -26,6 +26,7 @@ pub use scp::{scp_map, ScpOptions};
 
 use crate::error::ConformalError;
 use crate::topology_check::{check_geometry, require_topology};
+use koebe_discrete::cotan_laplacian;
 use koebe_linalg::{
     minimum_degree_ordering, mul_vec, mul_vec_complex, submatrix, Cholesky, CholeskyOrdering,
     Complex64, SparseMatrix,
@@ -217,6 +218,13 @@ pub(crate) enum Slot {
 }
 
 impl DiskDomain {
+    /// [`DiskDomain::new`] and the cotan Laplacian of `mesh`, side by side (they are
+    /// independent); the Laplacian is only returned for a mesh that passed the checks.
+    pub fn with_laplacian(mesh: &TriMesh) -> Result<(Self, SparseMatrix), ConformalError> {
+        let (domain, laplacian) = rayon::join(|| Self::new(mesh), || cotan_laplacian(mesh));
+        Ok((domain?, laplacian))
+    }
+
     /// Checks that `mesh` is a disk with finite coordinates and no zero-area face, and finds its
     /// boundary loop.
     pub fn new(mesh: &TriMesh) -> Result<Self, ConformalError> {
@@ -545,7 +553,6 @@ fn disk_boundary_loop(mesh: &TriMesh) -> Result<Vec<usize>, ConformalError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use koebe_discrete::cotan_laplacian;
     use koebe_linalg::mul_vec;
 
     /// A unit square grid (`m^2 = 16 #V` roughly: the boundary is long) lifted onto a bump.

@@ -24,7 +24,7 @@ use super::lscm::boundary_area_matrix;
 use super::{check_result, DiskDomain, DiskMap, DiskMethod, SolveInfo};
 use crate::error::ConformalError;
 use crate::normalize::signed_area;
-use koebe_discrete::{boundary_mass, cotan_laplacian, MassKind};
+use koebe_discrete::{boundary_mass, MassKind};
 use koebe_linalg::{
     add_scaled, complex_from_parts, complex_mul_vec, diagonal_of, Complex64, ComplexSparseMatrix,
     HermitianCholesky,
@@ -60,9 +60,8 @@ impl Default for ScpOptions {
 /// [`ConformalError::NonFiniteVertex`] / [`ConformalError::DegenerateFace`] for bad geometry and
 /// with [`ConformalError::Linalg`] if the shifted matrix cannot be factored.
 pub fn scp_map(mesh: &TriMesh, options: &ScpOptions) -> Result<DiskMap, ConformalError> {
-    let domain = DiskDomain::new(mesh)?;
+    let (domain, laplacian) = DiskDomain::with_laplacian(mesh)?;
     let n = mesh.vertex_count();
-    let laplacian = cotan_laplacian(mesh);
     let area = boundary_area_matrix(n, &domain.boundary)?;
     let mass = boundary_mass(mesh, &[domain.boundary_u32()], MassKind::Lumped)?;
     let b = diagonal_of(&mass);
