@@ -162,15 +162,20 @@ pub fn spatial_distortion(
 pub fn weighted_summary(values: &[f64], weights: &[f64]) -> Summary {
     let total: f64 = weights.iter().sum();
     let mean = values.iter().zip(weights).map(|(v, w)| v * w).sum::<f64>() / total;
-    let mut order: Vec<usize> = (0..values.len()).collect();
-    order.sort_by(|&x, &y| values[x].total_cmp(&values[y]));
-    let max = order.last().map_or(f64::NAN, |&i| values[i]);
+    // Pairs sorted in place (ties in any order: they share the value the percentile reads).
+    let mut pairs: Vec<(f64, f64)> = values
+        .iter()
+        .copied()
+        .zip(weights.iter().copied())
+        .collect();
+    pairs.par_sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+    let max = pairs.last().map_or(f64::NAN, |p| p.0);
     let mut p95 = f64::NAN;
     let mut acc = 0.0;
-    for &i in &order {
-        acc += weights[i];
+    for &(v, w) in &pairs {
+        acc += w;
         if acc >= 0.95 * total {
-            p95 = values[i];
+            p95 = v;
             break;
         }
     }
@@ -370,5 +375,22 @@ mod tests {
         assert_eq!(s.p95, 3.0);
         let s = weighted_summary(&[1.0, 3.0], &[99.0, 1.0]);
         assert_eq!(s.p95, 1.0);
+    }
+
+    #[test]
+    fn summary_of_a_shuffled_range_with_ties_and_an_infinite_value() {
+        // 0, 1, ..., 999 twice each (ties), in a scrambled order, weight 1, and one infinite
+        // value of weight 0: the 95th percentile is 949 (1900 of the 2000 weights are on 0..949).
+        let mut values: Vec<f64> = (0..2000).map(|k| ((k * 7919) % 2000 / 2) as f64).collect();
+        let mut weights = vec![1.0; 2000];
+        values.push(f64::INFINITY);
+        weights.push(0.0);
+        let s = weighted_summary(&values, &weights);
+        assert_eq!(s.p95, 949.0);
+        assert_eq!(s.max, f64::INFINITY);
+        assert!(s.mean.is_nan()); // 0 times infinity
+        values.pop();
+        weights.pop();
+        assert_eq!(weighted_summary(&values, &weights).mean, 499.5);
     }
 }
