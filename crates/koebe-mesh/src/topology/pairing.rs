@@ -276,18 +276,16 @@ struct Stamps {
     /// `slot + 1` of the leaving side that last had this vertex as its head (0 for none); slots
     /// are unique over all stars, so a stamp from another star never reads as one of this star.
     head_at: Vec<u32>,
-    /// For stars larger than [`SMALL_STAR`]: per position, as `claimed_by` in [`pair_star`].
-    large: Vec<u32>,
+    /// Per position in the star: `claimed_by` in [`pair_star`] (reused from star to star, so
+    /// that each star initialises only its own entries).
+    claimed_by: Vec<u32>,
 }
-
-/// Stars with at most this many faces keep their scratch on the stack.
-const SMALL_STAR: usize = 32;
 
 impl Stamps {
     fn new(vertex_count: usize) -> Self {
         Self {
             head_at: vec![0; vertex_count],
-            large: Vec::new(),
+            claimed_by: Vec::new(),
         }
     }
 }
@@ -310,14 +308,9 @@ fn pair_star(star: &[[u32; 3]], first: u32, stamps: &mut Stamps, twins: &[Atomic
         *stamp = first + i as u32 + 1;
     }
     // `claimed_by[i]`: the face whose arriving side is the twin of the side leaving in face i.
-    let mut small = [NONE; SMALL_STAR];
-    let claimed_by: &mut [u32] = if k <= SMALL_STAR {
-        &mut small[..k]
-    } else {
-        stamps.large.clear();
-        stamps.large.resize(k, NONE);
-        &mut stamps.large
-    };
+    stamps.claimed_by.clear();
+    stamps.claimed_by.resize(k, NONE);
+    let claimed_by = &mut stamps.claimed_by;
     let mut unmatched = NONE;
     for (j, e) in star.iter().enumerate() {
         let stamp = stamps.head_at[e[1] as usize];
