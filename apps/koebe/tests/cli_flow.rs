@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{fail, run_map, scratch, write_planar_obj, MapRun};
+use common::{fail, run_map, scratch, texture_coordinates, write_planar_obj, MapRun};
 
 use koebe_testdata::bundled;
 use serde_json::Value;
@@ -62,19 +62,6 @@ fn write_obj(path: &Path, positions: &[[f64; 3]], triangles: &[[u32; 3]]) {
         text.push_str(&format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1));
     }
     std::fs::write(path, text).unwrap();
-}
-
-/// The `vt` lines of an OBJ file.
-fn texture_coordinates(path: &Path) -> Vec<[f64; 2]> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .filter_map(|l| l.strip_prefix("vt "))
-        .map(|l| {
-            let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
-            [v[0], v[1]]
-        })
-        .collect()
 }
 
 /// The vertices of `mesh` farthest along +-x, +-y, +-z (six distinct vertices of a blob).

@@ -4,24 +4,11 @@
 
 mod common;
 
-use common::{fail, koebe, read_json, scratch, succeed, write_planar_obj};
+use common::{fail, koebe, read_json, scratch, succeed, texture_coordinates, write_planar_obj};
 
 use koebe_testdata::bundled;
 use std::f64::consts::TAU;
 use std::path::{Path, PathBuf};
-
-/// The `vt` lines of an OBJ file.
-fn texture_coordinates(path: &Path) -> Vec<[f64; 2]> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .filter_map(|l| l.strip_prefix("vt "))
-        .map(|l| {
-            let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
-            [v[0], v[1]]
-        })
-        .collect()
-}
 
 fn assert_distortion_keys(r: &serde_json::Value) {
     for key in [

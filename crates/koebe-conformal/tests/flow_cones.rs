@@ -7,16 +7,21 @@ use koebe_mesh::io::read_mesh;
 use koebe_mesh::TriMesh;
 use std::f64::consts::PI;
 
+/// Options placing `count` greedy cones, the rest default.
+fn greedy(count: usize) -> ConeOptions {
+    ConeOptions {
+        placement: ConePlacement::Greedy { count },
+        ..ConeOptions::default()
+    }
+}
+
 #[test]
 fn greedy_cones_reduce_area_distortion_of_a_hemisphere() {
     let mesh = read_mesh(&koebe_testdata::bundled("meshes/bff_hemisphere.obj"))
         .unwrap()
         .mesh;
     let tri = IntrinsicTriangulation::from_mesh(&mesh).unwrap();
-    let options = ConeOptions {
-        placement: ConePlacement::Greedy { count: 4 },
-        ..ConeOptions::default()
-    };
+    let options = greedy(4);
     let r = cone_flatten(&tri, &options).unwrap();
     let without = r.distortion_without_cones.unwrap();
     println!(
@@ -117,10 +122,7 @@ fn greedy_cones_on_a_sphere_carry_four_pi() {
         assert!(r.distortion_without_cones.is_none());
     }
     for count in [0, 2] {
-        let options = ConeOptions {
-            placement: ConePlacement::Greedy { count },
-            ..ConeOptions::default()
-        };
+        let options = greedy(count);
         let err = cone_flatten(&tri, &options).unwrap_err();
         println!("{count} cones: {err}");
         assert!(err.to_string().contains("at least 3 cones"), "{err}");
@@ -135,10 +137,7 @@ fn greedy_cones_on_a_torus_lower_area_distortion_or_place_none() {
     let (p, t) = koebe_testdata::torus_of_revolution(40, 16, 2.0, 0.9);
     let mesh = TriMesh::new(p, t).unwrap();
     let tri = IntrinsicTriangulation::from_mesh(&mesh).unwrap();
-    let options = ConeOptions {
-        placement: ConePlacement::Greedy { count: 4 },
-        ..ConeOptions::default()
-    };
+    let options = greedy(4);
     let r = cone_flatten(&tri, &options).unwrap();
     let without = r.distortion_without_cones.unwrap();
     let total: f64 = r.cones.iter().map(|c| c.1).sum();
@@ -157,10 +156,7 @@ fn greedy_cones_on_a_torus_lower_area_distortion_or_place_none() {
     assert!(r.flow.converged && r.flow.curvature_residual < 1e-10);
     assert!(r.seam_gap < 1e-9);
 
-    let one = ConeOptions {
-        placement: ConePlacement::Greedy { count: 1 },
-        ..ConeOptions::default()
-    };
+    let one = greedy(1);
     let r = cone_flatten(&tri, &one).unwrap();
     println!(
         "one greedy cone: {:?}, distortion {:?}",

@@ -294,15 +294,7 @@ impl Cholesky {
     ///
     /// Panics if `x.len() != self.dim() * ncols` or `leading > self.dim()`.
     pub fn solve_leading_in_place(&self, x: &mut [f64], ncols: usize, leading: usize) {
-        self.check_partial(x.len(), ncols, leading);
-        partial_solve_generic(
-            &self.symbolic,
-            &self.values,
-            x,
-            ncols,
-            leading,
-            Part::Leading,
-        );
+        self.partial_solve(x, ncols, leading, Part::Leading);
     }
 
     /// For a factorization whose elimination order eliminates `K = perm[..leading]` first and
@@ -314,19 +306,12 @@ impl Cholesky {
     ///
     /// Panics if `x.len() != self.dim() * ncols` or `leading > self.dim()`.
     pub fn solve_schur_complement_in_place(&self, x: &mut [f64], ncols: usize, leading: usize) {
-        self.check_partial(x.len(), ncols, leading);
-        partial_solve_generic(
-            &self.symbolic,
-            &self.values,
-            x,
-            ncols,
-            leading,
-            Part::Trailing,
-        );
+        self.partial_solve(x, ncols, leading, Part::Trailing);
     }
 
-    fn check_partial(&self, len: usize, ncols: usize, leading: usize) {
-        let n = self.dim();
+    /// Checks the sizes (panicking like the public solves) and runs [`partial_solve_generic`].
+    fn partial_solve(&self, x: &mut [f64], ncols: usize, leading: usize, part: Part) {
+        let (len, n) = (x.len(), self.dim());
         assert_eq!(
             len,
             n * ncols,
@@ -336,6 +321,7 @@ impl Cholesky {
             leading <= n,
             "Cholesky: leading block of {leading} unknowns in dimension {n}"
         );
+        partial_solve_generic(&self.symbolic, &self.values, x, ncols, leading, part);
     }
 }
 
@@ -346,6 +332,60 @@ enum Part {
     Leading,
     /// The Schur complement on the unknowns eliminated last.
     Trailing,
+}
+
+impl Part {
+    /// Whether position `k` of the elimination order belongs to this part.
+    fn keeps(self, k: usize, leading: usize) -> bool {
+        (k < leading) == (self == Part::Leading)
+    }
+}
+
+/// Which triangle of the factor [`factor_triangular_solve`] applies the inverse of.
+#[derive(Clone, Copy)]
+enum Triangle {
+    /// `L` (forward substitution).
+    Lower,
+    /// `L^H` (backward substitution).
+    Upper,
+}
+
+/// `rhs <- L^{-1} rhs` or `rhs <- L^{-H} rhs` (in the factor's permuted order) with the factor
+/// `values` of `inner`, simplicial or supernodal, on the calling thread.
+fn factor_triangular_solve<T: faer::traits::ComplexField>(
+    inner: &faer::sparse::linalg::cholesky::SymbolicCholesky<usize>,
+    values: &[T],
+    rhs: MatMut<'_, T>,
+    triangle: Triangle,
+    stack: &mut MemStack,
+) {
+    let par = faer::Par::Seq;
+    match (inner.raw(), triangle) {
+        (SymbolicCholeskyRaw::Simplicial(s), Triangle::Lower) => {
+            let l = SparseColMatRef::<usize, T>::new(s.factor(), values);
+            triangular_solve::solve_lower_triangular_in_place(l, Conj::No, rhs, par);
+        }
+        (SymbolicCholeskyRaw::Simplicial(s), Triangle::Upper) => {
+            let l = SparseColMatRef::<usize, T>::new(s.factor(), values);
+            triangular_solve::solve_lower_triangular_transpose_in_place(l, Conj::Yes, rhs, par);
+        }
+        (SymbolicCholeskyRaw::Supernodal(s), Triangle::Lower) => {
+            SupernodalLltRef::<usize, T>::new(s, values).l_solve_with_conj(
+                Conj::No,
+                rhs,
+                par,
+                stack,
+            );
+        }
+        (SymbolicCholeskyRaw::Supernodal(s), Triangle::Upper) => {
+            SupernodalLltRef::<usize, T>::new(s, values).l_transpose_solve_with_conj(
+                Conj::Yes,
+                rhs,
+                par,
+                stack,
+            );
+        }
+    }
 }
 
 /// With `P A P^T = L L^H` and the first `leading` positions of `P` forming `K`: a forward solve
@@ -380,8 +420,7 @@ fn partial_solve_generic<T: faer::traits::ComplexField>(
     for c in 0..ncols {
         let col = &x[c * n..(c + 1) * n];
         y.extend(fwd.iter().enumerate().map(|(k, &i)| {
-            let keep = (k < leading) == (part == Part::Leading);
-            if keep {
+            if part.keeps(k, leading) {
                 col[i].clone()
             } else {
                 zero.clone()
@@ -390,23 +429,8 @@ fn partial_solve_generic<T: faer::traits::ComplexField>(
     }
     let mut mem = MemBuffer::new(inner.solve_in_place_scratch::<T>(ncols, par));
     let stack = MemStack::new(&mut mem);
-    {
-        let rhs = MatMut::from_column_major_slice_mut(&mut y, n, ncols);
-        match inner.raw() {
-            SymbolicCholeskyRaw::Simplicial(s) => {
-                let l = SparseColMatRef::<usize, T>::new(s.factor(), values);
-                triangular_solve::solve_lower_triangular_in_place(l, Conj::No, rhs, par);
-            }
-            SymbolicCholeskyRaw::Supernodal(s) => {
-                SupernodalLltRef::<usize, T>::new(s, values).l_solve_with_conj(
-                    Conj::No,
-                    rhs,
-                    par,
-                    &mut *stack,
-                );
-            }
-        }
-    }
+    let forward = MatMut::from_column_major_slice_mut(&mut y, n, ncols);
+    factor_triangular_solve(inner, values, forward, Triangle::Lower, &mut *stack);
     for c in 0..ncols {
         let col = &mut y[c * n..(c + 1) * n];
         let dropped = match part {
@@ -415,29 +439,17 @@ fn partial_solve_generic<T: faer::traits::ComplexField>(
         };
         dropped.iter_mut().for_each(|v| *v = zero.clone());
     }
-    {
-        let rhs = MatMut::from_column_major_slice_mut(&mut y, n, ncols);
-        match inner.raw() {
-            SymbolicCholeskyRaw::Simplicial(s) => {
-                let l = SparseColMatRef::<usize, T>::new(s.factor(), values);
-                triangular_solve::solve_lower_triangular_transpose_in_place(l, Conj::Yes, rhs, par);
-            }
-            SymbolicCholeskyRaw::Supernodal(s) => {
-                SupernodalLltRef::<usize, T>::new(s, values).l_transpose_solve_with_conj(
-                    Conj::Yes,
-                    rhs,
-                    par,
-                    &mut *stack,
-                );
-            }
-        }
-    }
+    let backward = MatMut::from_column_major_slice_mut(&mut y, n, ncols);
+    factor_triangular_solve(inner, values, backward, Triangle::Upper, &mut *stack);
     for c in 0..ncols {
         let out = &mut x[c * n..(c + 1) * n];
         let col = &y[c * n..(c + 1) * n];
         for (i, &k) in inv.iter().enumerate() {
-            let keep = (k < leading) == (part == Part::Leading);
-            out[i] = if keep { col[k].clone() } else { zero.clone() };
+            out[i] = if part.keeps(k, leading) {
+                col[k].clone()
+            } else {
+                zero.clone()
+            };
         }
     }
     clear_upper_vector_state();

@@ -4,7 +4,7 @@ use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, Stroke, Transform};
 
 use crate::legend::{ink, text_height, title_space, ColorBar};
 use crate::planar::{bounds_2d, check_mesh, count_flips, draw_planar_mesh, finish_legends, Layer};
-use crate::{Coloring, Frame, LayoutOptions, Picture, Rgb, VizError};
+use crate::{Coloring, Frame, LayoutOptions, Picture, Rgb, Texture, VizError};
 
 /// A circle in the plane.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -24,6 +24,20 @@ pub struct Layout<'a> {
     pub triangles: &'a [[u32; 3]],
     /// How faces are filled (scalar colourings use the options' colour scale).
     pub coloring: Coloring<'a>,
+}
+
+impl<'a> Layout<'a> {
+    /// A layout filled with `texture` evaluated at its own coordinates.
+    pub fn textured(coords: &'a [[f64; 2]], triangles: &'a [[u32; 3]], texture: Texture) -> Self {
+        Self {
+            coords,
+            triangles,
+            coloring: Coloring::Texture {
+                uv: coords,
+                texture,
+            },
+        }
+    }
 }
 
 /// Options of [`render_circles`].
@@ -118,14 +132,7 @@ pub fn render_circles(
     let fill_path = pb.finish();
     let mut pb = PathBuilder::new();
     for curve in options.curves.iter().filter(|c| c.len() >= 2) {
-        for (k, &q) in curve.iter().enumerate() {
-            let p = frame.to_pixel_2d(q);
-            if k == 0 {
-                pb.move_to(p[0] as f32, p[1] as f32);
-            } else {
-                pb.line_to(p[0] as f32, p[1] as f32);
-            }
-        }
+        frame.push_polyline(&mut pb, curve);
     }
     let curve_path = pb.finish();
     let stroke = Stroke {
@@ -257,14 +264,7 @@ pub fn render_poincare_disk(
     };
     for (i, poly) in polygons.iter().enumerate() {
         let mut pb = PathBuilder::new();
-        for (k, &p) in poly.iter().enumerate() {
-            let q = frame.to_pixel_2d(p);
-            if k == 0 {
-                pb.move_to(q[0] as f32, q[1] as f32);
-            } else {
-                pb.line_to(q[0] as f32, q[1] as f32);
-            }
-        }
+        frame.push_polyline(&mut pb, poly);
         pb.close();
         let Some(path) = pb.finish() else { continue };
         if !options.polygon_fills.is_empty() {

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use tiny_skia::Pixmap;
+use tiny_skia::{PathBuilder, Pixmap};
 
 use crate::VizError;
 
@@ -155,6 +155,19 @@ impl Frame {
     /// Pixel position of the planar point `p` (taken as `(p[0], p[1], 0)`).
     pub fn to_pixel_2d(&self, p: [f64; 2]) -> [f64; 2] {
         self.to_pixel([p[0], p[1], 0.0])
+    }
+
+    /// Appends the planar polyline `points` to `pb` in pixels, as a new open subpath (close it
+    /// with [`PathBuilder::close`] for a polygon).
+    pub(crate) fn push_polyline(&self, pb: &mut PathBuilder, points: &[[f64; 2]]) {
+        for (k, &p) in points.iter().enumerate() {
+            let q = self.to_pixel_2d(p);
+            if k == 0 {
+                pb.move_to(q[0] as f32, q[1] as f32);
+            } else {
+                pb.line_to(q[0] as f32, q[1] as f32);
+            }
+        }
     }
 
     /// Depth of `p` along the viewing direction, in world units from `origin`.

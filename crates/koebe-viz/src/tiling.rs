@@ -188,14 +188,7 @@ pub fn render_lattice_tiling(
     )?;
     if let Some(cell) = cell {
         let mut pb = PathBuilder::new();
-        for (k, p) in cell.iter().enumerate() {
-            let q = frame.to_pixel_2d(*p);
-            if k == 0 {
-                pb.move_to(q[0] as f32, q[1] as f32);
-            } else {
-                pb.line_to(q[0] as f32, q[1] as f32);
-            }
-        }
+        frame.push_polyline(&mut pb, &cell);
         pb.close();
         if let Some(path) = pb.finish() {
             let mut paint = Paint {

@@ -106,11 +106,7 @@ fn circles_over_texture(
     options: CirclesOptions,
     title: &str,
 ) -> Result<()> {
-    let layout = Layout {
-        coords: uv,
-        triangles,
-        coloring: Coloring::Texture { uv, texture },
-    };
+    let layout = Layout::textured(uv, triangles, texture);
     let options = CirclesOptions {
         base: LayoutOptions {
             title: title.to_string(),
@@ -318,11 +314,7 @@ pub fn poincare_checkerboard(
     title: &str,
 ) -> Result<()> {
     let texture = Texture::anchored_checkerboard([0.0, 0.0], 2.0 / CONE_LAYOUT_SQUARES);
-    let layout = Layout {
-        coords: uv,
-        triangles,
-        coloring: Coloring::Texture { uv, texture },
-    };
+    let layout = Layout::textured(uv, triangles, texture);
     let options = PoincareOptions {
         base: LayoutOptions {
             title: title.to_string(),

@@ -63,6 +63,19 @@ pub fn run_map(dir: &Path, stem: &str, args: &[&str], png: bool) -> MapRun {
     }
 }
 
+/// The `vt` lines of an OBJ file.
+pub fn texture_coordinates(path: &Path) -> Vec<[f64; 2]> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter_map(|l| l.strip_prefix("vt "))
+        .map(|l| {
+            let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1]]
+        })
+        .collect()
+}
+
 /// Writes a planar mesh as OBJ (z = 0), each triangle counter-clockwise.
 pub fn write_planar_obj(path: &Path, points: &[[f64; 2]], triangles: &[[u32; 3]]) {
     let mut text = String::new();

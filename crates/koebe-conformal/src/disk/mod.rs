@@ -353,7 +353,7 @@ impl InteriorDirichlet {
             unknown[v] = k;
         }
         let m = domain.boundary.len();
-        let (factor, interior) = if m * m <= 4 * n {
+        let (factor, interior, interior_boundary) = if m * m <= 4 * n {
             let order = minimum_degree_ordering(laplacian)?;
             let mut perm: Vec<usize> = order
                 .iter()
@@ -365,9 +365,10 @@ impl InteriorDirichlet {
                 &submatrix(laplacian, &kept, &kept),
                 &CholeskyOrdering::Custom(perm),
             )?;
-            (factor, None)
+            let interior_boundary = submatrix(laplacian, &domain.interior, &domain.boundary);
+            (factor, None, interior_boundary)
         } else {
-            let (interior, factor) = rayon::join(
+            let (dirichlet, factor) = rayon::join(
                 || Self::new(laplacian, domain),
                 || {
                     Cholesky::with_ordering(
@@ -376,11 +377,12 @@ impl InteriorDirichlet {
                     )
                 },
             );
-            let interior = match interior?.factor {
+            let dirichlet = dirichlet?;
+            let interior = match dirichlet.factor {
                 DirichletFactor::Interior(c) => Some(c),
                 _ => None,
             };
-            (factor?, interior)
+            (factor?, interior, dirichlet.interior_boundary)
         };
         let interior_unknown = domain.interior.iter().map(|&v| unknown[v]).collect();
         Ok(Self {
@@ -391,7 +393,7 @@ impl InteriorDirichlet {
                 interior_unknown,
                 pinned,
             },
-            interior_boundary: submatrix(laplacian, &domain.interior, &domain.boundary),
+            interior_boundary,
         })
     }
 

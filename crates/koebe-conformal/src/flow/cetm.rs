@@ -666,15 +666,23 @@ impl CetmResult {
     }
 }
 
+/// Per vertex of `tri`, its neighbours along edges as `(neighbour, edge)`; loops left out.
+pub(crate) fn edge_adjacency(tri: &IntrinsicTriangulation) -> Vec<Vec<(usize, usize)>> {
+    let mut adjacency: Vec<Vec<(usize, usize)>> = vec![Vec::new(); tri.vertex_count()];
+    for e in 0..tri.edge_count() {
+        let [a, b] = tri.edge_vertices(e);
+        if a != b {
+            adjacency[a].push((b, e));
+            adjacency[b].push((a, e));
+        }
+    }
+    adjacency
+}
+
 /// A breadth-first spanning tree of the vertices over the edges of `tri`, as flags per edge.
 pub(crate) fn vertex_spanning_tree(tri: &IntrinsicTriangulation) -> Vec<bool> {
     let (nv, ne) = (tri.vertex_count(), tri.edge_count());
-    let mut adjacency: Vec<Vec<(usize, usize)>> = vec![Vec::new(); nv];
-    for e in 0..ne {
-        let [a, b] = tri.edge_vertices(e);
-        adjacency[a].push((b, e));
-        adjacency[b].push((a, e));
-    }
+    let adjacency = edge_adjacency(tri);
     let mut seen = vec![false; nv];
     let mut tree = vec![false; ne];
     for root in 0..nv {

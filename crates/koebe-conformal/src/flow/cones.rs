@@ -24,13 +24,15 @@
 //! face `ijk` gets `2 (u_i + u_j + u_k) / 3`, minus its area-weighted mean (a global scale is
 //! not distortion); the summary is of the absolute values.
 
-use super::cetm::{cetm, vertex_spanning_tree, CetmOptions, CetmResult, CetmTarget, VertexTarget};
+use super::cetm::{
+    cetm, edge_adjacency, vertex_spanning_tree, CetmOptions, CetmResult, CetmTarget, VertexTarget,
+};
 use super::FlowError;
 use crate::distortion::{weighted_summary, Summary};
+use koebe_discrete::homology::DijkstraEntry;
 use koebe_discrete::intrinsic::{
     cut_triangulation, layout_flat, CutTriangulation, Geometry, IntrinsicTriangulation, SeamMotion,
 };
-use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 /// Where the cones go.
@@ -344,21 +346,28 @@ fn farthest_points(tri: &IntrinsicTriangulation, count: usize) -> Vec<usize> {
 
 /// Shortest edge-path distances (by the lengths of `tri`) from the vertices `sources`.
 fn edge_distances(tri: &IntrinsicTriangulation, sources: &[usize]) -> Vec<f64> {
-    let (nv, ne) = (tri.vertex_count(), tri.edge_count());
-    let mut adjacency: Vec<Vec<(usize, usize)>> = vec![Vec::new(); nv];
-    for e in 0..ne {
-        let [a, b] = tri.edge_vertices(e);
-        adjacency[a].push((b, e));
-        adjacency[b].push((a, e));
-    }
+    shortest_edge_paths(tri, &edge_adjacency(tri), sources.iter().copied()).0
+}
+
+/// Dijkstra along the edges of `tri` (by its lengths) from all of `sources` at once: per vertex
+/// the distance to the nearest source and the last edge of a shortest path (`usize::MAX` at a
+/// source or an unreached vertex). Ties pop the lower vertex first.
+fn shortest_edge_paths(
+    tri: &IntrinsicTriangulation,
+    adjacency: &[Vec<(usize, usize)>],
+    sources: impl IntoIterator<Item = usize>,
+) -> (Vec<f64>, Vec<usize>) {
+    let nv = tri.vertex_count();
     let lengths = tri.edge_lengths();
     let mut dist = vec![f64::INFINITY; nv];
+    let mut via = vec![usize::MAX; nv];
     let mut heap = BinaryHeap::new();
-    for &s in sources {
+    for s in sources {
         dist[s] = 0.0;
-        heap.push(Reverse((Ordered(0.0), s)));
+        heap.push(DijkstraEntry(0.0, s as u32));
     }
-    while let Some(Reverse((Ordered(d), v))) = heap.pop() {
+    while let Some(DijkstraEntry(d, v)) = heap.pop() {
+        let v = v as usize;
         if d > dist[v] {
             continue;
         }
@@ -366,11 +375,12 @@ fn edge_distances(tri: &IntrinsicTriangulation, sources: &[usize]) -> Vec<f64> {
             let nd = d + lengths[e];
             if nd < dist[w] {
                 dist[w] = nd;
-                heap.push(Reverse((Ordered(nd), w)));
+                via[w] = e;
+                heap.push(DijkstraEntry(nd, w as u32));
             }
         }
     }
-    dist
+    (dist, via)
 }
 
 /// Cone curvatures rounded to multiples of `q`. On a closed surface (`chi` given) the rounded
@@ -429,14 +439,7 @@ fn area_summary(tri: &IntrinsicTriangulation, u: &[f64], areas: &[f64]) -> (Vec<
 /// cone for a closed surface). Flags per edge.
 fn cone_cut(tri: &IntrinsicTriangulation, cones: &[usize], disk: bool) -> Vec<bool> {
     let (nv, ne) = (tri.vertex_count(), tri.edge_count());
-    let mut adjacency: Vec<Vec<(usize, usize)>> = vec![Vec::new(); nv];
-    for e in 0..ne {
-        let [a, b] = tri.edge_vertices(e);
-        if a != b {
-            adjacency[a].push((b, e));
-            adjacency[b].push((a, e));
-        }
-    }
+    let adjacency = edge_adjacency(tri);
     let mut cut = vec![false; ne];
     let mut connected: Vec<bool> = if disk {
         tri.boundary_vertex_flags().to_vec()
@@ -450,31 +453,8 @@ fn cone_cut(tri: &IntrinsicTriangulation, cones: &[usize], disk: bool) -> Vec<bo
             remaining.remove(0);
         }
     }
-    let lengths = tri.edge_lengths();
     while !remaining.is_empty() {
-        // Dijkstra from every connected vertex at once.
-        let mut dist = vec![f64::INFINITY; nv];
-        let mut via = vec![usize::MAX; nv];
-        let mut heap = BinaryHeap::new();
-        for v in 0..nv {
-            if connected[v] {
-                dist[v] = 0.0;
-                heap.push(Reverse((Ordered(0.0), v)));
-            }
-        }
-        while let Some(Reverse((Ordered(d), v))) = heap.pop() {
-            if d > dist[v] {
-                continue;
-            }
-            for &(w, e) in &adjacency[v] {
-                let nd = d + lengths[e];
-                if nd < dist[w] {
-                    dist[w] = nd;
-                    via[w] = e;
-                    heap.push(Reverse((Ordered(nd), w)));
-                }
-            }
-        }
+        let (dist, via) = shortest_edge_paths(tri, &adjacency, (0..nv).filter(|&v| connected[v]));
         let Some((pos, _)) = remaining
             .iter()
             .enumerate()
@@ -494,22 +474,4 @@ fn cone_cut(tri: &IntrinsicTriangulation, cones: &[usize], disk: bool) -> Vec<bo
         connected[cone] = true;
     }
     cut
-}
-
-/// A total order on finite distances for the heap.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Ordered(f64);
-
-impl Eq for Ordered {}
-
-impl PartialOrd for Ordered {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-impl Ord for Ordered {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&other.0)
-    }
 }
