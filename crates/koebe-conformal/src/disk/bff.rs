@@ -27,14 +27,20 @@
 //!   and by Cauchy-Riemann `db/dn = -da/ds`) and 0 inside; the boundary then follows the curve
 //!   only approximately but the map is closer to conformal.
 //!
-//! [`Bff`] keeps one Cholesky factorization for every solve of one mesh: `L` with one boundary
-//! vertex removed (Neumann problems, whose solution is fixed up to a constant by setting that
-//! vertex to 0; the right-hand sides sum to zero, so the removed row holds automatically),
+//! The automatic choice extends the map of minimal area distortion (`u_B = 0`) by the Dirichlet
+//! problem, too: on the seven curved disk meshes of the test data (two face scans, camel head,
+//! lion, spot head, hemisphere, cat head) its area-weighted mean quasiconformal distortion is at
+//! most `6e-5` above the conjugate's and lower on four of them (by `0.012` on the cat head),
+//! while the conjugate's Neumann problem costs a second factorization. For other scale factors
+//! the conjugate is the closer to conformal on most of them and stays the automatic choice.
+//!
+//! [`Bff`] keeps its factorizations for every solve of one mesh: the interior block `L_II`
+//! (Dirichlet problems) and `L` with one boundary vertex removed (Neumann problems, whose solution
+//! is fixed up to a constant by setting that vertex to 0; the right-hand sides sum to zero, so the
+//! removed row holds automatically). With a short boundary one factorization serves both: `L`
 //! eliminated interior first, in the order one minimum degree ordering of `L` induces, and
-//! boundary last. The leading block of that factor is the factor of the interior block `L_II`,
-//! which serves the Dirichlet problems; the trailing block is the factor of the discrete
-//! Dirichlet-to-Neumann operator (the Schur complement of `L_II`), computed as part of the one
-//! sparse factorization.
+//! boundary last, so that its leading block is the factor of `L_II` and its trailing block the
+//! factor of the discrete Dirichlet-to-Neumann operator (the Schur complement of `L_II`).
 
 use super::{
     check_result, circle_by_arc_length, extend_harmonically, DiskDomain, DiskMap, DiskMethod,
@@ -49,8 +55,9 @@ use std::f64::consts::{PI, TAU};
 /// How the boundary curve is extended into the interior (module documentation).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum BffExtension {
-    /// The harmonic conjugate for boundary scale factors (free boundary), the Dirichlet extension
-    /// for prescribed curvatures, polygons and the disk.
+    /// The harmonic conjugate for boundary scale factors other than all zero, the Dirichlet
+    /// extension for the map of minimal area distortion (all zero), prescribed curvatures,
+    /// polygons and the disk (module documentation).
     #[default]
     Auto,
     /// Both coordinates by the Dirichlet problem (boundary exactly on the curve).
@@ -115,8 +122,15 @@ pub fn bff_map(
     target: &BffTarget,
     options: &BffOptions,
 ) -> Result<DiskMap, ConformalError> {
-    let bff = Bff::new(mesh)?;
-    let mut solve = SolveInfo::direct(1);
+    // Only the minimal area distortion map with the Dirichlet extension solves no Neumann problem.
+    let dirichlet_only = *target == BffTarget::MinimalAreaDistortion
+        && options.extension != BffExtension::HarmonicConjugate;
+    let bff = if dirichlet_only {
+        Bff::with_neumann_on_demand(mesh)?
+    } else {
+        Bff::new(mesh)?
+    };
+    let mut solve = None;
     let uv = match target {
         BffTarget::MinimalAreaDistortion => bff
             .flatten_from_scale_factors(&vec![0.0; bff.boundary_loop().len()], options.extension)?,
@@ -130,7 +144,7 @@ pub fn bff_map(
         }
         BffTarget::Disk => {
             let (uv, info) = bff.flatten_to_disk(options)?;
-            solve = info;
+            solve = Some(info);
             uv
         }
         BffTarget::Polygon { points, corners } => bff.flatten_to_polygon(points, corners)?,
@@ -139,7 +153,7 @@ pub fn bff_map(
         uv,
         method: DiskMethod::Bff,
         boundary_loop: bff.domain.boundary_u32(),
-        solve,
+        solve: solve.unwrap_or_else(|| SolveInfo::direct(bff.factorizations())),
     })
 }
 
@@ -157,14 +171,32 @@ pub struct Bff {
 }
 
 impl Bff {
-    /// Builds the cotan Laplacian of `mesh`, its angle defects and the one factorization.
+    /// Builds the cotan Laplacian of `mesh`, its angle defects and the factorizations of both
+    /// the Dirichlet and the Neumann problems (one shared factorization or two side by side,
+    /// module documentation), so that every flattening is ready.
     ///
     /// Fails with [`ConformalError::Topology`] unless `mesh` is a disk, with
     /// [`ConformalError::NonFiniteVertex`] / [`ConformalError::DegenerateFace`] for bad geometry
     /// and with [`ConformalError::Linalg`] if a factorization fails.
     pub fn new(mesh: &TriMesh) -> Result<Self, ConformalError> {
+        Self::build(mesh, InteriorDirichlet::with_neumann)
+    }
+
+    /// Like [`Bff::new`], but factors only the interior block `L_II` now, and the Neumann matrix
+    /// on the first flattening that needs it (a prescribed curvature, the disk, a polygon, or
+    /// the harmonic conjugate): the cheaper choice when only the Dirichlet extension of scale
+    /// factors will be asked for, such as the map of minimal area distortion. Fails like
+    /// [`Bff::new`].
+    pub fn with_neumann_on_demand(mesh: &TriMesh) -> Result<Self, ConformalError> {
+        Self::build(mesh, InteriorDirichlet::new)
+    }
+
+    fn build(
+        mesh: &TriMesh,
+        factor: fn(&SparseMatrix, &DiskDomain) -> Result<InteriorDirichlet, ConformalError>,
+    ) -> Result<Self, ConformalError> {
         let (domain, laplacian) = DiskDomain::with_laplacian(mesh)?;
-        let dirichlet = InteriorDirichlet::with_neumann(&laplacian, &domain)?;
+        let dirichlet = factor(&laplacian, &domain)?;
         let is_boundary: Vec<bool> = domain
             .slot
             .iter()
@@ -182,6 +214,18 @@ impl Bff {
             boundary_curvature,
             boundary_lengths,
         })
+    }
+
+    /// Sparse Cholesky factorizations computed so far: 1 while only `L_II` is factored or one
+    /// factorization serves both kinds of problem, 2 with the Neumann matrix factored on its own.
+    pub fn factorizations(&self) -> usize {
+        self.dirichlet.factorizations()
+    }
+
+    /// Whether the Neumann problems (prescribed curvatures, the disk, polygons, the harmonic
+    /// conjugate) are factored already.
+    pub fn has_neumann_factorization(&self) -> bool {
+        self.dirichlet.has_neumann()
     }
 
     /// The boundary loop (surface on the left); boundary arrays follow its order.
@@ -249,7 +293,8 @@ impl Bff {
 
     /// Flattening with prescribed boundary scale factors `u_b` (loop order; all zero gives the map
     /// of minimal area distortion): `kappa~ = kappa - du/dn`, the closed curve, then the extension
-    /// (`Auto` means the harmonic conjugate). Returns #V by 2 coordinates, counter-clockwise.
+    /// (`Auto` means the Dirichlet extension when every `u_b` is zero and the harmonic conjugate
+    /// otherwise, module documentation). Returns #V by 2 coordinates, counter-clockwise.
     ///
     /// Fails with [`ConformalError::CountMismatch`] for a wrong length and with
     /// [`ConformalError::NonFiniteResult`] if the curve degenerates.
@@ -267,6 +312,7 @@ impl Bff {
             .collect();
         let curve = self.boundary_curve(u_b, &kappa);
         let ext = match extension {
+            BffExtension::Auto if u_b.iter().all(|&u| u == 0.0) => BffExtension::Dirichlet,
             BffExtension::Auto => BffExtension::HarmonicConjugate,
             e => e,
         };
@@ -316,7 +362,7 @@ impl Bff {
         let modes: Vec<[f64; 2]> = circle_by_arc_length(l);
         let mut u_b = vec![0.0; m];
         let mut info = SolveInfo {
-            factorizations: 1,
+            factorizations: 0,
             iterations: 0,
             converged: false,
             residual: f64::INFINITY,
@@ -347,6 +393,8 @@ impl Bff {
                 break;
             }
         }
+        // Counted after the iterations: the first may have factored the Neumann matrix.
+        info.factorizations = self.factorizations();
         let circle = circle_by_arc_length(&self.scaled_lengths(&u_b));
         let uv = extend_harmonically(&self.dirichlet, &self.domain, &circle);
         check_result(&uv, "bff")?;
@@ -487,11 +535,11 @@ impl Bff {
             .collect()
     }
 
-    /// Solves `L u = rhs` (`rhs` summing to zero) with the first boundary loop vertex held at 0.
+    /// Solves `L u = rhs` (`rhs` summing to zero) with the first boundary loop vertex held at 0
+    /// (factoring the Neumann matrix first if it is not yet).
     fn neumann_solve(&self, rhs: &[f64]) -> Result<Vec<f64>, ConformalError> {
-        self.dirichlet.neumann_solve(rhs).ok_or_else(|| {
-            ConformalError::InvalidArgument("the BFF factorization has no Neumann part".into())
-        })
+        self.dirichlet
+            .neumann_solve(&self.laplacian, &self.domain, rhs)
     }
 
     /// The closed boundary curve with lengths from `u_b` and turning angles `kappa` (loop order):

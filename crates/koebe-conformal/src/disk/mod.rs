@@ -35,6 +35,7 @@ use koebe_mesh::geometry::{norm, sub};
 use koebe_mesh::topology::TopologyRequirement;
 use koebe_mesh::TriMesh;
 use serde::Serialize;
+use std::sync::OnceLock;
 
 /// The disk map methods, as named on the command line (`koebe disk --method ...`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -282,15 +283,18 @@ impl DiskDomain {
 /// The Dirichlet problem on the interior of a disk: `L_II x_I = f_I - L_IB g_B` for boundary
 /// values `g_B`, with one Cholesky factorization kept for every solve.
 ///
-/// Built by [`InteriorDirichlet::with_neumann`], it also solves the Neumann problem `L u = f`
-/// with one boundary vertex held at 0, from the factorization of `L` without that vertex. When
-/// the boundary is short (see [`InteriorDirichlet::with_neumann`]) that factorization eliminates
-/// the interior first and the boundary last, and its leading block is the factor of `L_II`
-/// (Dirichlet solves, [`Cholesky::solve_leading_in_place`]): both kinds of problem then share
-/// one symbolic and one numeric factorization.
+/// It also solves the Neumann problem `L u = f` with one boundary vertex held at 0
+/// ([`InteriorDirichlet::neumann_solve`]), from the factorization of `L` without that vertex
+/// ([`NeumannFactor`]): built up front by [`InteriorDirichlet::with_neumann`], otherwise on the
+/// first Neumann solve. When the boundary is short (see [`InteriorDirichlet::with_neumann`]) the
+/// Neumann factorization eliminates the interior first and the boundary last, and its leading
+/// block is the factor of `L_II` (Dirichlet solves, [`Cholesky::solve_leading_in_place`]): both
+/// kinds of problem then share one symbolic and one numeric factorization.
 pub(crate) struct InteriorDirichlet {
     factor: DirichletFactor,
     interior_boundary: SparseMatrix,
+    /// The Neumann factorization when it is not the shared one.
+    neumann: OnceLock<NeumannFactor>,
 }
 
 enum DirichletFactor {
@@ -298,18 +302,66 @@ enum DirichletFactor {
     Empty,
     /// The factor of `L_II` (unknowns in interior order).
     Interior(Cholesky),
-    /// The factor of `L` without vertex `pinned` (a boundary vertex); with `interior` `None`
-    /// the interior vertices are eliminated first and the Dirichlet problems use its leading
-    /// block, otherwise they use `interior`, the factor of `L_II`.
-    BoundaryLast {
-        factor: Cholesky,
-        interior: Option<Cholesky>,
-        /// Per vertex: its unknown in `factor` (`usize::MAX` for `pinned`).
-        unknown: Vec<usize>,
-        /// Per interior vertex (interior order): its unknown in `factor`.
+    /// The leading block of `neumann`, which eliminates the interior vertices first.
+    Shared {
+        neumann: NeumannFactor,
+        /// Per interior vertex (interior order): its unknown in `neumann`.
         interior_unknown: Vec<usize>,
-        pinned: usize,
     },
+}
+
+/// The Cholesky factorization of the Laplacian `L` without one boundary vertex, `pinned` (the
+/// first of the boundary loop): the Neumann problems `L u = f` (`f` summing to zero), whose
+/// solution is fixed up to a constant by `u_pinned = 0`; the removed row then holds by itself.
+pub(crate) struct NeumannFactor {
+    factor: Cholesky,
+    /// Per vertex: its unknown in `factor` (`usize::MAX` for `pinned`).
+    unknown: Vec<usize>,
+    pinned: usize,
+}
+
+impl NeumannFactor {
+    /// Factors `L` without the first boundary loop vertex, eliminating the other vertices in the
+    /// order `vertex_order` (`None`: the matrix's own minimum degree order).
+    fn new(
+        laplacian: &SparseMatrix,
+        domain: &DiskDomain,
+        vertex_order: Option<Vec<usize>>,
+    ) -> Result<Self, ConformalError> {
+        let n = laplacian.nrows();
+        let pinned = domain.boundary[0];
+        let kept: Vec<usize> = (0..n).filter(|&v| v != pinned).collect();
+        let mut unknown = vec![usize::MAX; n];
+        for (k, &v) in kept.iter().enumerate() {
+            unknown[v] = k;
+        }
+        let ordering = match vertex_order {
+            Some(order) => CholeskyOrdering::Custom(order.iter().map(|&v| unknown[v]).collect()),
+            None => CholeskyOrdering::Amd,
+        };
+        let factor = Cholesky::with_ordering(&submatrix(laplacian, &kept, &kept), &ordering)?;
+        Ok(Self {
+            factor,
+            unknown,
+            pinned,
+        })
+    }
+
+    /// Solves `L u = rhs` (`rhs` per vertex, summing to zero) with `u_pinned = 0`.
+    fn solve(&self, rhs: &[f64]) -> Vec<f64> {
+        let mut x = vec![0.0; self.factor.dim()];
+        for (v, &u) in self.unknown.iter().enumerate() {
+            if v != self.pinned {
+                x[u] = rhs[v];
+            }
+        }
+        self.factor.solve_in_place(&mut x, 1);
+        self.unknown
+            .iter()
+            .enumerate()
+            .map(|(v, &u)| if v == self.pinned { 0.0 } else { x[u] })
+            .collect()
+    }
 }
 
 impl InteriorDirichlet {
@@ -327,74 +379,76 @@ impl InteriorDirichlet {
         Ok(Self {
             factor,
             interior_boundary: submatrix(laplacian, ii, &domain.boundary),
+            neumann: OnceLock::new(),
         })
     }
 
-    /// Dirichlet and Neumann problems (type documentation). The Neumann problems factor `L`
-    /// without the first boundary loop vertex. With a short boundary (`m` vertices,
-    /// `m^2 <= 4 #V`: the factor's boundary block, the dense discrete Dirichlet-to-Neumann
-    /// operator, and the boundary rows filled by the interior are then a fraction of the
-    /// interior's fill) that factorization eliminates the interior first, in the order one
-    /// minimum degree analysis of all of `L` induces on it (no more fill than `L` itself has in
-    /// it), then the boundary in loop order, and serves both kinds of problem. With a long
-    /// boundary (a square grid has `m^2 = 16 #V`, where that factor holds as much as two factors
-    /// of `L_II`) `L_II` and `L` are factored on their own, each in its own minimum degree
-    /// order, side by side: two independent factorizations on two threads take about the time
-    /// of one, which the parallel supernodal factorization of one matrix does not halve.
+    /// Dirichlet and Neumann problems, both factored up front (type documentation). With a short
+    /// boundary (`m` vertices, `m^2 <= 4 #V`: the factor's boundary block, the dense discrete
+    /// Dirichlet-to-Neumann operator, and the boundary rows filled by the interior are then a
+    /// fraction of the interior's fill) the Neumann factorization eliminates the interior first,
+    /// in the order one minimum degree analysis of all of `L` induces on it (no more fill than
+    /// `L` itself has in it), then the boundary in loop order, and serves both kinds of problem.
+    /// With a long boundary (a square grid has `m^2 = 16 #V`, where that factor holds as much as
+    /// two factors of `L_II`) `L_II` and `L` are factored on their own, each in its own minimum
+    /// degree order, side by side: two independent factorizations on two threads take about the
+    /// time of one, which the parallel supernodal factorization of one matrix does not halve.
     pub fn with_neumann(
         laplacian: &SparseMatrix,
         domain: &DiskDomain,
     ) -> Result<Self, ConformalError> {
-        let n = laplacian.nrows();
-        let pinned = domain.boundary[0];
-        let kept: Vec<usize> = (0..n).filter(|&v| v != pinned).collect();
-        let mut unknown = vec![usize::MAX; n];
-        for (k, &v) in kept.iter().enumerate() {
-            unknown[v] = k;
-        }
-        let m = domain.boundary.len();
-        let (factor, interior, interior_boundary) = if m * m <= 4 * n {
-            let order = minimum_degree_ordering(laplacian)?;
-            let mut perm: Vec<usize> = order
-                .iter()
-                .filter(|&&v| matches!(domain.slot.get(v), Some(Slot::Interior(_))))
-                .map(|&v| unknown[v])
-                .collect();
-            perm.extend(domain.boundary[1..].iter().map(|&v| unknown[v]));
-            let factor = Cholesky::with_ordering(
-                &submatrix(laplacian, &kept, &kept),
-                &CholeskyOrdering::Custom(perm),
-            )?;
-            let interior_boundary = submatrix(laplacian, &domain.interior, &domain.boundary);
-            (factor, None, interior_boundary)
-        } else {
-            let (dirichlet, factor) = rayon::join(
+        let (n, m) = (laplacian.nrows(), domain.boundary.len());
+        if m * m > 4 * n {
+            let (dirichlet, neumann) = rayon::join(
                 || Self::new(laplacian, domain),
-                || {
-                    Cholesky::with_ordering(
-                        &submatrix(laplacian, &kept, &kept),
-                        &CholeskyOrdering::Amd,
-                    )
-                },
+                || NeumannFactor::new(laplacian, domain, None),
             );
             let dirichlet = dirichlet?;
-            let interior = match dirichlet.factor {
-                DirichletFactor::Interior(c) => Some(c),
-                _ => None,
-            };
-            (factor?, interior, dirichlet.interior_boundary)
-        };
-        let interior_unknown = domain.interior.iter().map(|&v| unknown[v]).collect();
+            // A fresh cell: setting it cannot fail.
+            let _ = dirichlet.neumann.set(neumann?);
+            return Ok(dirichlet);
+        }
+        let amd = minimum_degree_ordering(laplacian)?;
+        let interior_first = amd
+            .iter()
+            .filter(|&&v| matches!(domain.slot.get(v), Some(Slot::Interior(_))))
+            .chain(&domain.boundary[1..])
+            .copied()
+            .collect();
+        let neumann = NeumannFactor::new(laplacian, domain, Some(interior_first))?;
+        let interior_unknown = domain
+            .interior
+            .iter()
+            .map(|&v| neumann.unknown[v])
+            .collect();
         Ok(Self {
-            factor: DirichletFactor::BoundaryLast {
-                factor,
-                interior,
-                unknown,
+            factor: DirichletFactor::Shared {
+                neumann,
                 interior_unknown,
-                pinned,
             },
-            interior_boundary,
+            interior_boundary: submatrix(laplacian, &domain.interior, &domain.boundary),
+            neumann: OnceLock::new(),
         })
+    }
+
+    /// Sparse Cholesky factorizations held: 0 without interior vertices, 2 when the Neumann
+    /// problem has its own factorization besides that of `L_II`, else 1.
+    pub fn factorizations(&self) -> usize {
+        let own = usize::from(!matches!(self.factor, DirichletFactor::Empty));
+        own + usize::from(self.neumann.get().is_some())
+    }
+
+    /// Whether the Neumann problem is factored (by [`InteriorDirichlet::with_neumann`] or an
+    /// earlier Neumann solve).
+    pub fn has_neumann(&self) -> bool {
+        self.neumann_factor().is_some()
+    }
+
+    fn neumann_factor(&self) -> Option<&NeumannFactor> {
+        match &self.factor {
+            DirichletFactor::Shared { neumann, .. } => Some(neumann),
+            _ => self.neumann.get(),
+        }
     }
 
     /// Interior values of the solution with boundary values `g` (in boundary loop order) and
@@ -429,17 +483,11 @@ impl InteriorDirichlet {
                 c.solve_in_place(&mut rhs, ncols);
                 rhs
             }
-            DirichletFactor::BoundaryLast {
-                interior: Some(c), ..
-            } => {
-                c.solve_in_place(&mut rhs, ncols);
-                rhs
-            }
-            DirichletFactor::BoundaryLast {
-                factor,
+            DirichletFactor::Shared {
+                neumann,
                 interior_unknown,
-                ..
             } => {
+                let factor = &neumann.factor;
                 let (m, dim) = (interior_unknown.len(), factor.dim());
                 let mut x = vec![0.0; dim * ncols];
                 for c in 0..ncols {
@@ -458,32 +506,24 @@ impl InteriorDirichlet {
         }
     }
 
-    /// Solves the Neumann problem `L u = rhs` (`rhs` per vertex, summing to zero) with the pinned
-    /// boundary vertex held at 0; `None` unless built by [`InteriorDirichlet::with_neumann`].
-    pub fn neumann_solve(&self, rhs: &[f64]) -> Option<Vec<f64>> {
-        let DirichletFactor::BoundaryLast {
-            factor,
-            unknown,
-            pinned,
-            ..
-        } = &self.factor
-        else {
-            return None;
-        };
-        let mut x = vec![0.0; factor.dim()];
-        for (v, &u) in unknown.iter().enumerate() {
-            if v != *pinned {
-                x[u] = rhs[v];
+    /// Solves the Neumann problem `L u = rhs` (`rhs` per vertex, summing to zero) with the first
+    /// boundary loop vertex held at 0, factoring `laplacian` without that vertex on the first
+    /// call unless it is factored already (`laplacian` and `domain` must be the ones this was
+    /// built from). Fails with [`ConformalError::Linalg`] if that factorization fails.
+    pub fn neumann_solve(
+        &self,
+        laplacian: &SparseMatrix,
+        domain: &DiskDomain,
+        rhs: &[f64],
+    ) -> Result<Vec<f64>, ConformalError> {
+        let factor = match self.neumann_factor() {
+            Some(f) => f,
+            None => {
+                let f = NeumannFactor::new(laplacian, domain, None)?;
+                self.neumann.get_or_init(move || f)
             }
-        }
-        factor.solve_in_place(&mut x, 1);
-        Some(
-            unknown
-                .iter()
-                .enumerate()
-                .map(|(v, &u)| if v == *pinned { 0.0 } else { x[u] })
-                .collect(),
-        )
+        };
+        Ok(factor.solve(rhs))
     }
 }
 
@@ -584,11 +624,9 @@ mod tests {
             let domain = DiskDomain::new(&mesh).unwrap();
             let l = cotan_laplacian(&mesh);
             let solver = InteriorDirichlet::with_neumann(&l, &domain).unwrap();
-            let DirichletFactor::BoundaryLast { interior, .. } = &solver.factor else {
-                panic!("with_neumann keeps a Neumann factorization");
-            };
+            assert!(solver.has_neumann());
             assert_eq!(
-                interior.is_none(),
+                matches!(solver.factor, DirichletFactor::Shared { .. }),
                 shared,
                 "{} boundary vertices",
                 domain.boundary.len()
@@ -613,13 +651,78 @@ mod tests {
             let mut rhs: Vec<f64> = (0..n).map(|v| ((v * 37) % 11) as f64 - 5.0).collect();
             let mean = rhs.iter().sum::<f64>() / n as f64;
             rhs.iter_mut().for_each(|r| *r -= mean);
-            let u = solver.neumann_solve(&rhs).unwrap();
-            assert_eq!(u[domain.boundary[0]], 0.0);
-            let residual = mul_vec(&l, &u)
-                .iter()
-                .zip(&rhs)
-                .fold(0.0f64, |a, (x, r)| a.max((x - r).abs()));
-            assert!(residual < 1e-9, "Neumann residual {residual}");
+            // The same from a solver that factors the Neumann matrix on its first solve.
+            let deferred = InteriorDirichlet::new(&l, &domain).unwrap();
+            assert!(!deferred.has_neumann());
+            assert_eq!(deferred.factorizations(), 1);
+            for (solver, factorizations) in [(&solver, 2 - usize::from(shared)), (&deferred, 2)] {
+                let u = solver.neumann_solve(&l, &domain, &rhs).unwrap();
+                assert_eq!(u[domain.boundary[0]], 0.0);
+                let residual = mul_vec(&l, &u)
+                    .iter()
+                    .zip(&rhs)
+                    .fold(0.0f64, |a, (x, r)| a.max((x - r).abs()));
+                assert!(residual < 1e-9, "Neumann residual {residual}");
+                assert_eq!(solver.factorizations(), factorizations);
+            }
+        }
+    }
+
+    #[test]
+    fn bff_factors_the_neumann_matrix_only_when_a_flattening_needs_it() {
+        for (mesh, shared) in [(long_boundary(), false), (short_boundary(), true)] {
+            let full = Bff::new(&mesh).unwrap();
+            let deferred = Bff::with_neumann_on_demand(&mesh).unwrap();
+            assert!(full.has_neumann_factorization());
+            assert_eq!(full.factorizations(), 2 - usize::from(shared));
+            assert!(!deferred.has_neumann_factorization());
+            assert_eq!(deferred.factorizations(), 1);
+            let close = |a: &[[f64; 2]], b: &[[f64; 2]]| {
+                let scale = b
+                    .iter()
+                    .fold(0.0f64, |s, p| s.max(p[0].abs()).max(p[1].abs()));
+                a.iter()
+                    .zip(b)
+                    .all(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]) <= 1e-10 * scale)
+            };
+            // The map of minimal area distortion: the Dirichlet extension, no Neumann solve.
+            let zero = vec![0.0; full.boundary_loop().len()];
+            let free = deferred
+                .flatten_from_scale_factors(&zero, BffExtension::Auto)
+                .unwrap();
+            let want = full
+                .flatten_from_scale_factors(&zero, BffExtension::Dirichlet)
+                .unwrap();
+            assert!(close(&free, &want));
+            assert!(!deferred.has_neumann_factorization());
+            let map = bff_map(
+                &mesh,
+                &BffTarget::MinimalAreaDistortion,
+                &BffOptions::default(),
+            )
+            .unwrap();
+            assert_eq!(map.solve.factorizations, 1);
+            assert!(close(&map.uv, &want));
+            // Other scale factors take the conjugate, which factors the Neumann matrix.
+            let m = zero.len();
+            let u: Vec<f64> = (0..m)
+                .map(|k| 0.2 * (std::f64::consts::TAU * k as f64 / m as f64).cos())
+                .collect();
+            let conjugate = deferred
+                .flatten_from_scale_factors(&u, BffExtension::Auto)
+                .unwrap();
+            assert!(deferred.has_neumann_factorization());
+            assert_eq!(deferred.factorizations(), 2);
+            let want = full
+                .flatten_from_scale_factors(&u, BffExtension::HarmonicConjugate)
+                .unwrap();
+            assert!(close(&conjugate, &want));
+            assert!(!close(
+                &conjugate,
+                &full
+                    .flatten_from_scale_factors(&u, BffExtension::Dirichlet)
+                    .unwrap()
+            ));
         }
     }
 }
