@@ -11,7 +11,7 @@
 
 use anyhow::{Context, Result};
 use clap::Parser;
-use koebe_conformal::{disk_map, DiskMethod, DiskOptions};
+use koebe_conformal::{disk_map, DiskBoundary, DiskMethod, DiskOptions};
 use koebe_linalg::{submatrix, Cholesky, SparseMatrix};
 use koebe_mesh::connectivity::HalfedgeMesh;
 use koebe_mesh::io::{read_mesh, write_mesh, WriteOptions};
@@ -193,6 +193,7 @@ struct MapTime {
 /// timings taken moments apart (the machine's load drifts between rounds, not within one).
 fn disk_map_rounds(mesh: &TriMesh, block: &SparseMatrix, repeat: usize) -> Result<Vec<MapTime>> {
     let rhs = vec![1.0; block.nrows()];
+    let rectangle = rectangle_corners(mesh)?;
     let mut seconds = vec![Vec::new(); DISK_METHODS.len()];
     let mut ratio = vec![Vec::new(); DISK_METHODS.len()];
     let mut ratio_solve = vec![Vec::new(); DISK_METHODS.len()];
@@ -202,8 +203,11 @@ fn disk_map_rounds(mesh: &TriMesh, block: &SparseMatrix, repeat: usize) -> Resul
         let factorization = start.elapsed().as_secs_f64();
         std::hint::black_box(factor.solve(&rhs));
         let with_solve = start.elapsed().as_secs_f64();
-        for (k, (_, method)) in DISK_METHODS.iter().enumerate() {
-            let options = DiskOptions::new(*method);
+        for (k, (name, method)) in DISK_METHODS.iter().enumerate() {
+            let mut options = DiskOptions::new(*method);
+            if *name == "bff-rect" {
+                options = options.with_boundary(rectangle.clone());
+            }
             let start = Instant::now();
             std::hint::black_box(disk_map(mesh, &options)?);
             let t = start.elapsed().as_secs_f64();
@@ -229,14 +233,32 @@ fn median(values: &mut [f64]) -> f64 {
     values.get(values.len() / 2).copied().unwrap_or(f64::NAN)
 }
 
-/// The disk methods timed with `--maps`, by their command-line names.
-const DISK_METHODS: [(&str, DiskMethod); 5] = [
+/// The disk methods timed with `--maps`, by their command-line names; `bff-rect` is BFF onto a
+/// rectangle (exterior angles `pi / 2` at four boundary vertices a quarter of the loop apart), a
+/// target that solves a Neumann problem besides the Dirichlet ones.
+const DISK_METHODS: [(&str, DiskMethod); 6] = [
     ("tutte", DiskMethod::Tutte),
     ("harmonic", DiskMethod::Harmonic),
     ("lscm", DiskMethod::Lscm),
     ("scp", DiskMethod::Scp),
     ("bff", DiskMethod::Bff),
+    ("bff-rect", DiskMethod::Bff),
 ];
+
+/// Right-angle corners at four boundary vertices a quarter of the (first) boundary loop apart.
+fn rectangle_corners(mesh: &TriMesh) -> Result<DiskBoundary> {
+    let topology = Topology::new(mesh)?;
+    let boundary = topology
+        .boundary_loops
+        .first()
+        .context("the mesh has no boundary")?;
+    let m = boundary.len();
+    Ok(DiskBoundary::Angles(
+        (0..4)
+            .map(|k| (boundary[k * m / 4] as usize, std::f64::consts::FRAC_PI_2))
+            .collect(),
+    ))
+}
 
 /// Median wall-clock seconds of `repeat` runs of `f`.
 fn median_seconds<E: Into<anyhow::Error>>(
@@ -341,7 +363,7 @@ fn print_table(rows: &[Row]) {
                 .maps
                 .iter()
                 .map(|m| {
-                    if m.name == "bff" {
+                    if m.name.starts_with("bff") {
                         format!(
                             "{} ({:.2}x f+s)",
                             ms(m.seconds),
