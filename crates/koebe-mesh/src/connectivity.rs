@@ -82,6 +82,8 @@ pub struct HalfedgeMesh {
     twins: Vec<u32>,
     vertex_halfedges: Vec<u32>,
     edge_count: usize,
+    /// Connected components of the faces, counted while pairing.
+    components: usize,
     edges: OnceLock<Edges>,
     edge_vertices: OnceLock<Vec<[u32; 2]>>,
 }
@@ -131,6 +133,7 @@ impl HalfedgeMesh {
             triangles: copy,
             // Every edge has two sides but a boundary edge, which has one.
             edge_count: (pairing.twins.len() + pairing.boundary_halfedges) / 2,
+            components: pairing.components,
             twins: pairing.twins,
             vertex_halfedges: pairing.vertex_halfedges,
             edges: OnceLock::new(),
@@ -157,6 +160,12 @@ impl HalfedgeMesh {
     /// Number of halfedges (face sides), `3 #F`.
     pub fn halfedge_count(&self) -> usize {
         self.twins.len()
+    }
+
+    /// Number of connected components of the faces (faces joined across edges; unreferenced
+    /// vertices are not counted).
+    pub fn component_count(&self) -> usize {
+        self.components
     }
 
     /// Number of undirected edges, #E.

@@ -97,6 +97,7 @@ impl Topology {
                 triangles,
                 &p.twins,
                 &p.vertex_halfedges,
+                p.components,
             ));
         }
         Ok(Self::counted(mesh))
@@ -150,17 +151,21 @@ impl Topology {
             mesh.triangles(),
             mesh.twins(),
             mesh.vertex_halfedge_array(),
+            mesh.component_count(),
         )
     }
 
     /// The topology of a manifold, consistently oriented triangle list from the twin of every
     /// halfedge (`3 #F`, `NONE` on the boundary) and every vertex's starting halfedge (#V, its
-    /// boundary side on the boundary, `NONE` when unreferenced).
+    /// boundary side on the boundary, `NONE` when unreferenced) and the number of connected
+    /// components the pairing counted (the faces are labelled by component only when there are
+    /// several).
     pub(crate) fn from_pairing(
         vertex_count: usize,
         triangles: &[[u32; 3]],
         twins: &[u32],
         vertex_halfedges: &[u32],
+        components: usize,
     ) -> Self {
         // A boundary side is the only one leaving its tail, which starts there.
         let boundary: Vec<u32> = vertex_halfedges
@@ -171,7 +176,11 @@ impl Topology {
             .collect();
         // Every edge has two sides but a boundary edge, which has one.
         let edges = (twins.len() + boundary.len()) / 2;
-        let (face_component, components) = twin_components(twins);
+        let (face_component, components) = if components <= 1 {
+            (vec![0; triangles.len()], components)
+        } else {
+            twin_components(twins)
+        };
         let boundary_loops =
             chain_boundary_sides(vertex_count, triangles, vertex_halfedges, &boundary);
         let isolated_vertices = vertex_halfedges.par_iter().filter(|&&h| h == NONE).count();
@@ -860,9 +869,29 @@ mod tests {
             })
             .collect();
         let positions = vec![[0.0; 3]; (strips * 2 * (quads + 1)) as usize];
-        let many = TriMesh::new(positions, triangles).unwrap();
-        for (mesh, want) in [(long, 1), (many, strips as usize)] {
+        let many = TriMesh::new(positions.clone(), triangles.clone()).unwrap();
+        // The same strips with their vertices interleaved: every vertex range holds some of each.
+        let spread = |v: u32| (v % (2 * (quads + 1))) * strips + v / (2 * (quads + 1));
+        let interleaved =
+            TriMesh::new(positions, triangles.iter().map(|t| t.map(spread)).collect()).unwrap();
+        // Single triangles, each vertex of one far from the others in the numbering: every
+        // component is joined only along boundary sides, some from their lower end.
+        let singles = 40_000u32;
+        let loose = TriMesh::new(
+            vec![[0.0; 3]; 3 * singles as usize],
+            (0..singles)
+                .map(|i| [i, 2 * singles + i, singles + (i * 7919) % singles])
+                .collect(),
+        )
+        .unwrap();
+        for (mesh, want) in [
+            (long, 1),
+            (many, strips as usize),
+            (interleaved, strips as usize),
+            (loose, singles as usize),
+        ] {
             let p = pairing::pair(mesh.vertex_count(), mesh.triangles()).unwrap();
+            assert_eq!(p.components, want);
             let (labels, count) = twin_components(&p.twins);
             assert_eq!(count, want);
             assert_eq!((labels, count), components_by_search(&p.twins));

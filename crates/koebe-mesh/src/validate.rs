@@ -139,6 +139,7 @@ pub fn topology_and_problems(
             mesh.triangles(),
             &p.twins,
             &p.vertex_halfedges,
+            p.components,
         ),
         None => Topology::counted(mesh),
     };

@@ -8,6 +8,12 @@
 //! own faces, and its faces checked to form a single fan. Each vertex's leaving sides come in
 //! ascending order and every decision depends on one vertex's faces only, so the outcome does not
 //! depend on the number of threads.
+//!
+//! The same pass counts the connected components: once every vertex is known to be one fan, two
+//! faces that share a vertex are joined through that fan, so the components of the faces (joined
+//! across edges) are those of the vertex graph (isolated vertices left out). Each range joins its
+//! vertices along every edge `v -> w` it sees with `w < v`, and along its boundary sides whatever
+//! the order, in its own union-find forest; the edges that leave the range are joined afterwards.
 
 use crate::connectivity::NONE;
 use rayon::prelude::*;
@@ -28,6 +34,8 @@ pub(crate) struct Pairing {
     pub vertex_halfedges: Vec<u32>,
     /// Number of halfedges without twin (one per boundary vertex).
     pub boundary_halfedges: usize,
+    /// Number of connected components of the faces.
+    pub components: usize,
     /// Space of #F by 3 `u32` that the pairing used and no longer needs (contents unspecified),
     /// to be reused for a per-face result.
     pub spare: Vec<[u32; 3]>,
@@ -48,6 +56,8 @@ struct Found {
     /// Lowest vertex of the range where the pairing failed.
     fault: Option<usize>,
     boundary_halfedges: usize,
+    /// Edges `[v, w]` from a vertex of the range to one outside it, still to be joined.
+    crossing: Vec<[u32; 2]>,
 }
 
 /// Pairs the sides of `triangles` on `vertex_count` vertices; see [`Failure`] for when it fails.
@@ -59,6 +69,7 @@ pub(crate) fn pair(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<Pairin
                 twins: Vec::new(),
                 vertex_halfedges: Vec::new(),
                 boundary_halfedges: 0,
+                components: 0,
                 spare: Vec::new(),
             }),
             _ => Err(Failure::IndexOutOfRange(0)),
@@ -102,17 +113,28 @@ pub(crate) fn pair(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<Pairin
         .map(|_| AtomicU32::new(NONE))
         .collect();
     let mut vertex_halfedges = vec![NONE; vertex_count];
-    let found: Vec<Found> = vertex_halfedges
+    let mut parent = vec![0u32; vertex_count];
+    let mut found: Vec<Found> = vertex_halfedges
         .par_chunks_mut(vertex_chunk)
+        .zip(parent.par_chunks_mut(vertex_chunk))
         .enumerate()
-        .map(|(r, starts)| {
+        .map(|(r, (starts, parent))| {
             let lo = r * vertex_chunk;
-            pair_stars(triangles, slots.as_flattened(), &ends, lo, starts, &twins)
+            let mut forest = Forest::new(parent, lo as u32);
+            pair_stars(
+                triangles,
+                slots.as_flattened(),
+                &ends,
+                starts,
+                &twins,
+                &mut forest,
+            )
         })
         .collect();
     if let Some(v) = found.iter().find_map(|f| f.fault) {
         return Err(Failure::Vertex(v));
     }
+    let components = count_components(&mut parent, &vertex_halfedges, &mut found);
     // In-place: sequential maps between types of one layout reuse the allocations.
     let twins: Vec<u32> = twins.into_iter().map(AtomicU32::into_inner).collect();
     let spare: Vec<[u32; 3]> = slots
@@ -123,8 +145,73 @@ pub(crate) fn pair(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<Pairin
         twins,
         vertex_halfedges,
         boundary_halfedges: found.iter().map(|f| f.boundary_halfedges).sum(),
+        components,
         spare,
     })
+}
+
+/// Joins the edges that cross between vertex ranges (`found[r].crossing`) in the forests the
+/// ranges left in `parent`, and counts the roots among the vertices with a face.
+fn count_components(parent: &mut [u32], vertex_halfedges: &[u32], found: &mut [Found]) -> usize {
+    let mut all = Forest {
+        parent: &mut *parent,
+        lo: 0,
+    };
+    for [v, w] in found
+        .iter_mut()
+        .flat_map(|f| std::mem::take(&mut f.crossing))
+    {
+        all.join(v, w);
+    }
+    parent
+        .par_iter()
+        .zip(vertex_halfedges)
+        .with_min_len(1 << 14)
+        .enumerate()
+        .filter(|&(v, (&p, &h))| p as usize == v && h != NONE)
+        .count()
+}
+
+/// A union-find forest over the vertices `lo..lo + parent.len()`, `parent` holding vertex
+/// indices; every root is the lowest vertex of its tree.
+struct Forest<'a> {
+    parent: &'a mut [u32],
+    lo: u32,
+}
+
+impl<'a> Forest<'a> {
+    /// Every vertex of the range on its own.
+    fn new(parent: &'a mut [u32], lo: u32) -> Self {
+        for (i, p) in parent.iter_mut().enumerate() {
+            *p = lo + i as u32;
+        }
+        Self { parent, lo }
+    }
+
+    fn contains(&self, v: u32) -> bool {
+        v.wrapping_sub(self.lo) < self.parent.len() as u32
+    }
+
+    /// The root of `v`'s tree (a vertex of the range), halving the path on the way.
+    fn root(&mut self, mut v: u32) -> u32 {
+        loop {
+            let p = self.parent[(v - self.lo) as usize];
+            if p == v {
+                return v;
+            }
+            let grand = self.parent[(p - self.lo) as usize];
+            self.parent[(v - self.lo) as usize] = grand;
+            v = grand;
+        }
+    }
+
+    /// Joins the trees of `v` and `w` (both in the range) under the lower root.
+    fn join(&mut self, v: u32, w: u32) {
+        let (a, b) = (self.root(v), self.root(w));
+        if a != b {
+            self.parent[(a.max(b) - self.lo) as usize] = a.min(b);
+        }
+    }
 }
 
 /// Per vertex, the number of sides of `block` leaving it, and whether a face of `block` has an
@@ -215,21 +302,24 @@ fn place(block: &[[u32; 3]], first_face: u32, cursor: &mut [u32], slots: &[Atomi
     }
 }
 
-/// Pairs the stars of the vertices `lo..lo + starts.len()`, whose leaving sides sit in
-/// `slots[ends[v - 1]..ends[v]]`, and sets each one's starting halfedge in `starts`.
+/// Pairs the stars of the vertices of `forest`'s range, `lo..lo + starts.len()`, whose leaving
+/// sides sit in `slots[ends[v - 1]..ends[v]]`, sets each one's starting halfedge in `starts`, and
+/// joins the vertices along its edges (module documentation).
 fn pair_stars(
     triangles: &[[u32; 3]],
     slots: &[AtomicU32],
     ends: &[u32],
-    lo: usize,
     starts: &mut [u32],
     twins: &[AtomicU32],
+    forest: &mut Forest,
 ) -> Found {
+    let lo = forest.lo as usize;
     let mut stamps = Stamps::new(ends.len());
     let mut star = Vec::new();
     let mut found = Found {
         fault: None,
         boundary_halfedges: 0,
+        crossing: Vec::new(),
     };
     let mut begin = if lo == 0 { 0 } else { ends[lo - 1] };
     for (i, start) in starts.iter_mut().enumerate() {
@@ -241,16 +331,30 @@ fn pair_stars(
             let c = (h % 3) as usize;
             [t[(c + 2) % 3], t[c], h]
         }));
-        match pair_star(&star, begin, &mut stamps, twins) {
+        let v = (lo + i) as u32;
+        let boundary_head = match pair_star(&star, begin, &mut stamps, twins) {
             Star::Fault => {
                 found.fault = Some(lo + i);
                 break;
             }
-            Star::Empty => {}
-            Star::Interior(h) => *start = h,
+            Star::Empty => None,
+            Star::Interior(h) => {
+                *start = h;
+                None
+            }
             Star::Boundary(h) => {
                 *start = h;
                 found.boundary_halfedges += 1;
+                star.iter().find(|e| e[2] == h).map(|e| e[0])
+            }
+        };
+        // An interior edge is joined from its higher end, a boundary edge from its tail.
+        let heads = star.iter().map(|e| e[0]).filter(|&w| w < v);
+        for w in heads.chain(boundary_head.filter(|&w| w > v)) {
+            if forest.contains(w) {
+                forest.join(v, w);
+            } else {
+                found.crossing.push([v, w]);
             }
         }
         begin = end;
