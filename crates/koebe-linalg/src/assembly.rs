@@ -117,9 +117,10 @@ where
     let parts: Vec<Result<ColumnChunk, LinalgError>> = (0..chunks)
         .into_par_iter()
         .map(|k| {
-            let mut part = ColumnChunk::default();
+            let columns = k * chunk..((k + 1) * chunk).min(ncols);
+            let mut part = ColumnChunk::with_capacity(columns.len());
             let mut buffer = Vec::new();
-            for j in k * chunk..((k + 1) * chunk).min(ncols) {
+            for j in columns {
                 buffer.clear();
                 column(j, &mut buffer);
                 if let Some(&(row, _)) = buffer.iter().find(|e| e.0 >= nrows) {
@@ -138,12 +139,13 @@ where
             Ok(part)
         })
         .collect();
+    let parts: Vec<ColumnChunk> = parts.into_iter().collect::<Result<_, _>>()?;
+    let nnz = parts.iter().map(|p| p.rows.len()).sum();
     let mut col_ptr = Vec::with_capacity(ncols + 1);
     col_ptr.push(0usize);
-    let mut row_idx = Vec::new();
-    let mut values = Vec::new();
+    let mut row_idx = Vec::with_capacity(nnz);
+    let mut values = Vec::with_capacity(nnz);
     for part in parts {
-        let part = part?;
         for c in part.counts {
             let last = col_ptr.last().copied().unwrap_or(0);
             col_ptr.push(last + c);
@@ -156,11 +158,22 @@ where
 }
 
 /// Merged columns of one parallel chunk of [`assemble_columns`].
-#[derive(Default)]
 struct ColumnChunk {
     rows: Vec<usize>,
     values: Vec<f64>,
     counts: Vec<usize>,
+}
+
+impl ColumnChunk {
+    /// Room for `columns` columns of up to 8 entries (a mesh operator's typical column: a vertex
+    /// and its neighbours) before any reallocation.
+    fn with_capacity(columns: usize) -> Self {
+        Self {
+            rows: Vec::with_capacity(8 * columns),
+            values: Vec::with_capacity(8 * columns),
+            counts: Vec::with_capacity(columns),
+        }
+    }
 }
 
 /// Compresses triplets into a CSC matrix with sorted row indices, summing duplicates in the
@@ -239,9 +252,16 @@ pub(crate) fn compress(
     Ok(SparseMatrix::new(symbolic, values))
 }
 
-/// Sorts one column's `(row, value)` pairs by row (stably) and sums runs of equal rows into the
-/// front of the slice; returns the number of distinct rows.
+/// Above this many entries a column is merged by sorting, below by [`merge_short_column`].
+const SHORT_COLUMN: usize = 32;
+
+/// Sums the `(row, value)` pairs of one column with equal rows into the front of the slice, in
+/// increasing row order, each sum taken in the order the pairs appear; returns the number of
+/// distinct rows.
 fn merge_sorted_column(seg: &mut [(usize, f64)]) -> usize {
+    if seg.len() <= SHORT_COLUMN {
+        return merge_short_column(seg);
+    }
     seg.sort_by_key(|e| e.0);
     let mut w = 0;
     for k in 0..seg.len() {
@@ -250,6 +270,32 @@ fn merge_sorted_column(seg: &mut [(usize, f64)]) -> usize {
         } else {
             seg[w] = seg[k];
             w += 1;
+        }
+    }
+    w
+}
+
+/// [`merge_sorted_column`] for a short column (a mesh vertex and its neighbours, each met from
+/// several faces): each pair is added to the distinct row found so far (a linear search of a
+/// handful), then the few distinct rows are sorted by insertion. Same sums, in the same order, as
+/// sorting stably and summing runs.
+fn merge_short_column(seg: &mut [(usize, f64)]) -> usize {
+    let mut w = 0;
+    for k in 0..seg.len() {
+        let (row, value) = seg[k];
+        match seg[..w].iter_mut().find(|e| e.0 == row) {
+            Some(e) => e.1 += value,
+            None => {
+                seg[w] = (row, value);
+                w += 1;
+            }
+        }
+    }
+    for k in 1..w {
+        let mut j = k;
+        while j > 0 && seg[j - 1].0 > seg[j].0 {
+            seg.swap(j - 1, j);
+            j -= 1;
         }
     }
     w

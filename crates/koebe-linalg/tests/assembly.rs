@@ -131,9 +131,17 @@ fn submatrix_mul_transpose_and_sums_match_dense() {
 
 #[test]
 fn column_assembly_equals_triplet_assembly() {
+    // About 9 entries per column (merged by search) and about 43 (merged by sorting), with
+    // repeated rows: the sums must be the same to the bit, taken in the same order.
+    for count in [600, 3000] {
+        column_assembly_matches(count);
+    }
+}
+
+fn column_assembly_matches(count: usize) {
     let mut rng = Rng(13);
     let (m, n) = (40, 70);
-    let entries: Vec<(usize, usize, f64)> = (0..600)
+    let entries: Vec<(usize, usize, f64)> = (0..count)
         .map(|_| {
             (
                 ((rng.next() * m as f64) as usize).min(m - 1),
