@@ -25,7 +25,7 @@
 //!   `h_i = (a_prev - a_next)/2` at boundary vertices (previous/next along the loop:
 //!   `(L b)_i` is the outward flux of `grad b` through the boundary part of the dual cell of `i`,
 //!   and by Cauchy-Riemann `db/dn = -da/ds`) and 0 inside; the boundary then follows the curve
-//!   only approximately but the map is closer to conformal.
+//!   only approximately, and for nonzero scale factors the map is usually closer to conformal.
 //!
 //! The automatic choice extends the map of minimal area distortion (`u_B = 0`) by the Dirichlet
 //! problem, too: on the seven curved disk meshes of the test data (two face scans, camel head,
