@@ -158,7 +158,7 @@ fn measure(name: &str, mesh: &TriMesh, dir: &Path, repeat: usize, maps: bool) ->
     let block = submatrix(&l, &interior, &interior);
     let cholesky = median_seconds(repeat, || Cholesky::new(&block).map(|_| ()))?;
     let map_times = if maps {
-        disk_map_rounds(mesh, &block, repeat)?
+        disk_map_rounds(mesh, &block, &topology, repeat)?
     } else {
         Vec::new()
     };
@@ -191,9 +191,15 @@ struct MapTime {
 /// Times every disk map in `repeat` interleaved rounds: each round factors `block` (the interior
 /// cotan Laplacian), solves once with it, then runs every method, so that each ratio compares
 /// timings taken moments apart (the machine's load drifts between rounds, not within one).
-fn disk_map_rounds(mesh: &TriMesh, block: &SparseMatrix, repeat: usize) -> Result<Vec<MapTime>> {
+/// `topology` is the mesh's, whose boundary loop places the rectangle's corners.
+fn disk_map_rounds(
+    mesh: &TriMesh,
+    block: &SparseMatrix,
+    topology: &Topology,
+    repeat: usize,
+) -> Result<Vec<MapTime>> {
     let rhs = vec![1.0; block.nrows()];
-    let rectangle = rectangle_corners(mesh)?;
+    let rectangle = rectangle_corners(topology)?;
     let mut seconds = vec![Vec::new(); DISK_METHODS.len()];
     let mut ratio = vec![Vec::new(); DISK_METHODS.len()];
     let mut ratio_solve = vec![Vec::new(); DISK_METHODS.len()];
@@ -246,8 +252,7 @@ const DISK_METHODS: [(&str, DiskMethod); 6] = [
 ];
 
 /// Right-angle corners at four boundary vertices a quarter of the (first) boundary loop apart.
-fn rectangle_corners(mesh: &TriMesh) -> Result<DiskBoundary> {
-    let topology = Topology::new(mesh)?;
+fn rectangle_corners(topology: &Topology) -> Result<DiskBoundary> {
     let boundary = topology
         .boundary_loops
         .first()

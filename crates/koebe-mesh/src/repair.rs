@@ -8,7 +8,7 @@
 
 use crate::error::MeshError;
 use crate::geometry::{cross, dot};
-use crate::topology::{check_face_count, find, has_repeated_vertex, orient_faces, EdgeMap};
+use crate::topology::{check_face_count, find, has_repeated_vertex, join, orient_faces, EdgeMap};
 use crate::trimesh::TriMesh;
 use crate::validate::{duplicate_faces, is_degenerate};
 
@@ -416,10 +416,7 @@ pub fn weld_within(positions: &[[f64; 3]], fraction: f64) -> Vec<u32> {
                     let q = positions[w as usize];
                     let d = crate::geometry::sub(p, q);
                     if dot(d, d) <= tol * tol {
-                        let (a, b) = (find(&mut parent, v), find(&mut parent, w));
-                        if a != b {
-                            parent[a.max(b) as usize] = a.min(b);
-                        }
+                        join(&mut parent, v, w);
                     }
                 }
             }
@@ -493,10 +490,7 @@ fn vertex_connected_components(
     let mut parent: Vec<u32> = (0..vertex_count as u32).collect();
     for t in triangles {
         for k in 1..3 {
-            let (a, b) = (find(&mut parent, t[0]), find(&mut parent, t[k]));
-            if a != b {
-                parent[a.max(b) as usize] = a.min(b);
-            }
+            join(&mut parent, t[0], t[k]);
         }
     }
     let mut label_of_root = vec![u32::MAX; vertex_count];

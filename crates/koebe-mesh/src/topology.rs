@@ -20,7 +20,7 @@ pub(crate) mod pairing;
 mod scan;
 
 pub(crate) use edge_map::{
-    check_face_count, check_indices, find, has_repeated_vertex, head, prefix_sum, tail,
+    check_face_count, check_indices, find, has_repeated_vertex, head, join, prefix_sum, tail,
     vertex_fan_counts, VertexStars,
 };
 pub use edge_map::{EdgeMap, MAX_FACES};
@@ -420,10 +420,7 @@ fn twin_components(twins: &[u32]) -> (Vec<u32>, usize) {
         })
         .collect();
     for [f, g] in crossing.into_iter().flatten() {
-        let (a, b) = (find(&mut parent, f), find(&mut parent, g));
-        if a != b {
-            parent[a.max(b) as usize] = a.min(b);
-        }
+        join(&mut parent, f, g);
     }
     // One component, the common case, needs no search for roots: every face has label 0.
     let root_count = parent

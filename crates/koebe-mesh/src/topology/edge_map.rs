@@ -322,6 +322,15 @@ pub(crate) fn find(parent: &mut [u32], mut x: u32) -> u32 {
     x
 }
 
+/// Joins the trees of `a` and `b` in a union-find forest under the lower of their roots (so every
+/// root is the lowest element of its tree).
+pub(crate) fn join(parent: &mut [u32], a: u32, b: u32) {
+    let (a, b) = (find(parent, a), find(parent, b));
+    if a != b {
+        parent[a.max(b) as usize] = a.min(b);
+    }
+}
+
 /// Turns per-slot counts `a[1..]` (with `a[0] = 0`) into offsets in place.
 pub(crate) fn prefix_sum(a: &mut [u32]) {
     for i in 1..a.len() {

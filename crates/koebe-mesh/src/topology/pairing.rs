@@ -15,6 +15,7 @@
 //! vertices along every edge `v -> w` it sees with `w < v`, and along its boundary sides whatever
 //! the order, in its own union-find forest; the edges that leave the range are joined afterwards.
 
+use super::join;
 use crate::connectivity::NONE;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicU32, Ordering};
@@ -120,14 +121,14 @@ pub(crate) fn pair(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<Pairin
         .enumerate()
         .map(|(r, (starts, parent))| {
             let lo = r * vertex_chunk;
-            let mut forest = Forest::new(parent, lo as u32);
             pair_stars(
                 triangles,
                 slots.as_flattened(),
                 &ends,
+                lo,
                 starts,
                 &twins,
-                &mut forest,
+                parent,
             )
         })
         .collect();
@@ -153,15 +154,11 @@ pub(crate) fn pair(vertex_count: usize, triangles: &[[u32; 3]]) -> Result<Pairin
 /// Joins the edges that cross between vertex ranges (`found[r].crossing`) in the forests the
 /// ranges left in `parent`, and counts the roots among the vertices with a face.
 fn count_components(parent: &mut [u32], vertex_halfedges: &[u32], found: &mut [Found]) -> usize {
-    let mut all = Forest {
-        parent: &mut *parent,
-        lo: 0,
-    };
     for [v, w] in found
         .iter_mut()
         .flat_map(|f| std::mem::take(&mut f.crossing))
     {
-        all.join(v, w);
+        join(parent, v, w);
     }
     parent
         .par_iter()
@@ -170,48 +167,6 @@ fn count_components(parent: &mut [u32], vertex_halfedges: &[u32], found: &mut [F
         .enumerate()
         .filter(|&(v, (&p, &h))| p as usize == v && h != NONE)
         .count()
-}
-
-/// A union-find forest over the vertices `lo..lo + parent.len()`, `parent` holding vertex
-/// indices; every root is the lowest vertex of its tree.
-struct Forest<'a> {
-    parent: &'a mut [u32],
-    lo: u32,
-}
-
-impl<'a> Forest<'a> {
-    /// Every vertex of the range on its own.
-    fn new(parent: &'a mut [u32], lo: u32) -> Self {
-        for (i, p) in parent.iter_mut().enumerate() {
-            *p = lo + i as u32;
-        }
-        Self { parent, lo }
-    }
-
-    fn contains(&self, v: u32) -> bool {
-        v.wrapping_sub(self.lo) < self.parent.len() as u32
-    }
-
-    /// The root of `v`'s tree (a vertex of the range), halving the path on the way.
-    fn root(&mut self, mut v: u32) -> u32 {
-        loop {
-            let p = self.parent[(v - self.lo) as usize];
-            if p == v {
-                return v;
-            }
-            let grand = self.parent[(p - self.lo) as usize];
-            self.parent[(v - self.lo) as usize] = grand;
-            v = grand;
-        }
-    }
-
-    /// Joins the trees of `v` and `w` (both in the range) under the lower root.
-    fn join(&mut self, v: u32, w: u32) {
-        let (a, b) = (self.root(v), self.root(w));
-        if a != b {
-            self.parent[(a.max(b) - self.lo) as usize] = a.min(b);
-        }
-    }
 }
 
 /// Per vertex, the number of sides of `block` leaving it, and whether a face of `block` has an
@@ -302,18 +257,24 @@ fn place(block: &[[u32; 3]], first_face: u32, cursor: &mut [u32], slots: &[Atomi
     }
 }
 
-/// Pairs the stars of the vertices of `forest`'s range, `lo..lo + starts.len()`, whose leaving
-/// sides sit in `slots[ends[v - 1]..ends[v]]`, sets each one's starting halfedge in `starts`, and
-/// joins the vertices along its edges (module documentation).
+/// Pairs the stars of the vertices `lo..lo + starts.len()`, whose leaving sides sit in
+/// `slots[ends[v - 1]..ends[v]]`, sets each one's starting halfedge in `starts`, and joins the
+/// vertices along its edges (module documentation) in the union-find forest `parent` of the range
+/// (one entry per vertex, left holding vertex indices).
 fn pair_stars(
     triangles: &[[u32; 3]],
     slots: &[AtomicU32],
     ends: &[u32],
+    lo: usize,
     starts: &mut [u32],
     twins: &[AtomicU32],
-    forest: &mut Forest,
+    parent: &mut [u32],
 ) -> Found {
-    let lo = forest.lo as usize;
+    // The forest holds positions in the range while the range is paired.
+    for (i, p) in parent.iter_mut().enumerate() {
+        *p = i as u32;
+    }
+    let local = |w: u32| (w as usize).wrapping_sub(lo);
     let mut stamps = Stamps::new(ends.len());
     let mut star = Vec::new();
     let mut found = Found {
@@ -351,13 +312,16 @@ fn pair_stars(
         // An interior edge is joined from its higher end, a boundary edge from its tail.
         let heads = star.iter().map(|e| e[0]).filter(|&w| w < v);
         for w in heads.chain(boundary_head.filter(|&w| w > v)) {
-            if forest.contains(w) {
-                forest.join(v, w);
+            if local(w) < parent.len() {
+                join(parent, i as u32, local(w) as u32);
             } else {
                 found.crossing.push([v, w]);
             }
         }
         begin = end;
+    }
+    for p in parent.iter_mut() {
+        *p += lo as u32;
     }
     found
 }
