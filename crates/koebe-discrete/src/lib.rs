@@ -6,6 +6,9 @@
 //! - Mass: [`lumped_mass`] (barycentric, `A/3` per corner), [`galerkin_mass`] (`A/6`, `A/12`),
 //!   [`boundary_mass`] on boundary loops (the `B` of spectral conformal parameterization).
 //! - Assembly of per-face 3 by 3 blocks: [`assemble_face_blocks`] (parallel, deterministic).
+//! - Point location and transfer: [`locate::PlanarLocator`] (uniform-grid index over a planar
+//!   triangulation), [`locate::interpolate`], [`locate::transfer`] (per-vertex data carried
+//!   through a planar map: registration's composition, remeshing's lift).
 //! - Gradients: [`face_gradients`], [`gradient_operator`], [`divergence`], [`divergence_operator`].
 //!
 //! Conventions of `koebe_mesh::geometry`: in face `[i, j, k]` corner 0 is at `i`, and
@@ -24,6 +27,7 @@ mod mass;
 pub mod forms;
 pub mod homology;
 pub mod intrinsic;
+pub mod locate;
 
 pub use assembly::assemble_face_blocks;
 pub use error::DiscreteError;
