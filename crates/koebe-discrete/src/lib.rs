@@ -24,6 +24,7 @@ mod gradient;
 mod laplacian;
 mod mass;
 
+pub mod delaunay;
 pub mod forms;
 pub mod homology;
 pub mod intrinsic;

@@ -1,14 +1,12 @@
 //! Planar fills of the holes of a circle domain: a constrained Delaunay triangulation of the
-//! hole's planar image, refined to an angle bound with `spade` (the hole's boundary edges are
-//! kept), and the harmonic re-placement of its interior vertices when the boundary moves.
+//! hole's planar image, refined to an angle bound with `koebe_discrete::delaunay` (the hole's
+//! boundary edges kept), and the harmonic re-placement of its interior vertices when the
+//! boundary moves.
 
 use super::geometry::{signed_area2, Complex};
 use crate::error::ConformalError;
+use koebe_discrete::delaunay::{constrained_delaunay, DelaunayError, RefinementOptions};
 use koebe_linalg::{Cholesky, TripletBuilder};
-use spade::handles::FixedVertexHandle;
-use spade::{
-    AngleLimit, ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation,
-};
 
 /// The triangulation that fills one hole.
 #[derive(Clone, Debug)]
@@ -49,66 +47,28 @@ impl Fill {
         if m < 3 || signed_area2(&polygon) >= 0.0 {
             return Err(folded("it does not run clockwise around a hole"));
         }
-        let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
-        let mut handles: Vec<FixedVertexHandle> = Vec::with_capacity(m);
-        for p in &polygon {
-            let h = cdt
-                .insert(Point2::new(p.re, p.im))
-                .map_err(|e| folded(&format!("{e:?}")))?;
-            handles.push(h);
+        let loop_points: Vec<[f64; 2]> = polygon.iter().map(|p| [p.re, p.im]).collect();
+        let refinement = RefinementOptions::new()
+            .with_angle_limit(25.0)
+            .keep_constraint_edges(true)
+            .exclude_outer_faces(true)
+            .with_max_added_vertices(20 * m + 1000);
+        let fill = constrained_delaunay(&[loop_points], &[], Some(&refinement)).map_err(|e| {
+            folded(&match e {
+                DelaunayError::DuplicatePoint { .. } => "two of its vertices coincide".to_string(),
+                DelaunayError::SelfIntersectingLoop { .. } => "it intersects itself".to_string(),
+                other => other.to_string(),
+            })
+        })?;
+        // The loop's vertices come first, in loop order, then the Steiner points.
+        if fill.source.len() < m || (0..m).any(|i| fill.source[i] != Some(i as u32)) {
+            return Err(folded("a vertex of it is not on the fill"));
         }
-        if cdt.num_vertices() != m {
-            return Err(folded("two of its vertices coincide"));
-        }
-        for i in 0..m {
-            let (a, b) = (handles[i], handles[(i + 1) % m]);
-            if !cdt.can_add_constraint(a, b) {
-                return Err(folded("it intersects itself"));
-            }
-            cdt.add_constraint(a, b);
-        }
-        if cdt.num_vertices() != m {
-            return Err(folded("it intersects itself"));
-        }
-        let result = cdt.refine(
-            RefinementParameters::<f64>::new()
-                .with_angle_limit(AngleLimit::from_deg(25.0))
-                .keep_constraint_edges()
-                .exclude_outer_faces(true)
-                .with_max_additional_vertices(20 * m + 1000),
-        );
-        let mut excluded = vec![false; cdt.num_all_faces()];
-        for f in &result.excluded_faces {
-            if let Some(x) = excluded.get_mut(f.index()) {
-                *x = true;
-            }
-        }
-        // Spade numbers vertices in insertion order: the first m are the loop's.
-        let mut local = vec![usize::MAX; cdt.num_vertices()];
-        for (i, h) in handles.iter().enumerate() {
-            local[h.index()] = i;
-        }
-        let mut faces = Vec::new();
-        for f in cdt.inner_faces() {
-            if excluded.get(f.fix().index()).copied().unwrap_or(false) {
-                continue;
-            }
-            faces.push(f.vertices().map(|v| v.fix().index()));
-        }
-        let mut interior_spade: Vec<usize> = faces
+        let points: Vec<Complex> = fill
+            .points
             .iter()
-            .flatten()
-            .copied()
-            .filter(|&v| local[v] == usize::MAX)
+            .map(|p| Complex::new(p[0], p[1]))
             .collect();
-        interior_spade.sort_unstable();
-        interior_spade.dedup();
-        let mut points = polygon.clone();
-        for (k, &v) in interior_spade.iter().enumerate() {
-            local[v] = m + k;
-            let p = cdt.vertex(FixedVertexHandle::from_index(v)).position();
-            points.push(Complex::new(p.x, p.y));
-        }
         let to_layout = |l: usize| -> u32 {
             if l < m {
                 boundary[l]
@@ -116,20 +76,18 @@ impl Fill {
                 (first + l - m) as u32
             }
         };
-        let mut local_triangles = Vec::with_capacity(faces.len());
-        for f in &faces {
-            let mut t = f.map(|v| local[v]);
+        let mut local_triangles = Vec::with_capacity(fill.triangles.len());
+        for t in &fill.triangles {
+            let t = t.map(|v| v as usize);
             let [a, b, c] = t.map(|l| points[l]);
             let area = (b.re - a.re) * (c.im - a.im) - (b.im - a.im) * (c.re - a.re);
-            if area < 0.0 {
-                t.swap(1, 2);
-            } else if area == 0.0 {
+            if area <= 0.0 {
                 return Err(folded("a fill triangle is degenerate"));
             }
             local_triangles.push(t);
         }
         let triangles = local_triangles.iter().map(|t| t.map(to_layout)).collect();
-        let interior = interior_spade.len();
+        let interior = points.len() - m;
         let replacement = if interior > 0 {
             let mut builder = TripletBuilder::new(interior, interior);
             let mut coupling = Vec::new();
