@@ -242,7 +242,7 @@ fn bad_input_is_named() {
         Err(DelaunayError::SelfIntersectingLoop { edge: 0, .. })
     ));
     assert_eq!(
-        constrained_delaunay(&[outer.clone()], &[[1.0, 1.0]], None).err(),
+        constrained_delaunay(std::slice::from_ref(&outer), &[[1.0, 1.0]], None).err(),
         Some(DelaunayError::DuplicatePoint {
             first: 2,
             second: 4
