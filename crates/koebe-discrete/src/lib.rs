@@ -9,6 +9,8 @@
 //! - Point location and transfer: [`locate::PlanarLocator`] (uniform-grid index over a planar
 //!   triangulation), [`locate::interpolate`], [`locate::transfer`] (per-vertex data carried
 //!   through a planar map: registration's composition, remeshing's lift).
+//! - Constrained Delaunay triangulation of polygons with holes and Delaunay refinement on `spade`:
+//!   [`delaunay::constrained_delaunay`], [`delaunay::ConstrainedDelaunay`].
 //! - Gradients: [`face_gradients`], [`gradient_operator`], [`divergence`], [`divergence_operator`].
 //!
 //! Conventions of `koebe_mesh::geometry`: in face `[i, j, k]` corner 0 is at `i`, and
