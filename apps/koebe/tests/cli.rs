@@ -49,6 +49,39 @@ fn info_json_has_exactly_the_documented_keys() {
 }
 
 #[test]
+fn info_counts_the_surface_without_unused_vertices_and_each_component() {
+    let dir = scratch("components");
+    let path = dir.join("two.obj");
+    // A tetrahedron (a sphere) and a single triangle (a disk), with unused vertices 5 and 9.
+    std::fs::write(
+        &path,
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 5 5 5\nv 3 0 0\nv 4 0 0\nv 3 1 0\nv 6 6 6\n\
+         f 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\nf 6 7 8\n",
+    )
+    .unwrap();
+    let v = info_json(&path);
+    assert_eq!(v["vertices"], 9);
+    assert_eq!(v["components"], 2);
+    // chi: sphere 2 plus disk 1; the unused vertices are problems, not points of the surface.
+    assert_eq!(v["euler_characteristic"], 3);
+    assert_eq!(v["genus"], 0);
+    assert_eq!(
+        v["component_topology"],
+        serde_json::json!([
+            {"vertices": 4, "faces": 4, "boundary_loops": 0, "euler_characteristic": 2, "genus": 0},
+            {"vertices": 3, "faces": 1, "boundary_loops": 1, "euler_characteristic": 1, "genus": 0},
+        ])
+    );
+    let kinds: Vec<&str> = v["problems"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["kind"].as_str().unwrap())
+        .collect();
+    assert_eq!(kinds, ["unreferenced_vertex", "unreferenced_vertex"]);
+}
+
+#[test]
 fn info_lists_problems_and_still_exits_zero() {
     let dir = scratch("problems");
     let path = dir.join("bad.obj");

@@ -145,18 +145,19 @@ pub fn gauss_bonnet_residual(defects: &[f64], euler_characteristic: i64) -> f64 
 
 /// Angle defect of every vertex, #V, with the boundary taken from `topology`: `2 pi - angle sum`
 /// inside, `pi - angle sum` on its boundary loops (see [`angle_defects`]). An unreferenced vertex
-/// has defect `2 pi`, matching the 1 it adds to the Euler characteristic.
+/// has defect `2 pi` (see [`gauss_bonnet_check`]).
 pub fn vertex_angle_defects(mesh: &TriMesh, topology: &crate::topology::Topology) -> Vec<f64> {
     angle_defects(mesh, &topology.is_boundary_vertex())
 }
 
 /// Discrete Gauss-Bonnet check of `mesh`: the sum of [`vertex_angle_defects`] minus
-/// `2 pi chi`. Zero up to round-off on every manifold mesh (closed or with boundary); a value far
-/// from zero means the topology or the angles are wrong.
+/// `2 pi (chi + isolated)`, `chi` the Euler characteristic of the faces' surface and `isolated` the
+/// number of unreferenced vertices (each has defect `2 pi`). Zero up to round-off on every manifold
+/// mesh (closed or with boundary); a value far from zero means the topology or the angles are wrong.
 pub fn gauss_bonnet_check(mesh: &TriMesh, topology: &crate::topology::Topology) -> f64 {
     gauss_bonnet_residual(
         &vertex_angle_defects(mesh, topology),
-        topology.euler_characteristic,
+        topology.euler_characteristic + topology.isolated_vertices as i64,
     )
 }
 

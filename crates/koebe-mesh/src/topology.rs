@@ -7,18 +7,23 @@
 //! too (where the boundary loops lose their meaning, see [`Topology::boundary_loops`]).
 //!
 //! Counting conventions (they match the test data inventory):
-//! - `V` counts every vertex, referenced or not; `E` counts distinct unordered vertex pairs;
-//!   `F` counts triangles. `chi = V - E + F`, so an isolated vertex adds 1 to `chi`, as a point does.
+//! - [`Topology::vertices`] counts every vertex, referenced or not; `E` counts distinct unordered
+//!   vertex pairs; `F` counts triangles. The Euler characteristic is that of the surface the faces
+//!   make: `chi = V_referenced - E + F`. Vertices that no face uses (kept by atlases so that
+//!   per-vertex overlays keep their indexing) are not part of the surface; they are counted in
+//!   [`Topology::isolated_vertices`] and reported as problems by the validation.
 //! - Components are the connected components of the faces, two faces being connected when they
-//!   share a vertex; isolated vertices are not components but are counted in
-//!   [`Topology::isolated_vertices`].
-//! - The genus comes from `chi_surface = 2 - 2 g - b`, with `chi_surface = chi - isolated_vertices`,
-//!   and is given only for a connected, orientable, manifold surface.
+//!   share a vertex; isolated vertices are not components.
+//! - Every component has its own counts and genus, `chi_c = 2 - 2 g_c - b_c`
+//!   ([`Topology::component_topology`]); [`Topology::genus`] is given for a connected, orientable,
+//!   manifold surface and [`Topology::total_genus`] sums the components' genera.
 
+mod components;
 mod edge_map;
 pub(crate) mod pairing;
 mod scan;
 
+pub use components::ComponentTopology;
 pub(crate) use edge_map::{
     check_face_count, check_indices, find, has_repeated_vertex, head, join, prefix_sum, tail,
     vertex_fan_counts, VertexStars,
@@ -53,10 +58,18 @@ pub struct Topology {
     pub components: usize,
     /// Number of vertices that no face uses.
     pub isolated_vertices: usize,
-    /// `V - E + F` over all vertices (see the module documentation).
+    /// `V - E + F` over the vertices that faces use (see the module documentation).
     pub euler_characteristic: i64,
-    /// Genus `g` from `chi - isolated = 2 - 2 g - b`, only for a connected orientable manifold.
+    /// Genus `g` from `chi = 2 - 2 g - b`, only for a connected orientable manifold.
     pub genus: Option<i64>,
+    /// Sum of the components' genera ([`ComponentTopology::genus`]), given when each component
+    /// of a manifold mesh has one (every component orientable); equal to [`Topology::genus`] for a
+    /// connected surface.
+    pub total_genus: Option<i64>,
+    /// Vertices, edges, faces, boundary loops, Euler characteristic and genus of every component,
+    /// indexed by component label (as in [`Topology::face_component`]); the components' Euler
+    /// characteristics sum to [`Topology::euler_characteristic`].
+    pub component_topology: Vec<ComponentTopology>,
     /// Whether the faces can be oriented so that every edge shared by exactly two faces is
     /// traversed once in each direction (edges with more faces impose no condition).
     pub orientable: bool,
@@ -126,7 +139,7 @@ impl Topology {
             && !found.repeated_faces;
         Self::assemble(
             mesh.vertex_count(),
-            mesh.face_count(),
+            triangles,
             found.edges,
             boundary_loops,
             Parts {
@@ -186,7 +199,7 @@ impl Topology {
         let isolated_vertices = vertex_halfedges.par_iter().filter(|&&h| h == NONE).count();
         Self::assemble(
             vertex_count,
-            triangles.len(),
+            triangles,
             edges,
             boundary_loops,
             Parts {
@@ -204,29 +217,40 @@ impl Topology {
 
     fn assemble(
         vertices: usize,
-        faces: usize,
+        triangles: &[[u32; 3]],
         edges: usize,
         boundary_loops: Vec<Vec<u32>>,
         parts: Parts,
     ) -> Self {
-        let euler_characteristic = vertices as i64 - edges as i64 + faces as i64;
+        let referenced = vertices - parts.isolated_vertices;
+        let euler_characteristic = referenced as i64 - edges as i64 + triangles.len() as i64;
         let orientable = parts.non_orientable.is_empty();
-        let genus = if parts.manifold && orientable && parts.components == 1 {
-            let surface_chi = euler_characteristic - parts.isolated_vertices as i64;
-            let twice = 2 - boundary_loops.len() as i64 - surface_chi;
-            (twice >= 0 && twice % 2 == 0).then_some(twice / 2)
+        let component_topology =
+            components::component_topology(vertices, triangles, &boundary_loops, edges, &parts);
+        let total_genus = if parts.components == 0 {
+            None
+        } else {
+            component_topology
+                .iter()
+                .map(|c| c.genus)
+                .sum::<Option<i64>>()
+        };
+        let genus = if parts.components == 1 {
+            total_genus
         } else {
             None
         };
         Self {
             vertices,
-            faces,
+            faces: triangles.len(),
             edges,
             boundary_loops,
             components: parts.components,
             isolated_vertices: parts.isolated_vertices,
             euler_characteristic,
             genus,
+            total_genus,
+            component_topology,
             orientable,
             consistently_oriented: parts.consistently_oriented,
             manifold: parts.manifold,
@@ -292,8 +316,9 @@ impl Topology {
     }
 
     /// A short description for messages, for example "genus 1, 2 boundary loops, 1 component";
-    /// non-orientable or non-manifold meshes and several components say so and give `chi`
-    /// instead of a genus ("non-orientable, chi 0, 1 boundary loop, 1 component").
+    /// several components give the sum of their genera ("total genus 0, 3 boundary loops, 2
+    /// components"); non-orientable or non-manifold meshes say so and give `chi` instead of a
+    /// genus ("non-orientable, chi 0, 1 boundary loop, 1 component").
     pub fn describe(&self) -> String {
         let mut parts = Vec::new();
         if !self.manifold {
@@ -312,9 +337,10 @@ impl Topology {
         if !self.orientable {
             parts.push("non-orientable".to_string());
         }
-        match self.genus {
-            Some(g) => parts.push(format!("genus {g}")),
-            None => parts.push(format!("chi {}", self.euler_characteristic)),
+        match (self.genus, self.total_genus) {
+            (Some(g), _) => parts.push(format!("genus {g}")),
+            (None, Some(g)) => parts.push(format!("total genus {g}")),
+            (None, None) => parts.push(format!("chi {}", self.euler_characteristic)),
         }
         parts.push(plural(self.boundary_loops.len(), "boundary loop"));
         parts.push(plural(self.components, "component"));

@@ -309,8 +309,8 @@ fn unreferenced_vertex_is_found_and_removed() {
     let topo = Topology::new(&mesh).unwrap();
     assert_eq!(topo.isolated_vertices, 1);
     assert_eq!(
-        topo.euler_characteristic, 2,
-        "the isolated vertex counts in V"
+        topo.euler_characteristic, 1,
+        "the isolated vertex is not part of the surface"
     );
     assert_eq!(
         topo.genus,

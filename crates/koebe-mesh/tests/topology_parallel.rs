@@ -62,9 +62,12 @@ fn several_tasks_give_the_known_topology_and_the_same_bits() {
         t1.boundary_loops[0][0], 0,
         "the loop starts at its lowest edge"
     );
-    // A disk (1), a torus (0) and three isolated vertices (1 each).
-    assert_eq!(t1.euler_characteristic, 4);
+    // A disk (1) and a torus (0); the three isolated vertices are not part of the surface.
+    assert_eq!(t1.euler_characteristic, 1);
     assert_eq!(t1.genus, None, "two components have no single genus");
+    assert_eq!(t1.total_genus, Some(1));
+    let genera: Vec<_> = t1.component_topology.iter().map(|c| c.genus).collect();
+    assert_eq!(genera, [Some(0), Some(1)]);
     assert!(t1.face_component[..80_000].iter().all(|&c| c == 0));
     assert!(t1.face_component[80_000..].iter().all(|&c| c == 1));
     for threads in [2, 3, 5] {

@@ -29,14 +29,14 @@ pub fn run(args: &Args) -> Result<()> {
         .boundary_loop_lengths(mesh.positions())
         .unwrap_or_default();
     if args.json {
-        let value = json!({
+        let mut value = json!({
             "vertices": topology.vertices,
             "faces": faces,
             "edges": edges,
             "boundary_loops": topology.boundary_loop_count(),
             "components": topology.components,
             "euler_characteristic": topology.euler_characteristic,
-            "genus": topology.genus,
+            "genus": topology.total_genus,
             "orientable": topology.orientable,
             "manifold": topology.manifold,
             "problems": problems
@@ -44,6 +44,22 @@ pub fn run(args: &Args) -> Result<()> {
                 .map(|p| json!({"kind": p.kind.as_str(), "message": p.message}))
                 .collect::<Vec<_>>(),
         });
+        // Several components: each one's own counts beside the sums above.
+        if topology.components > 1 {
+            value["component_topology"] = topology
+                .component_topology
+                .iter()
+                .map(|c| {
+                    json!({
+                        "vertices": c.vertices,
+                        "faces": c.faces,
+                        "boundary_loops": c.boundary_loops,
+                        "euler_characteristic": c.euler_characteristic,
+                        "genus": c.genus,
+                    })
+                })
+                .collect();
+        }
         println!("{}", serde_json::to_string_pretty(&value)?);
         return Ok(());
     }
@@ -74,10 +90,20 @@ pub fn run(args: &Args) -> Result<()> {
     }
     println!("  components           {}", topology.components);
     println!("  Euler characteristic {}", topology.euler_characteristic);
-    match topology.genus {
+    match topology.total_genus {
+        Some(g) if topology.components > 1 => {
+            println!("  genus                {g} (sum over the components)")
+        }
         Some(g) => println!("  genus                {g}"),
-        None => {
-            println!("  genus                undefined (needs a connected orientable manifold)")
+        None => println!("  genus                undefined (needs an orientable manifold)"),
+    }
+    if topology.components > 1 {
+        for (i, c) in topology.component_topology.iter().enumerate() {
+            let genus = c.genus.map_or("undefined".to_string(), |g| g.to_string());
+            println!(
+                "    component {i}: {} faces, {} boundary loops, Euler characteristic {}, genus {genus}",
+                c.faces, c.boundary_loops, c.euler_characteristic
+            );
         }
     }
     println!("  orientable           {}", yes_no(topology.orientable));
