@@ -19,6 +19,23 @@ fn info_json(path: &Path) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).expect("info --json prints one JSON object")
 }
 
+/// `koebe info --json` of an OBJ file with `text`, written to a fresh scratch folder `name`.
+fn info_json_of_obj(name: &str, text: &str) -> serde_json::Value {
+    let path = scratch(name).join("mesh.obj");
+    std::fs::write(&path, text).unwrap();
+    info_json(&path)
+}
+
+/// The `kind` of every problem `koebe info --json` listed, in order.
+fn problem_kinds(info: &serde_json::Value) -> Vec<&str> {
+    info["problems"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["kind"].as_str().unwrap())
+        .collect()
+}
+
 #[test]
 fn info_json_has_exactly_the_documented_keys() {
     let v = info_json(&bundled("meshes/gc_cat_head.obj"));
@@ -50,16 +67,12 @@ fn info_json_has_exactly_the_documented_keys() {
 
 #[test]
 fn info_counts_the_surface_without_unused_vertices_and_each_component() {
-    let dir = scratch("components");
-    let path = dir.join("two.obj");
     // A tetrahedron (a sphere) and a single triangle (a disk), with unused vertices 5 and 9.
-    std::fs::write(
-        &path,
+    let v = info_json_of_obj(
+        "components",
         "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 5 5 5\nv 3 0 0\nv 4 0 0\nv 3 1 0\nv 6 6 6\n\
          f 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\nf 6 7 8\n",
-    )
-    .unwrap();
-    let v = info_json(&path);
+    );
     assert_eq!(v["vertices"], 9);
     assert_eq!(v["components"], 2);
     // chi: sphere 2 plus disk 1; the unused vertices are problems, not points of the surface.
@@ -72,34 +85,22 @@ fn info_counts_the_surface_without_unused_vertices_and_each_component() {
             {"vertices": 3, "faces": 1, "boundary_loops": 1, "euler_characteristic": 1, "genus": 0},
         ])
     );
-    let kinds: Vec<&str> = v["problems"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| p["kind"].as_str().unwrap())
-        .collect();
-    assert_eq!(kinds, ["unreferenced_vertex", "unreferenced_vertex"]);
+    assert_eq!(
+        problem_kinds(&v),
+        ["unreferenced_vertex", "unreferenced_vertex"]
+    );
 }
 
 #[test]
 fn info_lists_problems_and_still_exits_zero() {
-    let dir = scratch("problems");
-    let path = dir.join("bad.obj");
     // Three triangles on the edge (0, 1) and an unreferenced vertex 5.
-    std::fs::write(
-        &path,
+    let v = info_json_of_obj(
+        "problems",
         "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 9 9 9\nf 1 2 3\nf 2 1 4\nf 1 2 5\n",
-    )
-    .unwrap();
-    let v = info_json(&path);
+    );
     assert_eq!(v["manifold"], false);
     assert_eq!(v["genus"], serde_json::Value::Null);
-    let kinds: Vec<&str> = v["problems"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| p["kind"].as_str().unwrap())
-        .collect();
+    let kinds = problem_kinds(&v);
     assert!(kinds.contains(&"non_manifold_edge"), "{kinds:?}");
     assert!(kinds.contains(&"unreferenced_vertex"), "{kinds:?}");
     let message = v["problems"]
