@@ -1,0 +1,319 @@
+//! The runner: a manifest's jobs on a few worker threads, each finished job recorded at once.
+
+use crate::files::write_atomically;
+use crate::identity::Shard;
+use crate::manifest::{Entry, Manifest, ManifestItem};
+use crate::summary::{write_summaries, Row, RowIndex, Status, Totals};
+use crate::BatchError;
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{mpsc, Arc, Mutex};
+use std::time::Instant;
+
+/// How to run a batch.
+#[derive(Clone, Debug)]
+pub struct BatchOptions {
+    /// Jobs run at the same time (worker threads), at least 1.
+    pub jobs: usize,
+    /// Run only this slice of the manifest; `None` runs all of it.
+    pub shard: Option<Shard>,
+    /// Where relative output paths go, and the summaries (`DIR/summary.json`, or
+    /// `DIR/shards/I-of-N/summary.json` for a shard) and the resume markers
+    /// (`DIR/.koebe-batch/done/ID.json`).
+    pub out_dir: PathBuf,
+    /// Skip jobs whose marker and outputs are all present.
+    pub resume: bool,
+    /// Set to stop starting jobs (running ones see it through [`Progress::is_cancelled`]).
+    pub cancel: Arc<AtomicBool>,
+}
+
+impl BatchOptions {
+    /// One job at a time, the whole manifest, no resume, outputs under `out_dir`.
+    pub fn new(out_dir: impl Into<PathBuf>) -> Self {
+        BatchOptions {
+            jobs: 1,
+            shard: None,
+            out_dir: out_dir.into(),
+            resume: false,
+            cancel: Arc::new(AtomicBool::new(false)),
+        }
+    }
+}
+
+/// What the runner tells its observer, on the thread that called [`run_batch`].
+#[derive(Debug)]
+pub enum Event<'a> {
+    /// The number of jobs in the run (in the shard, skipped ones included), before any starts.
+    Planned {
+        /// How many.
+        jobs: usize,
+    },
+    /// A job started.
+    Started {
+        /// The job.
+        entry: &'a Entry,
+    },
+    /// A running job said how far it is.
+    Progress {
+        /// The job's position in the manifest.
+        position: usize,
+        /// Done so far, from 0 to 1.
+        fraction: f64,
+    },
+    /// A job ended (or was skipped, or could not be read); its row is already in `summary.jsonl`.
+    Finished {
+        /// Its summary row.
+        row: &'a Row,
+    },
+}
+
+/// How a batch ended.
+#[derive(Clone, Debug)]
+pub struct BatchOutcome {
+    /// How many jobs ended each way.
+    pub totals: Totals,
+    /// The folder holding `summary.json`, `summary.csv` and `index.html`.
+    pub summary_dir: PathBuf,
+}
+
+/// A running job's line back to the runner: progress and cancellation.
+pub struct Progress<'a> {
+    position: usize,
+    sender: &'a mpsc::Sender<Message>,
+    cancel: &'a AtomicBool,
+}
+
+impl Progress<'_> {
+    /// Says that the job is `fraction` (0 to 1) done.
+    pub fn report(&self, fraction: f64) {
+        let _ = self.sender.send(Message::Progress(self.position, fraction));
+    }
+
+    /// Whether the batch was asked to stop.
+    pub fn is_cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+}
+
+enum Message {
+    Started(Box<Entry>),
+    Progress(usize, f64),
+    Finished(Box<Row>),
+}
+
+/// Runs the jobs of `manifest` (those of `options.shard`) with `execute`, `options.jobs` at a
+/// time, and writes the summaries.
+///
+/// `execute(entry, progress)` does one whole job: reads the inputs, writes every output of
+/// `entry.outputs()` (under a temporary name, renamed when complete) and returns the job's report,
+/// or an error message. A job that returns an error or panics, a job that returns without writing
+/// one of its outputs and a manifest entry that is not a valid job are recorded as failed, and the
+/// other jobs go on. `observe` sees each [`Event`] on the calling thread. The manifest is read
+/// twice (once to count the jobs) and never held; each finished job's row is appended to
+/// `summary.jsonl` in the summary folder when it ends, and `summary.json`, `summary.csv` and
+/// `index.html` are written from those rows at the end, in manifest order.
+///
+/// Fails when the manifest cannot be read, or the output folder or summaries cannot be written.
+pub fn run_batch<E>(
+    manifest: &Manifest,
+    options: &BatchOptions,
+    execute: E,
+    observe: &mut dyn FnMut(Event<'_>),
+) -> Result<BatchOutcome, BatchError>
+where
+    E: Fn(&Entry, &Progress<'_>) -> Result<Value, String> + Sync,
+{
+    let out_dir = &options.out_dir;
+    let summary_dir = match options.shard {
+        None => out_dir.clone(),
+        Some(shard) => out_dir.join("shards").join(shard.tag()),
+    };
+    let markers = out_dir.join(".koebe-batch").join("done");
+    for dir in [&summary_dir, &markers] {
+        std::fs::create_dir_all(dir).map_err(|e| BatchError::io(dir, e))?;
+    }
+    let in_shard = |item: &ManifestItem| options.shard.is_none_or(|s| s.contains(item.id()));
+    let mut planned = 0;
+    for item in manifest.items(out_dir)? {
+        planned += usize::from(in_shard(&item?));
+    }
+    observe(Event::Planned { jobs: planned });
+
+    let rows_path = summary_dir.join("summary.jsonl");
+    let rows_file = File::create(&rows_path).map_err(|e| BatchError::io(&rows_path, e))?;
+    let mut rows_out = BufWriter::new(rows_file);
+    let items = Mutex::new(manifest.items(out_dir)?);
+    let failure: Mutex<Option<BatchError>> = Mutex::new(None);
+    let (sender, receiver) = mpsc::channel();
+    let workers = options.jobs.max(1).min(planned.max(1));
+    std::thread::scope(|scope| -> Result<(), BatchError> {
+        for _ in 0..workers {
+            let sender = sender.clone();
+            let (items, failure, markers, execute) = (&items, &failure, &markers, &execute);
+            scope.spawn(move || loop {
+                if options.cancel.load(Ordering::Relaxed) {
+                    break;
+                }
+                let next = {
+                    let mut items = items.lock().unwrap_or_else(|p| p.into_inner());
+                    items.by_ref().find(|i| i.as_ref().map_or(true, in_shard))
+                };
+                let item = match next {
+                    None => break,
+                    Some(Ok(item)) => item,
+                    Some(Err(e)) => {
+                        *failure.lock().unwrap_or_else(|p| p.into_inner()) = Some(e);
+                        options.cancel.store(true, Ordering::Relaxed);
+                        break;
+                    }
+                };
+                let row = run_item(item, options, markers, execute, &sender);
+                if sender.send(Message::Finished(Box::new(row))).is_err() {
+                    break;
+                }
+            });
+        }
+        drop(sender);
+        for message in receiver {
+            match message {
+                Message::Started(entry) => observe(Event::Started { entry: &entry }),
+                Message::Progress(position, fraction) => {
+                    observe(Event::Progress { position, fraction })
+                }
+                Message::Finished(row) => {
+                    let line = serde_json::to_string(&row).expect("a row serializes");
+                    writeln!(rows_out, "{line}")
+                        .and_then(|()| rows_out.flush())
+                        .map_err(|e| BatchError::io(&rows_path, e))?;
+                    observe(Event::Finished { row: &row });
+                }
+            }
+        }
+        Ok(())
+    })?;
+    if let Some(e) = failure.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        return Err(e);
+    }
+    drop(rows_out);
+    let mut index = RowIndex::new();
+    index.add_json_lines(&rows_path)?;
+    index.sort();
+    let shard = options.shard.map(|s| s.to_string());
+    let totals = write_summaries(&summary_dir, &index, &manifest.name(), shard, out_dir)?;
+    Ok(BatchOutcome {
+        totals,
+        summary_dir,
+    })
+}
+
+/// Runs (or skips, or records as failed) one manifest item and returns its row.
+fn run_item<E>(
+    item: ManifestItem,
+    options: &BatchOptions,
+    markers: &Path,
+    execute: &E,
+    sender: &mpsc::Sender<Message>,
+) -> Row
+where
+    E: Fn(&Entry, &Progress<'_>) -> Result<Value, String> + Sync,
+{
+    let entry = match item {
+        ManifestItem::Job(entry) => entry,
+        ManifestItem::Invalid(bad) => {
+            return Row {
+                input: bad.input,
+                command: bad.command,
+                status: Status::Failed,
+                seconds: 0.0,
+                error: Some(bad.message),
+                outputs: BTreeMap::new(),
+                report: Value::Null,
+                position: bad.position,
+                id: bad.id.to_string(),
+            }
+        }
+    };
+    let marker = markers.join(format!("{}.json", entry.id));
+    if options.resume {
+        if let Some(row) = completed(&entry, &marker) {
+            return row;
+        }
+    }
+    // A rerun job is complete only once it succeeds again.
+    let _ = std::fs::remove_file(&marker);
+    let _ = sender.send(Message::Started(Box::new(entry.clone())));
+    let progress = Progress {
+        position: entry.position,
+        sender,
+        cancel: &options.cancel,
+    };
+    let start = Instant::now();
+    let result = catch_unwind(AssertUnwindSafe(|| execute(&entry, &progress)));
+    let seconds = start.elapsed().as_secs_f64();
+    let outputs: BTreeMap<String, String> = entry
+        .outputs()
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    let mut row = Row {
+        input: entry.input_label(),
+        command: entry.command().to_string(),
+        status: Status::Failed,
+        seconds,
+        error: None,
+        outputs: BTreeMap::new(),
+        report: Value::Null,
+        position: entry.position,
+        id: entry.id.to_string(),
+    };
+    match result {
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "no message".into());
+            row.error = Some(format!("the job panicked: {what}"));
+        }
+        Ok(Err(message)) => row.error = Some(message),
+        Ok(Ok(report)) => {
+            row.report = report;
+            if let Some((name, path)) = outputs.iter().find(|(_, p)| !Path::new(p).is_file()) {
+                row.error = Some(format!(
+                    "the job ended without writing its output '{name}' ({path})"
+                ));
+            } else {
+                row.status = Status::Ok;
+                row.outputs = outputs;
+                let text = serde_json::to_string(&row).expect("a row serializes");
+                if let Err(e) = write_atomically(&marker, &text) {
+                    row.status = Status::Failed;
+                    row.error = Some(format!("cannot record the job as done: {e}"));
+                }
+            }
+        }
+    }
+    row
+}
+
+/// The row of a job that a resumed run can skip: its marker holds a finished row and every
+/// output it names is present.
+fn completed(entry: &Entry, marker: &Path) -> Option<Row> {
+    let text = std::fs::read_to_string(marker).ok()?;
+    let mut row: Row = serde_json::from_str(&text).ok()?;
+    let all_there = entry
+        .outputs()
+        .iter()
+        .all(|(_, path)| Path::new(path).is_file());
+    if row.status == Status::Failed || !all_there {
+        return None;
+    }
+    row.status = Status::Skipped;
+    row.position = entry.position;
+    Some(row)
+}

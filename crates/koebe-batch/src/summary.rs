@@ -1,0 +1,482 @@
+//! The summary of a batch: one row per job, kept on disk and read back in manifest order.
+//!
+//! While a batch runs, each finished job is appended as one JSON line to `summary.jsonl` (in the
+//! order jobs end). At the end the rows are read back in manifest order, by seeking to each row
+//! from a small index of (position, file, offset), and written as `summary.json`, `summary.csv`
+//! and `index.html`. `summary.json` is written one job per line:
+//!
+//! ```text
+//! {"jobs": [
+//! {"input": ..., "command": ..., "status": "ok", ...},
+//! ...
+//! ],
+//! "ok": 3, "failed": 1, "skipped": 0, "manifest": "jobs.jsonl", "shard": null}
+//! ```
+//!
+//! which is valid JSON and can be read back row by row (the merge of shards does that).
+
+use crate::files::AtomicFile;
+use crate::BatchError;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::{BufRead, BufReader, Seek, SeekFrom};
+use std::path::{Path, PathBuf};
+
+/// How a job ended.
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    /// The job ran and wrote every output.
+    Ok,
+    /// The job could not be run or did not complete; the row says why.
+    Failed,
+    /// A resumed run found the job complete (its marker and every output present).
+    Skipped,
+}
+
+/// One job of a summary.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    /// The input path (several joined by ` + `), as in the manifest.
+    pub input: String,
+    /// The command.
+    pub command: String,
+    /// How the job ended.
+    pub status: Status,
+    /// Wall-clock seconds the job took (for a skipped job, what it took when it ran).
+    pub seconds: f64,
+    /// Why the job failed (with the manifest location for an entry that could not be read).
+    pub error: Option<String>,
+    /// The outputs written, by name (`map`, `png`, `report`, ...).
+    pub outputs: BTreeMap<String, String>,
+    /// The job's report (the JSON the command writes with `--report`), or null.
+    pub report: Value,
+    /// Where the job stands in the manifest, from 0.
+    pub position: usize,
+    /// The job's identity ([`crate::JobId`], 16 hexadecimal digits).
+    pub id: String,
+}
+
+/// How many jobs ended each way.
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Default, Serialize, Deserialize)]
+pub struct Totals {
+    /// Jobs that ran and wrote every output.
+    pub ok: usize,
+    /// Jobs that failed.
+    pub failed: usize,
+    /// Jobs skipped as complete by a resumed run.
+    pub skipped: usize,
+}
+
+impl Totals {
+    /// Counts one more row.
+    pub fn add(&mut self, status: Status) {
+        match status {
+            Status::Ok => self.ok += 1,
+            Status::Failed => self.failed += 1,
+            Status::Skipped => self.skipped += 1,
+        }
+    }
+
+    /// Every job counted.
+    pub fn jobs(&self) -> usize {
+        self.ok + self.failed + self.skipped
+    }
+}
+
+/// A figure of the reports shown in the CSV columns and the page's table.
+#[derive(Clone, Copy, Debug)]
+pub struct Figure {
+    /// The column name.
+    pub name: &'static str,
+    /// Where the figure is in a report (a JSON pointer, RFC 6901).
+    pub pointer: &'static str,
+}
+
+/// The report figures every summary shows: mesh size, flipped faces and the quasiconformal
+/// distortion and angle error that every map reports (DESIGN section 5).
+pub const KEY_FIGURES: &[Figure] = &[
+    Figure {
+        name: "vertices",
+        pointer: "/vertices",
+    },
+    Figure {
+        name: "faces",
+        pointer: "/faces",
+    },
+    Figure {
+        name: "flipped_faces",
+        pointer: "/flipped_faces",
+    },
+    Figure {
+        name: "qc_distortion_mean",
+        pointer: "/qc_distortion/mean",
+    },
+    Figure {
+        name: "qc_distortion_max",
+        pointer: "/qc_distortion/max",
+    },
+    Figure {
+        name: "angle_error_deg_mean",
+        pointer: "/angle_error_deg/mean",
+    },
+];
+
+/// The [`KEY_FIGURES`] of a report, in that order (`None` where the report has no such number).
+pub fn key_figures(report: &Value) -> Vec<Option<f64>> {
+    KEY_FIGURES
+        .iter()
+        .map(|f| report.pointer(f.pointer).and_then(Value::as_f64))
+        .collect()
+}
+
+/// What a summary says besides its rows.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SummaryHead {
+    /// The counts.
+    #[serde(flatten)]
+    pub totals: Totals,
+    /// The manifest's name.
+    pub manifest: String,
+    /// `I/N` for the summary of one shard, null for a whole manifest.
+    pub shard: Option<String>,
+}
+
+/// Rows kept in files, read back in manifest order.
+pub(crate) struct RowIndex {
+    files: Vec<PathBuf>,
+    /// (position in the manifest, file, byte offset of the row's line), sorted.
+    rows: Vec<(usize, usize, u64)>,
+}
+
+/// The first line of a `summary.json`.
+const JOBS_OPEN: &str = "{\"jobs\": [";
+/// The line that closes its list of jobs.
+const JOBS_CLOSE: &str = "],";
+
+impl RowIndex {
+    /// An index with no files.
+    pub(crate) fn new() -> Self {
+        RowIndex {
+            files: Vec::new(),
+            rows: Vec::new(),
+        }
+    }
+
+    /// Adds the rows of a JSON Lines file (one [`Row`] per line).
+    pub(crate) fn add_json_lines(&mut self, path: &Path) -> Result<(), BatchError> {
+        let file = self.files.len();
+        self.files.push(path.to_path_buf());
+        let mut rows = Vec::new();
+        scan_lines(path, |number, offset, line| {
+            if !line.trim().is_empty() {
+                rows.push((parse_row(path, number, line)?.position, file, offset));
+            }
+            Ok(true)
+        })?;
+        self.rows.append(&mut rows);
+        Ok(())
+    }
+
+    /// Adds the rows of a `summary.json` written by [`write_summaries`] and returns its head.
+    pub(crate) fn add_summary(&mut self, path: &Path) -> Result<SummaryHead, BatchError> {
+        let file = self.files.len();
+        self.files.push(path.to_path_buf());
+        let bad = |message: String| BatchError::Summary {
+            path: path.to_path_buf(),
+            message,
+        };
+        let mut rows = Vec::new();
+        let mut tail = String::new();
+        let mut in_jobs = None;
+        scan_lines(path, |number, offset, line| {
+            let text = line.trim_end();
+            match in_jobs {
+                None if text == JOBS_OPEN => in_jobs = Some(true),
+                None => {
+                    return Err(bad(format!(
+                        "line 1: expected '{JOBS_OPEN}' (a summary.json written by koebe batch)"
+                    )))
+                }
+                Some(true) if text == JOBS_CLOSE => in_jobs = Some(false),
+                Some(true) => rows.push((parse_row(path, number, text)?.position, file, offset)),
+                Some(false) => tail.push_str(text),
+            }
+            Ok(true)
+        })?;
+        if in_jobs != Some(false) {
+            return Err(bad(
+                "the list of jobs is not closed (a truncated file?)".into()
+            ));
+        }
+        let head: SummaryHead = serde_json::from_str(&format!("{{{tail}"))
+            .map_err(|e| bad(format!("the counts after the jobs: {e}")))?;
+        self.rows.append(&mut rows);
+        Ok(head)
+    }
+
+    /// Sorts the rows into manifest order and returns the positions held more than once.
+    pub(crate) fn sort(&mut self) -> Vec<usize> {
+        self.rows.sort_unstable();
+        let mut repeated: Vec<usize> = self
+            .rows
+            .windows(2)
+            .filter(|w| w[0].0 == w[1].0)
+            .map(|w| w[0].0)
+            .collect();
+        repeated.dedup();
+        repeated
+    }
+
+    /// Calls `visit` with each row, in the index's order (manifest order after [`Self::sort`]).
+    pub(crate) fn for_each(
+        &self,
+        mut visit: impl FnMut(&Row) -> Result<(), BatchError>,
+    ) -> Result<(), BatchError> {
+        let mut readers = Vec::with_capacity(self.files.len());
+        for path in &self.files {
+            let file = File::open(path).map_err(|e| BatchError::io(path, e))?;
+            readers.push(BufReader::new(file));
+        }
+        let mut line = String::new();
+        for &(_, file, offset) in &self.rows {
+            let path = &self.files[file];
+            let reader = &mut readers[file];
+            reader
+                .seek(SeekFrom::Start(offset))
+                .map_err(|e| BatchError::io(path, e))?;
+            line.clear();
+            reader
+                .read_line(&mut line)
+                .map_err(|e| BatchError::io(path, e))?;
+            let row = serde_json::from_str(line.trim_end().trim_end_matches(',')).map_err(|e| {
+                BatchError::Summary {
+                    path: path.clone(),
+                    message: format!("at byte {offset}: {e}"),
+                }
+            })?;
+            visit(&row)?;
+        }
+        Ok(())
+    }
+}
+
+/// Calls `visit(line number from 1, byte offset, line)` for each line of `path` until it
+/// returns `false`.
+fn scan_lines(
+    path: &Path,
+    mut visit: impl FnMut(usize, u64, &str) -> Result<bool, BatchError>,
+) -> Result<(), BatchError> {
+    let file = File::open(path).map_err(|e| BatchError::io(path, e))?;
+    let mut reader = BufReader::new(file);
+    let mut line = String::new();
+    let mut offset = 0u64;
+    for number in 1.. {
+        line.clear();
+        let read = reader
+            .read_line(&mut line)
+            .map_err(|e| BatchError::io(path, e))?;
+        if read == 0 || !visit(number, offset, &line)? {
+            break;
+        }
+        offset += read as u64;
+    }
+    Ok(())
+}
+
+/// Parses one row line (a trailing comma allowed), naming the file and line when it fails.
+fn parse_row(path: &Path, number: usize, line: &str) -> Result<Row, BatchError> {
+    serde_json::from_str(line.trim_end().trim_end_matches(',')).map_err(|e| BatchError::Summary {
+        path: path.to_path_buf(),
+        message: format!("line {number}: not a job row ({e})"),
+    })
+}
+
+/// Writes `summary.json`, `summary.csv` and `index.html` into `dir` from `rows` (in the index's
+/// order), and returns the counts. Pictures on the page are linked only when they lie inside
+/// `root` (the run's output folder).
+pub(crate) fn write_summaries(
+    dir: &Path,
+    rows: &RowIndex,
+    manifest: &str,
+    shard: Option<String>,
+    root: &Path,
+) -> Result<Totals, BatchError> {
+    let mut totals = Totals::default();
+    let mut json = AtomicFile::create(&dir.join("summary.json"))?;
+    json.write(JOBS_OPEN)?;
+    let mut csv = AtomicFile::create(&dir.join("summary.csv"))?;
+    let mut header = vec!["position", "input", "command", "status", "seconds", "error"];
+    header.extend(KEY_FIGURES.iter().map(|f| f.name));
+    header.push("outputs");
+    csv.write(&(header.join(",") + "\n"))?;
+    let mut first = true;
+    rows.for_each(|row| {
+        totals.add(row.status);
+        let text = serde_json::to_string(row).expect("a row serializes");
+        json.write(if first { "\n" } else { ",\n" })?;
+        json.write(&text)?;
+        first = false;
+        csv.write(&csv_line(row))
+    })?;
+    let head = SummaryHead {
+        totals,
+        manifest: manifest.to_string(),
+        shard,
+    };
+    let head_text = serde_json::to_string(&head).expect("the head serializes");
+    json.write(&format!("\n{JOBS_CLOSE}\n{}\n", &head_text[1..]))?;
+    json.commit()?;
+    csv.commit()?;
+    crate::html::write_page(dir, rows, &head, root)?;
+    Ok(totals)
+}
+
+/// One CSV line (RFC 4180 quoting) of a row: position, input, command, status, seconds, error,
+/// the key figures and the outputs as `name=path` joined by `;`.
+fn csv_line(row: &Row) -> String {
+    let mut fields = vec![
+        row.position.to_string(),
+        row.input.clone(),
+        row.command.clone(),
+        status_name(row.status).to_string(),
+        format!("{:.6}", row.seconds),
+        row.error.clone().unwrap_or_default(),
+    ];
+    fields.extend(
+        key_figures(&row.report)
+            .into_iter()
+            .map(|v| v.map(|x| x.to_string()).unwrap_or_default()),
+    );
+    let outputs: Vec<String> = row
+        .outputs
+        .iter()
+        .map(|(k, v)| format!("{k}={v}"))
+        .collect();
+    fields.push(outputs.join(";"));
+    let quoted: Vec<String> = fields.iter().map(|f| csv_field(f)).collect();
+    quoted.join(",") + "\n"
+}
+
+/// A CSV field, quoted when it holds a comma, a quote or a line break.
+fn csv_field(text: &str) -> String {
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
+}
+
+/// The status as written in summaries.
+pub(crate) fn status_name(status: Status) -> &'static str {
+    match status {
+        Status::Ok => "ok",
+        Status::Failed => "failed",
+        Status::Skipped => "skipped",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    pub(crate) fn row(position: usize, status: Status, input: &str) -> Row {
+        Row {
+            input: input.to_string(),
+            command: "disk".into(),
+            status,
+            seconds: 0.5 + position as f64,
+            error: (status == Status::Failed).then(|| format!("bad \"{input}\", really")),
+            outputs: [("map".to_string(), format!("out/{position}.obj"))].into(),
+            report: json!({"vertices": 10 + position, "qc_distortion": {"mean": 1.25}}),
+            position,
+            id: format!("{position:016x}"),
+        }
+    }
+
+    #[test]
+    fn summaries_in_manifest_order_and_read_back() {
+        let dir = std::env::temp_dir().join(format!("koebe-batch-summary-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let lines = dir.join("summary.jsonl");
+        // Rows in the order jobs ended, not the manifest's.
+        let rows = [
+            row(2, Status::Ok, "c.obj"),
+            row(0, Status::Failed, "a,b.obj"),
+            row(1, Status::Skipped, "b.obj"),
+        ];
+        let text: String = rows
+            .iter()
+            .map(|r| serde_json::to_string(r).unwrap() + "\n")
+            .collect();
+        std::fs::write(&lines, text).unwrap();
+        let mut index = RowIndex::new();
+        index.add_json_lines(&lines).unwrap();
+        assert!(index.sort().is_empty());
+        let totals = write_summaries(&dir, &index, "jobs.jsonl", None, &dir).unwrap();
+        assert_eq!(
+            totals,
+            Totals {
+                ok: 1,
+                failed: 1,
+                skipped: 1
+            }
+        );
+        // summary.json is JSON with the fields of the issue, in manifest order.
+        let summary: Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(summary["ok"], 1);
+        assert_eq!(summary["failed"], 1);
+        assert_eq!(summary["skipped"], 1);
+        assert_eq!(summary["shard"], Value::Null);
+        let inputs: Vec<&str> = summary["jobs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|j| j["input"].as_str().unwrap())
+            .collect();
+        assert_eq!(inputs, ["a,b.obj", "b.obj", "c.obj"]);
+        assert_eq!(summary["jobs"][1]["status"], "skipped");
+        // ... and reads back row by row.
+        let mut again = RowIndex::new();
+        let head = again.add_summary(&dir.join("summary.json")).unwrap();
+        assert_eq!(head.totals, totals);
+        let mut back = Vec::new();
+        again
+            .for_each(|r| {
+                back.push(r.clone());
+                Ok(())
+            })
+            .unwrap();
+        assert_eq!(back, [rows[1].clone(), rows[2].clone(), rows[0].clone()]);
+        // The CSV quotes what needs quoting.
+        let csv = std::fs::read_to_string(dir.join("summary.csv")).unwrap();
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines.len(), 4);
+        assert!(lines[0].starts_with("position,input,command,status,seconds,error,vertices,"));
+        assert_eq!(
+            lines[1],
+            "0,\"a,b.obj\",disk,failed,0.500000,\"bad \"\"a,b.obj\"\", really\",10,,,1.25,,,map=out/0.obj"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_truncated_summary_is_refused() {
+        let dir = std::env::temp_dir().join(format!("koebe-batch-trunc-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("summary.json");
+        let line = serde_json::to_string(&row(0, Status::Ok, "a.obj")).unwrap();
+        std::fs::write(&path, format!("{JOBS_OPEN}\n{line},\n")).unwrap();
+        let err = RowIndex::new().add_summary(&path).unwrap_err().to_string();
+        assert!(err.contains("not closed"), "{err}");
+        std::fs::write(&path, "{\"jobs\": []}\n").unwrap();
+        let err = RowIndex::new().add_summary(&path).unwrap_err().to_string();
+        assert!(err.contains("line 1"), "{err}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
