@@ -67,6 +67,16 @@ fn write_manifest(path: &Path, jobs: &[Value], extra_lines: &[&str]) {
     std::fs::write(path, text).unwrap();
 }
 
+/// A fresh folder with inputs `0..count`, and a manifest `jobs.jsonl` of their jobs followed by
+/// `extra_lines`.
+fn setup(name: &str, count: usize, extra_lines: &[&str]) -> (PathBuf, Vec<Value>, PathBuf) {
+    let dir = folder(name);
+    let jobs = numbers(&dir, count);
+    let manifest = dir.join("jobs.jsonl");
+    write_manifest(&manifest, &jobs, extra_lines);
+    (dir, jobs, manifest)
+}
+
 fn read_json(path: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
@@ -173,10 +183,7 @@ fn bad_jobs_are_recorded_and_the_others_go_on() {
 
 #[test]
 fn resume_skips_complete_jobs_and_reruns_the_rest() {
-    let dir = folder("resume");
-    let jobs = numbers(&dir, 8);
-    let manifest = dir.join("jobs.jsonl");
-    write_manifest(&manifest, &jobs, &[]);
+    let (dir, jobs, manifest) = setup("resume", 8, &[]);
     let out = dir.join("out");
     let calls = AtomicUsize::new(0);
     let counted = |e: &Entry, p: &Progress<'_>| {
@@ -245,10 +252,7 @@ fn resume_skips_complete_jobs_and_reruns_the_rest() {
 
 #[test]
 fn shards_cover_the_manifest_once_and_merge_to_the_whole_run() {
-    let dir = folder("shards");
-    let jobs = numbers(&dir, 30);
-    let manifest = dir.join("jobs.jsonl");
-    write_manifest(&manifest, &jobs, &["not json"]);
+    let (dir, jobs, manifest) = setup("shards", 30, &["not json"]);
     let whole_out = dir.join("whole");
     run_batch(
         &Manifest::open(&manifest).unwrap(),
