@@ -2,6 +2,7 @@
 //! folder, renamed into place when done.
 
 use crate::BatchError;
+use std::collections::{HashMap, HashSet};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -72,4 +73,85 @@ pub(crate) fn write_atomically(path: &Path, text: &str) -> Result<(), BatchError
     let mut file = AtomicFile::create(path)?;
     file.write(text)?;
     file.commit()
+}
+
+/// The final name a temporary file stands for, if `name` is a temporary name: `.NAME.PID.part`
+/// (this crate's [`AtomicFile`]) or `.koebe-PID-K.NAME` (the staging of `koebe_job`'s outputs).
+pub(crate) fn temporary_target(name: &str) -> Option<&str> {
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    if let Some(rest) = name.strip_prefix(".koebe-") {
+        let (pid, rest) = rest.split_once('-')?;
+        let (k, target) = rest.split_once('.')?;
+        return (digits(pid) && digits(k) && !target.is_empty()).then_some(target);
+    }
+    let rest = name.strip_prefix('.')?.strip_suffix(".part")?;
+    let (target, pid) = rest.rsplit_once('.')?;
+    (digits(pid) && !target.is_empty()).then_some(target)
+}
+
+/// Removes, in each folder of `targets`, the temporary files left for the names listed with it
+/// (by a run that was killed while writing them), and returns how many it removed. Files that
+/// cannot be listed or removed are left alone.
+pub(crate) fn sweep(targets: &HashMap<PathBuf, HashSet<String>>) -> usize {
+    let mut removed = 0;
+    for (folder, names) in targets {
+        let Ok(listing) = std::fs::read_dir(if folder.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            folder
+        }) else {
+            continue;
+        };
+        for entry in listing.flatten() {
+            let name = entry.file_name();
+            let Some(target) = name.to_str().and_then(temporary_target) else {
+                continue;
+            };
+            if names.contains(target) && std::fs::remove_file(entry.path()).is_ok() {
+                removed += 1;
+            }
+        }
+    }
+    removed
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn temporary_names() {
+        assert_eq!(temporary_target(".koebe-1234-0.face.obj"), Some("face.obj"));
+        assert_eq!(
+            temporary_target(".summary.json.77.part"),
+            Some("summary.json")
+        );
+        assert_eq!(temporary_target(".koebe-x-0.face.obj"), None);
+        assert_eq!(temporary_target(".face.obj"), None);
+        assert_eq!(temporary_target("face.obj.12.part"), None);
+        assert_eq!(temporary_target(".koebe-12-3."), None);
+    }
+
+    #[test]
+    fn sweeping_removes_only_the_listed_targets_temporaries() {
+        let dir = std::env::temp_dir().join(format!("koebe-batch-sweep-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for name in [
+            ".koebe-9-0.a.obj",
+            ".a.obj.9.part",
+            ".koebe-9-1.b.obj",
+            "a.obj",
+        ] {
+            std::fs::write(dir.join(name), "x").unwrap();
+        }
+        let targets = HashMap::from([(dir.clone(), HashSet::from(["a.obj".to_string()]))]);
+        assert_eq!(sweep(&targets), 2);
+        let mut left: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        left.sort();
+        assert_eq!(left, [".koebe-9-1.b.obj", "a.obj"]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -35,7 +35,7 @@ pub use identity::{JobId, Shard};
 pub use manifest::{Entry, InvalidEntry, Manifest, ManifestItem};
 pub use merge::merge_summaries;
 pub use plan::{plan, PlanOptions};
-pub use runner::{run_batch, BatchOptions, BatchOutcome, Event, Progress};
+pub use runner::{run_batch, BatchOptions, BatchOutcome, Done, Event, Progress};
 pub use summary::{key_figures, Figure, Row, Status, Totals, KEY_FIGURES};
 
 use std::path::PathBuf;

@@ -1,12 +1,13 @@
 //! The runner: a manifest's jobs on a few worker threads, each finished job recorded at once.
 
-use crate::files::write_atomically;
+use crate::files::{sweep, write_atomically};
 use crate::identity::Shard;
 use crate::manifest::{Entry, Manifest, ManifestItem};
 use crate::summary::{write_summaries, Row, RowIndex, Status, Totals};
 use crate::BatchError;
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -81,6 +82,32 @@ pub struct BatchOutcome {
     pub summary_dir: PathBuf,
 }
 
+/// What a job that succeeded hands back: its report and the files it wrote.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Done {
+    /// The job's report (the JSON the command writes with `--report`).
+    pub report: Value,
+    /// The files written. Empty: the entry's outputs, which must then all be files.
+    pub written: Vec<PathBuf>,
+}
+
+impl From<Value> for Done {
+    /// A report, the files written being the entry's outputs.
+    fn from(report: Value) -> Self {
+        Done {
+            report,
+            written: Vec::new(),
+        }
+    }
+}
+
+/// A resume marker: the finished row and the files the job wrote.
+#[derive(Serialize, Deserialize)]
+struct Marker {
+    row: Row,
+    written: Vec<PathBuf>,
+}
+
 /// A running job's line back to the runner: progress and cancellation.
 pub struct Progress<'a> {
     position: usize,
@@ -110,10 +137,12 @@ enum Message {
 /// time, and writes the summaries.
 ///
 /// `execute(entry, progress)` does one whole job: reads the inputs, writes every output of
-/// `entry.outputs()` (under a temporary name, renamed when complete) and returns the job's report,
-/// or an error message. A job that returns an error or panics, a job that returns without writing
-/// one of its outputs and a manifest entry that is not a valid job are recorded as failed, and the
-/// other jobs go on. `observe` sees each [`Event`] on the calling thread. The manifest is read
+/// `entry.outputs()` (under a temporary name, renamed when complete) and returns the job's report
+/// and the files it wrote, or an error message. A job that returns an error or panics, a job that
+/// returns without writing one of its files and a manifest entry that is not a valid job are
+/// recorded as failed, and the other jobs go on. With `resume`, temporary files that an
+/// interrupted run left beside this run's outputs are removed first (the names of
+/// this run's outputs are then held while the manifest is counted). `observe` sees each [`Event`] on the calling thread. The manifest is read
 /// twice (once to count the jobs) and never held; each finished job's row is appended to
 /// `summary.jsonl` in the summary folder when it ends, and `summary.json`, `summary.csv` and
 /// `index.html` are written from those rows at the end, in manifest order.
@@ -126,7 +155,7 @@ pub fn run_batch<E>(
     observe: &mut dyn FnMut(Event<'_>),
 ) -> Result<BatchOutcome, BatchError>
 where
-    E: Fn(&Entry, &Progress<'_>) -> Result<Value, String> + Sync,
+    E: Fn(&Entry, &Progress<'_>) -> Result<Done, String> + Sync,
 {
     let out_dir = &options.out_dir;
     let summary_dir = match options.shard {
@@ -139,9 +168,30 @@ where
     }
     let in_shard = |item: &ManifestItem| options.shard.is_none_or(|s| s.contains(item.id()));
     let mut planned = 0;
+    let mut temporaries: HashMap<PathBuf, HashSet<String>> = HashMap::new();
     for item in manifest.items(out_dir)? {
-        planned += usize::from(in_shard(&item?));
+        let item = item?;
+        if !in_shard(&item) {
+            continue;
+        }
+        planned += 1;
+        if let (true, ManifestItem::Job(entry)) = (options.resume, &item) {
+            let marker = markers.join(format!("{}.json", entry.id));
+            for path in entry
+                .outputs()
+                .iter()
+                .map(|(_, p)| Path::new(*p))
+                .chain([marker.as_path()])
+            {
+                if let (Some(folder), Some(name)) = (path.parent(), path.file_name()) {
+                    let names = temporaries.entry(folder.to_path_buf()).or_default();
+                    names.insert(name.to_string_lossy().into_owned());
+                }
+            }
+        }
     }
+    sweep(&temporaries);
+    drop(temporaries);
     observe(Event::Planned { jobs: planned });
 
     let rows_path = summary_dir.join("summary.jsonl");
@@ -220,7 +270,7 @@ fn run_item<E>(
     sender: &mpsc::Sender<Message>,
 ) -> Row
 where
-    E: Fn(&Entry, &Progress<'_>) -> Result<Value, String> + Sync,
+    E: Fn(&Entry, &Progress<'_>) -> Result<Done, String> + Sync,
 {
     let entry = match item {
         ManifestItem::Job(entry) => entry,
@@ -240,7 +290,7 @@ where
     };
     let marker = markers.join(format!("{}.json", entry.id));
     if options.resume {
-        if let Some(row) = completed(&entry, &marker) {
+        if let Some(row) = completed(&marker, entry.position) {
             return row;
         }
     }
@@ -281,16 +331,23 @@ where
             row.error = Some(format!("the job panicked: {what}"));
         }
         Ok(Err(message)) => row.error = Some(message),
-        Ok(Ok(report)) => {
-            row.report = report;
-            if let Some((name, path)) = outputs.iter().find(|(_, p)| !Path::new(p).is_file()) {
-                row.error = Some(format!(
-                    "the job ended without writing its output '{name}' ({path})"
-                ));
+        Ok(Ok(done)) => {
+            row.report = done.report;
+            let written = if done.written.is_empty() {
+                outputs.values().map(PathBuf::from).collect()
+            } else {
+                done.written
+            };
+            if let Some(path) = written.iter().find(|p| !p.is_file()) {
+                row.error = Some(format!("the job ended without writing {}", path.display()));
             } else {
                 row.status = Status::Ok;
                 row.outputs = outputs;
-                let text = serde_json::to_string(&row).expect("a row serializes");
+                let marked = Marker {
+                    row: row.clone(),
+                    written,
+                };
+                let text = serde_json::to_string(&marked).expect("a marker serializes");
                 if let Err(e) = write_atomically(&marker, &text) {
                     row.status = Status::Failed;
                     row.error = Some(format!("cannot record the job as done: {e}"));
@@ -301,19 +358,15 @@ where
     row
 }
 
-/// The row of a job that a resumed run can skip: its marker holds a finished row and every
-/// output it names is present.
-fn completed(entry: &Entry, marker: &Path) -> Option<Row> {
+/// The row of a job that a resumed run can skip: its marker holds a finished row and every file
+/// the job wrote is present.
+fn completed(marker: &Path, position: usize) -> Option<Row> {
     let text = std::fs::read_to_string(marker).ok()?;
-    let mut row: Row = serde_json::from_str(&text).ok()?;
-    let all_there = entry
-        .outputs()
-        .iter()
-        .all(|(_, path)| Path::new(path).is_file());
-    if row.status == Status::Failed || !all_there {
+    let Marker { mut row, written } = serde_json::from_str(&text).ok()?;
+    if row.status == Status::Failed || !written.iter().all(|p| p.is_file()) {
         return None;
     }
     row.status = Status::Skipped;
-    row.position = entry.position;
+    row.position = position;
     Some(row)
 }

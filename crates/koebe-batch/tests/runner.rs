@@ -2,7 +2,7 @@
 //! squared, to each output. Failures, resume, shards and their merge, and the summaries.
 
 use koebe_batch::{
-    merge_summaries, run_batch, BatchOptions, Entry, Event, Manifest, Progress, Shard,
+    merge_summaries, run_batch, BatchOptions, Done, Entry, Event, Manifest, Progress, Shard,
 };
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -19,7 +19,7 @@ fn folder(name: &str) -> PathBuf {
 /// The stand-in job: input holds an integer n; every output gets n squared (written under a
 /// temporary name and renamed); the report says n. Input `panic` panics; option `forget` returns
 /// without writing.
-fn square(entry: &Entry, progress: &Progress<'_>) -> Result<Value, String> {
+fn square(entry: &Entry, progress: &Progress<'_>) -> Result<Done, String> {
     let input = entry.inputs()[0];
     if input.ends_with("panic") {
         panic!("asked to panic");
@@ -31,7 +31,7 @@ fn square(entry: &Entry, progress: &Progress<'_>) -> Result<Value, String> {
         .map_err(|_| format!("{input}: not a number"))?;
     progress.report(0.5);
     if entry.object.get("options").and_then(|o| o.get("forget")) == Some(&json!(true)) {
-        return Ok(json!({"n": n}));
+        return Ok(json!({"n": n}).into());
     }
     for (_, path) in entry.outputs() {
         let path = Path::new(path);
@@ -40,9 +40,10 @@ fn square(entry: &Entry, progress: &Progress<'_>) -> Result<Value, String> {
         std::fs::write(&temporary, format!("{}\n", n * n)).unwrap();
         std::fs::rename(&temporary, path).unwrap();
     }
-    Ok(
-        json!({"n": n, "vertices": n, "flipped_faces": 0, "qc_distortion": {"mean": 1.0 + n as f64 / 100.0}}),
-    )
+    let mean = 1.0 + n as f64 / 100.0;
+    let report =
+        json!({"n": n, "vertices": n, "flipped_faces": 0, "qc_distortion": {"mean": mean}});
+    Ok(report.into())
 }
 
 /// Writes inputs `0..count` holding their own numbers and a manifest of one job per input.
@@ -162,7 +163,13 @@ fn bad_jobs_are_recorded_and_the_others_go_on() {
     let error = |k: usize| rows[k]["error"].as_str().unwrap().to_string();
     assert!(error(6).starts_with("cannot read ") && error(6).contains("missing.txt"));
     assert_eq!(error(7), "the job panicked: asked to panic");
-    assert!(error(8).starts_with("the job ended without writing its output 'map'"));
+    assert_eq!(
+        error(8),
+        format!(
+            "the job ended without writing {}",
+            out.join("f.out").display()
+        )
+    );
     assert!(error(9).starts_with(&format!("{}:10: not JSON", manifest.display())));
     assert_eq!(
         error(10),
@@ -227,6 +234,9 @@ fn resume_skips_complete_jobs_and_reruns_the_rest() {
 
     // A missing output, a changed job and a reordered manifest: only the first two rerun.
     std::fs::remove_file(out.join("r/3.json")).unwrap();
+    // What a run killed while writing leaves: temporary files beside the outputs.
+    std::fs::write(out.join("r/.koebe-99-1.3.json"), "{\"half\":").unwrap();
+    std::fs::write(out.join(".4.out.99.part"), "1").unwrap();
     let mut changed = jobs.clone();
     changed[5]["options"] = json!({"note": "changed"});
     changed.swap(0, 7);
@@ -241,6 +251,8 @@ fn resume_skips_complete_jobs_and_reruns_the_rest() {
     assert_eq!((third.totals.ok, third.totals.skipped), (2, 6));
     assert_eq!(calls.load(Ordering::Relaxed), 2);
     assert!(out.join("r/3.json").is_file());
+    assert!(!out.join("r/.koebe-99-1.3.json").exists());
+    assert!(!out.join(".4.out.99.part").exists());
     let summary = read_json(&out.join("summary.json"));
     let row = |k: usize| &summary["jobs"][k];
     assert_eq!(row(3)["status"], "ok");
