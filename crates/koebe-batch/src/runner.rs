@@ -108,14 +108,16 @@ struct Marker {
     written: Vec<PathBuf>,
 }
 
-/// A running job's line back to the runner: progress and cancellation.
-pub struct Progress<'a> {
+/// A running job's line back to the runner: progress and cancellation. Clones report for the
+/// same job (to hand one to a callback that must own it).
+#[derive(Clone)]
+pub struct Progress {
     position: usize,
-    sender: &'a mpsc::Sender<Message>,
-    cancel: &'a AtomicBool,
+    sender: mpsc::Sender<Message>,
+    cancel: Arc<AtomicBool>,
 }
 
-impl Progress<'_> {
+impl Progress {
     /// Says that the job is `fraction` (0 to 1) done.
     pub fn report(&self, fraction: f64) {
         let _ = self.sender.send(Message::Progress(self.position, fraction));
@@ -124,6 +126,11 @@ impl Progress<'_> {
     /// Whether the batch was asked to stop.
     pub fn is_cancelled(&self) -> bool {
         self.cancel.load(Ordering::Relaxed)
+    }
+
+    /// The batch's cancellation flag (for a job type that takes a flag of its own).
+    pub fn cancel_flag(&self) -> Arc<AtomicBool> {
+        Arc::clone(&self.cancel)
     }
 }
 
@@ -155,7 +162,7 @@ pub fn run_batch<E>(
     observe: &mut dyn FnMut(Event<'_>),
 ) -> Result<BatchOutcome, BatchError>
 where
-    E: Fn(&Entry, &Progress<'_>) -> Result<Done, String> + Sync,
+    E: Fn(&Entry, &Progress) -> Result<Done, String> + Sync,
 {
     let out_dir = &options.out_dir;
     let summary_dir = match options.shard {
@@ -270,7 +277,7 @@ fn run_item<E>(
     sender: &mpsc::Sender<Message>,
 ) -> Row
 where
-    E: Fn(&Entry, &Progress<'_>) -> Result<Done, String> + Sync,
+    E: Fn(&Entry, &Progress) -> Result<Done, String> + Sync,
 {
     let entry = match item {
         ManifestItem::Job(entry) => entry,
@@ -299,8 +306,8 @@ where
     let _ = sender.send(Message::Started(Box::new(entry.clone())));
     let progress = Progress {
         position: entry.position,
-        sender,
-        cancel: &options.cancel,
+        sender: sender.clone(),
+        cancel: Arc::clone(&options.cancel),
     };
     let start = Instant::now();
     let result = catch_unwind(AssertUnwindSafe(|| execute(&entry, &progress)));

@@ -19,7 +19,7 @@ fn folder(name: &str) -> PathBuf {
 /// The stand-in job: input holds an integer n; every output gets n squared (written under a
 /// temporary name and renamed); the report says n. Input `panic` panics; option `forget` returns
 /// without writing.
-fn square(entry: &Entry, progress: &Progress<'_>) -> Result<Done, String> {
+fn square(entry: &Entry, progress: &Progress) -> Result<Done, String> {
     let input = entry.inputs()[0];
     if input.ends_with("panic") {
         panic!("asked to panic");
@@ -193,7 +193,7 @@ fn resume_skips_complete_jobs_and_reruns_the_rest() {
     let (dir, jobs, manifest) = setup("resume", 8, &[]);
     let out = dir.join("out");
     let calls = AtomicUsize::new(0);
-    let counted = |e: &Entry, p: &Progress<'_>| {
+    let counted = |e: &Entry, p: &Progress| {
         calls.fetch_add(1, Ordering::Relaxed);
         square(e, p)
     };
