@@ -11,6 +11,7 @@
 //! order, so the result does not depend on the number of threads.
 
 use crate::error::ConformalError;
+use koebe_linalg::Complex64;
 use koebe_mesh::geometry::{corner_angles_from_lengths, cross, dot, norm, sub};
 use koebe_mesh::TriMesh;
 use rayon::prelude::*;
@@ -153,6 +154,83 @@ pub fn spatial_distortion(
             flipped,
         }
     })
+}
+
+/// The complex Beltrami coefficient `mu = f_zbar / f_z` of the affine map of each face of `mesh`
+/// onto its image in the planar map `uv` (#V by 2), #F values (DESIGN section 4, "Quasiconformal
+/// maps"; Lui et al., the Linear Beltrami Solver). Its modulus is
+/// [`FaceDistortion::beltrami_abs`]; `|mu| > 1` marks a flipped face, and a face mapped to a
+/// segment (`f_z = 0`) gets an infinite real value.
+///
+/// `mu` depends on the frame of the source face (rotating it by `t` multiplies `mu` by
+/// `e^{-2 i t}`); it is measured in the face's tangent frame: first axis the x axis projected onto
+/// the face's plane (the y axis where the face is nearly normal to x, within 60 degrees), second
+/// axis the unit normal (right-hand rule on the corner order) cross the first. For a mesh in the
+/// xy plane with counter-clockwise faces this is the plane's own frame, so `mu` is the usual
+/// planar Beltrami coefficient of `uv` as a function of `x + i y`.
+///
+/// Fails like [`planar_distortion`].
+pub fn beltrami_coefficients(
+    mesh: &TriMesh,
+    uv: &[[f64; 2]],
+) -> Result<Vec<Complex64>, ConformalError> {
+    check_counts(mesh, uv.len())?;
+    check_finite(uv.iter().map(|p| p.iter().all(|x| x.is_finite())))?;
+    check_finite(
+        mesh.positions()
+            .iter()
+            .map(|p| p.iter().all(|x| x.is_finite())),
+    )?;
+    let mu: Vec<Option<Complex64>> = (0..mesh.face_count())
+        .into_par_iter()
+        .map(|f| {
+            let [i, j, k] = mesh.triangles()[f].map(|v| v as usize);
+            let (a, b, c) = (uv[i], uv[j], uv[k]);
+            let target = [[b[0] - a[0], b[1] - a[1]], [c[0] - a[0], c[1] - a[1]]];
+            let (fz, fzb) = affine_wirtinger(tangent_frame(mesh, f)?, target)?;
+            let (fz, fzb) = (Complex64::new(fz[0], fz[1]), Complex64::new(fzb[0], fzb[1]));
+            Some(if fz.norm() > 0.0 {
+                fzb / fz
+            } else {
+                Complex64::new(f64::INFINITY, 0.0)
+            })
+        })
+        .collect();
+    mu.into_iter()
+        .enumerate()
+        .map(|(face, m)| m.ok_or(ConformalError::DegenerateFace { face }))
+        .collect()
+}
+
+/// Edge vectors `x1 - x0`, `x2 - x0` of face `f` in its tangent frame (see
+/// [`beltrami_coefficients`]); `None` for a face of zero area.
+fn tangent_frame(mesh: &TriMesh, f: usize) -> Option<[[f64; 2]; 2]> {
+    let [a, b, c] = mesh.triangle_positions(f);
+    let (e1, e2) = (sub(b, a), sub(c, a));
+    let n = cross(e1, e2);
+    let ln = norm(n);
+    if ln == 0.0 || !ln.is_finite() {
+        return None;
+    }
+    let n = [n[0] / ln, n[1] / ln, n[2] / ln];
+    // x projected onto the plane has length sqrt(1 - n_x^2) >= 1/2 unless |n_x| > cos 30 degrees.
+    let axis = if n[0].abs() <= 0.75f64.sqrt() {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let t = sub(
+        axis,
+        [
+            n[0] * dot(axis, n),
+            n[1] * dot(axis, n),
+            n[2] * dot(axis, n),
+        ],
+    );
+    let lt = norm(t);
+    let t = [t[0] / lt, t[1] / lt, t[2] / lt];
+    let u = cross(n, t);
+    Some([[dot(e1, t), dot(e1, u)], [dot(e2, t), dot(e2, u)]])
 }
 
 /// Area-weighted mean, 95th percentile and maximum of `values` with non-negative `weights`.
@@ -365,6 +443,44 @@ mod tests {
         assert_eq!(fz, [1.5, 0.0]);
         assert_eq!(fzb, [0.5, 0.0]);
         assert!(affine_wirtinger([[1.0, 0.0], [2.0, 0.0]], t).is_none());
+    }
+
+    #[test]
+    fn complex_beltrami_of_an_affine_map_and_its_modulus() {
+        // f = z + a zbar on a planar mesh has mu = a on every face, whatever the face's
+        // orientation in the plane; on the same mesh tilted in space (rotated about the x axis,
+        // which keeps the tangent frame's first axis) mu is the same, and |mu| agrees with the
+        // distortion report.
+        let a = Complex64::new(0.3, -0.2);
+        let points = [[0.0, 0.0], [1.0, 0.1], [0.4, 1.2], [-0.7, 0.5], [0.2, -0.9]];
+        let triangles = vec![[0, 1, 2], [0, 2, 3], [0, 4, 1], [0, 3, 4]];
+        let uv: Vec<[f64; 2]> = points
+            .iter()
+            .map(|p| {
+                let z = Complex64::new(p[0], p[1]);
+                let w = z + a * z.conj();
+                [w.re, w.im]
+            })
+            .collect();
+        let (s, c) = 0.7f64.sin_cos();
+        let planar = TriMesh::from_planar(&points, triangles.clone()).unwrap();
+        let tilted = TriMesh::new(
+            points.iter().map(|p| [p[0], c * p[1], s * p[1]]).collect(),
+            triangles,
+        )
+        .unwrap();
+        for mesh in [&planar, &tilted] {
+            let mu = beltrami_coefficients(mesh, &uv).unwrap();
+            let d = planar_distortion(mesh, &uv).unwrap();
+            for (m, abs) in mu.iter().zip(&d.per_face.beltrami_abs) {
+                assert!((m - a).norm() < 1e-14, "mu {m} for {a}");
+                assert!((m.norm() - abs).abs() < 1e-14);
+            }
+        }
+        assert!(matches!(
+            beltrami_coefficients(&planar, &uv[..4]),
+            Err(ConformalError::CountMismatch { .. })
+        ));
     }
 
     #[test]

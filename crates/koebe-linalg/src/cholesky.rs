@@ -145,6 +145,12 @@ impl SymbolicCholesky {
         matches!(self.inner.raw(), SymbolicCholeskyRaw::Supernodal(_))
     }
 
+    /// Whether `self` and `other` are the same analysis (one computed once and shared), not merely
+    /// equal ones.
+    pub fn same_analysis(&self, other: &SymbolicCholesky) -> bool {
+        Arc::ptr_eq(&self.inner, &other.inner)
+    }
+
     /// Whether `a` has the (lower-triangular) sparsity pattern this factorization was built for.
     pub fn matches_pattern<T>(&self, a: &SparseColMat<usize, T>) -> bool {
         self.pattern.matches(a.symbolic())

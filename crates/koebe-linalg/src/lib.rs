@@ -15,6 +15,9 @@
 //!   [`SymbolicCholesky`]), the `n x n` form of real `2n x 2n` systems `[[S, -K], [K, S]]`.
 //! - Orderings: [`nested_dissection_ordering`] from coordinates of the unknowns (mesh vertices),
 //!   for [`CholeskyOrdering::Custom`].
+//! - Quadratic minimization with fixed values: [`FixedValueQuadratic`] (libigl's
+//!   `min_quad_with_fixed`), the free block factored once and refactored numerically when the
+//!   matrix's values change (Beltrami and Newton iterations); real and complex right-hand sides.
 //! - Non-symmetric solves: [`Lu`].
 //! - Eigenpairs: [`smallest_generalized_eigenpairs`] for `A x = lambda B x` by shifted inverse
 //!   iteration with one factorization (spectral conformal parameterization).
@@ -23,6 +26,7 @@ mod assembly;
 mod cholesky;
 mod cholesky_complex;
 mod eigen;
+mod fixed_quadratic;
 mod lu;
 mod ops;
 mod ordering;
@@ -35,6 +39,7 @@ pub use cholesky_complex::{
     complex_from_parts, complex_mul_vec, ComplexSparseMatrix, HermitianCholesky,
 };
 pub use eigen::{smallest_eigenpairs, smallest_generalized_eigenpairs, EigenOptions, EigenResult};
+pub use fixed_quadratic::FixedValueQuadratic;
 pub use lu::Lu;
 pub use ops::{
     add_scaled, diagonal, diagonal_of, identity, mul_transpose_vec, mul_vec, mul_vec_complex,
