@@ -176,11 +176,7 @@ pub fn beltrami_coefficients(
 ) -> Result<Vec<Complex64>, ConformalError> {
     check_counts(mesh, uv.len())?;
     check_finite(uv.iter().map(|p| p.iter().all(|x| x.is_finite())))?;
-    check_finite(
-        mesh.positions()
-            .iter()
-            .map(|p| p.iter().all(|x| x.is_finite())),
-    )?;
+    check_finite_positions(mesh)?;
     let mu: Vec<Option<Complex64>> = (0..mesh.face_count())
         .into_par_iter()
         .map(|f| {
@@ -319,6 +315,14 @@ fn check_counts(mesh: &TriMesh, found: usize) -> Result<(), ConformalError> {
     Ok(())
 }
 
+fn check_finite_positions(mesh: &TriMesh) -> Result<(), ConformalError> {
+    check_finite(
+        mesh.positions()
+            .iter()
+            .map(|p| p.iter().all(|x| x.is_finite())),
+    )
+}
+
 fn check_finite(mut finite: impl Iterator<Item = bool>) -> Result<(), ConformalError> {
     match finite.position(|ok| !ok) {
         Some(vertex) => Err(ConformalError::NonFiniteVertex { vertex }),
@@ -364,11 +368,7 @@ fn measure<F>(mesh: &TriMesh, image: F) -> Result<Distortion, ConformalError>
 where
     F: Fn(usize) -> MappedFace + Sync,
 {
-    check_finite(
-        mesh.positions()
-            .iter()
-            .map(|p| p.iter().all(|x| x.is_finite())),
-    )?;
+    check_finite_positions(mesh)?;
     let values: Vec<Option<FaceValues>> = (0..mesh.face_count())
         .into_par_iter()
         .map(|f| {
