@@ -1,20 +1,60 @@
 //! Reading inputs and writing outputs safely: nothing the user gave is overwritten.
 
 use anyhow::{bail, Context, Result};
-use koebe_mesh::io::{read_mesh, LoadedMesh};
+use koebe_mesh::io::{read_mesh_with_limits, LoadedMesh, ReadLimits};
 use std::path::{Path, PathBuf};
 
-/// Reads a mesh, with the file name in the error.
+/// Reads a mesh within [`read_limits`], with the file name in the error.
 pub fn load(path: &Path) -> Result<LoadedMesh> {
-    read_mesh(path).map_err(|err| {
+    let limits = read_limits()?;
+    read_mesh_with_limits(path, &limits).map_err(|err| {
         // The reader's errors name the file (and line); say it once.
         let shown = path.display().to_string();
-        if err.to_string().contains(&shown) {
-            anyhow::Error::new(err).context("cannot read the mesh")
+        let text = err.to_string();
+        let err = anyhow::Error::new(err);
+        let err = if text.contains(&shown) {
+            err.context("cannot read the mesh")
         } else {
-            anyhow::Error::new(err).context(format!("cannot read {shown}"))
+            err.context(format!("cannot read {shown}"))
+        };
+        match LIMIT_VARIABLES
+            .iter()
+            .find(|(field, _)| text.contains(field))
+        {
+            Some((_, variable)) => err.context(format!("set {variable} to raise the limit")),
+            None => err,
         }
     })
+}
+
+/// The reading limit each environment variable raises: the field of [`ReadLimits`] the reader's
+/// message names, and the variable.
+const LIMIT_VARIABLES: [(&str, &str); 3] = [
+    ("max_bytes", "KOEBE_READ_MAX_BYTES"),
+    ("max_vertices", "KOEBE_READ_MAX_VERTICES"),
+    ("max_faces", "KOEBE_READ_MAX_FACES"),
+];
+
+/// The default [`ReadLimits`], each raised (or lowered) by its environment variable
+/// (`KOEBE_READ_MAX_BYTES`, `KOEBE_READ_MAX_VERTICES`, `KOEBE_READ_MAX_FACES`, plain integers).
+pub fn read_limits() -> Result<ReadLimits> {
+    let mut limits = ReadLimits::default();
+    for (field, variable) in LIMIT_VARIABLES {
+        let Ok(text) = std::env::var(variable) else {
+            continue;
+        };
+        let value: u64 = text
+            .trim()
+            .parse()
+            .with_context(|| format!("{variable}={text:?} is not a non-negative integer"))?;
+        let count = usize::try_from(value).unwrap_or(usize::MAX);
+        match field {
+            "max_bytes" => limits.max_bytes = value,
+            "max_vertices" => limits.max_vertices = count,
+            _ => limits.max_faces = count,
+        }
+    }
+    Ok(limits)
 }
 
 /// Refuses an output path that names one of the inputs (the same file, also through links).

@@ -133,6 +133,39 @@ fn unreadable_file_exits_one_with_a_one_line_error() {
 }
 
 #[test]
+fn a_mesh_beyond_the_reading_limits_is_refused_until_they_are_raised() {
+    let dir = scratch("limits");
+    let path = dir.join("square.off");
+    std::fs::write(
+        &path,
+        "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n",
+    )
+    .unwrap();
+    let run = |variable: &str, value: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_koebe"))
+            .args(["info", "--json", path.to_str().unwrap()])
+            .env(variable, value)
+            .output()
+            .unwrap()
+    };
+    for (variable, value) in [
+        ("KOEBE_READ_MAX_BYTES", "40"),
+        ("KOEBE_READ_MAX_VERTICES", "3"),
+    ] {
+        let out = run(variable, value);
+        assert_eq!(out.status.code(), Some(1));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(variable) && err.contains("square.off"),
+            "{err}"
+        );
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    }
+    assert!(run("KOEBE_READ_MAX_BYTES", "1000").status.success());
+    assert_eq!(run("KOEBE_READ_MAX_FACES", "many").status.code(), Some(1));
+}
+
+#[test]
 fn usage_errors_exit_two() {
     assert_eq!(koebe(&["info"]).status.code(), Some(2));
     assert_eq!(koebe(&["no-such-command"]).status.code(), Some(2));

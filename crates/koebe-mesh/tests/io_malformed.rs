@@ -171,11 +171,21 @@ fn off_errors_name_the_line() {
     );
     expect_error(b"PLY\n3 1 0\n", MeshFormat::Off, &["line 1", "OFF"]);
     expect_error(b"\x00\x01\x02\x03\xff", MeshFormat::Off, &["line 1"]);
-    // A lying count does not allocate: the file ends first.
+    // A lying count does not allocate: the file ends first; beyond the reading limit the count
+    // alone is refused.
+    expect_error(
+        b"OFF\n40000000 1 0\n0 0 0\n",
+        MeshFormat::Off,
+        &["ends after 1"],
+    );
     expect_error(
         b"OFF\n4000000000000 1 0\n0 0 0\n",
         MeshFormat::Off,
-        &["ends after 1"],
+        &[
+            "line 2",
+            "4000000000000 vertices",
+            "ReadLimits::max_vertices",
+        ],
     );
 }
 
@@ -193,12 +203,17 @@ fn ply_errors_name_the_line_or_byte() {
     let n = bad.len();
     bad[n - 4..].copy_from_slice(&9i32.to_le_bytes());
     expect_error(&bad, MeshFormat::Ply, &["byte", "vertex 9", "4 vertices"]);
-    // A header that promises more vertices than the data holds.
-    let text = String::from_utf8_lossy(&good[..header_len])
-        .replace("element vertex 4", "element vertex 4000000000");
-    let mut lying = text.into_bytes();
-    lying.extend_from_slice(&good[header_len..]);
-    expect_error(&lying, MeshFormat::Ply, &["byte", "vertex"]);
+    // A header that promises more vertices than the data holds, and one beyond the reading limit.
+    let header = String::from_utf8_lossy(&good[..header_len]);
+    for (count, needles) in [
+        ("40000000", ["byte", "vertex"]),
+        ("4000000000", ["line 4", "ReadLimits::max_vertices"]),
+    ] {
+        let text = header.replace("element vertex 4", &format!("element vertex {count}"));
+        let mut lying = text.into_bytes();
+        lying.extend_from_slice(&good[header_len..]);
+        expect_error(&lying, MeshFormat::Ply, &needles);
+    }
 
     let ascii = encode_mesh(
         &square(),

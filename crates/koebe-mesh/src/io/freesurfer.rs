@@ -5,12 +5,12 @@
 //! anything after (volume geometry tags) is ignored. "New" curv overlay (`lh.sulc`, `lh.curv`, ...):
 //! magic `0xFFFFFF`, int32 #V, #F and values per vertex (1), then #V float32 values.
 
-use super::{ByteCursor, ParseError, RawMesh};
+use super::{ByteCursor, Location, ParseError, RawMesh, ReadLimits};
 
 pub(crate) const SURFACE_MAGIC: [u8; 3] = [0xff, 0xff, 0xfe];
 pub(crate) const CURV_MAGIC: [u8; 3] = [0xff, 0xff, 0xff];
 
-pub(crate) fn read_surface(content: &[u8]) -> Result<RawMesh, ParseError> {
+pub(crate) fn read_surface(content: &[u8], limits: &ReadLimits) -> Result<RawMesh, ParseError> {
     if content.is_empty() {
         return Err(ParseError::file("the file is empty"));
     }
@@ -49,6 +49,8 @@ pub(crate) fn read_surface(content: &[u8]) -> Result<RawMesh, ParseError> {
         ));
     }
     let (nv, nf) = (nv as usize, nf as usize);
+    limits.check_vertices(nv, Location::Byte(counts_at))?;
+    limits.check_faces(nf, Location::Byte(counts_at))?;
     let needed = (nv as u64) * 12 + (nf as u64) * 12;
     if needed > cur.remaining() as u64 {
         return Err(ParseError::byte(
@@ -89,7 +91,7 @@ pub(crate) fn read_surface(content: &[u8]) -> Result<RawMesh, ParseError> {
     })
 }
 
-pub(crate) fn read_curv(content: &[u8]) -> Result<Vec<f64>, ParseError> {
+pub(crate) fn read_curv(content: &[u8], limits: &ReadLimits) -> Result<Vec<f64>, ParseError> {
     if content.is_empty() {
         return Err(ParseError::file("the file is empty"));
     }
@@ -102,6 +104,7 @@ pub(crate) fn read_curv(content: &[u8]) -> Result<Vec<f64>, ParseError> {
         ));
     }
     let nv = cur.i32_be("the vertex count")?;
+    limits.check_vertices(nv.max(0) as usize, Location::Byte(3))?;
     let _nf = cur.i32_be("the face count")?;
     let per_vertex_at = cur.pos();
     let per_vertex = cur.i32_be("the values per vertex")?;

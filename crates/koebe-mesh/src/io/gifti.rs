@@ -7,7 +7,7 @@
 //! `ColumnMajorOrder`. An overlay is the first array that is neither a point set nor a triangle list.
 
 use super::GiftiEncoding;
-use super::{capped_capacity, ParseError, RawMesh};
+use super::{capped_capacity, Location, ParseError, RawMesh, ReadLimits};
 use crate::trimesh::TriMesh;
 use base64::Engine;
 use quick_xml::events::Event;
@@ -43,8 +43,8 @@ struct DataArray {
     offset: usize,
 }
 
-pub(crate) fn read_surface(content: &[u8]) -> Result<RawMesh, ParseError> {
-    let arrays = read_arrays(content)?;
+pub(crate) fn read_surface(content: &[u8], limits: &ReadLimits) -> Result<RawMesh, ParseError> {
+    let arrays = read_arrays(content, limits)?;
     let points = arrays
         .iter()
         .find(|a| a.intent == POINTSET)
@@ -97,8 +97,8 @@ pub(crate) fn read_surface(content: &[u8]) -> Result<RawMesh, ParseError> {
     })
 }
 
-pub(crate) fn read_overlay(content: &[u8]) -> Result<Vec<f64>, ParseError> {
-    let arrays = read_arrays(content)?;
+pub(crate) fn read_overlay(content: &[u8], limits: &ReadLimits) -> Result<Vec<f64>, ParseError> {
+    let arrays = read_arrays(content, limits)?;
     let a = arrays
         .into_iter()
         .find(|a| a.intent != POINTSET && a.intent != TRIANGLE)
@@ -128,7 +128,7 @@ struct Attributes {
     external: bool,
 }
 
-fn read_arrays(content: &[u8]) -> Result<Vec<DataArray>, ParseError> {
+fn read_arrays(content: &[u8], limits: &ReadLimits) -> Result<Vec<DataArray>, ParseError> {
     if content.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(ParseError::file("the file is empty: expected GIfTI XML"));
     }
@@ -165,7 +165,7 @@ fn read_arrays(content: &[u8]) -> Result<Vec<DataArray>, ParseError> {
             }
             Event::Empty(e) if e.name().as_ref() == "Data" => {
                 if let Some((attrs, start)) = current.take() {
-                    arrays.push(decode_array(attrs, &[], start)?);
+                    arrays.push(decode_array(attrs, &[], start, limits)?);
                 }
             }
             Event::Text(t) if in_data => data.extend_from_slice(t.as_bytes()),
@@ -173,7 +173,7 @@ fn read_arrays(content: &[u8]) -> Result<Vec<DataArray>, ParseError> {
             Event::End(e) if e.name().as_ref() == "Data" => {
                 in_data = false;
                 if let Some((attrs, start)) = current.take() {
-                    arrays.push(decode_array(attrs, &data, start)?);
+                    arrays.push(decode_array(attrs, &data, start, limits)?);
                 }
             }
             Event::Eof => break,
@@ -301,13 +301,36 @@ fn parse_attributes(
     Ok(a)
 }
 
-fn decode_array(attrs: Attributes, data: &[u8], offset: usize) -> Result<DataArray, ParseError> {
+fn decode_array(
+    attrs: Attributes,
+    data: &[u8],
+    offset: usize,
+    limits: &ReadLimits,
+) -> Result<DataArray, ParseError> {
     let data_type = attrs.data_type.unwrap_or(DataType::F32);
     let count = attrs
         .dims
         .iter()
         .try_fold(1usize, |acc, &d| acc.checked_mul(d))
         .ok_or_else(|| ParseError::byte(offset, format!("dimensions {:?} overflow", attrs.dims)))?;
+    // A row of three values per vertex or face, or one value per vertex of an overlay.
+    let most = limits.max_vertices.max(limits.max_faces).saturating_mul(3);
+    if count > most {
+        return Err(ParseError::byte(
+            offset,
+            format!(
+                "dimensions {:?} hold {count} values, more than the {most} that the reading limits \
+                 allow (raise ReadLimits::max_vertices or max_faces to read them)",
+                attrs.dims
+            ),
+        ));
+    }
+    let at = Location::Byte(offset);
+    limits.check_bytes(
+        count.saturating_mul(data_type.size()) as u64,
+        "the data array",
+        at,
+    )?;
     let values = match attrs.encoding.as_str() {
         "ASCII" => {
             let text = std::str::from_utf8(data)

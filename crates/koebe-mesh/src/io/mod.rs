@@ -8,23 +8,29 @@
 //! [`TriMesh`] (STL, which has no shared vertices, is the exception: its corners are welded in order of
 //! first appearance). Polygons are fan-triangulated and counted. Malformed input gives an [`IoError`]
 //! naming the file and the line (text formats) or byte offset (binary formats) at fault; no input makes
-//! a reader panic, and no header count makes it allocate more than the data could hold.
+//! a reader panic, and no header count makes it allocate more than the data could hold. Content,
+//! vertex and face counts beyond [`ReadLimits`] (a file of many gigabytes, a `.gz` that inflates to
+//! them, a header that declares 10^12 vertices) stop the reader with an error naming the limit.
 //!
 //! Writers write to a temporary file beside the target and rename it into place, so a failed write
 //! leaves no half-written file.
 
 mod freesurfer;
 mod gifti;
+mod limits;
 mod obj;
 mod off;
 mod ply;
 mod stl;
 mod text;
 
+pub use limits::ReadLimits;
+
 use crate::error::MeshError;
 use crate::trimesh::TriMesh;
+use limits::decompress_if_gzip;
 use std::fmt;
-use std::io::{Read, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -250,16 +256,23 @@ pub fn detect_overlay_format(path: &Path, content: &[u8]) -> OverlayFormat {
 }
 
 /// Reads a mesh file, choosing the format with [`detect_format`] (falling back to the FreeSurfer
-/// magic bytes), decompressing a `.gz` file (or any content starting with the gzip magic).
+/// magic bytes), decompressing a `.gz` file (or any content starting with the gzip magic), within
+/// the default [`ReadLimits`].
 ///
 /// Fails with [`IoError::Os`] if the file cannot be read, [`IoError::UnknownFormat`] if the format
 /// cannot be told, [`IoError::Parse`] naming the line or byte offset of malformed content (also for
-/// an empty file and for one that holds no faces), and [`IoError::Mesh`] if a face refers to a vertex
-/// that does not exist. NaN coordinates are read as they are: they are a validation finding.
+/// an empty file, for one that holds no faces, and for one beyond the limits), and [`IoError::Mesh`]
+/// if a face refers to a vertex that does not exist. NaN coordinates are read as they are: they are
+/// a validation finding.
 pub fn read_mesh(path: &Path) -> Result<LoadedMesh, IoError> {
-    let bytes = read_file(path)?;
+    read_mesh_with_limits(path, &ReadLimits::default())
+}
+
+/// [`read_mesh`] within `limits` (raise them to read files larger than the defaults allow).
+pub fn read_mesh_with_limits(path: &Path, limits: &ReadLimits) -> Result<LoadedMesh, IoError> {
+    let bytes = read_file(path, limits)?;
     let file = path.display().to_string();
-    let content = decompress_if_gzip(&bytes, &file)?;
+    let content = decompress_if_gzip(&bytes, &file, limits)?;
     let format = match detect_format(path) {
         Ok(f) => f,
         Err(e) => {
@@ -270,21 +283,32 @@ pub fn read_mesh(path: &Path) -> Result<LoadedMesh, IoError> {
             }
         }
     };
-    read_decompressed(&content, format, &file)
+    read_decompressed(&content, format, &file, limits)
 }
 
 /// Reads a mesh of a known format from bytes in memory (gzip-compressed content is decompressed
-/// first). Errors name the file `<bytes>`; see [`read_mesh`] for the failures.
+/// first) within the default [`ReadLimits`]. Errors name the file `<bytes>`; see [`read_mesh`] for
+/// the failures.
 pub fn read_mesh_from_bytes(bytes: &[u8], format: MeshFormat) -> Result<LoadedMesh, IoError> {
+    read_mesh_from_bytes_with_limits(bytes, format, &ReadLimits::default())
+}
+
+/// [`read_mesh_from_bytes`] within `limits`.
+pub fn read_mesh_from_bytes_with_limits(
+    bytes: &[u8],
+    format: MeshFormat,
+    limits: &ReadLimits,
+) -> Result<LoadedMesh, IoError> {
     let file = "<bytes>";
-    let content = decompress_if_gzip(bytes, file)?;
-    read_decompressed(&content, format, file)
+    let content = decompress_if_gzip(bytes, file, limits)?;
+    read_decompressed(&content, format, file, limits)
 }
 
 fn read_decompressed(
     content: &[u8],
     format: MeshFormat,
     file: &str,
+    limits: &ReadLimits,
 ) -> Result<LoadedMesh, IoError> {
     if content.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(parse_error(
@@ -295,13 +319,20 @@ fn read_decompressed(
     }
     let parsed = match format {
         MeshFormat::Obj => obj::read(content),
-        MeshFormat::Off => off::read(content),
-        MeshFormat::Ply => ply::read(content),
-        MeshFormat::Stl => stl::read(content),
-        MeshFormat::Gifti => gifti::read_surface(content),
-        MeshFormat::FreeSurfer => freesurfer::read_surface(content),
+        MeshFormat::Off => off::read(content, limits),
+        MeshFormat::Ply => ply::read(content, limits),
+        MeshFormat::Stl => stl::read(content, limits),
+        MeshFormat::Gifti => gifti::read_surface(content, limits),
+        MeshFormat::FreeSurfer => freesurfer::read_surface(content, limits),
     };
-    let raw = parsed.map_err(|e| parse_error(file, format_name(format), e))?;
+    // Formats without a header count (OBJ, ASCII STL) and fan triangulation are checked here.
+    let raw = parsed
+        .and_then(|raw| {
+            limits.check_vertices(raw.positions.len(), Location::File)?;
+            limits.check_faces(raw.triangles.len(), Location::File)?;
+            Ok(raw)
+        })
+        .map_err(|e| parse_error(file, format_name(format), e))?;
     if raw.triangles.is_empty() {
         return Err(parse_error(
             file,
@@ -353,36 +384,59 @@ fn read_decompressed(
 /// Reads a per-vertex overlay (#V values): FreeSurfer curv (`lh.sulc`, `lh.curv`, ...), a GIfTI
 /// data array (`.shape.gii`, `.func.gii`, optionally `.gz`; the first array that is neither a
 /// point set nor a triangle list), or plain text with one value a line (`#` comments and blank lines
-/// skipped; `nan` is a value, an unparsable number an error).
+/// skipped; `nan` is a value, an unparsable number an error), within the default [`ReadLimits`]
+/// (at most [`ReadLimits::max_vertices`] values).
 ///
 /// Fails like [`read_mesh`], naming the line or byte offset at fault.
 pub fn read_overlay(path: &Path) -> Result<Vec<f64>, IoError> {
-    let bytes = read_file(path)?;
+    read_overlay_with_limits(path, &ReadLimits::default())
+}
+
+/// [`read_overlay`] within `limits`.
+pub fn read_overlay_with_limits(path: &Path, limits: &ReadLimits) -> Result<Vec<f64>, IoError> {
+    let bytes = read_file(path, limits)?;
     let file = path.display().to_string();
-    let content = decompress_if_gzip(&bytes, &file)?;
+    let content = decompress_if_gzip(&bytes, &file, limits)?;
     let format = detect_overlay_format(path, &content);
-    read_overlay_decompressed(&content, format, &file)
+    read_overlay_decompressed(&content, format, &file, limits)
 }
 
 /// Reads a per-vertex overlay of a known format from bytes in memory (gzip content decompressed
-/// first); see [`read_overlay`].
+/// first) within the default [`ReadLimits`]; see [`read_overlay`].
 pub fn read_overlay_from_bytes(bytes: &[u8], format: OverlayFormat) -> Result<Vec<f64>, IoError> {
+    read_overlay_from_bytes_with_limits(bytes, format, &ReadLimits::default())
+}
+
+/// [`read_overlay_from_bytes`] within `limits`.
+pub fn read_overlay_from_bytes_with_limits(
+    bytes: &[u8],
+    format: OverlayFormat,
+    limits: &ReadLimits,
+) -> Result<Vec<f64>, IoError> {
     let file = "<bytes>";
-    let content = decompress_if_gzip(bytes, file)?;
-    read_overlay_decompressed(&content, format, file)
+    let content = decompress_if_gzip(bytes, file, limits)?;
+    read_overlay_decompressed(&content, format, file, limits)
 }
 
 fn read_overlay_decompressed(
     content: &[u8],
     format: OverlayFormat,
     file: &str,
+    limits: &ReadLimits,
 ) -> Result<Vec<f64>, IoError> {
     let (name, parsed) = match format {
-        OverlayFormat::FreeSurferCurv => ("FreeSurfer curv", freesurfer::read_curv(content)),
-        OverlayFormat::Gifti => ("GIfTI", gifti::read_overlay(content)),
+        OverlayFormat::FreeSurferCurv => {
+            ("FreeSurfer curv", freesurfer::read_curv(content, limits))
+        }
+        OverlayFormat::Gifti => ("GIfTI", gifti::read_overlay(content, limits)),
         OverlayFormat::Text => ("text overlay", text::read_overlay(content)),
     };
-    parsed.map_err(|e| parse_error(file, name, e))
+    parsed
+        .and_then(|values| {
+            limits.check_vertices(values.len(), Location::File)?;
+            Ok(values)
+        })
+        .map_err(|e| parse_error(file, name, e))
 }
 
 /// How [`write_mesh`] writes.
@@ -508,12 +562,14 @@ fn format_name(format: MeshFormat) -> &'static str {
     }
 }
 
+/// The error of `file`; line breaks inside the message (a quoted piece of the content) are
+/// written as `\n`, so that every message is one line.
 fn parse_error(file: &str, format: &'static str, e: ParseError) -> IoError {
     IoError::Parse {
         file: file.to_string(),
         format,
         location: e.location,
-        message: e.message,
+        message: e.message.replace('\r', "\\r").replace('\n', "\\n"),
     }
 }
 
@@ -523,32 +579,17 @@ fn file_name_lower(path: &Path) -> String {
         .unwrap_or_default()
 }
 
-fn read_file(path: &Path) -> Result<Vec<u8>, IoError> {
-    std::fs::read(path).map_err(|source| IoError::Os {
+/// The bytes of the file at `path`, refusing before reading one larger than `limits.max_bytes`.
+fn read_file(path: &Path, limits: &ReadLimits) -> Result<Vec<u8>, IoError> {
+    let os = |source| IoError::Os {
         path: path.to_path_buf(),
         source,
-    })
-}
-
-const GZIP_MAGIC: [u8; 2] = [0x1f, 0x8b];
-
-fn decompress_if_gzip<'a>(
-    bytes: &'a [u8],
-    file: &str,
-) -> Result<std::borrow::Cow<'a, [u8]>, IoError> {
-    if !bytes.starts_with(&GZIP_MAGIC) {
-        return Ok(std::borrow::Cow::Borrowed(bytes));
-    }
-    let mut out = Vec::with_capacity(bytes.len().saturating_mul(4));
-    flate2::read::MultiGzDecoder::new(bytes)
-        .read_to_end(&mut out)
-        .map_err(|e| IoError::Parse {
-            file: file.to_string(),
-            format: "gzip",
-            location: Location::File,
-            message: format!("cannot decompress: {e}"),
-        })?;
-    Ok(std::borrow::Cow::Owned(out))
+    };
+    let size = std::fs::metadata(path).map_err(os)?.len();
+    limits
+        .check_bytes(size, "the file", Location::File)
+        .map_err(|e| parse_error(&path.display().to_string(), "file", e))?;
+    std::fs::read(path).map_err(os)
 }
 
 fn write_file_atomically(path: &Path, bytes: &[u8]) -> Result<(), IoError> {

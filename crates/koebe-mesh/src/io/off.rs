@@ -2,11 +2,14 @@
 //! vertex a line (extra columns such as colors ignored), one face a line `n i_1 ... i_n` (extra
 //! columns ignored), `#` comments. Polygons are fan-triangulated.
 
-use super::{capped_capacity, content_lines, fan, parse_f64, push_f64, ParseError, RawMesh};
+use super::{
+    capped_capacity, content_lines, fan, parse_f64, push_f64, Location, ParseError, RawMesh,
+    ReadLimits,
+};
 use crate::trimesh::TriMesh;
 use std::io::Write;
 
-pub(crate) fn read(content: &[u8]) -> Result<RawMesh, ParseError> {
+pub(crate) fn read(content: &[u8], limits: &ReadLimits) -> Result<RawMesh, ParseError> {
     let mut lines = content_lines(content);
     let (header_line, header) = lines
         .next()
@@ -47,6 +50,8 @@ pub(crate) fn read(content: &[u8]) -> Result<RawMesh, ParseError> {
     };
     let vertex_count = parse_count(count_words[0], "vertex")?;
     let face_count = parse_count(count_words[1], "face")?;
+    limits.check_vertices(vertex_count, Location::Line(counts_line))?;
+    limits.check_faces(face_count, Location::Line(counts_line))?;
 
     // A vertex line takes at least 6 bytes ("0 0 0\n"), a face line at least 8.
     let mut positions = Vec::with_capacity(capped_capacity(vertex_count, 6, content.len()));

@@ -5,7 +5,7 @@
 //! integer types, fan-triangulated. Every other element and property, lists included, is skipped.
 //! Binary data is read straight from the byte buffer, one row at a time, without per-row allocation.
 
-use super::{capped_capacity, fan, push_f64, ParseError, RawMesh};
+use super::{capped_capacity, fan, push_f64, Location, ParseError, RawMesh, ReadLimits};
 use crate::trimesh::TriMesh;
 use std::io::Write;
 
@@ -173,8 +173,16 @@ struct VertexLayout {
     uv: Option<[usize; 2]>,
 }
 
-pub(crate) fn read(content: &[u8]) -> Result<RawMesh, ParseError> {
+pub(crate) fn read(content: &[u8], limits: &ReadLimits) -> Result<RawMesh, ParseError> {
     let header = read_header(content)?;
+    for e in &header.elements {
+        let at = Location::Line(e.header_line);
+        match e.name.as_str() {
+            "vertex" => limits.check_vertices(e.count, at)?,
+            "face" => limits.check_faces(e.count, at)?,
+            _ => {}
+        }
+    }
     let vertex_count = header
         .elements
         .iter()

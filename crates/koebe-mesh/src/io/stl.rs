@@ -2,16 +2,16 @@
 //! little-endian u32 triangle count, 50 bytes per triangle). STL repeats each corner, so corners at
 //! exactly the same position are welded into one vertex, numbered in order of first appearance.
 
-use super::{content_lines, parse_f64, ByteCursor, ParseError, RawMesh};
+use super::{content_lines, parse_f64, ByteCursor, Location, ParseError, RawMesh, ReadLimits};
 use std::collections::HashMap;
 
-pub(crate) fn read(content: &[u8]) -> Result<RawMesh, ParseError> {
+pub(crate) fn read(content: &[u8], limits: &ReadLimits) -> Result<RawMesh, ParseError> {
     if content.is_empty() {
         return Err(ParseError::file("the file is empty"));
     }
     let mut corners: Vec<[f64; 3]> = Vec::new();
     let face_lines = if is_binary(content) {
-        read_binary(content, &mut corners)?;
+        read_binary(content, &mut corners, limits)?;
         None
     } else {
         Some(read_ascii(content, &mut corners)?)
@@ -44,10 +44,15 @@ fn is_binary(content: &[u8]) -> bool {
     !content[start..].starts_with(b"solid")
 }
 
-fn read_binary(content: &[u8], corners: &mut Vec<[f64; 3]>) -> Result<(), ParseError> {
+fn read_binary(
+    content: &[u8],
+    corners: &mut Vec<[f64; 3]>,
+    limits: &ReadLimits,
+) -> Result<(), ParseError> {
     let mut cur = ByteCursor::new(content, 0);
     cur.take(80, "the STL header")?;
     let count = u32::from_le_bytes(cur.array("the triangle count")?) as usize;
+    limits.check_faces(count, Location::Byte(80))?;
     let available = cur.remaining() / 50;
     if count > available {
         return Err(ParseError::byte(
