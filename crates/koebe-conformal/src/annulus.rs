@@ -15,6 +15,7 @@
 //!    across the seam is the period), so the image is given per vertex of the original mesh.
 
 use crate::error::ConformalError;
+use crate::topology_check::gate;
 use koebe_discrete::forms::{
     closed_forms_dual, exterior_derivative, inner_product, integrate_on_cut, wedge_integral,
     FormError, HarmonicProjector,
@@ -22,9 +23,8 @@ use koebe_discrete::forms::{
 use koebe_discrete::homology::{cut_along, homology_basis_of, shortest_seam, CutMesh};
 use koebe_discrete::try_cotan_laplacian;
 use koebe_linalg::{mul_vec, submatrix, Cholesky, SparseMatrix};
-use koebe_mesh::connectivity::HalfedgeMesh;
-use koebe_mesh::topology::{require, Topology, TopologyRequirement};
-use koebe_mesh::TriMesh;
+use koebe_mesh::topology::TopologyRequirement;
+use koebe_mesh::AsSurface;
 use std::f64::consts::PI;
 
 /// Options of [`annulus_map`].
@@ -73,15 +73,17 @@ pub struct AnnulusMap {
 /// genus 0 with two boundary loops, with [`ConformalError::InvalidArgument`] for an
 /// `outer_loop` other than 0 or 1, with [`ConformalError::Discrete`] naming a degenerate face,
 /// and with [`ConformalError::Linalg`] if a Laplacian block cannot be factored.
-pub fn annulus_map(mesh: &TriMesh, options: &AnnulusOptions) -> Result<AnnulusMap, ConformalError> {
-    let topology = Topology::new(mesh)?;
-    if require(&topology, &TopologyRequirement::annulus(), "annulus map").is_err() {
-        return Err(ConformalError::Topology {
-            map: "annulus map",
-            needs: "a connected orientable manifold of genus 0 with 2 boundary loops",
-            found: topology.describe(),
-        });
-    }
+pub fn annulus_map(
+    input: &impl AsSurface,
+    options: &AnnulusOptions,
+) -> Result<AnnulusMap, ConformalError> {
+    let surface = gate(
+        input,
+        &TopologyRequirement::annulus(),
+        "annulus map",
+        "a connected orientable manifold of genus 0 with 2 boundary loops",
+    )?;
+    let (mesh, topology) = (surface.mesh(), surface.topology());
     let loops = &topology.boundary_loops;
     let outer = match options.outer_loop {
         Some(k) if k < 2 => k,
@@ -106,7 +108,7 @@ pub fn annulus_map(mesh: &TriMesh, options: &AnnulusOptions) -> Result<AnnulusMa
     }
     let f = dirichlet_harmonic(&laplacian, &fixed, "annulus map")?;
 
-    let he = HalfedgeMesh::new(mesh)?;
+    let he = surface.halfedges();
     let basis = homology_basis_of(mesh, &he)?;
     let closed = closed_forms_dual(&he, &basis).map_err(from_form_error)?;
     let Some(generator) = closed.first() else {

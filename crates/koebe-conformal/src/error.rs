@@ -2,7 +2,8 @@
 
 use koebe_discrete::DiscreteError;
 use koebe_linalg::LinalgError;
-use koebe_mesh::MeshError;
+use koebe_mesh::topology::Topology;
+use koebe_mesh::{MeshError, SurfaceKind};
 use thiserror::Error;
 
 /// What went wrong in a map or a measure.
@@ -10,8 +11,9 @@ use thiserror::Error;
 pub enum ConformalError {
     /// The mesh does not have the topology the map needs, e.g. "disk map needs a connected
     /// orientable manifold of genus 0 with one boundary loop; this mesh has genus 1, 2 boundary
-    /// loops, 1 component".
-    #[error("{map} needs {needs}; this mesh has {found}")]
+    /// loops, 1 component: it is a genus-1 surface with 2 boundary loops, which no map of Koebe
+    /// takes as it is"; the kind of surface, when known, names the command that fits it.
+    #[error("{map} needs {needs}; this mesh has {found}{}", hint(kind))]
     Topology {
         /// The map that was asked for ("disk map").
         map: &'static str,
@@ -19,6 +21,9 @@ pub enum ConformalError {
         needs: &'static str,
         /// What the mesh has, as [`koebe_mesh::topology::Topology::describe`] says it.
         found: String,
+        /// What kind of surface the input is (`None` for a structure built inside a map, such as
+        /// a cut mesh).
+        kind: Option<SurfaceKind>,
     },
     /// A vertex coordinate that is NaN or infinite.
     #[error("vertex {vertex} has a non-finite coordinate")]
@@ -94,4 +99,34 @@ pub enum ConformalError {
     /// A mesh failure reported by `koebe-mesh`.
     #[error("mesh: {0}")]
     Mesh(#[from] MeshError),
+}
+
+/// ": it is a closed genus-0 surface, try `koebe sphere`" for a known kind, nothing otherwise.
+fn hint(kind: &Option<SurfaceKind>) -> String {
+    kind.map(|k| format!(": {}", k.hint())).unwrap_or_default()
+}
+
+impl ConformalError {
+    /// The topology gate's failure for the input surface of the map named `map`, which needs
+    /// `needs` and got a surface with `topology`: the message says what it has, what kind of
+    /// surface that is and which command fits it.
+    pub fn wrong_topology(map: &'static str, needs: &'static str, topology: &Topology) -> Self {
+        Self::Topology {
+            map,
+            needs,
+            found: topology.describe(),
+            kind: Some(SurfaceKind::of(topology)),
+        }
+    }
+
+    /// A structure built inside a map (a cut mesh, a packing pattern) without the topology the
+    /// next step needs; `found` says what it has.
+    pub fn internal_topology(map: &'static str, needs: &'static str, found: String) -> Self {
+        Self::Topology {
+            map,
+            needs,
+            found,
+            kind: None,
+        }
+    }
 }

@@ -12,10 +12,11 @@
 
 use crate::annulus::dirichlet_harmonic;
 use crate::error::ConformalError;
+use crate::topology_check::gate;
 use koebe_discrete::try_cotan_laplacian;
 use koebe_linalg::quadratic_form;
-use koebe_mesh::topology::{require, Topology, TopologyRequirement};
-use koebe_mesh::TriMesh;
+use koebe_mesh::topology::TopologyRequirement;
+use koebe_mesh::AsSurface;
 
 /// A conformal map of a quadrilateral onto a rectangle.
 #[derive(Clone, Debug, PartialEq)]
@@ -43,17 +44,16 @@ pub struct QuadrilateralMap {
 /// another, or is out of boundary order, with [`ConformalError::Discrete`] for a degenerate face
 /// and with [`ConformalError::Linalg`] if a block cannot be factored.
 pub fn quadrilateral_map(
-    mesh: &TriMesh,
+    input: &impl AsSurface,
     corners: [u32; 4],
 ) -> Result<QuadrilateralMap, ConformalError> {
-    let topology = Topology::new(mesh)?;
-    if require(&topology, &TopologyRequirement::disk(), "quadrilateral map").is_err() {
-        return Err(ConformalError::Topology {
-            map: "quadrilateral map",
-            needs: "a connected orientable manifold of genus 0 with one boundary loop",
-            found: topology.describe(),
-        });
-    }
+    let surface = gate(
+        input,
+        &TopologyRequirement::disk(),
+        "quadrilateral map",
+        "a connected orientable manifold of genus 0 with one boundary loop",
+    )?;
+    let (mesh, topology) = (surface.mesh(), surface.topology());
     let boundary = &topology.boundary_loops[0];
     let n = boundary.len();
     let mut index = [0usize; 4];

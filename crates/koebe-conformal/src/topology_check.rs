@@ -1,37 +1,35 @@
 //! The topology check every map starts with, so that all maps word a mismatch the same way.
 
 use crate::error::ConformalError;
-use koebe_mesh::connectivity::HalfedgeMesh;
 use koebe_mesh::geometry::face_areas;
-use koebe_mesh::topology::{require, Topology, TopologyRequirement};
-use koebe_mesh::TriMesh;
+use koebe_mesh::surface::check_requirement;
+use koebe_mesh::topology::{Topology, TopologyRequirement};
+use koebe_mesh::{AsSurface, Surface, TriMesh};
+use std::borrow::Cow;
 
-/// Checks that `mesh` is a connected, consistently oriented manifold with the genus and boundary
-/// loops that `need` asks for and no unreferenced vertex, and returns its topology.
+/// The topology gate of every map: checks that `surface` is a connected, consistently oriented
+/// manifold with the genus and boundary loops that `need` asks for and no unreferenced vertex,
+/// and returns its topology.
 ///
 /// `map` names the map and `needs` says what it needs, for the message, e.g. `"sphere map"` and
 /// `"a closed genus-0 surface"`.
 ///
-/// Fails with the [`koebe_mesh::MeshError`] that names the non-manifold edge or vertex, or the pair of
-/// inconsistently oriented faces; with [`ConformalError::Topology`] ("sphere map needs a closed
-/// genus-0 surface; this mesh has genus 1, 0 boundary loops, 1 component") for the wrong genus,
-/// loops or component count; and with [`ConformalError::InvalidVertex`] naming a vertex no face uses.
-pub fn require_topology(
-    mesh: &TriMesh,
+/// Fails with [`ConformalError::Topology`] ("sphere map needs a closed genus-0 surface; this mesh
+/// has genus 1, 0 boundary loops, 1 component: it is a closed genus-1 surface, try `koebe
+/// torus`") for the wrong genus, loops or component count, and with
+/// [`ConformalError::InvalidVertex`] naming a vertex no face uses.
+pub fn require_surface<'s>(
+    surface: &'s Surface<'_>,
     need: &TopologyRequirement,
     map: &'static str,
     needs: &'static str,
-) -> Result<Topology, ConformalError> {
-    let halfedges = HalfedgeMesh::new(mesh)?;
-    let topology = Topology::from_halfedges(&halfedges);
-    if require(&topology, need, map).is_err() {
-        return Err(ConformalError::Topology {
-            map,
-            needs,
-            found: topology.describe(),
-        });
+) -> Result<&'s Topology, ConformalError> {
+    let topology = surface.topology();
+    if surface.require(need, map).is_err() {
+        return Err(ConformalError::wrong_topology(map, needs, topology));
     }
     if topology.isolated_vertices > 0 {
+        let mesh = surface.mesh();
         let mut used = vec![false; mesh.vertex_count()];
         for t in mesh.triangles() {
             for &v in t {
@@ -46,6 +44,45 @@ pub fn require_topology(
         });
     }
     Ok(topology)
+}
+
+/// The topology gate on a map's input: the surface (borrowed when the input is one, paired
+/// otherwise), checked by [`require_surface`]. An input that cannot be paired (non-manifold,
+/// inconsistently oriented) and also lacks the topology the map needs is refused for its topology
+/// ([`ConformalError::Topology`], which names the kind of surface); one that has the right counts
+/// but cannot be paired is refused with the [`koebe_mesh::MeshError`] naming the offending element.
+pub fn gate<'i>(
+    input: &'i impl AsSurface,
+    need: &TopologyRequirement,
+    map: &'static str,
+    needs: &'static str,
+) -> Result<Cow<'i, Surface<'i>>, ConformalError> {
+    match input.as_surface() {
+        Ok(surface) => {
+            require_surface(&surface, need, map, needs)?;
+            Ok(surface)
+        }
+        Err(pairing) => {
+            let topology = Topology::new(input.mesh())?;
+            if check_requirement(&topology, need, map).is_err() {
+                return Err(ConformalError::wrong_topology(map, needs, &topology));
+            }
+            Err(pairing.into())
+        }
+    }
+}
+
+/// [`require_surface`] for a mesh that is not yet a [`Surface`]: pairs it (failing with the
+/// [`koebe_mesh::MeshError`] that names the non-manifold edge or vertex, or the pair of
+/// inconsistently oriented faces) and checks it.
+pub fn require_topology(
+    mesh: &TriMesh,
+    need: &TopologyRequirement,
+    map: &'static str,
+    needs: &'static str,
+) -> Result<Topology, ConformalError> {
+    let surface = Surface::new(mesh)?;
+    require_surface(&surface, need, map, needs).cloned()
 }
 
 /// Checks that every coordinate is finite and no face has zero area (cotangent weights need both).

@@ -18,11 +18,12 @@
 
 use crate::annulus::from_form_error;
 use crate::error::ConformalError;
+use crate::topology_check::gate;
 use koebe_discrete::forms::integrate_on_cut;
 use koebe_discrete::forms::{holomorphic_basis, HarmonicProjector};
 use koebe_discrete::homology::{cut_along, cut_graph, homology_basis_of, CutMesh, EdgeLoop};
-use koebe_mesh::connectivity::HalfedgeMesh;
-use koebe_mesh::topology::{require, Topology, TopologyRequirement};
+use koebe_mesh::topology::TopologyRequirement;
+use koebe_mesh::AsSurface;
 use koebe_mesh::TriMesh;
 use rayon::prelude::*;
 
@@ -426,16 +427,15 @@ impl Welder {
 /// manifold of genus 1, with [`ConformalError::Discrete`] naming a degenerate face, with
 /// [`ConformalError::Linalg`] if the Laplacian cannot be factored, and with
 /// [`ConformalError::InvalidArgument`] if the periods are degenerate (`Im tau = 0`).
-pub fn torus_map(mesh: &TriMesh) -> Result<TorusMap, ConformalError> {
-    let topology = Topology::new(mesh)?;
-    if require(&topology, &TopologyRequirement::torus(), "torus map").is_err() {
-        return Err(ConformalError::Topology {
-            map: "torus map",
-            needs: "a connected orientable closed manifold of genus 1",
-            found: topology.describe(),
-        });
-    }
-    let he = HalfedgeMesh::new(mesh)?;
+pub fn torus_map(input: &impl AsSurface) -> Result<TorusMap, ConformalError> {
+    let surface = gate(
+        input,
+        &TopologyRequirement::torus(),
+        "torus map",
+        "a connected orientable closed manifold of genus 1",
+    )?;
+    let mesh = surface.mesh();
+    let he = surface.halfedges();
     let basis = homology_basis_of(mesh, &he)?;
     let projector = HarmonicProjector::new(mesh, &he).map_err(from_form_error)?;
     let holo = holomorphic_basis(&he, &basis, &projector).map_err(from_form_error)?;

@@ -260,7 +260,9 @@ fn wrong_topology_is_refused() {
     let torus = TriMesh::new(p, t).unwrap();
     for (mesh, what) in [(disk, "genus 0, 1 boundary loop"), (torus, "genus 1")] {
         match circle_domain_map(&mesh, &CircleDomainOptions::default()) {
-            Err(ConformalError::Topology { map, needs, found }) => {
+            Err(ConformalError::Topology {
+                map, needs, found, ..
+            }) => {
                 assert_eq!(map, "circle domain map");
                 assert!(needs.contains("at least 2 boundary loops"));
                 println!("{found}");

@@ -383,7 +383,8 @@ fn wrong_topology_is_named() {
     let err = spherical_conformal_map(&torus, &SphereOptions::default()).unwrap_err();
     assert_eq!(
         err.to_string(),
-        "sphere map needs a closed genus-0 surface; this mesh has genus 1, 0 boundary loops, 1 component"
+        "sphere map needs a closed genus-0 surface; this mesh has genus 1, 0 boundary loops, 1 component: \
+         it is a closed genus-1 surface, try `koebe torus` (or `koebe flatten`)"
     );
     // An icosphere with one face removed is a disk.
     let s = icosphere(1);
@@ -393,7 +394,8 @@ fn wrong_topology_is_named() {
     let err = spherical_conformal_map(&disk, &SphereOptions::default()).unwrap_err();
     assert_eq!(
         err.to_string(),
-        "sphere map needs a closed genus-0 surface; this mesh has genus 0, 1 boundary loop, 1 component"
+        "sphere map needs a closed genus-0 surface; this mesh has genus 0, 1 boundary loop, 1 component: \
+         it is a topological disk, try `koebe disk` (or `koebe rectangle`)"
     );
     // Too few landmarks.
     let err = spherical_conformal_map(

@@ -184,11 +184,11 @@ impl CirclePattern {
         }
         let topology = Topology::from_halfedges(halfedges);
         if topology.components != 1 || topology.isolated_vertices > 0 {
-            return Err(ConformalError::Topology {
-                map: "circle packing",
-                needs: "a connected manifold triangle mesh without unreferenced vertices",
-                found: topology.describe(),
-            });
+            return Err(ConformalError::wrong_topology(
+                "circle packing",
+                "a connected manifold triangle mesh without unreferenced vertices",
+                &topology,
+            ));
         }
         Ok(Self {
             background,

@@ -49,7 +49,7 @@ use super::{
 use crate::error::ConformalError;
 use koebe_linalg::{mul_vec, SparseMatrix};
 use koebe_mesh::geometry::angle_defects;
-use koebe_mesh::TriMesh;
+use koebe_mesh::{AsSurface, Surface};
 use std::f64::consts::{PI, TAU};
 
 /// How the boundary curve is extended into the interior (module documentation).
@@ -118,7 +118,7 @@ pub enum BffTarget {
 /// [`Bff::flatten_to_polygon`], bad geometry errors and [`ConformalError::Linalg`] if a
 /// factorization fails.
 pub fn bff_map(
-    mesh: &TriMesh,
+    input: &impl AsSurface,
     target: &BffTarget,
     options: &BffOptions,
 ) -> Result<DiskMap, ConformalError> {
@@ -126,9 +126,9 @@ pub fn bff_map(
     let dirichlet_only = *target == BffTarget::MinimalAreaDistortion
         && options.extension != BffExtension::HarmonicConjugate;
     let bff = if dirichlet_only {
-        Bff::with_neumann_on_demand(mesh)?
+        Bff::with_neumann_on_demand(input)?
     } else {
-        Bff::new(mesh)?
+        Bff::new(input)?
     };
     let mut solve = None;
     let uv = match target {
@@ -178,8 +178,8 @@ impl Bff {
     /// Fails with [`ConformalError::Topology`] unless `mesh` is a disk, with
     /// [`ConformalError::NonFiniteVertex`] / [`ConformalError::DegenerateFace`] for bad geometry
     /// and with [`ConformalError::Linalg`] if a factorization fails.
-    pub fn new(mesh: &TriMesh) -> Result<Self, ConformalError> {
-        Self::build(mesh, InteriorDirichlet::with_neumann)
+    pub fn new(input: &impl AsSurface) -> Result<Self, ConformalError> {
+        Self::build(&*input.as_surface()?, InteriorDirichlet::with_neumann)
     }
 
     /// Like [`Bff::new`], but factors only the interior block `L_II` now, and the Neumann matrix
@@ -187,15 +187,16 @@ impl Bff {
     /// the harmonic conjugate): the cheaper choice when only the Dirichlet extension of scale
     /// factors will be asked for, such as the map of minimal area distortion. Fails like
     /// [`Bff::new`].
-    pub fn with_neumann_on_demand(mesh: &TriMesh) -> Result<Self, ConformalError> {
-        Self::build(mesh, InteriorDirichlet::new)
+    pub fn with_neumann_on_demand(input: &impl AsSurface) -> Result<Self, ConformalError> {
+        Self::build(&*input.as_surface()?, InteriorDirichlet::new)
     }
 
     fn build(
-        mesh: &TriMesh,
+        surface: &Surface<'_>,
         factor: fn(&SparseMatrix, &DiskDomain) -> Result<InteriorDirichlet, ConformalError>,
     ) -> Result<Self, ConformalError> {
-        let (domain, laplacian) = DiskDomain::with_laplacian(mesh)?;
+        let mesh = surface.mesh();
+        let (domain, laplacian) = DiskDomain::with_laplacian(surface)?;
         let dirichlet = factor(&laplacian, &domain)?;
         let is_boundary: Vec<bool> = domain
             .slot

@@ -13,7 +13,7 @@ use super::{
 };
 use crate::error::ConformalError;
 use koebe_discrete::{cotan_laplacian, uniform_laplacian};
-use koebe_mesh::TriMesh;
+use koebe_mesh::AsSurface;
 
 /// The edge weights of a harmonic map.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -30,23 +30,25 @@ pub enum HarmonicWeights {
 /// Fails with [`ConformalError::Topology`] unless `mesh` is a disk, with
 /// [`ConformalError::NonFiniteVertex`] / [`ConformalError::DegenerateFace`] for bad geometry, and
 /// with [`ConformalError::Linalg`] if the interior block cannot be factored.
-pub fn tutte_map(mesh: &TriMesh) -> Result<DiskMap, ConformalError> {
-    harmonic_disk_map(mesh, HarmonicWeights::Uniform)
+pub fn tutte_map(input: &impl AsSurface) -> Result<DiskMap, ConformalError> {
+    harmonic_disk_map(input, HarmonicWeights::Uniform)
 }
 
 /// The cotan-weight harmonic map of a disk-like `mesh` with the boundary on the unit circle by
 /// arc length. Fails like [`tutte_map`].
-pub fn harmonic_map(mesh: &TriMesh) -> Result<DiskMap, ConformalError> {
-    harmonic_disk_map(mesh, HarmonicWeights::Cotan)
+pub fn harmonic_map(input: &impl AsSurface) -> Result<DiskMap, ConformalError> {
+    harmonic_disk_map(input, HarmonicWeights::Cotan)
 }
 
 /// The harmonic map of a disk-like `mesh` with the given `weights` and the boundary on the unit
 /// circle by arc length. Fails like [`tutte_map`].
 pub fn harmonic_disk_map(
-    mesh: &TriMesh,
+    input: &impl AsSurface,
     weights: HarmonicWeights,
 ) -> Result<DiskMap, ConformalError> {
-    let domain = DiskDomain::new(mesh)?;
+    let surface = input.as_surface()?;
+    let mesh = surface.mesh();
+    let domain = DiskDomain::new(&surface)?;
     let laplacian = match weights {
         HarmonicWeights::Uniform => uniform_laplacian(mesh),
         HarmonicWeights::Cotan => cotan_laplacian(mesh),

@@ -26,7 +26,7 @@ use koebe_linalg::{
     HermitianCholesky, SparseMatrix, TripletBuilder,
 };
 use koebe_mesh::geometry::{norm, sub};
-use koebe_mesh::TriMesh;
+use koebe_mesh::{AsSurface, TriMesh};
 
 /// Which linear system [`lscm_map_with`] factors; both give the same map up to round-off.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -59,18 +59,20 @@ pub struct Pin {
 /// [`ConformalError::InvalidVertex`] for a pin out of range or two pins on one vertex, with
 /// [`ConformalError::NonFiniteVertex`] / [`ConformalError::DegenerateFace`] for bad geometry and
 /// with [`ConformalError::Linalg`] if the free block cannot be factored.
-pub fn lscm_map(mesh: &TriMesh, pins: Option<[Pin; 2]>) -> Result<DiskMap, ConformalError> {
-    lscm_map_with(mesh, pins, LscmSystem::Complex)
+pub fn lscm_map(input: &impl AsSurface, pins: Option<[Pin; 2]>) -> Result<DiskMap, ConformalError> {
+    lscm_map_with(input, pins, LscmSystem::Complex)
 }
 
 /// [`lscm_map`] solving the given `system`: the complex `#V - 2` form or the real `2 (#V - 2)`
 /// form of the same minimization. Fails like [`lscm_map`].
 pub fn lscm_map_with(
-    mesh: &TriMesh,
+    input: &impl AsSurface,
     pins: Option<[Pin; 2]>,
     system: LscmSystem,
 ) -> Result<DiskMap, ConformalError> {
-    let (domain, laplacian) = DiskDomain::with_laplacian(mesh)?;
+    let surface = input.as_surface()?;
+    let mesh = surface.mesh();
+    let (domain, laplacian) = DiskDomain::with_laplacian(&surface)?;
     let n = mesh.vertex_count();
     let pins = match pins {
         Some(p) => {

@@ -25,7 +25,7 @@ pub use lscm::{far_boundary_pair, lscm_map, lscm_map_with, LscmSystem, Pin};
 pub use scp::{scp_map, ScpOptions};
 
 use crate::error::ConformalError;
-use crate::topology_check::{check_geometry, require_topology};
+use crate::topology_check::{check_geometry, require_surface};
 use koebe_discrete::cotan_laplacian;
 use koebe_linalg::{
     minimum_degree_ordering, mul_vec, mul_vec_complex, submatrix, Cholesky, CholeskyOrdering,
@@ -33,7 +33,7 @@ use koebe_linalg::{
 };
 use koebe_mesh::geometry::{norm, sub};
 use koebe_mesh::topology::TopologyRequirement;
-use koebe_mesh::TriMesh;
+use koebe_mesh::{AsSurface, Surface, TriMesh};
 use serde::Serialize;
 use std::sync::OnceLock;
 
@@ -169,7 +169,9 @@ pub struct DiskMap {
 /// [`ConformalError::DegenerateFace`] naming a bad vertex or face, with
 /// [`ConformalError::InvalidArgument`] for a boundary the method does not support, and with the
 /// method's own errors.
-pub fn disk_map(mesh: &TriMesh, options: &DiskOptions) -> Result<DiskMap, ConformalError> {
+pub fn disk_map(input: &impl AsSurface, options: &DiskOptions) -> Result<DiskMap, ConformalError> {
+    let surface = input.as_surface()?;
+    let surface = surface.as_ref();
     let boundary = options.boundary.clone().unwrap_or(match options.method {
         DiskMethod::Tutte | DiskMethod::Harmonic => DiskBoundary::Disk,
         _ => DiskBoundary::Free,
@@ -181,10 +183,10 @@ pub fn disk_map(mesh: &TriMesh, options: &DiskOptions) -> Result<DiskMap, Confor
         )))
     };
     match (options.method, boundary) {
-        (DiskMethod::Tutte, DiskBoundary::Disk) => tutte_map(mesh),
-        (DiskMethod::Harmonic, DiskBoundary::Disk) => harmonic_map(mesh),
-        (DiskMethod::Lscm, DiskBoundary::Free) => lscm_map(mesh, options.pins),
-        (DiskMethod::Scp, DiskBoundary::Free) => scp_map(mesh, &options.scp),
+        (DiskMethod::Tutte, DiskBoundary::Disk) => tutte_map(surface),
+        (DiskMethod::Harmonic, DiskBoundary::Disk) => harmonic_map(surface),
+        (DiskMethod::Lscm, DiskBoundary::Free) => lscm_map(surface, options.pins),
+        (DiskMethod::Scp, DiskBoundary::Free) => scp_map(surface, &options.scp),
         (DiskMethod::Bff, b) => {
             let target = match b {
                 DiskBoundary::Free => BffTarget::MinimalAreaDistortion,
@@ -192,7 +194,7 @@ pub fn disk_map(mesh: &TriMesh, options: &DiskOptions) -> Result<DiskMap, Confor
                 DiskBoundary::Polygon { points, corners } => BffTarget::Polygon { points, corners },
                 DiskBoundary::Angles(a) => BffTarget::ExteriorAngles(a),
             };
-            bff_map(mesh, &target, &options.bff)
+            bff_map(surface, &target, &options.bff)
         }
         (_, DiskBoundary::Free) => unsupported("free"),
         (_, DiskBoundary::Disk) => unsupported("disk"),
@@ -221,16 +223,18 @@ pub(crate) enum Slot {
 impl DiskDomain {
     /// [`DiskDomain::new`] and the cotan Laplacian of `mesh`, side by side (they are
     /// independent); the Laplacian is only returned for a mesh that passed the checks.
-    pub fn with_laplacian(mesh: &TriMesh) -> Result<(Self, SparseMatrix), ConformalError> {
-        let (domain, laplacian) = rayon::join(|| Self::new(mesh), || cotan_laplacian(mesh));
+    pub fn with_laplacian(surface: &Surface<'_>) -> Result<(Self, SparseMatrix), ConformalError> {
+        let (domain, laplacian) =
+            rayon::join(|| Self::new(surface), || cotan_laplacian(surface.mesh()));
         Ok((domain?, laplacian))
     }
 
     /// Checks that `mesh` is a disk with finite coordinates and no zero-area face, and finds its
     /// boundary loop.
-    pub fn new(mesh: &TriMesh) -> Result<Self, ConformalError> {
+    pub fn new(surface: &Surface<'_>) -> Result<Self, ConformalError> {
+        let mesh = surface.mesh();
         check_geometry(mesh)?;
-        let boundary = disk_boundary_loop(mesh)?;
+        let boundary = disk_boundary_loop(surface)?;
         let n = mesh.vertex_count();
         let mut slot = vec![Slot::Interior(0); n];
         for (k, &v) in boundary.iter().enumerate() {
@@ -574,18 +578,13 @@ pub(crate) fn check_result(uv: &[[f64; 2]], method: &'static str) -> Result<(), 
 
 /// The single boundary loop of a disk-like mesh, surface on the left, starting at its lowest
 /// vertex index.
-fn disk_boundary_loop(mesh: &TriMesh) -> Result<Vec<usize>, ConformalError> {
+fn disk_boundary_loop(surface: &Surface<'_>) -> Result<Vec<usize>, ConformalError> {
     let needs = "a connected orientable manifold of genus 0 with one boundary loop";
-    let topology = require_topology(mesh, &TopologyRequirement::disk(), "disk map", needs)?;
-    let wrong = |found: String| ConformalError::Topology {
-        map: "disk map",
-        needs,
-        found,
-    };
+    let topology = require_surface(surface, &TopologyRequirement::disk(), "disk map", needs)?;
     let lp = topology
         .boundary_loops
         .first()
-        .ok_or_else(|| wrong(topology.describe()))?;
+        .ok_or_else(|| ConformalError::wrong_topology("disk map", needs, topology))?;
     let first = (0..lp.len()).min_by_key(|&k| lp[k]).unwrap_or(0);
     Ok((0..lp.len())
         .map(|k| lp[(first + k) % lp.len()] as usize)
@@ -621,7 +620,7 @@ mod tests {
     #[test]
     fn both_factorizations_solve_the_dirichlet_and_neumann_problems() {
         for (mesh, shared) in [(long_boundary(), false), (short_boundary(), true)] {
-            let domain = DiskDomain::new(&mesh).unwrap();
+            let domain = DiskDomain::new(&Surface::new(&mesh).unwrap()).unwrap();
             let l = cotan_laplacian(&mesh);
             let solver = InteriorDirichlet::with_neumann(&l, &domain).unwrap();
             assert!(solver.has_neumann());

@@ -30,7 +30,7 @@ use koebe_linalg::{
     HermitianCholesky,
 };
 use koebe_mesh::geometry::{cross, dot, face_areas, sub};
-use koebe_mesh::TriMesh;
+use koebe_mesh::{AsSurface, TriMesh};
 
 /// Options of [`scp_map`]; `Default`: relative eigen-residual `1e-10`, at most 1000 iterations.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -59,8 +59,10 @@ impl Default for ScpOptions {
 /// Fails with [`ConformalError::Topology`] unless `mesh` is a disk, with
 /// [`ConformalError::NonFiniteVertex`] / [`ConformalError::DegenerateFace`] for bad geometry and
 /// with [`ConformalError::Linalg`] if the shifted matrix cannot be factored.
-pub fn scp_map(mesh: &TriMesh, options: &ScpOptions) -> Result<DiskMap, ConformalError> {
-    let (domain, laplacian) = DiskDomain::with_laplacian(mesh)?;
+pub fn scp_map(input: &impl AsSurface, options: &ScpOptions) -> Result<DiskMap, ConformalError> {
+    let surface = input.as_surface()?;
+    let mesh = surface.mesh();
+    let (domain, laplacian) = DiskDomain::with_laplacian(&surface)?;
     let n = mesh.vertex_count();
     let area = boundary_area_matrix(n, &domain.boundary)?;
     let mass = boundary_mass(mesh, &[domain.boundary_u32()], MassKind::Lumped)?;

@@ -89,11 +89,11 @@ pub(crate) fn greedy_cut(
         }
     }
     if let Some(f) = done.iter().position(|&d| !d) {
-        return Err(ConformalError::Topology {
-            map: "hyperbolic uniformization",
-            needs: "faces connected through their edges",
-            found: format!("face {f} not reached from face {root_face}"),
-        });
+        return Err(ConformalError::internal_topology(
+            "hyperbolic uniformization",
+            "faces connected through their edges",
+            format!("face {f} not reached from face {root_face}"),
+        ));
     }
     let mut roles = vec![EdgeRole::Generator; ne];
     for &e in parent_edge.iter().filter(|&&e| e != NONE) {

@@ -231,20 +231,14 @@ pub fn hyperbolic_uniformization(
     };
     let genus = match topology.genus {
         Some(g) if g >= 2 && require(&topology, &closed, MAP).is_ok() => g as usize,
-        _ => {
-            return Err(ConformalError::Topology {
-                map: MAP,
-                needs: NEEDS,
-                found: topology.describe(),
-            })
-        }
+        _ => return Err(ConformalError::wrong_topology(MAP, NEEDS, &topology)),
     };
     if topology.isolated_vertices > 0 {
-        return Err(ConformalError::Topology {
-            map: MAP,
-            needs: "every vertex used by a face",
-            found: topology.describe(),
-        });
+        return Err(ConformalError::wrong_topology(
+            MAP,
+            "every vertex used by a face",
+            &topology,
+        ));
     }
     check_geometry(mesh)?;
     let he = HalfedgeMesh::new(mesh)?;

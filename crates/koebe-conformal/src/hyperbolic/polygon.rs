@@ -219,11 +219,11 @@ pub fn polygon_sides(cut: &CutMesh, he: &HalfedgeMesh) -> Result<Vec<PolygonSide
     let cut_he = HalfedgeMesh::new(&cut.mesh)?;
     let loops = cut_he.boundary_loops();
     let [boundary] = loops.as_slice() else {
-        return Err(ConformalError::Topology {
-            map: "fundamental polygon",
-            needs: "a surface cut open to a disk with one boundary loop",
-            found: format!("a cut mesh with {} boundary loops", loops.len()),
-        });
+        return Err(ConformalError::internal_topology(
+            "fundamental polygon",
+            "a surface cut open to a disk with one boundary loop",
+            format!("a cut mesh with {} boundary loops", loops.len()),
+        ));
     };
     let mut cut_degree = vec![0u32; he.vertex_count()];
     for (e, &[a, b]) in he.edge_vertices().iter().enumerate() {
@@ -259,11 +259,11 @@ pub fn polygon_sides(cut: &CutMesh, he: &HalfedgeMesh) -> Result<Vec<PolygonSide
             .map(|g| side_of[g.index()])
             .filter(|&p| p != usize::MAX);
         let Some(partner) = partner else {
-            return Err(ConformalError::Topology {
-                map: "fundamental polygon",
-                needs: "every boundary side of the cut mesh glued to another",
-                found: format!("side {s} without a partner"),
-            });
+            return Err(ConformalError::internal_topology(
+                "fundamental polygon",
+                "every boundary side of the cut mesh glued to another",
+                format!("side {s} without a partner"),
+            ));
         };
         out.push(PolygonSide { halfedges, partner });
     }
