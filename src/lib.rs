@@ -8,6 +8,7 @@
 //! | [`linalg`] | `koebe-linalg` | sparse assembly, Cholesky with reusable symbolic factorization, LU, eigenpairs |
 //! | [`discrete`] | `koebe-discrete` | cotan Laplacian, mass matrices, gradients |
 //! | [`conformal`] | `koebe-conformal` | the conformal maps and the distortion measures |
+//! | [`qc`] | `koebe-qc` | Beltrami coefficients, the Linear Beltrami Solver, Teichmuller maps, registration |
 //! | [`viz`] | `koebe-viz` | pictures of maps |
 //!
 //! A disk map of a face scan and how good it is:
@@ -31,4 +32,5 @@ pub use koebe_conformal as conformal;
 pub use koebe_discrete as discrete;
 pub use koebe_linalg as linalg;
 pub use koebe_mesh as mesh;
+pub use koebe_qc as qc;
 pub use koebe_viz as viz;

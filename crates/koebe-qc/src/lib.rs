@@ -1,0 +1,27 @@
+//! Quasiconformal maps for Koebe (layer 3; DESIGN section 4, "Quasiconformal maps" and
+//! "Registration").
+//!
+//! - [`beltrami`]: Beltrami coefficients `mu = f_zbar / f_z` of piecewise linear maps (between
+//!   planar meshes, of a surface map through conformal parameterizations), the dilatation
+//!   `K = (1 + |mu|) / (1 - |mu|)`, and the composition and inversion rules.
+//! - [`lbs`]: the Linear Beltrami Solver (Lui, Lam, Yau, Gu), the map with a prescribed `mu`
+//!   under point constraints (Dirichlet boundary, landmarks) or on a rectangle whose sides slide
+//!   along their lines; [`BeltramiSolver`] keeps one symbolic factorization across iterations.
+//! - [`teichmuller`]: Teichmuller (extremal) maps with landmarks by the QC iteration, with a
+//!   progress callback and a report of `k`, the Teichmuller distance, folds per iteration and the
+//!   spread of `|mu|`.
+//! - [`register`]: landmark registration of two disk-like surfaces through the unit disk, with a
+//!   thin-plate spline baseline ([`tps`]).
+
+pub mod beltrami;
+pub mod error;
+pub mod lbs;
+pub mod teichmuller;
+
+pub use beltrami::{beltrami_coefficient, compose_beltrami, dilatation, inverse_beltrami};
+pub use error::QcError;
+pub use koebe_linalg::Complex64;
+pub use lbs::{linear_beltrami_solve, BeltramiSolver, MapConstraints};
+pub use teichmuller::{
+    teichmuller_map, TeichmullerMap, TeichmullerOptions, TeichmullerProgress, TeichmullerReport,
+};

@@ -1,0 +1,424 @@
+//! Teichmuller (extremal quasiconformal) maps with landmarks by the QC iteration (Lui, Lam, Yau,
+//! Gu, "Teichmuller mapping (T-map) and its applications to landmark matching registration",
+//! SIAM J. Imaging Sciences 7(1), 2014, algorithm 1; DESIGN section 4).
+//!
+//! Start from the Linear Beltrami Solver with `mu = 0` under the constraints (boundary and
+//! landmarks) and measure the map's `mu`; then repeat: smooth `mu` (face to vertex to face
+//! averaging, area weighted), set `|mu|` to its area-weighted mean keeping `arg mu`, chop it
+//! below 1, solve again and measure. A Teichmuller map has `|mu| = k` constant and is the
+//! extremal map of its class; the iteration stops when `mu` changes by less than the tolerance
+//! and no face is folded.
+
+use crate::beltrami::{beltrami_coefficient, signed_area, teichmuller_distance};
+use crate::error::QcError;
+use crate::lbs::{BeltramiSolver, MapConstraints};
+use koebe_linalg::Complex64;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Options of [`teichmuller_map`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct TeichmullerOptions {
+    /// Most QC iterations after the first solve.
+    pub max_iterations: usize,
+    /// Stop when the largest change of `mu` over the faces in one iteration is below this (and no
+    /// face is folded).
+    pub tolerance: f64,
+    /// Rounds of face-vertex-face averaging of `mu` per iteration.
+    pub smoothing_rounds: usize,
+    /// Largest `|mu|` handed to the solver (the chop keeps it below 1).
+    pub max_modulus: f64,
+}
+
+impl Default for TeichmullerOptions {
+    fn default() -> Self {
+        Self {
+            max_iterations: 300,
+            tolerance: 1e-5,
+            smoothing_rounds: 1,
+            max_modulus: 0.999,
+        }
+    }
+}
+
+/// What the QC iteration reports after each iteration.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TeichmullerProgress {
+    /// Iterations done (0 after the first solve).
+    pub iteration: usize,
+    /// Largest change of `mu` over the faces in this iteration.
+    pub mu_change: f64,
+    /// Folded faces (signed area `<= 0`) of the current map.
+    pub folds: usize,
+    /// Area-weighted mean of `|mu|`.
+    pub k: f64,
+}
+
+/// How a Teichmuller map came out.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TeichmullerReport {
+    /// Area-weighted mean of `|mu|` of the result (for a Teichmuller map, its constant `|mu|`).
+    pub k: f64,
+    /// `1/2 log((1 + k) / (1 - k))`.
+    pub teichmuller_distance: f64,
+    /// Area-weighted mean of `|mu|` (equal to `k`).
+    pub mu_mean: f64,
+    /// Largest `|mu|`.
+    pub mu_max: f64,
+    /// Area-weighted standard deviation of `|mu|` (0 for an exact Teichmuller map).
+    pub mu_std: f64,
+    /// QC iterations made.
+    pub iterations: usize,
+    /// Folded faces after the first solve and after each iteration.
+    pub folds_per_iteration: Vec<usize>,
+    /// Folded faces of the result.
+    pub folds: usize,
+    /// Whether the result has no folded face (a piecewise linear homeomorphism onto its image).
+    pub homeomorphism: bool,
+    /// Whether the change of `mu` fell below the tolerance with no fold.
+    pub converged: bool,
+    /// Largest change of `mu` in the last iteration.
+    pub mu_change: f64,
+    /// Numeric factorizations (one symbolic analysis per distinct set of fixed values).
+    pub factorizations: usize,
+}
+
+/// A Teichmuller map: plain data.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TeichmullerMap {
+    /// Image of every vertex, #V by 2.
+    pub uv: Vec<[f64; 2]>,
+    /// Beltrami coefficient of the map per face, #F (as `[re, im]` in JSON).
+    #[serde(serialize_with = "serialize_complex")]
+    pub mu: Vec<Complex64>,
+    /// How it came out.
+    pub report: TeichmullerReport,
+}
+
+/// The Teichmuller map of the planar triangulation `points` (#V by 2) / `triangles` (#F by 3,
+/// counter-clockwise) under `constraints` (boundary values, landmarks, sliding sides); see the
+/// module documentation.
+///
+/// Fails as [`BeltramiSolver::new`] and [`BeltramiSolver::solve`].
+pub fn teichmuller_map(
+    points: &[[f64; 2]],
+    triangles: &[[u32; 3]],
+    constraints: &MapConstraints,
+    options: &TeichmullerOptions,
+) -> Result<TeichmullerMap, QcError> {
+    let mut solver = BeltramiSolver::new(points, triangles, constraints)?;
+    teichmuller_iterate(&mut solver, None, options, |_| true)
+}
+
+/// The QC iteration on a prepared solver (its constraints fixed), starting from `initial` (#F
+/// Beltrami coefficients; `None` for 0), calling `progress` after every solve; `progress`
+/// returning `false` stops the iteration with [`QcError::Cancelled`].
+///
+/// Fails as [`BeltramiSolver::solve`], and with [`QcError::InvalidArgument`] for options out of
+/// range.
+pub fn teichmuller_iterate(
+    solver: &mut BeltramiSolver,
+    initial: Option<&[Complex64]>,
+    options: &TeichmullerOptions,
+    mut progress: impl FnMut(&TeichmullerProgress) -> bool,
+) -> Result<TeichmullerMap, QcError> {
+    if !(options.max_modulus > 0.0 && options.max_modulus < 1.0) {
+        return Err(QcError::InvalidArgument(format!(
+            "max_modulus {} must lie in (0, 1)",
+            options.max_modulus
+        )));
+    }
+    let triangles = solver.triangles().to_vec();
+    let points = solver.points().to_vec();
+    let areas = solver.face_areas();
+    let smoother = Smoother::new(points.len(), &triangles, &areas);
+    let start = match initial {
+        Some(mu) => mu.to_vec(),
+        None => vec![Complex64::new(0.0, 0.0); triangles.len()],
+    };
+    let mut uv = solver.solve(&start)?;
+    let mut mu = beltrami_coefficient(&points, &triangles, &uv)?;
+    let mut folds = count_folds(&uv, &triangles);
+    let mut folds_per_iteration = vec![folds];
+    let mut change = f64::INFINITY;
+    let mut converged = false;
+    let mut iterations = 0;
+    if !progress(&TeichmullerProgress {
+        iteration: 0,
+        mu_change: change,
+        folds,
+        k: mean_modulus(&mu, &areas),
+    }) {
+        return Err(QcError::Cancelled { iterations: 0 });
+    }
+    while iterations < options.max_iterations {
+        let mut nu = mu.clone();
+        for _ in 0..options.smoothing_rounds {
+            nu = smoother.smooth(&nu);
+        }
+        let mean = mean_modulus(&nu, &areas).min(options.max_modulus);
+        nu.par_iter_mut().for_each(|m| {
+            let r = m.norm();
+            *m = if r > 0.0 {
+                *m * (mean / r)
+            } else {
+                Complex64::new(0.0, 0.0)
+            };
+        });
+        uv = solver.solve(&nu)?;
+        let next = beltrami_coefficient_or_folded(&points, &triangles, &uv)?;
+        change = next
+            .par_iter()
+            .zip(&mu)
+            .map(|(a, b)| (a - b).norm())
+            .reduce(|| 0.0, f64::max);
+        mu = next;
+        folds = count_folds(&uv, &triangles);
+        folds_per_iteration.push(folds);
+        iterations += 1;
+        if !progress(&TeichmullerProgress {
+            iteration: iterations,
+            mu_change: change,
+            folds,
+            k: mean_modulus(&mu, &areas),
+        }) {
+            return Err(QcError::Cancelled { iterations });
+        }
+        if change < options.tolerance && folds == 0 {
+            converged = true;
+            break;
+        }
+    }
+    let (mean, std, max) = modulus_statistics(&mu, &areas);
+    Ok(TeichmullerMap {
+        uv,
+        report: TeichmullerReport {
+            k: mean,
+            teichmuller_distance: teichmuller_distance(mean),
+            mu_mean: mean,
+            mu_max: max,
+            mu_std: std,
+            iterations,
+            folds_per_iteration,
+            folds,
+            homeomorphism: folds == 0,
+            converged,
+            mu_change: change,
+            factorizations: solver.factorizations(),
+        },
+        mu,
+    })
+}
+
+/// `mu` of the map `uv` of `points`; a face mapped to a segment gets `|mu| = 1` rather than an
+/// infinite value, so averaging stays finite.
+fn beltrami_coefficient_or_folded(
+    points: &[[f64; 2]],
+    triangles: &[[u32; 3]],
+    uv: &[[f64; 2]],
+) -> Result<Vec<Complex64>, QcError> {
+    let mut mu = beltrami_coefficient(points, triangles, uv)?;
+    for m in &mut mu {
+        if !(m.re.is_finite() && m.im.is_finite()) {
+            *m = Complex64::new(1.0, 0.0);
+        }
+    }
+    Ok(mu)
+}
+
+/// Faces of the map `uv` with signed area `<= 0`.
+pub fn count_folds(uv: &[[f64; 2]], triangles: &[[u32; 3]]) -> usize {
+    triangles
+        .par_iter()
+        .filter(|t| signed_area(uv, t) <= 0.0)
+        .count()
+}
+
+/// Area-weighted mean of `|mu|`.
+fn mean_modulus(mu: &[Complex64], areas: &[f64]) -> f64 {
+    modulus_statistics(mu, areas).0
+}
+
+/// Area-weighted mean, standard deviation and the maximum of `|mu|`.
+pub fn modulus_statistics(mu: &[Complex64], areas: &[f64]) -> (f64, f64, f64) {
+    let total: f64 = areas.iter().sum();
+    let mean = mu.iter().zip(areas).map(|(m, a)| m.norm() * a).sum::<f64>() / total;
+    let var = mu
+        .iter()
+        .zip(areas)
+        .map(|(m, a)| (m.norm() - mean).powi(2) * a)
+        .sum::<f64>()
+        / total;
+    let max = mu.iter().map(|m| m.norm()).fold(0.0, f64::max);
+    (mean, var.sqrt(), max)
+}
+
+/// Face-to-vertex-to-face averaging of per-face values: each vertex takes the area-weighted mean
+/// of its faces, each face the mean of its three vertices.
+#[derive(Clone, Debug)]
+pub(crate) struct Smoother {
+    triangles: Vec<[u32; 3]>,
+    areas: Vec<f64>,
+    /// Per vertex: the total area of its faces.
+    vertex_area: Vec<f64>,
+}
+
+impl Smoother {
+    pub(crate) fn new(vertex_count: usize, triangles: &[[u32; 3]], areas: &[f64]) -> Self {
+        let mut vertex_area = vec![0.0; vertex_count];
+        for (t, &a) in triangles.iter().zip(areas) {
+            for &v in t {
+                vertex_area[v as usize] += a;
+            }
+        }
+        Self {
+            triangles: triangles.to_vec(),
+            areas: areas.to_vec(),
+            vertex_area,
+        }
+    }
+
+    /// One round of averaging of `values` (#F).
+    pub(crate) fn smooth(&self, values: &[Complex64]) -> Vec<Complex64> {
+        let vertex = self.to_vertices(values);
+        self.triangles
+            .par_iter()
+            .map(|t| (vertex[t[0] as usize] + vertex[t[1] as usize] + vertex[t[2] as usize]) / 3.0)
+            .collect()
+    }
+
+    /// Area-weighted mean of the faces around each vertex (#V; 0 for a vertex without faces).
+    pub(crate) fn to_vertices(&self, values: &[Complex64]) -> Vec<Complex64> {
+        let mut vertex = vec![Complex64::new(0.0, 0.0); self.vertex_area.len()];
+        for ((t, &a), &m) in self.triangles.iter().zip(&self.areas).zip(values) {
+            for &v in t {
+                vertex[v as usize] += m * a;
+            }
+        }
+        for (z, &a) in vertex.iter_mut().zip(&self.vertex_area) {
+            if a > 0.0 {
+                *z /= a;
+            }
+        }
+        vertex
+    }
+}
+
+fn serialize_complex<S: serde::Serializer>(mu: &[Complex64], s: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeSeq;
+    let mut seq = s.serialize_seq(Some(mu.len()))?;
+    for m in mu {
+        seq.serialize_element(&[m.re, m.im])?;
+    }
+    seq.end()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lbs::disk_boundary;
+    use koebe_testdata::{planar_disk_with_holes, unit_square_grid};
+
+    /// The unit disk, boundary fixed, three landmarks moved: points, triangles, constraints and
+    /// the landmarks.
+    #[allow(clippy::type_complexity)]
+    fn landmark_problem() -> (
+        Vec<[f64; 2]>,
+        Vec<[u32; 3]>,
+        MapConstraints,
+        Vec<(u32, [f64; 2])>,
+    ) {
+        let (points, triangles) = planar_disk_with_holes(0.06, &[]);
+        let boundary = disk_boundary(&points, &triangles).unwrap();
+        let images: Vec<[f64; 2]> = boundary.iter().map(|&v| points[v as usize]).collect();
+        // Landmarks: vertices near three points, moved by about a tenth of the radius.
+        let pick = |p: [f64; 2]| {
+            (0..points.len())
+                .min_by(|&a, &b| {
+                    let d = |v: usize| (points[v][0] - p[0]).hypot(points[v][1] - p[1]);
+                    d(a).total_cmp(&d(b))
+                })
+                .unwrap() as u32
+        };
+        let landmarks: Vec<(u32, [f64; 2])> = [
+            ([0.3, 0.2], [0.1, -0.05]),
+            ([-0.4, 0.1], [0.0, 0.1]),
+            ([0.0, -0.5], [-0.08, 0.0]),
+        ]
+        .iter()
+        .map(|&(p, d)| {
+            let v = pick(p);
+            let q = points[v as usize];
+            (v, [q[0] + d[0], q[1] + d[1]])
+        })
+        .collect();
+        let constraints = MapConstraints::dirichlet(&boundary, &images)
+            .unwrap()
+            .with_landmarks(&landmarks)
+            .unwrap();
+        (points, triangles, constraints, landmarks)
+    }
+
+    #[test]
+    fn teichmuller_map_of_the_disk_with_landmarks() {
+        let (points, triangles, constraints, landmarks) = landmark_problem();
+        assert_eq!(count_folds(&points, &triangles), 0);
+        let mut calls = 0;
+        let mut solver = BeltramiSolver::new(&points, &triangles, &constraints).unwrap();
+        let map = teichmuller_iterate(&mut solver, None, &TeichmullerOptions::default(), |_| {
+            calls += 1;
+            true
+        })
+        .unwrap();
+        let r = &map.report;
+        assert!(r.converged, "{r:?}");
+        assert_eq!(r.folds, 0);
+        assert!(r.homeomorphism);
+        assert!(r.mu_std < 0.01, "std of |mu| {}", r.mu_std);
+        assert!(r.k > 0.01, "k {}", r.k);
+        assert_eq!(calls, r.iterations + 1);
+        assert_eq!(r.folds_per_iteration.len(), r.iterations + 1);
+        for &(v, p) in &landmarks {
+            let q = map.uv[v as usize];
+            assert!((q[0] - p[0]).hypot(q[1] - p[1]) < 1e-9);
+        }
+        // One symbolic analysis; a numeric factorization per solve.
+        assert_eq!(r.factorizations, r.iterations + 1);
+        assert!((r.teichmuller_distance - 0.5 * ((1.0 + r.k) / (1.0 - r.k)).ln()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn rectangle_to_rectangle_is_the_affine_stretch() {
+        // [0, 1]^2 onto [0, 2] x [0, 1] with corners fixed and sides sliding: the extremal map is
+        // the affine stretch, k = (2 - 1) / (2 + 1).
+        let (points, triangles) = unit_square_grid(12);
+        let boundary = disk_boundary(&points, &triangles).unwrap();
+        let constraints =
+            MapConstraints::rectangle(&boundary, [0, 12, 168, 156], 2.0, 1.0).unwrap();
+        let map = teichmuller_map(
+            &points,
+            &triangles,
+            &constraints,
+            &TeichmullerOptions::default(),
+        )
+        .unwrap();
+        assert!(map.report.converged);
+        assert!(
+            (map.report.k - 1.0 / 3.0).abs() < 1e-9,
+            "k {}",
+            map.report.k
+        );
+        assert!(map.report.mu_std < 1e-9);
+        assert_eq!(map.report.folds, 0);
+    }
+
+    #[test]
+    fn cancelling_stops_the_iteration() {
+        let (points, triangles, constraints, _) = landmark_problem();
+        let mut solver = BeltramiSolver::new(&points, &triangles, &constraints).unwrap();
+        let result = teichmuller_iterate(&mut solver, None, &TeichmullerOptions::default(), |p| {
+            p.iteration < 2
+        });
+        assert_eq!(result.unwrap_err(), QcError::Cancelled { iterations: 2 });
+    }
+}
