@@ -183,20 +183,22 @@ pub(crate) fn edges(points: &[[f64; 2]], t: &[u32; 3]) -> [[f64; 2]; 2] {
     [[b[0] - a[0], b[1] - a[1]], [c[0] - a[0], c[1] - a[1]]]
 }
 
+/// The images of `points` under `f` as a function of `x + i y` (test maps).
+#[cfg(test)]
+pub(crate) fn apply(points: &[[f64; 2]], f: impl Fn(Complex64) -> Complex64) -> Vec<[f64; 2]> {
+    points
+        .iter()
+        .map(|p| {
+            let w = f(Complex64::new(p[0], p[1]));
+            [w.re, w.im]
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use koebe_testdata::unit_square_grid;
-
-    fn apply(points: &[[f64; 2]], f: impl Fn(Complex64) -> Complex64) -> Vec<[f64; 2]> {
-        points
-            .iter()
-            .map(|p| {
-                let w = f(Complex64::new(p[0], p[1]));
-                [w.re, w.im]
-            })
-            .collect()
-    }
 
     #[test]
     fn affine_map_has_constant_mu() {

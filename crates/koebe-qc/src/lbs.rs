@@ -418,18 +418,8 @@ fn stiffness_block(area: f64, grads: &[[f64; 2]; 3], mu: Complex64) -> [[f64; 3]
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::beltrami::beltrami_coefficient;
+    use crate::beltrami::{apply, beltrami_coefficient};
     use koebe_testdata::unit_square_grid;
-
-    fn apply(points: &[[f64; 2]], f: impl Fn(Complex64) -> Complex64) -> Vec<[f64; 2]> {
-        points
-            .iter()
-            .map(|p| {
-                let w = f(Complex64::new(p[0], p[1]));
-                [w.re, w.im]
-            })
-            .collect()
-    }
 
     fn dirichlet(
         points: &[[f64; 2]],
