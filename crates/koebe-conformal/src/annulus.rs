@@ -109,18 +109,18 @@ pub fn annulus_map(
     let f = dirichlet_harmonic(&laplacian, &fixed, "annulus map")?;
 
     let he = surface.halfedges();
-    let basis = homology_basis_of(mesh, &he)?;
-    let closed = closed_forms_dual(&he, &basis).map_err(from_form_error)?;
+    let basis = homology_basis_of(mesh, he)?;
+    let closed = closed_forms_dual(he, &basis).map_err(from_form_error)?;
     let Some(generator) = closed.first() else {
         return Err(ConformalError::InvalidArgument(
             "the annulus has no homology generator".into(),
         ));
     };
-    let projector = HarmonicProjector::new(mesh, &he).map_err(from_form_error)?;
+    let projector = HarmonicProjector::new(mesh, he).map_err(from_form_error)?;
     let omega = projector.project(generator).map_err(from_form_error)?;
-    let df = exterior_derivative(&he, &f);
+    let df = exterior_derivative(he, &f);
     let energy = inner_product(projector.weights(), &df, &df);
-    let pairing = wedge_integral(&he, &df, &omega.form);
+    let pairing = wedge_integral(he, &df, &omega.form);
     let lambda = energy / pairing;
     if !lambda.is_finite() || lambda == 0.0 {
         return Err(ConformalError::InvalidArgument(format!(
@@ -130,9 +130,9 @@ pub fn annulus_map(
     let period = lambda.abs();
     let conjugate: Vec<f64> = omega.form.iter().map(|w| lambda * w).collect();
 
-    let cut_edges = shortest_seam(mesh, &he, &loops[inner], &loops[outer])?;
-    let cut = cut_along(mesh, &he, &cut_edges)?;
-    let g = integrate_on_cut(&cut, &he, &conjugate).map_err(from_form_error)?;
+    let cut_edges = shortest_seam(mesh, he, &loops[inner], &loops[outer])?;
+    let cut = cut_along(mesh, he, &cut_edges)?;
+    let g = integrate_on_cut(&cut, he, &conjugate).map_err(from_form_error)?;
     let scale = 2.0 * PI / period;
     let log_polar: Vec<[f64; 2]> = cut
         .original_vertex

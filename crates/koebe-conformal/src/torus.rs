@@ -436,9 +436,9 @@ pub fn torus_map(input: &impl AsSurface) -> Result<TorusMap, ConformalError> {
     )?;
     let mesh = surface.mesh();
     let he = surface.halfedges();
-    let basis = homology_basis_of(mesh, &he)?;
-    let projector = HarmonicProjector::new(mesh, &he).map_err(from_form_error)?;
-    let holo = holomorphic_basis(&he, &basis, &projector).map_err(from_form_error)?;
+    let basis = homology_basis_of(mesh, he)?;
+    let projector = HarmonicProjector::new(mesh, he).map_err(from_form_error)?;
+    let holo = holomorphic_basis(he, &basis, &projector).map_err(from_form_error)?;
     let (re, im) = match (holo.real.first(), holo.imaginary.first()) {
         (Some(r), Some(i)) if basis.generators.len() == 2 => (r, i),
         _ => {
@@ -502,10 +502,10 @@ pub fn torus_map(input: &impl AsSurface) -> Result<TorusMap, ConformalError> {
             (z[0], z[1])
         })
         .unzip();
-    let cut_edges = cut_graph(&he, &basis)?;
-    let cut = cut_along(mesh, &he, &cut_edges)?;
-    let u = integrate_on_cut(&cut, &he, &nre).map_err(from_form_error)?;
-    let v = integrate_on_cut(&cut, &he, &nim).map_err(from_form_error)?;
+    let cut_edges = cut_graph(he, &basis)?;
+    let cut = cut_along(mesh, he, &cut_edges)?;
+    let u = integrate_on_cut(&cut, he, &nre).map_err(from_form_error)?;
+    let v = integrate_on_cut(&cut, he, &nim).map_err(from_form_error)?;
     let uv: Vec<[f64; 2]> = u.into_iter().zip(v).map(|(a, b)| [a, b]).collect();
     if let Some(k) = uv
         .iter()
