@@ -16,12 +16,23 @@
 pub mod beltrami;
 pub mod error;
 pub mod lbs;
+pub mod register;
 pub mod teichmuller;
+pub mod tps;
 
-pub use beltrami::{beltrami_coefficient, compose_beltrami, dilatation, inverse_beltrami};
+pub use beltrami::{
+    beltrami_coefficient, compose_beltrami, dilatation, inverse_beltrami, teichmuller_distance,
+    wirtinger_derivatives, Wirtinger,
+};
 pub use error::QcError;
 pub use koebe_linalg::Complex64;
 pub use lbs::{linear_beltrami_solve, BeltramiSolver, MapConstraints};
-pub use teichmuller::{
-    teichmuller_map, TeichmullerMap, TeichmullerOptions, TeichmullerProgress, TeichmullerReport,
+pub use register::{
+    register_disk, resample_overlay, Registration, RegistrationOptions, RegistrationPrior,
+    RegistrationReport,
 };
+pub use teichmuller::{
+    teichmuller_iterate, teichmuller_map, TeichmullerMap, TeichmullerOptions, TeichmullerProgress,
+    TeichmullerReport,
+};
+pub use tps::ThinPlateSpline;

@@ -28,6 +28,10 @@ pub struct TeichmullerOptions {
     pub smoothing_rounds: usize,
     /// Largest `|mu|` handed to the solver (the chop keeps it below 1).
     pub max_modulus: f64,
+    /// Whether each iteration sets `|mu|` to its mean (the Teichmuller map). Without it the
+    /// iteration only smooths and chops `mu` and stops at the first map without folds after at
+    /// least one round: the Beltrami projection of a starting map onto homeomorphisms.
+    pub uniform_modulus: bool,
 }
 
 impl Default for TeichmullerOptions {
@@ -37,6 +41,7 @@ impl Default for TeichmullerOptions {
             tolerance: 1e-5,
             smoothing_rounds: 1,
             max_modulus: 0.999,
+            uniform_modulus: true,
         }
     }
 }
@@ -133,7 +138,7 @@ pub fn teichmuller_iterate(
     let areas = solver.face_areas();
     let smoother = Smoother::new(points.len(), &triangles, &areas);
     let start = match initial {
-        Some(mu) => mu.to_vec(),
+        Some(mu) => mu.iter().map(|&m| chop(m, options.max_modulus)).collect(),
         None => vec![Complex64::new(0.0, 0.0); triangles.len()],
     };
     let mut uv = solver.solve(&start)?;
@@ -156,15 +161,20 @@ pub fn teichmuller_iterate(
         for _ in 0..options.smoothing_rounds {
             nu = smoother.smooth(&nu);
         }
-        let mean = mean_modulus(&nu, &areas).min(options.max_modulus);
-        nu.par_iter_mut().for_each(|m| {
-            let r = m.norm();
-            *m = if r > 0.0 {
-                *m * (mean / r)
-            } else {
-                Complex64::new(0.0, 0.0)
-            };
-        });
+        if options.uniform_modulus {
+            let mean = mean_modulus(&nu, &areas).min(options.max_modulus);
+            nu.par_iter_mut().for_each(|m| {
+                let r = m.norm();
+                *m = if r > 0.0 {
+                    *m * (mean / r)
+                } else {
+                    Complex64::new(0.0, 0.0)
+                };
+            });
+        } else {
+            nu.par_iter_mut()
+                .for_each(|m| *m = chop(*m, options.max_modulus));
+        }
         uv = solver.solve(&nu)?;
         let next = beltrami_coefficient_or_folded(&points, &triangles, &uv)?;
         change = next
@@ -184,7 +194,7 @@ pub fn teichmuller_iterate(
         }) {
             return Err(QcError::Cancelled { iterations });
         }
-        if change < options.tolerance && folds == 0 {
+        if folds == 0 && (change < options.tolerance || !options.uniform_modulus) {
             converged = true;
             break;
         }
@@ -208,6 +218,18 @@ pub fn teichmuller_iterate(
         },
         mu,
     })
+}
+
+/// `m` scaled down to modulus `max` if it is larger (or not finite: then `max` on the real axis).
+fn chop(m: Complex64, max: f64) -> Complex64 {
+    let r = m.norm();
+    if !r.is_finite() {
+        Complex64::new(max, 0.0)
+    } else if r > max {
+        m * (max / r)
+    } else {
+        m
+    }
 }
 
 /// `mu` of the map `uv` of `points`; a face mapped to a segment gets `|mu| = 1` rather than an

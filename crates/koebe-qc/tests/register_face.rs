@@ -1,0 +1,141 @@
+//! Registration of a bundled face scan onto a smooth deformation of itself (jaw opening and a
+//! smile): the same vertices, so the identity is the ground truth.
+
+use koebe_mesh::io::read_mesh;
+use koebe_mesh::topology::Topology;
+use koebe_mesh::TriMesh;
+use koebe_qc::{register_disk, resample_overlay, RegistrationOptions};
+
+/// Bounding box (min, max) of the positions.
+fn bounds(mesh: &TriMesh) -> ([f64; 3], [f64; 3]) {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in mesh.positions() {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (lo, hi)
+}
+
+/// The face with its lower part pulled down (the jaw opening, ramping in smoothly below the
+/// middle) and the mouth region's sides lifted (a smile): a smooth displacement of up to about
+/// 6% of the face's height. The face looks along z with y up.
+fn deformed(mesh: &TriMesh) -> TriMesh {
+    let (lo, hi) = bounds(mesh);
+    let h = hi[1] - lo[1];
+    let w = hi[0] - lo[0];
+    let cx = 0.5 * (lo[0] + hi[0]);
+    let mouth = lo[1] + 0.3 * h;
+    let moved = mesh
+        .positions()
+        .iter()
+        .map(|p| {
+            let below = ((mouth + 0.15 * h - p[1]) / (0.4 * h)).clamp(0.0, 1.0);
+            let jaw = -0.06 * h * below * below * (3.0 - 2.0 * below);
+            let s = (p[0] - cx) / (0.3 * w);
+            let near_mouth = (-((p[1] - mouth) / (0.12 * h)).powi(2)).exp();
+            let smile = 0.03 * h * s * s * (-s * s).exp() * near_mouth;
+            [p[0], p[1] + jaw + smile, p[2] - 0.02 * h * near_mouth]
+        })
+        .collect();
+    mesh.with_positions(moved).unwrap()
+}
+
+/// `count` interior vertices spread over the face by farthest point sampling (deterministic).
+fn spread_landmarks(mesh: &TriMesh, count: usize) -> Vec<u32> {
+    let topology = Topology::new(mesh).unwrap();
+    let mut on_boundary = vec![false; mesh.vertex_count()];
+    for l in &topology.boundary_loops {
+        for &v in l {
+            on_boundary[v as usize] = true;
+        }
+    }
+    // Keep one ring of distance from the boundary: no landmark on a boundary neighbour either.
+    let mut near = on_boundary.clone();
+    for t in mesh.triangles() {
+        if t.iter().any(|&v| on_boundary[v as usize]) {
+            for &v in t {
+                near[v as usize] = true;
+            }
+        }
+    }
+    let dist = |a: usize, b: usize| {
+        let (p, q) = (mesh.position(a), mesh.position(b));
+        ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+    };
+    let candidates: Vec<usize> = (0..mesh.vertex_count()).filter(|&v| !near[v]).collect();
+    let mut chosen = vec![candidates[candidates.len() / 2]];
+    while chosen.len() < count {
+        let next = *candidates
+            .iter()
+            .max_by(|&&a, &&b| {
+                let da = chosen
+                    .iter()
+                    .map(|&c| dist(a, c))
+                    .fold(f64::INFINITY, f64::min);
+                let db = chosen
+                    .iter()
+                    .map(|&c| dist(b, c))
+                    .fold(f64::INFINITY, f64::min);
+                da.total_cmp(&db)
+            })
+            .unwrap();
+        chosen.push(next);
+    }
+    chosen.into_iter().map(|v| v as u32).collect()
+}
+
+#[test]
+fn face_registered_onto_its_jaw_opening_and_smile() {
+    let path = koebe_testdata::bundled("face/cfwen_face.off");
+    let source = read_mesh(&path).unwrap().mesh;
+    let target = deformed(&source);
+    let landmarks: Vec<(u32, u32)> = spread_landmarks(&source, 16)
+        .into_iter()
+        .map(|v| (v, v))
+        .collect();
+    let options = RegistrationOptions {
+        identity_truth: true,
+        ..RegistrationOptions::default()
+    };
+    let reg = register_disk(&source, &target, &landmarks, &options, |_| true).unwrap();
+    let r = &reg.report;
+    let (lo, hi) = bounds(&target);
+    let size = ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2) + (hi[2] - lo[2]).powi(2)).sqrt();
+    let error = r.vertex_error_mean.unwrap();
+    let baseline = r.baseline_error_mean.unwrap();
+    eprintln!(
+        "face: size {size:.4}, vertex error {error:.3e} ({:.3}%), baseline {baseline:.3e}, \
+         k {:.4}, std {:.4}, iterations {}, folds {}, baseline folds {}, landmark error {:.1e}",
+        100.0 * error / size,
+        r.k,
+        r.mu_std,
+        r.iterations,
+        r.folds,
+        r.baseline_folds,
+        r.landmark_error_max
+    );
+    assert!(
+        r.landmark_error_max < 1e-9,
+        "landmark error {}",
+        r.landmark_error_max
+    );
+    assert_eq!(r.folds, 0);
+    assert!(r.homeomorphism);
+    assert!(
+        error < 0.01 * size,
+        "mean vertex error {error} of size {size}"
+    );
+    assert!(
+        error < baseline,
+        "Koebe {error} against the spline's {baseline}"
+    );
+    // Resampling the target's own x coordinate gives the mapped points' x coordinates.
+    let x: Vec<f64> = target.positions().iter().map(|p| p[0]).collect();
+    let resampled = resample_overlay(&target, &x, &reg.correspondence).unwrap();
+    for (a, p) in resampled.iter().zip(&reg.points) {
+        assert!((a - p[0]).abs() < 1e-12);
+    }
+}
