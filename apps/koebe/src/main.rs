@@ -49,6 +49,12 @@ enum Command {
     /// Curvature flow to a prescribed curvature (flat, sphere, hyperbolic or per-vertex from a
     /// file): discrete Yamabe (CETM) or circle packing Ricci flow.
     Ricci(commands::ricci::Args),
+    /// Landmark registration of two disk-like surfaces through the unit disk.
+    Register(commands::register::Args),
+    /// The Beltrami coefficient of a planar map of a mesh, per face.
+    Beltrami(commands::beltrami::Args),
+    /// The map of a planar mesh with a prescribed Beltrami coefficient (Linear Beltrami Solver).
+    Qc(commands::qc::Args),
     /// The main job on the bundled meshes: every disk method, the sphere, annulus, rectangle,
     /// torus and hyperbolic maps, a cone flattening and curvature flows, with pictures.
     Demo(commands::demo::Args),
@@ -70,6 +76,9 @@ fn main() -> ExitCode {
         Command::Hyperbolic(args) => commands::hyperbolic::run(&args),
         Command::Flatten(args) => commands::flatten::run(&args),
         Command::Ricci(args) => commands::ricci::run(&args),
+        Command::Register(args) => commands::register::run(&args),
+        Command::Beltrami(args) => commands::beltrami::run(&args),
+        Command::Qc(args) => commands::qc::run(&args),
         Command::Demo(args) => commands::demo::run(&args),
     };
     match result {

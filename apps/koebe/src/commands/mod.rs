@@ -1,6 +1,7 @@
 //! One module per subcommand, and what the map commands share.
 
 pub mod annulus;
+pub mod beltrami;
 pub mod circle_domain;
 pub mod convert;
 pub mod demo;
@@ -10,7 +11,9 @@ pub mod hyperbolic;
 pub mod info;
 pub mod maps;
 pub mod pictures;
+pub mod qc;
 pub mod rectangle;
+pub mod register;
 pub mod repair;
 pub mod ricci;
 pub mod slit;
