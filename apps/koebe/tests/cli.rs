@@ -231,6 +231,9 @@ fn disk_map_writes_uv_and_a_report() {
         }
     }
     assert_eq!(r["flipped_faces"], 0);
+    assert_eq!(r["bijective"], true, "{r}");
+    assert_eq!(r["degenerate_faces"], 0);
+    assert_eq!(r["boundary_intersections"], 0);
     assert!(r["qc_distortion"]["mean"].as_f64().unwrap() < 1.05);
 }
 
@@ -336,6 +339,7 @@ fn sphere_gifti_output_keeps_vertex_order_and_faces() {
     let r: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
     assert_eq!(r["flipped_faces"], 0);
+    assert_eq!(r["bijective"], true, "{r}");
     assert!(r["centroid_norm"].as_f64().unwrap() < 1e-9);
     assert!(r["angle_error_deg"]["mean"].as_f64().unwrap() < 2.10);
 }

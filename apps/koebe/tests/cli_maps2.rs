@@ -29,6 +29,10 @@ fn assert_distortion_keys(report: &serde_json::Value) {
         "beltrami_abs",
         "angle_error_deg",
         "log_area_ratio",
+        "bijective",
+        "degenerate_faces",
+        "boundary_intersections",
+        "wound_vertices",
     ] {
         assert!(report.get(key).is_some(), "report lacks {key}: {report}");
     }

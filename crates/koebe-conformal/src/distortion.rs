@@ -10,6 +10,7 @@
 //! `mu = f_zbar / f_z`. Every measure is computed face by face in parallel and summarized in face
 //! order, so the result does not depend on the number of threads.
 
+use crate::bijectivity::{planar_certificate, sphere_certificate, Certificate};
 use crate::error::ConformalError;
 use koebe_linalg::Complex64;
 use koebe_mesh::geometry::{corner_angles_from_lengths, cross, dot, norm, sub};
@@ -63,6 +64,19 @@ pub struct DistortionReport {
     pub angle_error_deg: Summary,
     /// Absolute log area ratio `|log(A'_f / A'_total) - log(A_f / A_total)|`.
     pub log_area_ratio: Summary,
+    /// Number of faces whose image is degenerate (its orientation is not determined in double
+    /// precision; see [`Certificate::degenerate_faces`]).
+    pub degenerate_faces: usize,
+    /// Number of pairs of boundary edges whose images cross, touch or overlap (planar maps).
+    pub boundary_intersections: usize,
+    /// Number of interior vertices whose image star does not wind once around them (planar maps).
+    pub wound_vertices: usize,
+    /// Certified bijective onto its image: no flipped or degenerate face and, for a planar map,
+    /// every boundary loop's image simple and disjoint from the others and every interior star
+    /// winding once; for a map onto a sphere, a closed surface covering the sphere once. `false`
+    /// where no certificate applies (a map into space other than onto a sphere, a mesh that is not
+    /// an orientable manifold). See [`crate::bijectivity`].
+    pub bijective: bool,
 }
 
 /// Both the summary and the per-face values of a map's distortion.
@@ -94,7 +108,7 @@ pub enum Outward {
 pub fn planar_distortion(mesh: &TriMesh, uv: &[[f64; 2]]) -> Result<Distortion, ConformalError> {
     check_counts(mesh, uv.len())?;
     check_finite(uv.iter().map(|p| p.iter().all(|x| x.is_finite())))?;
-    measure(mesh, |f| {
+    let distortion = measure(mesh, |f| {
         let [i, j, k] = mesh.triangles()[f].map(|v| v as usize);
         let (a, b, c) = (uv[i], uv[j], uv[k]);
         let e1 = [b[0] - a[0], b[1] - a[1]];
@@ -106,7 +120,18 @@ pub fn planar_distortion(mesh: &TriMesh, uv: &[[f64; 2]]) -> Result<Distortion, 
             area: signed.abs(),
             flipped: signed <= 0.0,
         }
-    })
+    })?;
+    Ok(certified(distortion, planar_certificate(mesh, uv)))
+}
+
+/// `distortion` with the certificate's counts and verdict in its report.
+fn certified(mut distortion: Distortion, certificate: Certificate) -> Distortion {
+    let r = &mut distortion.report;
+    r.degenerate_faces = certificate.degenerate_faces;
+    r.boundary_intersections = certificate.boundary_intersections;
+    r.wound_vertices = certificate.wound_vertices;
+    r.bijective = certificate.bijective(r.flipped_faces);
+    distortion
 }
 
 /// Distortion of a map of `mesh` into space: `mapped` (#V by 3) are the images of the vertices, and
@@ -114,7 +139,9 @@ pub fn planar_distortion(mesh: &TriMesh, uv: &[[f64; 2]]) -> Result<Distortion, 
 /// flipped when the mapped triangle's normal (right-hand rule on the corner order) points against
 /// `outward` (non-positive dot product); for a sphere map use `Outward::FromCenter` with the
 /// sphere's center. The Beltrami coefficient of a flipped face is measured against the outward
-/// orientation, so it has `|mu| > 1`, as in the plane.
+/// orientation, so it has `|mu| > 1`, as in the plane. With `Outward::FromCenter` the report
+/// certifies a closed surface mapped onto a sphere around the center (see
+/// [`DistortionReport::bijective`]); with `Outward::SourceNormal` it never claims bijectivity.
 ///
 /// Fails like [`planar_distortion`].
 pub fn spatial_distortion(
@@ -124,7 +151,7 @@ pub fn spatial_distortion(
 ) -> Result<Distortion, ConformalError> {
     check_counts(mesh, mapped.len())?;
     check_finite(mapped.iter().map(|p| p.iter().all(|x| x.is_finite())))?;
-    measure(mesh, |f| {
+    let distortion = measure(mesh, |f| {
         let [i, j, k] = mesh.triangles()[f].map(|v| v as usize);
         let (a, b, c) = (mapped[i], mapped[j], mapped[k]);
         let n = cross(sub(b, a), sub(c, a));
@@ -153,6 +180,12 @@ pub fn spatial_distortion(
             area: 0.5 * norm(n),
             flipped,
         }
+    })?;
+    Ok(match outward {
+        Outward::FromCenter(center) => {
+            certified(distortion, sphere_certificate(mesh, mapped, center))
+        }
+        Outward::SourceNormal => distortion,
     })
 }
 
@@ -426,6 +459,11 @@ where
         beltrami_abs: weighted_summary(&per_face.beltrami_abs, &weights),
         angle_error_deg: weighted_summary(&corner_errors, &corner_weights),
         log_area_ratio: weighted_summary(&abs_log, &weights),
+        // Filled in by the certificate of the kind of map (see `certified`).
+        degenerate_faces: 0,
+        boundary_intersections: 0,
+        wound_vertices: 0,
+        bijective: false,
     };
     Ok(Distortion { report, per_face })
 }

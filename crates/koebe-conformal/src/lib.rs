@@ -3,6 +3,7 @@
 //! (DESIGN sections 4 and 5).
 
 pub mod annulus;
+pub mod bijectivity;
 pub mod circle_domain;
 pub mod circle_packing;
 pub mod disk;

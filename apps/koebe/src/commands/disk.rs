@@ -95,6 +95,7 @@ pub fn run(args: &Args) -> Result<()> {
         "  angle error (deg) mean {:.4} max {:.3}   log area ratio mean {:.4} max {:.3}",
         d.angle_error_deg.mean, d.angle_error_deg.max, d.log_area_ratio.mean, d.log_area_ratio.max
     );
+    crate::commands::maps::print_certificate(d);
     for out in outputs.paths() {
         println!("  wrote {}", out.display());
     }
@@ -136,7 +137,7 @@ pub fn map_disk(
     }
     let d = distortion.report;
     if let Some(report) = &outputs.report {
-        let value = json!({
+        let mut value = json!({
             "method": method_name(method),
             "input": label,
             "vertices": mesh.vertex_count(),
@@ -149,6 +150,9 @@ pub fn map_disk(
             "log_area_ratio": d.log_area_ratio,
             "solve": map.solve,
         });
+        if let Some(fields) = value.as_object_mut() {
+            fields.extend(crate::commands::maps::certificate_fields(&d));
+        }
         write_json(report, &value)?;
     }
     Ok(Outcome {

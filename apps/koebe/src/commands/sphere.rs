@@ -123,6 +123,7 @@ pub fn run(args: &Args) -> Result<()> {
         "  quasiconformal distortion mean {:.4} max {:.3}   centroid norm {:.2e}",
         d.qc_distortion.mean, d.qc_distortion.max, outcome.centroid_norm
     );
+    crate::commands::maps::print_certificate(d);
     for out in outputs.paths() {
         if out.exists() {
             println!("  wrote {}", out.display());
@@ -232,7 +233,7 @@ pub fn map_sphere(
     }
     let d = distortion.report;
     if let Some(report) = &outputs.report {
-        let value = json!({
+        let mut value = json!({
             "method": format!("sphere-{}", refine_name(refine)),
             "input": label,
             "vertices": mesh.vertex_count(),
@@ -247,6 +248,9 @@ pub fn map_sphere(
             "centroid_norm": map.centroid_norm,
             "landmark_rms": map.landmark_rms,
         });
+        if let Some(fields) = value.as_object_mut() {
+            fields.extend(crate::commands::maps::certificate_fields(&d));
+        }
         write_json(report, &value)?;
     }
     Ok(SphereOutcome {
