@@ -31,8 +31,11 @@ pub enum ConformalError {
         /// Index of the vertex.
         vertex: usize,
     },
-    /// A triangle of zero area (its cotangent weights are undefined).
-    #[error("face {face} has zero area")]
+    /// A triangle of zero area (its cotangent weights are undefined); the message names the
+    /// command that repairs such a mesh.
+    #[error(
+        "face {face} has zero area (`koebe repair` welds coincident vertices and drops zero-area faces)"
+    )]
     DegenerateFace {
         /// Index of the face.
         face: usize,

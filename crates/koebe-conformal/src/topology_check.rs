@@ -40,7 +40,7 @@ pub fn require_surface<'s>(
         return Err(ConformalError::InvalidVertex {
             vertex,
             role: "a vertex of the map",
-            reason: "no face uses it (remove unreferenced vertices first)".into(),
+            reason: "no face uses it (`koebe repair` removes unreferenced vertices)".into(),
         });
     }
     Ok(topology)
