@@ -1,0 +1,43 @@
+//! Sensor-network routing for Koebe (layer 3; DESIGN section 4, "Routing"): deployments in a
+//! field with holes, unit-disk and quasi-unit-disk radio graphs, the network's triangulated
+//! surface, virtual coordinates by Ricci flow to a circle domain (Sarkar, Yin, Gao, Luo, Gu,
+//! "Greedy routing with guaranteed delivery using Ricci flows", IPSN 2009), greedy and face
+//! routing, load, and reflections through the hole circles (Sarkar, Zeng, Gao, Gu, "Covering
+//! space for in-network sensor data storage", IPSN 2010).
+//!
+//! | module | does |
+//! |---|---|
+//! | [`field`] | the field polygon with holes (text format, GeoJSON), validated with `geo` |
+//! | [`deploy`] | uniform and perturbed-grid deployments, seeded |
+//! | [`radio`] | unit-disk and quasi-unit-disk graphs on a cell grid; the [`Graph`] type |
+//! | [`network`] | networks read from CSV (positions and links, or links alone) |
+//! | [`planar`] | Delaunay triangulation of the nodes, Gabriel and relative neighbourhood graphs |
+//! | [`surface`] | the network's triangulated surface: a manifold disk with holes, its cycles |
+//! | [`embed`] | virtual coordinates: circle packing Ricci flow to a circle domain |
+//! | [`routing`] | greedy and GPSR routing, shortest paths, stretch and load |
+//! | [`reflect`] | greedy routing in the covering space of reflections through the hole circles |
+//! | [`simulate`] | a whole study in one call: deployment to per-method statistics |
+
+pub mod deploy;
+pub mod embed;
+pub mod error;
+pub mod field;
+pub mod network;
+pub mod planar;
+pub mod radio;
+pub mod reflect;
+pub mod routing;
+pub mod simulate;
+pub mod surface;
+
+pub use deploy::{deploy, Deployment};
+pub use embed::{virtual_coordinates, Circle, VirtualCoordinates, VirtualOptions};
+pub use error::RouteError;
+pub use field::Field;
+pub use network::Network;
+pub use planar::{planar_subgraph, Planarization};
+pub use radio::{radio_graph, Graph, RadioModel};
+pub use reflect::Covering;
+pub use routing::{gpsr_route, greedy_route, Packet, PlanarRouter, Route};
+pub use simulate::{simulate, study_network, Study, StudyOptions, StudyReport, METHODS};
+pub use surface::{NetworkSurface, SurfaceOptions};

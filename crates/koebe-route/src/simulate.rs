@@ -1,0 +1,300 @@
+//! A routing study in one call: deploy nodes in a field (or take a given network), build the radio
+//! graph, its planar subgraph and its triangulated surface, compute virtual coordinates, and
+//! route the same sampled packets by every method, with the seconds of each stage.
+
+use crate::deploy::{deploy, Deployment};
+use crate::embed::{virtual_coordinates, VirtualCoordinates, VirtualOptions};
+use crate::error::RouteError;
+use crate::field::Field;
+use crate::planar::{delaunay_triangles, planar_subgraph, Planarization};
+use crate::radio::{radio_graph, Graph, RadioModel};
+use crate::reflect::Covering;
+use crate::routing::{
+    gpsr_route, greedy_route, method_stats, sample_packets, shortest_hops, MethodStats, Packet,
+    PlanarRouter, Route,
+};
+use crate::surface::{NetworkSurface, SurfaceOptions, OFF_SURFACE};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::time::Instant;
+
+/// Options of [`simulate`] and [`study_network`]. Defaults in brackets.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StudyOptions {
+    /// Nodes to deploy [1000].
+    pub nodes: usize,
+    /// Radio range, in field units [1].
+    pub radius: f64,
+    /// Radio model [unit disk].
+    pub model: RadioModel,
+    /// Deployment [uniform].
+    pub deployment: Deployment,
+    /// Seed of the deployment, the quasi-unit-disk links and the packets [1].
+    pub seed: u64,
+    /// Packets to route, between distinct surface nodes drawn uniformly [1000].
+    pub pairs: usize,
+    /// Reflection levels of the covering space for `greedy_reflected` [1].
+    pub reflections: usize,
+    /// Planar subgraph for GPSR [Gabriel].
+    pub planarization: Planarization,
+    /// Surface construction.
+    pub surface: SurfaceOptions,
+    /// Virtual coordinates.
+    pub embedding: VirtualOptions,
+}
+
+impl Default for StudyOptions {
+    fn default() -> Self {
+        Self {
+            nodes: 1000,
+            radius: 1.0,
+            model: RadioModel::UnitDisk,
+            deployment: Deployment::Uniform,
+            seed: 1,
+            pairs: 1000,
+            reflections: 1,
+            planarization: Planarization::Gabriel,
+            surface: SurfaceOptions::default(),
+            embedding: VirtualOptions::default(),
+        }
+    }
+}
+
+/// The names of the routing methods, in report order.
+pub const METHODS: [&str; 4] = ["greedy_true", "gpsr", "greedy_virtual", "greedy_reflected"];
+
+/// One method's routes, statistics and per-node load.
+#[derive(Clone, Debug)]
+pub struct MethodResult {
+    /// One of [`METHODS`].
+    pub name: &'static str,
+    /// The walk of every packet.
+    pub routes: Vec<Route>,
+    /// Delivery, stretch, load.
+    pub stats: MethodStats,
+    /// Packets through each node, #N.
+    pub load: Vec<u64>,
+    /// Seconds to route all packets.
+    pub seconds: f64,
+}
+
+/// Seconds of each stage.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct StageSeconds {
+    /// Placing the nodes (0 for a given network).
+    pub deployment: f64,
+    /// The radio graph (0 for a given network).
+    pub radio_graph: f64,
+    /// Delaunay triangulation, planar subgraph and the surface.
+    pub triangulation: f64,
+    /// Ricci flows and layout: the virtual coordinates.
+    pub flow: f64,
+    /// Breadth-first shortest paths of the packets.
+    pub shortest_paths: f64,
+    /// Routing of all packets by all methods.
+    pub routing: f64,
+}
+
+/// Everything a study made.
+#[derive(Clone, Debug)]
+pub struct Study {
+    /// Node positions, #N.
+    pub positions: Vec<[f64; 2]>,
+    /// The radio graph.
+    pub graph: Graph,
+    /// Its planar subgraph.
+    pub planar: Graph,
+    /// The triangulated surface.
+    pub surface: NetworkSurface,
+    /// Its virtual coordinates.
+    pub coordinates: VirtualCoordinates,
+    /// Virtual position of every node, #N (NaN off the surface).
+    pub virtual_positions: Vec<[f64; 2]>,
+    /// The packets routed.
+    pub packets: Vec<Packet>,
+    /// Breadth-first hop count of each packet.
+    pub shortest: Vec<u32>,
+    /// One result per method, in [`METHODS`] order.
+    pub methods: Vec<MethodResult>,
+    /// Seconds per stage.
+    pub seconds: StageSeconds,
+}
+
+/// Deploys `options.nodes` nodes in `field` and runs [`study_network`] on their radio graph.
+/// Fails as [`deploy`], [`radio_graph`] and [`study_network`].
+pub fn simulate(field: &Field, options: &StudyOptions) -> Result<Study, RouteError> {
+    let t = Instant::now();
+    let positions = deploy(field, options.nodes, options.deployment, options.seed)?;
+    let deployment = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let graph = radio_graph(&positions, options.radius, options.model, options.seed)?;
+    let radio = t.elapsed().as_secs_f64();
+    let mut study = study_network(positions, graph, Some(field), options)?;
+    study.seconds.deployment = deployment;
+    study.seconds.radio_graph = radio;
+    Ok(study)
+}
+
+/// The study of a given network: nodes at `positions` (#N) linked by `graph`, in `field` if
+/// given. Packets are drawn among the surface's nodes (nodes off the surface have no virtual
+/// coordinates and are used by the true-coordinate methods only as relays).
+///
+/// Fails as [`NetworkSurface::build`] and [`virtual_coordinates`].
+pub fn study_network(
+    positions: Vec<[f64; 2]>,
+    graph: Graph,
+    field: Option<&Field>,
+    options: &StudyOptions,
+) -> Result<Study, RouteError> {
+    let mut seconds = StageSeconds::default();
+    let t = Instant::now();
+    let surface = NetworkSurface::build(&graph, &positions, field, &options.surface)?;
+    let triangles = delaunay_triangles(&positions)?;
+    let planar = planar_subgraph(&graph, &positions, &triangles, options.planarization);
+    seconds.triangulation = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let coordinates = virtual_coordinates(&surface, &options.embedding)?;
+    seconds.flow = t.elapsed().as_secs_f64();
+    let n = graph.node_count();
+    let mut virtual_positions = vec![[f64::NAN; 2]; n];
+    let mut usable = vec![false; n];
+    for (v, &node) in surface.node_of_vertex.iter().enumerate() {
+        virtual_positions[node as usize] = coordinates.uv[v];
+        usable[node as usize] = true;
+    }
+    let mut hole_of = vec![u16::MAX; n];
+    for (h, hole) in surface.holes.iter().enumerate() {
+        for &v in hole {
+            hole_of[surface.node_of_vertex[v as usize] as usize] = h as u16;
+        }
+    }
+    let eligible: Vec<u32> = (0..n as u32)
+        .filter(|&v| surface.vertex_of_node[v as usize] != OFF_SURFACE)
+        .collect();
+    let packets = sample_packets(&eligible, options.pairs, options.seed ^ 0x5eed);
+
+    let t = Instant::now();
+    let shortest = shortest_hops(&graph, &packets);
+    seconds.shortest_paths = t.elapsed().as_secs_f64();
+
+    let router = PlanarRouter::new(&planar, &positions);
+    let covering = Covering::new(
+        coordinates.hole_circles.clone(),
+        hole_of,
+        options.reflections,
+    );
+    let t = Instant::now();
+    let mut methods = Vec::with_capacity(METHODS.len());
+    for name in METHODS {
+        let start = Instant::now();
+        let routes: Vec<Route> = packets
+            .par_iter()
+            .map(|&p| match name {
+                "greedy_true" => greedy_route(&graph, &positions, None, p),
+                "gpsr" => gpsr_route(&graph, &router, &positions, p),
+                "greedy_virtual" => greedy_route(&graph, &virtual_positions, Some(&usable), p),
+                _ => covering.route(&graph, &virtual_positions, &usable, p),
+            })
+            .collect();
+        let seconds = start.elapsed().as_secs_f64();
+        let (stats, load) = method_stats(&routes, &shortest, &positions, n);
+        methods.push(MethodResult {
+            name,
+            routes,
+            stats,
+            load,
+            seconds,
+        });
+    }
+    seconds.routing = t.elapsed().as_secs_f64();
+    Ok(Study {
+        positions,
+        graph,
+        planar,
+        surface,
+        coordinates,
+        virtual_positions,
+        packets,
+        shortest,
+        methods,
+        seconds,
+    })
+}
+
+/// The JSON report of a study.
+#[derive(Clone, Debug, Serialize)]
+pub struct StudyReport {
+    /// Nodes of the network.
+    pub nodes: usize,
+    /// Radio links.
+    pub edges: usize,
+    /// Holes of the network's surface (field holes and coverage holes).
+    pub holes: usize,
+    /// Nodes on the surface (the others have no virtual coordinates).
+    pub surface_nodes: usize,
+    /// Triangles of the surface.
+    pub surface_triangles: usize,
+    /// Mean number of neighbours.
+    pub mean_degree: f64,
+    /// Links of the planar subgraph.
+    pub planar_edges: usize,
+    /// Packets routed by each method.
+    pub pairs: usize,
+    /// Reflection levels and copies of the covering space.
+    pub reflections: usize,
+    /// Seconds per stage.
+    pub seconds: StageSeconds,
+    /// The largest relative deviation of a hole's vertices from its circle.
+    pub circularity_max: f64,
+    /// The hole circles in virtual coordinates.
+    pub hole_circles: Vec<crate::embed::Circle>,
+    /// Ricci flows run and their Newton steps in total.
+    pub flow_rounds: usize,
+    /// Newton steps over all flows.
+    pub flow_newton_steps: usize,
+    /// Curvature residual of the final metric, radians.
+    pub curvature_residual: f64,
+    /// Triangles flipped in the virtual layout.
+    pub flipped_faces: usize,
+    /// Per method (`greedy_true`, `gpsr`, `greedy_virtual`, `greedy_reflected`).
+    pub methods: serde_json::Map<String, serde_json::Value>,
+}
+
+impl Study {
+    /// The report, with `reflections` as asked.
+    pub fn report(&self, reflections: usize) -> StudyReport {
+        let mut methods = serde_json::Map::new();
+        for m in &self.methods {
+            let mut v = serde_json::to_value(&m.stats).unwrap_or_default();
+            if let Some(o) = v.as_object_mut() {
+                o.insert("seconds".into(), m.seconds.into());
+            }
+            methods.insert(m.name.to_string(), v);
+        }
+        StudyReport {
+            nodes: self.graph.node_count(),
+            edges: self.graph.edge_count(),
+            holes: self.surface.holes.len(),
+            surface_nodes: self.surface.vertex_count(),
+            surface_triangles: self.surface.mesh.face_count(),
+            mean_degree: self.graph.mean_degree(),
+            planar_edges: self.planar.edge_count(),
+            pairs: self.packets.len(),
+            reflections,
+            seconds: self.seconds.clone(),
+            circularity_max: self.coordinates.max_circularity,
+            hole_circles: self.coordinates.hole_circles.clone(),
+            flow_rounds: self.coordinates.rounds,
+            flow_newton_steps: self.coordinates.newton_steps,
+            curvature_residual: self.coordinates.curvature_residual,
+            flipped_faces: self.coordinates.flipped_faces,
+            methods,
+        }
+    }
+
+    /// The result of method `name`, if it is one of [`METHODS`].
+    pub fn method(&self, name: &str) -> Option<&MethodResult> {
+        self.methods.iter().find(|m| m.name == name)
+    }
+}

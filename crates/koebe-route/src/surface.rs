@@ -1,0 +1,302 @@
+//! From connectivity with positions to a triangulated surface: the Delaunay triangles of the
+//! nodes whose three sides are radio links and which lie in the field, made a manifold, checked
+//! to be a disk with holes, with its boundary cycles: the outer one and the holes.
+
+use crate::error::RouteError;
+use crate::field::Field;
+use crate::planar::delaunay_triangles;
+use crate::radio::Graph;
+use koebe_mesh::topology::Topology;
+use koebe_mesh::TriMesh;
+use std::collections::HashMap;
+
+/// Marks a node that is not a vertex of the surface.
+pub const OFF_SURFACE: u32 = u32::MAX;
+
+/// Options of [`NetworkSurface::build`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SurfaceOptions {
+    /// Where triangles meet at a node in two or more separate fans (a boundary cycle that
+    /// touches itself), keep the largest fan and drop the others' triangles, repeatedly
+    /// (default true). When false such a node is an error ([`RouteError::Surface`] naming it).
+    pub repair: bool,
+}
+
+impl Default for SurfaceOptions {
+    fn default() -> Self {
+        Self { repair: true }
+    }
+}
+
+/// The network's triangulated surface: a connected, oriented, manifold disk with holes whose
+/// vertices are nodes of the network.
+#[derive(Clone, Debug)]
+pub struct NetworkSurface {
+    /// The surface, vertices at the nodes' positions (z = 0), triangles counter-clockwise.
+    pub mesh: TriMesh,
+    /// For each vertex of `mesh`, its node.
+    pub node_of_vertex: Vec<u32>,
+    /// For each node, its vertex in `mesh`, or [`OFF_SURFACE`].
+    pub vertex_of_node: Vec<u32>,
+    /// The outer boundary cycle (mesh vertices, surface on its left: counter-clockwise).
+    pub outer: Vec<u32>,
+    /// The holes' boundary cycles (mesh vertices, surface on the left: clockwise), in the order
+    /// of `koebe_mesh::topology::Topology::boundary_loops`.
+    pub holes: Vec<Vec<u32>>,
+    /// Triangles dropped to make the surface a manifold, plus those of smaller components.
+    pub dropped_triangles: usize,
+}
+
+impl NetworkSurface {
+    /// Triangulates the network of `graph` with nodes at `positions` (#N) in `field` (or the
+    /// whole plane when `None`): the Delaunay triangles whose three sides are links of `graph`
+    /// and whose centroid lies in the field, made a manifold (see [`SurfaceOptions::repair`]),
+    /// the largest edge-connected component kept.
+    ///
+    /// Fails with [`RouteError::Disconnected`] if `graph` is not connected,
+    /// [`RouteError::DuplicatePosition`] for two nodes at one place, [`RouteError::Surface`] if
+    /// no triangle is left, if repair is off and a node has two fans (naming it: its boundary
+    /// cycle cannot be closed into a simple loop), or if the result is not a disk with holes
+    /// (as `koebe_mesh` topology describes it).
+    pub fn build(
+        graph: &Graph,
+        positions: &[[f64; 2]],
+        field: Option<&Field>,
+        options: &SurfaceOptions,
+    ) -> Result<Self, RouteError> {
+        let n = graph.node_count();
+        if positions.len() != n {
+            return Err(RouteError::InvalidArgument(format!(
+                "{} positions for a network of {n} nodes",
+                positions.len()
+            )));
+        }
+        graph.require_connected()?;
+        let delaunay = delaunay_triangles(positions)?;
+        let mut triangles: Vec<[u32; 3]> = delaunay
+            .into_iter()
+            .filter(|t| {
+                let linked = (0..3).all(|c| graph.has_edge(t[c] as usize, t[(c + 1) % 3] as usize));
+                linked
+                    && field.is_none_or(|f| {
+                        let p = t.map(|v| positions[v as usize]);
+                        f.contains([
+                            (p[0][0] + p[1][0] + p[2][0]) / 3.0,
+                            (p[0][1] + p[1][1] + p[2][1]) / 3.0,
+                        ])
+                    })
+            })
+            .collect();
+        let before = triangles.len();
+        if triangles.is_empty() {
+            return Err(RouteError::Surface(
+                "no triangle of the nodes has three radio links inside the field (the network is too sparse for its range)".into(),
+            ));
+        }
+        loop {
+            let pinched = pinched_fans(n, &triangles);
+            let Some(&(node, _)) = pinched.first() else {
+                break;
+            };
+            if !options.repair {
+                return Err(RouteError::Surface(format!(
+                    "the boundary cycle through node {node} cannot be closed into a simple loop: triangles meet there in {} separate fans",
+                    pinched_fan_count(n, &triangles, node)
+                )));
+            }
+            let drop: std::collections::HashSet<usize> = pinched.iter().map(|&(_, f)| f).collect();
+            triangles = triangles
+                .into_iter()
+                .enumerate()
+                .filter(|(f, _)| !drop.contains(f))
+                .map(|(_, t)| t)
+                .collect();
+        }
+        let triangles = largest_component(n, triangles);
+        if triangles.is_empty() {
+            return Err(RouteError::Surface(
+                "no triangle is left after the repair".into(),
+            ));
+        }
+        let dropped_triangles = before - triangles.len();
+
+        let mut vertex_of_node = vec![OFF_SURFACE; n];
+        let mut node_of_vertex = Vec::new();
+        for t in &triangles {
+            for &v in t {
+                if vertex_of_node[v as usize] == OFF_SURFACE {
+                    vertex_of_node[v as usize] = node_of_vertex.len() as u32;
+                    node_of_vertex.push(v);
+                }
+            }
+        }
+        let points: Vec<[f64; 2]> = node_of_vertex
+            .iter()
+            .map(|&v| positions[v as usize])
+            .collect();
+        let local: Vec<[u32; 3]> = triangles
+            .iter()
+            .map(|t| t.map(|v| vertex_of_node[v as usize]))
+            .collect();
+        let mesh = TriMesh::from_planar(&points, local)?;
+        let topology = Topology::new(&mesh)?;
+        let disk_with_holes = topology.manifold
+            && topology.consistently_oriented
+            && topology.components == 1
+            && topology.genus == Some(0)
+            && !topology.boundary_loops.is_empty();
+        if !disk_with_holes {
+            return Err(RouteError::Surface(format!(
+                "not a disk with holes: {}",
+                topology.describe()
+            )));
+        }
+        let area = |cycle: &[u32]| {
+            let mut a = 0.0;
+            for k in 0..cycle.len() {
+                let p = points[cycle[k] as usize];
+                let q = points[cycle[(k + 1) % cycle.len()] as usize];
+                a += p[0] * q[1] - p[1] * q[0];
+            }
+            0.5 * a
+        };
+        let mut loops = topology.boundary_loops;
+        let outer_index = (0..loops.len())
+            .max_by(|&a, &b| area(&loops[a]).total_cmp(&area(&loops[b])))
+            .unwrap_or(0);
+        let outer = loops.remove(outer_index);
+        Ok(Self {
+            mesh,
+            node_of_vertex,
+            vertex_of_node,
+            outer,
+            holes: loops,
+            dropped_triangles,
+        })
+    }
+
+    /// Number of nodes on the surface.
+    pub fn vertex_count(&self) -> usize {
+        self.node_of_vertex.len()
+    }
+
+    /// The planar positions of the surface's vertices.
+    pub fn positions(&self) -> Vec<[f64; 2]> {
+        self.mesh.positions().iter().map(|p| [p[0], p[1]]).collect()
+    }
+}
+
+/// For every node whose triangles form two or more fans, the triangles of all its fans but the
+/// largest, as `(node, triangle)`, by node.
+fn pinched_fans(n: usize, triangles: &[[u32; 3]]) -> Vec<(usize, usize)> {
+    let stars = stars(n, triangles);
+    let mut out = Vec::new();
+    for (v, star) in stars.iter().enumerate() {
+        let fans = fans_of(v as u32, star, triangles);
+        if fans.len() > 1 {
+            let largest = (0..fans.len()).max_by_key(|&k| fans[k].len()).unwrap_or(0);
+            for (k, fan) in fans.iter().enumerate() {
+                if k != largest {
+                    out.extend(fan.iter().map(|&f| (v, f)));
+                }
+            }
+        }
+    }
+    out
+}
+
+fn pinched_fan_count(n: usize, triangles: &[[u32; 3]], node: usize) -> usize {
+    fans_of(node as u32, &stars(n, triangles)[node], triangles).len()
+}
+
+fn stars(n: usize, triangles: &[[u32; 3]]) -> Vec<Vec<usize>> {
+    let mut stars = vec![Vec::new(); n];
+    for (f, t) in triangles.iter().enumerate() {
+        for &v in t {
+            stars[v as usize].push(f);
+        }
+    }
+    stars
+}
+
+/// The fans of `v`: its triangles grouped by chains of shared edges around `v` (each
+/// counter-clockwise triangle `(v, a, b)` links `a` to `b`).
+fn fans_of(v: u32, star: &[usize], triangles: &[[u32; 3]]) -> Vec<Vec<usize>> {
+    let link: Vec<(u32, u32, usize)> = star
+        .iter()
+        .map(|&f| {
+            let t = triangles[f];
+            let c = t.iter().position(|&w| w == v).unwrap_or(0);
+            (t[(c + 1) % 3], t[(c + 2) % 3], f)
+        })
+        .collect();
+    let next: HashMap<u32, usize> = link.iter().enumerate().map(|(k, l)| (l.0, k)).collect();
+    let has_pred: std::collections::HashSet<u32> = link.iter().map(|l| l.1).collect();
+    let mut used = vec![false; link.len()];
+    let mut fans = Vec::new();
+    // Open fans start where a link edge has no predecessor; what is left is one closed fan.
+    let starts = (0..link.len()).filter(|&k| !has_pred.contains(&link[k].0));
+    for start in starts.chain(0..link.len()) {
+        if used[start] {
+            continue;
+        }
+        let mut fan = Vec::new();
+        let mut k = start;
+        while !used[k] {
+            used[k] = true;
+            fan.push(link[k].2);
+            match next.get(&link[k].1) {
+                Some(&m) => k = m,
+                None => break,
+            }
+        }
+        fans.push(fan);
+    }
+    fans
+}
+
+/// The triangles of the largest component, two triangles connected when they share an edge.
+fn largest_component(n: usize, triangles: Vec<[u32; 3]>) -> Vec<[u32; 3]> {
+    let mut by_edge: HashMap<[u32; 2], Vec<usize>> = HashMap::with_capacity(3 * triangles.len());
+    for (f, t) in triangles.iter().enumerate() {
+        for c in 0..3 {
+            let (a, b) = (t[c], t[(c + 1) % 3]);
+            by_edge.entry([a.min(b), a.max(b)]).or_default().push(f);
+        }
+    }
+    let _ = n;
+    let mut label = vec![usize::MAX; triangles.len()];
+    let mut sizes = Vec::new();
+    for root in 0..triangles.len() {
+        if label[root] != usize::MAX {
+            continue;
+        }
+        let c = sizes.len();
+        label[root] = c;
+        let mut stack = vec![root];
+        let mut size = 0;
+        while let Some(f) = stack.pop() {
+            size += 1;
+            let t = triangles[f];
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                for &g in &by_edge[&[a.min(b), a.max(b)]] {
+                    if label[g] == usize::MAX {
+                        label[g] = c;
+                        stack.push(g);
+                    }
+                }
+            }
+        }
+        sizes.push(size);
+    }
+    let best = (0..sizes.len())
+        .max_by_key(|&c| (sizes[c], usize::MAX - c))
+        .unwrap_or(0);
+    triangles
+        .into_iter()
+        .zip(label)
+        .filter(|&(_, l)| l == best)
+        .map(|(t, _)| t)
+        .collect()
+}
