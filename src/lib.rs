@@ -67,4 +67,5 @@ pub use koebe_discrete as discrete;
 pub use koebe_linalg as linalg;
 pub use koebe_mesh as mesh;
 pub use koebe_qc as qc;
+pub use koebe_route as route;
 pub use koebe_viz as viz;

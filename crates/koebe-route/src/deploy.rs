@@ -40,7 +40,7 @@ pub fn deploy(
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (lo, hi) = field.bounds();
     let box_area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
-    if !(box_area > 0.0) || field.area() < 1e-4 * box_area {
+    if box_area.is_nan() || box_area <= 0.0 || field.area() < 1e-4 * box_area {
         return Err(RouteError::InvalidArgument(format!(
             "the field's area {} is below 1e-4 of its bounding box's {box_area}",
             field.area()

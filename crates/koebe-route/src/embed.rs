@@ -1,50 +1,40 @@
-//! Virtual coordinates: the network's surface flattened by circle packing Ricci flow onto a
-//! circle domain, a convex outer boundary with round holes (Sarkar, Yin, Gao, Luo, Gu 2009,
-//! section 4; Jin, Kim, Luo, Gu, "Discrete surface Ricci flow", 2008).
+//! Virtual coordinates: the network's surface mapped conformally onto a circle domain, the unit
+//! disk minus round holes, where greedy forwarding has no local minimum but the target (Sarkar,
+//! Yin, Gao, Luo, Gu, "Greedy routing with guaranteed delivery using Ricci flows", IPSN 2009).
 //!
-//! Target curvature (DESIGN section 4, "Routing"): `K~ = 0` at interior vertices; on the outer
-//! cycle of `n` vertices `2 pi / n` at each (an equiangular convex polygon, total `2 pi`); on a
-//! hole the total is `-2 pi`, spread so that the hole's polygon is inscribed in a circle: with
-//! the current lengths `l_k` of its edges, the radius `R` solves `sum_k 2 asin(l_k / 2R) = 2 pi`,
-//! edge `k` subtends the central angle `phi_k = 2 asin(l_k / 2R)`, and a vertex between edges
-//! `k - 1` and `k` turns by `-(phi_{k-1} + phi_k) / 2`. Since the lengths depend on the flow,
-//! the flow is run again from its last radii with the targets of its last lengths until the
-//! targets stop changing; at that fixed point every hole is a cyclic polygon whose vertices lie
-//! on one circle. Gauss-Bonnet holds for every choice: `2 pi - 2 pi h = 2 pi chi`.
+//! The map is `koebe_conformal`'s circle-domain map by Koebe's iteration (Zeng, Yin, Zhang, Luo,
+//! Gu 2009): the outer cycle goes to the unit circle and every hole to a circle, round to the
+//! iteration's tolerance; a surface without holes goes to the unit disk by the harmonic (Tutte)
+//! map. The hole circles are fitted to the images of the hole cycles and their circularity
+//! reported.
 //!
-//! The flow is `koebe_conformal`'s circle packing Ricci flow on the inversive distance pattern
-//! that reproduces the true edge lengths ([`CirclePattern::from_mesh_lengths`]); the flat metric
-//! is laid out triangle by triangle (`koebe_discrete::intrinsic::layout_flat`): the holes
-//! closing up makes the layout single valued, which [`VirtualCoordinates::seam_gap`] measures.
+//! The curvature flow route of the paper (curvature 0 inside, `2 pi / n` at each of the `n`
+//! outer vertices, `-2 pi` spread over each hole) leaves the holes polygons that turn evenly
+//! per vertex, not circles, and its layout does not close around them unless the hole targets
+//! are fitted to a cyclic polygon; the fixed-point iteration of those targets on the lengths of
+//! the last flow was found to diverge on sensor networks, so the circle-domain map is used.
 
 use crate::error::RouteError;
 use crate::surface::NetworkSurface;
-use koebe_conformal::circle_packing::{
-    circle_packing_flow, Background, CirclePackingOptions, CirclePattern, InitialRadii,
-};
-use koebe_discrete::intrinsic::{layout_flat, IntrinsicTriangulation};
+use koebe_conformal::circle_domain::{circle_domain_map, CircleDomainOptions};
+use koebe_conformal::{disk_map, DiskMethod, DiskOptions};
+use koebe_mesh::topology::Topology;
 use serde::Serialize;
-use std::collections::HashMap;
-use std::f64::consts::TAU;
 
 /// Options of [`virtual_coordinates`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct VirtualOptions {
-    /// Curvature residual of each flow, radians (default `1e-10`).
-    pub flow_tolerance: f64,
-    /// Stop the target updates when no hole target changes by more than this, radians (default
-    /// `1e-11`).
-    pub target_tolerance: f64,
-    /// Largest number of flows (target updates plus one; default 60).
-    pub max_rounds: usize,
+    /// Circularity error at which Koebe's iteration stops (default `1e-10`).
+    pub tolerance: f64,
+    /// Largest number of annulus steps of Koebe's iteration (default 200).
+    pub max_iterations: usize,
 }
 
 impl Default for VirtualOptions {
     fn default() -> Self {
         Self {
-            flow_tolerance: 1e-10,
-            target_tolerance: 1e-11,
-            max_rounds: 60,
+            tolerance: 1e-10,
+            max_iterations: 200,
         }
     }
 }
@@ -91,7 +81,7 @@ impl Circle {
             sz += z;
         }
         let det = sxx * syy - sxy * sxy;
-        if !(det.abs() > 1e-300) {
+        if det.is_nan() || det.abs() <= 1e-300 {
             return None;
         }
         let cx = 0.5 * (sxz * syy - syz * sxy) / det;
@@ -126,97 +116,51 @@ pub struct VirtualCoordinates {
     pub circularity: Vec<f64>,
     /// The largest entry of `circularity` (0 without holes).
     pub max_circularity: f64,
-    /// Flows run (the first included).
-    pub rounds: usize,
-    /// Newton steps over all flows.
-    pub newton_steps: usize,
-    /// Curvature residual of the last flow, radians.
-    pub curvature_residual: f64,
-    /// The last change of a hole target, radians.
-    pub target_change: f64,
-    /// Largest distance between two layout corners of one vertex, in the units of `uv`.
-    pub seam_gap: f64,
+    /// Annulus steps of Koebe's iteration (1 for a disk).
+    pub iterations: usize,
+    /// Numeric sparse Cholesky factorizations made.
+    pub factorizations: usize,
     /// Triangles with signed area `<= 0` in the layout.
     pub flipped_faces: usize,
 }
 
-/// Virtual coordinates of `surface` by circle packing Ricci flow to a circle domain (see the
-/// module documentation).
+/// Virtual coordinates of `surface`: the conformal map onto a circle domain (see the module
+/// documentation); a surface without holes goes to the unit disk by the harmonic (Tutte) map.
 ///
-/// Fails with [`RouteError::Conformal`] if the pattern cannot be built or a flow fails, and with
-/// [`RouteError::Surface`] if a flow does not converge (naming its residual and termination)
-/// or a hole's layout is degenerate.
+/// Fails with [`RouteError::Conformal`] if the map fails and with [`RouteError::Surface`] if a
+/// hole's image is degenerate.
 pub fn virtual_coordinates(
     surface: &NetworkSurface,
     options: &VirtualOptions,
 ) -> Result<VirtualCoordinates, RouteError> {
     let mesh = &surface.mesh;
-    let n = mesh.vertex_count();
-    let (pattern, mut u) = CirclePattern::from_mesh_lengths(
-        mesh,
-        Background::Euclidean,
-        &InitialRadii::ThirdOfShortestEdge,
-    )?;
-    let mut target = vec![0.0; n];
-    let outer_turn = TAU / surface.outer.len() as f64;
-    for &v in &surface.outer {
-        target[v as usize] = outer_turn;
-    }
-    // Lengths of the boundary edges of the current metric, looked up per face corner.
-    let boundary_edges: HashMap<[u32; 2], (usize, usize)> = boundary_edge_slots(surface);
-    let mut face_lengths = mesh_face_lengths(surface);
-    let mut rounds = 0;
-    let mut newton_steps = 0;
-    let mut target_change = f64::INFINITY;
-    let mut residual;
-    loop {
-        let mut change: f64 = 0.0;
-        for hole in &surface.holes {
-            let lengths: Vec<f64> = (0..hole.len())
-                .map(|k| {
-                    let (f, c) = boundary_edges[&[hole[k], hole[(k + 1) % hole.len()]]];
-                    face_lengths[f][c]
-                })
-                .collect();
-            let turns = cyclic_turns(&lengths);
-            for (k, &v) in hole.iter().enumerate() {
-                let t = -turns[k];
-                change = change.max((t - target[v as usize]).abs());
-                target[v as usize] = t;
-            }
-        }
-        if rounds > 0 {
-            target_change = change;
-        }
-        if rounds > 0 && (change < options.target_tolerance || rounds >= options.max_rounds) {
-            break;
-        }
-        let flow_options = CirclePackingOptions {
-            target_curvature: Some(target.clone()),
-            tolerance: options.flow_tolerance,
-            ..CirclePackingOptions::default()
-        };
-        let packed = circle_packing_flow(&pattern, &u, &flow_options)?;
-        rounds += 1;
-        newton_steps += packed.report.iterations;
-        residual = packed.report.curvature_residual;
-        if !packed.report.converged {
-            return Err(RouteError::Surface(format!(
-                "the Ricci flow did not converge in round {rounds}: curvature residual {residual:.3e} at vertex {:?} ({:?})",
-                packed.report.worst_vertex.map(|v| surface.node_of_vertex[v]),
-                packed.report.termination
-            )));
-        }
-        u = packed.u;
-        face_lengths = packed.face_lengths;
-        if surface.holes.is_empty() {
-            target_change = 0.0;
-            break;
-        }
-    }
-    residual = 0.0f64.max(residual_of(&pattern, &u, &target)?);
-    let (mut uv, seam_gap) = lay_out(n, mesh.triangles(), &face_lengths)?;
-    let scale = normalize(&mut uv, &surface.outer);
+    let (mut uv, iterations, factorizations) = if surface.holes.is_empty() {
+        let map = disk_map(
+            mesh,
+            &DiskOptions {
+                method: DiskMethod::Tutte,
+                ..DiskOptions::default()
+            },
+        )?;
+        (map.uv, 1, 1)
+    } else {
+        let loops = Topology::new(mesh)?.boundary_loops;
+        let outer = loops
+            .iter()
+            .position(|l| l.contains(&surface.outer[0]))
+            .ok_or_else(|| RouteError::Surface("the outer cycle is not a boundary loop".into()))?;
+        let map = circle_domain_map(
+            mesh,
+            &CircleDomainOptions {
+                tolerance: options.tolerance,
+                max_iterations: options.max_iterations,
+                outer_loop: Some(outer),
+                normalized_hole: None,
+            },
+        )?;
+        (map.uv, map.iterations, map.numeric_factorizations)
+    };
+    normalize(&mut uv, &surface.outer);
     let mut hole_circles = Vec::with_capacity(surface.holes.len());
     let mut circularity = Vec::with_capacity(surface.holes.len());
     for (h, hole) in surface.holes.iter().enumerate() {
@@ -240,123 +184,15 @@ pub fn virtual_coordinates(
         max_circularity: circularity.iter().copied().fold(0.0, f64::max),
         hole_circles,
         circularity,
-        rounds,
-        newton_steps,
-        curvature_residual: residual,
-        target_change,
-        seam_gap: seam_gap * scale,
+        iterations,
+        factorizations,
         flipped_faces,
     })
 }
 
-/// `max |K - K~|` of the metric `u`.
-fn residual_of(pattern: &CirclePattern, u: &[f64], target: &[f64]) -> Result<f64, RouteError> {
-    let k = pattern.curvatures(u)?;
-    Ok(k.iter()
-        .zip(target)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max))
-}
-
-/// The turning angle at each vertex of a polygon with edge lengths `lengths` (edge `k` from
-/// vertex `k` to `k + 1`) inscribed in a circle: `(phi_{k-1} + phi_k) / 2` with the central
-/// angles `phi_k = 2 asin(l_k / 2R)` summing to `2 pi` (see the module documentation). When one
-/// edge is so long that no circle has the others on the same side of its centre, the turning
-/// is proportional to the half lengths of the two edges at the vertex instead.
-pub fn cyclic_turns(lengths: &[f64]) -> Vec<f64> {
-    let m = lengths.len();
-    let total: f64 = lengths.iter().sum();
-    let longest = lengths.iter().copied().fold(0.0, f64::max);
-    let sum_at = |r: f64| -> f64 {
-        lengths
-            .iter()
-            .map(|&l| 2.0 * (l / (2.0 * r)).min(1.0).asin())
-            .sum()
-    };
-    let phi: Vec<f64> = if sum_at(0.5 * longest) >= TAU {
-        let (mut lo, mut hi) = (0.5 * longest, total);
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if sum_at(mid) > TAU {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-            if hi - lo <= 1e-16 * hi {
-                break;
-            }
-        }
-        let r = 0.5 * (lo + hi);
-        let raw: Vec<f64> = lengths
-            .iter()
-            .map(|&l| 2.0 * (l / (2.0 * r)).min(1.0).asin())
-            .collect();
-        // Close the sum to 2 pi exactly (the bisection leaves round-off).
-        let s: f64 = raw.iter().sum();
-        raw.iter().map(|p| p * TAU / s).collect()
-    } else {
-        lengths.iter().map(|l| TAU * l / total).collect()
-    };
-    (0..m)
-        .map(|k| 0.5 * (phi[(k + m - 1) % m] + phi[k]))
-        .collect()
-}
-
-/// For each directed boundary edge `[a, b]` (the surface on its left, as the cycles run), the
-/// face and corner opposite it.
-fn boundary_edge_slots(surface: &NetworkSurface) -> HashMap<[u32; 2], (usize, usize)> {
-    let mut on_boundary = vec![false; surface.vertex_count()];
-    for &v in surface.outer.iter().chain(surface.holes.iter().flatten()) {
-        on_boundary[v as usize] = true;
-    }
-    let mut slots = HashMap::new();
-    for (f, t) in surface.mesh.triangles().iter().enumerate() {
-        for c in 0..3 {
-            let (a, b) = (t[(c + 1) % 3], t[(c + 2) % 3]);
-            if on_boundary[a as usize] && on_boundary[b as usize] {
-                slots.insert([a, b], (f, c));
-            }
-        }
-    }
-    slots
-}
-
-/// The true edge lengths per face (`[f][c]` opposite corner `c`).
-fn mesh_face_lengths(surface: &NetworkSurface) -> Vec<[f64; 3]> {
-    koebe_mesh::geometry::face_edge_lengths(&surface.mesh)
-}
-
-/// Lays the flat metric out; each vertex at its first corner in face order, with the largest
-/// disagreement between corners of one vertex.
-fn lay_out(
-    n: usize,
-    triangles: &[[u32; 3]],
-    face_lengths: &[[f64; 3]],
-) -> Result<(Vec<[f64; 2]>, f64), RouteError> {
-    let tri = IntrinsicTriangulation::from_face_lengths(n, triangles, face_lengths)
-        .map_err(|e| RouteError::Surface(format!("the flat metric: {e}")))?;
-    let layout =
-        layout_flat(&tri, None).map_err(|e| RouteError::Surface(format!("the layout: {e}")))?;
-    let mut uv = vec![[f64::NAN; 2]; n];
-    let mut placed = vec![false; n];
-    let mut gap: f64 = 0.0;
-    for (t, corners) in triangles.iter().zip(&layout.corners) {
-        for c in 0..3 {
-            let v = t[c] as usize;
-            if placed[v] {
-                gap = gap.max((uv[v][0] - corners[c][0]).hypot(uv[v][1] - corners[c][1]));
-            } else {
-                placed[v] = true;
-                uv[v] = corners[c];
-            }
-        }
-    }
-    Ok((uv, gap))
-}
-
 /// Moves the centroid of the outer cycle's vertices to 0 and scales its farthest vertex to
-/// distance 1; returns the scale.
-fn normalize(uv: &mut [[f64; 2]], outer: &[u32]) -> f64 {
+/// distance 1.
+fn normalize(uv: &mut [[f64; 2]], outer: &[u32]) {
     let m = outer.len() as f64;
     let c = outer.iter().fold([0.0; 2], |s, &v| {
         [s[0] + uv[v as usize][0] / m, s[1] + uv[v as usize][1] / m]
@@ -369,40 +205,11 @@ fn normalize(uv: &mut [[f64; 2]], outer: &[u32]) -> f64 {
     for p in uv.iter_mut() {
         *p = [(p[0] - c[0]) * s, (p[1] - c[1]) * s];
     }
-    s
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn cyclic_turns_of_a_cyclic_polygon_are_its_own() {
-        // Vertices on the unit circle at uneven angles: the turning at each vertex is the mean
-        // of the central angles of its two edges.
-        let angles = [0.0, 0.7, 1.5, 2.9, 4.0, 5.1];
-        let p: Vec<[f64; 2]> = angles.iter().map(|a: &f64| [a.cos(), a.sin()]).collect();
-        let m = p.len();
-        let lengths: Vec<f64> = (0..m)
-            .map(|k| (p[k][0] - p[(k + 1) % m][0]).hypot(p[k][1] - p[(k + 1) % m][1]))
-            .collect();
-        let turns = cyclic_turns(&lengths);
-        for k in 0..m {
-            let next = if k + 1 < m { angles[k + 1] } else { TAU };
-            let prev = if k > 0 {
-                angles[k - 1]
-            } else {
-                angles[m - 1] - TAU
-            };
-            let expected = 0.5 * (next - prev);
-            assert!(
-                (turns[k] - expected).abs() < 1e-12,
-                "{k}: {} vs {expected}",
-                turns[k]
-            );
-        }
-        assert!((turns.iter().sum::<f64>() - TAU).abs() < 1e-12);
-    }
 
     #[test]
     fn circle_fit_and_inversion() {

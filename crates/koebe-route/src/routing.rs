@@ -173,7 +173,7 @@ pub fn gpsr_route(
     let limit = 4 * planar.edge_count + graph.node_count();
     // Perimeter state: entry point Lp, the point Lf where the current face was entered, the
     // first edge of the current face, and the previous node.
-    let mut perimeter: Option<([f64; 2], [f64; 2], (usize, usize), usize)> = None;
+    let mut perimeter: Option<Perimeter> = None;
     while v != t {
         if path.len() > limit {
             return Route {
@@ -254,6 +254,10 @@ pub fn gpsr_route(
         path,
     }
 }
+
+/// GPSR's perimeter state: the entry point `Lp`, the point `Lf` where the current face was
+/// entered, the first edge of the current face, and the previous node.
+type Perimeter = ([f64; 2], [f64; 2], (usize, usize), usize);
 
 /// GPSR's face change: while the edge `(v, w)` crosses the segment `lp -> goal` at a point
 /// closer to the goal than `lf`, move `lf` there and turn to the next edge counter-clockwise

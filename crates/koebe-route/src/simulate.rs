@@ -87,7 +87,7 @@ pub struct StageSeconds {
     pub radio_graph: f64,
     /// Delaunay triangulation, planar subgraph and the surface.
     pub triangulation: f64,
-    /// Ricci flows and layout: the virtual coordinates.
+    /// The conformal map onto the circle domain: the virtual coordinates.
     pub flow: f64,
     /// Breadth-first shortest paths of the packets.
     pub shortest_paths: f64,
@@ -249,14 +249,12 @@ pub struct StudyReport {
     pub circularity_max: f64,
     /// The hole circles in virtual coordinates.
     pub hole_circles: Vec<crate::embed::Circle>,
-    /// Ricci flows run and their Newton steps in total.
-    pub flow_rounds: usize,
-    /// Newton steps over all flows.
-    pub flow_newton_steps: usize,
-    /// Curvature residual of the final metric, radians.
-    pub curvature_residual: f64,
+    /// Annulus steps of Koebe's iteration.
+    pub map_iterations: usize,
     /// Triangles flipped in the virtual layout.
     pub flipped_faces: usize,
+    /// Coverage holes triangulated over.
+    pub filled_holes: usize,
     /// Per method (`greedy_true`, `gpsr`, `greedy_virtual`, `greedy_reflected`).
     pub methods: serde_json::Map<String, serde_json::Value>,
 }
@@ -285,10 +283,9 @@ impl Study {
             seconds: self.seconds.clone(),
             circularity_max: self.coordinates.max_circularity,
             hole_circles: self.coordinates.hole_circles.clone(),
-            flow_rounds: self.coordinates.rounds,
-            flow_newton_steps: self.coordinates.newton_steps,
-            curvature_residual: self.coordinates.curvature_residual,
+            map_iterations: self.coordinates.iterations,
             flipped_faces: self.coordinates.flipped_faces,
+            filled_holes: self.surface.filled_holes,
             methods,
         }
     }

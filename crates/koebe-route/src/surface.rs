@@ -16,6 +16,11 @@ pub const OFF_SURFACE: u32 = u32::MAX;
 /// Options of [`NetworkSurface::build`].
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SurfaceOptions {
+    /// Coverage holes (a gap among the nodes, not a hole of the field) whose boundary cycle has
+    /// at most this many nodes are triangulated over by ear clipping of their cycle, so that
+    /// the surface keeps only the holes that matter for routing (default 12; 0 keeps every
+    /// hole). A cycle around a vertex of a field hole is never filled.
+    pub fill_cycles_up_to: usize,
     /// Where triangles meet at a node in two or more separate fans (a boundary cycle that
     /// touches itself), keep the largest fan and drop the others' triangles, repeatedly
     /// (default true). When false such a node is an error ([`RouteError::Surface`] naming it).
@@ -24,7 +29,10 @@ pub struct SurfaceOptions {
 
 impl Default for SurfaceOptions {
     fn default() -> Self {
-        Self { repair: true }
+        Self {
+            fill_cycles_up_to: 12,
+            repair: true,
+        }
     }
 }
 
@@ -45,6 +53,10 @@ pub struct NetworkSurface {
     pub holes: Vec<Vec<u32>>,
     /// Triangles dropped to make the surface a manifold, plus those of smaller components.
     pub dropped_triangles: usize,
+    /// Coverage holes triangulated over ([`SurfaceOptions::fill_cycles_up_to`]).
+    pub filled_holes: usize,
+    /// Triangles added by those fills (their sides need not be radio links).
+    pub fill_triangles: usize,
 }
 
 impl NetworkSurface {
@@ -165,13 +177,48 @@ impl NetworkSurface {
             .max_by(|&a, &b| area(&loops[a]).total_cmp(&area(&loops[b])))
             .unwrap_or(0);
         let outer = loops.remove(outer_index);
+        let mut holes = Vec::new();
+        let mut fills: Vec<[u32; 3]> = Vec::new();
+        let mut filled_holes = 0;
+        for cycle in loops {
+            let polygon: Vec<[f64; 2]> = cycle.iter().map(|&v| points[v as usize]).collect();
+            let around_field_hole = field.is_some_and(|f| {
+                f.holes()
+                    .iter()
+                    .flatten()
+                    .any(|&p| inside_polygon(&polygon, p))
+            });
+            let small = cycle.len() <= options.fill_cycles_up_to;
+            // The hole's interior runs counter-clockwise against its cycle.
+            let reversed: Vec<u32> = cycle.iter().rev().copied().collect();
+            match (small && !around_field_hole)
+                .then(|| ear_clipping(&reversed, &points))
+                .flatten()
+            {
+                Some(t) => {
+                    fills.extend(t);
+                    filled_holes += 1;
+                }
+                None => holes.push(cycle),
+            }
+        }
+        let fill_triangles = fills.len();
+        let mesh = if fills.is_empty() {
+            mesh
+        } else {
+            let mut all = mesh.triangles().to_vec();
+            all.extend(fills);
+            TriMesh::from_planar(&points, all)?
+        };
         Ok(Self {
             mesh,
             node_of_vertex,
             vertex_of_node,
             outer,
-            holes: loops,
+            holes,
             dropped_triangles,
+            filled_holes,
+            fill_triangles,
         })
     }
 
@@ -184,6 +231,59 @@ impl NetworkSurface {
     pub fn positions(&self) -> Vec<[f64; 2]> {
         self.mesh.positions().iter().map(|p| [p[0], p[1]]).collect()
     }
+}
+
+/// Whether `p` is inside the polygon `ring` (even-odd rule).
+fn inside_polygon(ring: &[[f64; 2]], p: [f64; 2]) -> bool {
+    let mut inside = false;
+    let m = ring.len();
+    for k in 0..m {
+        let (a, b) = (ring[k], ring[(k + 1) % m]);
+        if (a[1] > p[1]) != (b[1] > p[1]) {
+            let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
+            if p[0] < x {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+/// Twice the signed area of the triangle `abc`.
+fn orientation(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+}
+
+/// Ear clipping of the simple counter-clockwise polygon `cycle` (vertex indices into
+/// `points`): counter-clockwise triangles, or `None` if no ear is found (a polygon that is not
+/// simple or counter-clockwise).
+fn ear_clipping(cycle: &[u32], points: &[[f64; 2]]) -> Option<Vec<[u32; 3]>> {
+    let mut ring: Vec<u32> = cycle.to_vec();
+    let mut out = Vec::with_capacity(ring.len().saturating_sub(2));
+    while ring.len() > 3 {
+        let m = ring.len();
+        let ear = (0..m).find(|&k| {
+            let (a, b, c) = (ring[(k + m - 1) % m], ring[k], ring[(k + 1) % m]);
+            let (pa, pb, pc) = (points[a as usize], points[b as usize], points[c as usize]);
+            orientation(pa, pb, pc) > 0.0
+                && ring.iter().all(|&w| {
+                    let q = points[w as usize];
+                    w == a
+                        || w == b
+                        || w == c
+                        || !(orientation(pa, pb, q) >= 0.0
+                            && orientation(pb, pc, q) >= 0.0
+                            && orientation(pc, pa, q) >= 0.0)
+                })
+        })?;
+        out.push([ring[(ear + m - 1) % m], ring[ear], ring[(ear + 1) % m]]);
+        ring.remove(ear);
+    }
+    let [a, b, c] = [ring[0], ring[1], ring[2]];
+    (orientation(points[a as usize], points[b as usize], points[c as usize]) > 0.0).then(|| {
+        out.push([a, b, c]);
+        out
+    })
 }
 
 /// For every node whose triangles form two or more fans, the triangles of all its fans but the

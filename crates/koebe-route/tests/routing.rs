@@ -1,0 +1,204 @@
+//! End-to-end routing studies on fields with concave holes: greedy forwarding on the virtual
+//! coordinates delivers every packet where greedy on the true positions visibly fails, the holes
+//! are round in the virtual coordinates, GPSR delivers on the Gabriel graph, and reflections
+//! through the hole circles lower the maximum load; bad inputs are refused by name.
+
+use koebe_route::*;
+
+/// A 30 x 20 field with a concave L/C-shaped building and a concave lake.
+fn two_holes() -> Field {
+    Field::rectangle(
+        [0.0, 0.0],
+        [30.0, 20.0],
+        vec![
+            vec![
+                [8.0, 5.0],
+                [14.0, 5.0],
+                [14.0, 15.0],
+                [12.0, 15.0],
+                [12.0, 7.0],
+                [8.0, 7.0],
+            ],
+            vec![[19.0, 8.0], [25.0, 6.0], [24.0, 14.0], [22.0, 10.0]],
+        ],
+    )
+    .unwrap()
+}
+
+/// A 30 x 20 field with one large concave lake in the middle.
+fn central_lake() -> Field {
+    Field::rectangle(
+        [0.0, 0.0],
+        [30.0, 20.0],
+        vec![vec![
+            [9.0, 6.0],
+            [21.0, 6.0],
+            [21.0, 14.0],
+            [15.0, 10.0],
+            [9.0, 14.0],
+        ]],
+    )
+    .unwrap()
+}
+
+fn options(nodes: usize, model: RadioModel, seed: u64) -> StudyOptions {
+    StudyOptions {
+        nodes,
+        radius: 1.0,
+        model,
+        deployment: Deployment::PerturbedGrid { jitter: 0.4 },
+        seed,
+        pairs: 600,
+        reflections: 1,
+        ..StudyOptions::default()
+    }
+}
+
+fn stats<'a>(study: &'a Study, name: &str) -> &'a routing::MethodStats {
+    &study.method(name).unwrap().stats
+}
+
+/// Checks the claims of the method on one study; returns (virtual, reflected) max loads.
+fn check_study(study: &Study, label: &str, unit_disk: bool) -> (u64, u64) {
+    let field_holes = study.surface.holes.len();
+    assert!(field_holes >= 1, "{label}: no hole in the surface");
+    assert!(
+        study.coordinates.max_circularity < 1e-6,
+        "{label}: holes deviate from circles by {:e}",
+        study.coordinates.max_circularity
+    );
+    // The cotan circle-domain map folds a few triangles of quasi-unit-disk networks (whose
+    // triangulations have more obtuse angles); greedy delivery does not depend on it.
+    if unit_disk {
+        assert_eq!(study.coordinates.flipped_faces, 0, "{label}");
+    } else {
+        assert!(
+            study.coordinates.flipped_faces * 200 < study.surface.mesh.face_count(),
+            "{label}"
+        );
+    }
+    let virt = stats(study, "greedy_virtual");
+    assert_eq!(
+        virt.delivery_rate, 1.0,
+        "{label}: greedy on virtual coordinates"
+    );
+    let truth = stats(study, "greedy_true");
+    assert!(
+        truth.delivery_rate < 0.9,
+        "{label}: greedy on true positions delivers {}",
+        truth.delivery_rate
+    );
+    if unit_disk {
+        assert_eq!(stats(study, "gpsr").delivery_rate, 1.0, "{label}: GPSR");
+    }
+    assert_eq!(
+        stats(study, "greedy_reflected").delivery_rate,
+        1.0,
+        "{label}: reflected"
+    );
+    // Every delivered walk follows radio links from its source to its target.
+    for m in &study.methods {
+        for (r, p) in m.routes.iter().zip(&study.packets) {
+            assert_eq!(r.path[0], p.source);
+            assert_eq!(r.delivered, *r.path.last().unwrap() == p.target);
+            for w in r.path.windows(2) {
+                assert!(study.graph.has_edge(w[0] as usize, w[1] as usize));
+            }
+        }
+    }
+    for (k, r) in study
+        .method("greedy_virtual")
+        .unwrap()
+        .routes
+        .iter()
+        .enumerate()
+    {
+        assert!(
+            r.hops() as u32 >= study.shortest[k],
+            "{label}: shorter than BFS"
+        );
+    }
+    (virt.load_max, stats(study, "greedy_reflected").load_max)
+}
+
+#[test]
+fn virtual_greedy_delivers_on_unit_disk_graphs() {
+    let study = simulate(&two_holes(), &options(4000, RadioModel::UnitDisk, 1)).unwrap();
+    check_study(&study, "two holes, UDG", true);
+}
+
+#[test]
+fn virtual_greedy_delivers_on_quasi_unit_disk_graphs() {
+    let model = RadioModel::parse("quasi:0.8:0.5").unwrap();
+    let study = simulate(&two_holes(), &options(4500, model, 2)).unwrap();
+    check_study(&study, "two holes, quasi-UDG", false);
+}
+
+#[test]
+fn reflections_lower_the_maximum_load_around_a_central_lake() {
+    let study = simulate(&central_lake(), &options(4000, RadioModel::UnitDisk, 3)).unwrap();
+    let (plain, reflected) = check_study(&study, "central lake", true);
+    assert!(
+        reflected < plain,
+        "max load {reflected} with reflections, {plain} without"
+    );
+}
+
+#[test]
+fn bad_inputs_are_refused_by_name() {
+    // A disconnected network: two clusters out of range of each other.
+    let positions: Vec<[f64; 2]> = (0..20)
+        .map(|i| {
+            let (x, y) = ((i % 5) as f64 * 0.5, (i / 5 % 2) as f64 * 0.5);
+            if i < 10 {
+                [x, y]
+            } else {
+                [x + 50.0, y]
+            }
+        })
+        .collect();
+    let graph = radio_graph(&positions, 1.0, RadioModel::UnitDisk, 0).unwrap();
+    let e = study_network(positions, graph, None, &StudyOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("disconnected") && e.contains("node 10"), "{e}");
+    // A field polygon that intersects itself, and a hole outside the field.
+    let e = Field::parse("outer\n0 0\n4 4\n4 0\n0 4\n", "bow.txt")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("outer boundary: intersects itself"), "{e}");
+    let e = Field::parse(
+        "outer\n0 0\n4 0\n4 4\n0 4\nhole\n9 9\n10 9\n10 10\n",
+        "h.txt",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("hole 1: is not inside the outer boundary"),
+        "{e}"
+    );
+    // An edge list naming a node that the file does not define.
+    let e = Network::parse_csv("a,0,0\nb,1,0\na,b\nb,zed\n", "net.csv")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("net.csv, line 4") && e.contains("'zed'"), "{e}");
+}
+
+#[test]
+fn a_pinched_boundary_is_repaired_or_named() {
+    // Two triangles that share only a node: its boundary cycle cannot be closed.
+    let positions = vec![[0.0, 0.0], [1.0, 0.0], [0.5, 0.8], [2.0, 0.0], [1.5, -0.8]];
+    let graph = Graph::from_edges(5, &[[0, 1], [1, 2], [2, 0], [1, 3], [3, 4], [4, 1]]).unwrap();
+    let strict = SurfaceOptions {
+        repair: false,
+        ..SurfaceOptions::default()
+    };
+    let e = NetworkSurface::build(&graph, &positions, None, &strict)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("node 1") && e.contains("2 separate fans"), "{e}");
+    let repaired =
+        NetworkSurface::build(&graph, &positions, None, &SurfaceOptions::default()).unwrap();
+    assert_eq!(repaired.mesh.face_count(), 1);
+    assert_eq!(repaired.dropped_triangles, 1);
+}
