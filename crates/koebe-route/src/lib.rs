@@ -13,7 +13,8 @@
 //! | [`network`] | networks read from CSV (positions and links, or links alone) |
 //! | [`planar`] | Delaunay triangulation of the nodes, Gabriel and relative neighbourhood graphs |
 //! | [`surface`] | the network's triangulated surface: a manifold disk with holes, its cycles |
-//! | [`embed`] | virtual coordinates: circle packing Ricci flow to a circle domain |
+//! | [`embed`] | virtual coordinates: the conformal map onto a circle domain |
+//! | [`packing`] | connectivity-only embedding: a circle packing of the network's surface |
 //! | [`routing`] | greedy and GPSR routing, shortest paths, stretch and load |
 //! | [`reflect`] | greedy routing in the covering space of reflections through the hole circles |
 //! | [`simulate`] | a whole study in one call: deployment to per-method statistics |
@@ -23,6 +24,7 @@ pub mod embed;
 pub mod error;
 pub mod field;
 pub mod network;
+pub mod packing;
 pub mod planar;
 pub mod radio;
 pub mod reflect;
@@ -35,6 +37,7 @@ pub use embed::{virtual_coordinates, Circle, VirtualCoordinates, VirtualOptions}
 pub use error::RouteError;
 pub use field::Field;
 pub use network::Network;
+pub use packing::{circle_packing, packing_embedding, PackingEmbedding};
 pub use planar::{planar_subgraph, Planarization};
 pub use radio::{radio_graph, Graph, RadioModel};
 pub use reflect::Covering;
