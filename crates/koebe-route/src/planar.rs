@@ -113,19 +113,8 @@ pub fn planar_subgraph(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::radio::tests::scattered;
     use crate::radio::{radio_graph, RadioModel};
-
-    fn scattered(n: usize) -> Vec<[f64; 2]> {
-        (0..n)
-            .map(|i| {
-                let t = i as f64;
-                [
-                    (t * 0.754_877_666).fract() * 10.0,
-                    (t * 0.569_840_29).fract() * 7.0,
-                ]
-            })
-            .collect()
-    }
 
     #[test]
     fn gabriel_and_rng_match_their_definitions() {

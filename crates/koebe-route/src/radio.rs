@@ -404,7 +404,7 @@ impl CellGrid {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// All pairs within the range, by brute force.
@@ -420,7 +420,8 @@ mod tests {
         e
     }
 
-    fn scattered(n: usize) -> Vec<[f64; 2]> {
+    /// `n` points spread over `[0, 10] x [0, 7]` by two irrational rotations.
+    pub(crate) fn scattered(n: usize) -> Vec<[f64; 2]> {
         (0..n)
             .map(|i| {
                 let t = i as f64;
