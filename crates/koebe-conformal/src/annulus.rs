@@ -22,7 +22,7 @@ use koebe_discrete::forms::{
 };
 use koebe_discrete::homology::{cut_along, homology_basis_of, shortest_seam, CutMesh};
 use koebe_discrete::try_cotan_laplacian;
-use koebe_linalg::{mul_vec, submatrix, Cholesky, SparseMatrix};
+use koebe_linalg::{FixedValueQuadratic, SparseMatrix};
 use koebe_mesh::topology::TopologyRequirement;
 use koebe_mesh::AsSurface;
 use std::f64::consts::PI;
@@ -170,7 +170,8 @@ pub fn annulus_map(
 }
 
 /// Solves `L x = 0` at the vertices with `fixed[v] == None` (and at least one face), with
-/// `x = fixed[v]` elsewhere; one Cholesky of the free block of `laplacian` (#V by #V).
+/// `x = fixed[v]` elsewhere: the fixed-value quadratic solve of the Dirichlet energy
+/// ([`FixedValueQuadratic`], one Cholesky of the free block of `laplacian`, #V by #V).
 /// Vertices no face uses get 0. `what` names the map in errors.
 pub(crate) fn dirichlet_harmonic(
     laplacian: &SparseMatrix,
@@ -187,20 +188,18 @@ pub(crate) fn dirichlet_harmonic(
         }
         d
     };
-    let free: Vec<usize> = (0..n)
-        .filter(|&v| fixed[v].is_none() && diag_nonzero[v])
-        .collect();
-    let boundary: Vec<f64> = fixed.iter().map(|x| x.unwrap_or(0.0)).collect();
-    let lb = mul_vec(laplacian, &boundary);
-    let mut x = boundary.clone();
-    if !free.is_empty() {
-        let rhs: Vec<f64> = free.iter().map(|&v| -lb[v]).collect();
-        let cholesky = Cholesky::new(&submatrix(laplacian, &free, &free))?;
-        let sol = cholesky.solve(&rhs);
-        for (&v, s) in free.iter().zip(sol) {
-            x[v] = s;
-        }
-    }
+    // Vertices without a face are held at 0 with the fixed ones: the rest is the free block.
+    let (known, values): (Vec<usize>, Vec<f64>) = (0..n)
+        .filter_map(|v| match fixed[v] {
+            Some(x) => Some((v, x)),
+            None => (!diag_nonzero[v]).then_some((v, 0.0)),
+        })
+        .unzip();
+    let x = if known.len() == n {
+        values
+    } else {
+        FixedValueQuadratic::new(laplacian, &known)?.solve(&vec![0.0; n], &values)?
+    };
     if let Some(v) = x.iter().position(|x| !x.is_finite()) {
         return Err(ConformalError::NonFiniteResult {
             method: what,
