@@ -6,6 +6,7 @@
 //! crate produces counter-clockwise maps, which [`signed_area`] confirms).
 
 use crate::error::ConformalError;
+use koebe_discrete::mobius::{complex, disk_automorphism, point, Complex64};
 use serde::Serialize;
 
 /// The point a normalization moves to the origin.
@@ -56,13 +57,8 @@ impl DiskAutomorphism {
 
     /// The image of `z`.
     pub fn apply(&self, z: [f64; 2]) -> [f64; 2] {
-        let [ar, ai] = self.a;
-        // (z - a) / (1 - conj(a) z)
-        let num = [z[0] - ar, z[1] - ai];
-        let den = [1.0 - (ar * z[0] + ai * z[1]), -(ar * z[1] - ai * z[0])];
-        let q = div(num, den);
-        let (s, c) = self.rotation.sin_cos();
-        [c * q[0] - s * q[1], s * q[0] + c * q[1]]
+        let q = disk_automorphism(complex(self.a), complex(z));
+        point(Complex64::from_polar(1.0, self.rotation) * q)
     }
 }
 
@@ -303,14 +299,6 @@ fn apply_all(uv: &mut [[f64; 2]], m: DiskAutomorphism) {
     for p in uv.iter_mut() {
         *p = m.apply(*p);
     }
-}
-
-fn div(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
-    let d = b[0] * b[0] + b[1] * b[1];
-    [
-        (a[0] * b[0] + a[1] * b[1]) / d,
-        (a[1] * b[0] - a[0] * b[1]) / d,
-    ]
 }
 
 #[cfg(test)]

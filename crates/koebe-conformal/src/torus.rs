@@ -22,6 +22,7 @@ use crate::topology_check::gate;
 use koebe_discrete::forms::integrate_on_cut;
 use koebe_discrete::forms::{holomorphic_basis, HarmonicProjector};
 use koebe_discrete::homology::{cut_along, cut_graph, homology_basis_of, CutMesh, EdgeLoop};
+use koebe_discrete::mobius::{complex, point, Complex64};
 use koebe_mesh::topology::TopologyRequirement;
 use koebe_mesh::AsSurface;
 use koebe_mesh::TriMesh;
@@ -458,7 +459,7 @@ pub fn torus_map(input: &impl AsSurface) -> Result<TorusMap, ConformalError> {
     let mut alpha = period(0);
     let mut beta = period(1);
     let mut cycles = [[1i64, 0], [0, 1]];
-    let mut tau = cdiv(beta, alpha);
+    let mut tau = point(complex(beta) / complex(alpha));
     if !(tau[1].is_finite() && tau[1].abs() > 1e-12 * (1.0 + tau[0].abs())) {
         return Err(ConformalError::InvalidArgument(format!(
             "degenerate periods of the holomorphic form: {alpha:?} and {beta:?}"
@@ -467,7 +468,7 @@ pub fn torus_map(input: &impl AsSurface) -> Result<TorusMap, ConformalError> {
     if tau[1] < 0.0 {
         beta = [-beta[0], -beta[1]];
         cycles[1] = [0, -1];
-        tau = cdiv(beta, alpha);
+        tau = point(complex(beta) / complex(alpha));
     }
     let tau_unreduced = tau;
     // SL(2, Z): translate into |Re tau| <= 1/2, invert through the unit circle, repeat.
@@ -480,7 +481,7 @@ pub fn torus_map(input: &impl AsSurface) -> Result<TorusMap, ConformalError> {
                 cycles[1][0] - ni * cycles[0][0],
                 cycles[1][1] - ni * cycles[0][1],
             ];
-            tau = cdiv(beta, alpha);
+            tau = point(complex(beta) / complex(alpha));
         }
         if tau[0] * tau[0] + tau[1] * tau[1] < 1.0 - 1e-12 {
             // (a, b) -> (b, -a): tau -> -1 / tau.
@@ -488,7 +489,7 @@ pub fn torus_map(input: &impl AsSurface) -> Result<TorusMap, ConformalError> {
             alpha = beta;
             beta = [-old_alpha[0], -old_alpha[1]];
             cycles = [cycles[1], [-cycles[0][0], -cycles[0][1]]];
-            tau = cdiv(beta, alpha);
+            tau = point(complex(beta) / complex(alpha));
         } else {
             break;
         }
@@ -498,7 +499,7 @@ pub fn torus_map(input: &impl AsSurface) -> Result<TorusMap, ConformalError> {
         .iter()
         .zip(im)
         .map(|(&x, &y)| {
-            let z = cdiv([x, y], alpha);
+            let z = point(Complex64::new(x, y) / complex(alpha));
             (z[0], z[1])
         })
         .unzip();
@@ -526,15 +527,6 @@ pub fn torus_map(input: &impl AsSurface) -> Result<TorusMap, ConformalError> {
         harmonic_residual: holo.residual,
         factorizations: 1,
     })
-}
-
-/// `a / b` for complex numbers as `[re, im]`.
-fn cdiv(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
-    let d = b[0] * b[0] + b[1] * b[1];
-    [
-        (a[0] * b[0] + a[1] * b[1]) / d,
-        (a[1] * b[0] - a[0] * b[1]) / d,
-    ]
 }
 
 #[cfg(test)]

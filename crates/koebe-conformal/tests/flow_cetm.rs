@@ -217,7 +217,7 @@ fn flat_torus_modulus_matches_the_torus_map() {
     assert!(diff < 1e-3 * reference[1]);
     // The seams of a flat torus are translations.
     for m in &layout.seams {
-        assert!((m.matrix[0][0] - 1.0).abs() < 1e-8 && m.matrix[0][1].abs() < 1e-8);
+        assert!((m.motion.m[0].re - 1.0).abs() < 1e-8 && m.motion.m[0].im.abs() < 1e-8);
     }
 }
 

@@ -66,8 +66,7 @@ fn sphere_with_twelve_cones_lays_out_seamlessly() {
     assert!(r.seam_gap < 1e-9);
     // Every seam rotation is a product of cone holonomies: a multiple of pi / 3.
     for m in &r.seams {
-        let a = m.matrix[0];
-        let angle = a[1].atan2(a[0]);
+        let angle = m.motion.m[0].arg();
         let k = angle / (PI / 3.0);
         assert!(
             (k - k.round()).abs() < 1e-8,

@@ -11,6 +11,8 @@
 //!   through a planar map: registration's composition, remeshing's lift).
 //! - Constrained Delaunay triangulation of polygons with holes and Delaunay refinement on `spade`:
 //!   [`delaunay::constrained_delaunay`], [`delaunay::ConstrainedDelaunay`].
+//! - Complex numbers and Mobius transformations: [`mobius::Complex64`], [`mobius::disk_automorphism`],
+//!   [`mobius::DiskMobius`] (isometries of the Poincare disk), [`mobius::Mobius`] (SL(2, C)).
 //! - Gradients: [`face_gradients`], [`gradient_operator`], [`divergence`], [`divergence_operator`].
 //!
 //! Conventions of `koebe_mesh::geometry`: in face `[i, j, k]` corner 0 is at `i`, and
@@ -31,6 +33,7 @@ pub mod forms;
 pub mod homology;
 pub mod intrinsic;
 pub mod locate;
+pub mod mobius;
 
 pub use assembly::assemble_face_blocks;
 pub use error::DiscreteError;

@@ -319,13 +319,13 @@ fn torus_layout_seams_are_translations() {
     let motions = layout.seam_motions(&tri);
     assert!(!motions.is_empty());
     for m in &motions {
-        let [a, b, _, _] = m.matrix;
-        assert!((a[0] - 1.0).abs() < 1e-12 && a[1].abs() < 1e-12);
+        let [a, b, _, _] = m.motion.m;
+        assert!((a.re - 1.0).abs() < 1e-12 && a.im.abs() < 1e-12);
         // Every translation is a lattice vector of Z^2.
-        for x in b {
+        for x in [b.re, b.im] {
             assert!((x - x.round()).abs() < 1e-12, "{b:?}");
         }
     }
-    assert!(motions.iter().any(|m| m.matrix[1][0].abs() > 0.5));
-    assert!(motions.iter().any(|m| m.matrix[1][1].abs() > 0.5));
+    assert!(motions.iter().any(|m| m.motion.m[1].re.abs() > 0.5));
+    assert!(motions.iter().any(|m| m.motion.m[1].im.abs() > 0.5));
 }

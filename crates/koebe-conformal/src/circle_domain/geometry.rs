@@ -1,99 +1,8 @@
-//! Planar helpers of the Koebe iteration: complex numbers, least-squares circles, and the
-//! automorphisms of the unit disk that make a circle concentric.
+//! Planar helpers of the Koebe iteration: least-squares circles and the automorphisms of the unit
+//! disk that make a circle concentric (complex numbers and the automorphism itself are the shared
+//! `koebe_discrete::mobius`).
 
-use std::ops::{Add, Div, Mul, Sub};
-
-/// A complex number `re + i im` (a point of the plane).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub(crate) struct Complex {
-    pub re: f64,
-    pub im: f64,
-}
-
-impl Complex {
-    pub(crate) const ZERO: Complex = Complex { re: 0.0, im: 0.0 };
-    pub(crate) const ONE: Complex = Complex { re: 1.0, im: 0.0 };
-
-    pub(crate) fn new(re: f64, im: f64) -> Self {
-        Self { re, im }
-    }
-
-    pub(crate) fn from_array(p: [f64; 2]) -> Self {
-        Self::new(p[0], p[1])
-    }
-
-    pub(crate) fn to_array(self) -> [f64; 2] {
-        [self.re, self.im]
-    }
-
-    pub(crate) fn abs(self) -> f64 {
-        self.re.hypot(self.im)
-    }
-
-    /// The argument in `(-pi, pi]`.
-    pub(crate) fn arg(self) -> f64 {
-        self.im.atan2(self.re)
-    }
-
-    pub(crate) fn conj(self) -> Self {
-        Self::new(self.re, -self.im)
-    }
-
-    pub(crate) fn scale(self, s: f64) -> Self {
-        Self::new(s * self.re, s * self.im)
-    }
-
-    /// `exp(re) (cos im + i sin im)`.
-    pub(crate) fn exp(self) -> Self {
-        let m = self.re.exp();
-        Self::new(m * self.im.cos(), m * self.im.sin())
-    }
-
-    pub(crate) fn is_finite(self) -> bool {
-        self.re.is_finite() && self.im.is_finite()
-    }
-}
-
-impl Add for Complex {
-    type Output = Complex;
-    fn add(self, o: Complex) -> Complex {
-        Complex::new(self.re + o.re, self.im + o.im)
-    }
-}
-
-impl Sub for Complex {
-    type Output = Complex;
-    fn sub(self, o: Complex) -> Complex {
-        Complex::new(self.re - o.re, self.im - o.im)
-    }
-}
-
-impl Mul for Complex {
-    type Output = Complex;
-    fn mul(self, o: Complex) -> Complex {
-        Complex::new(
-            self.re * o.re - self.im * o.im,
-            self.re * o.im + self.im * o.re,
-        )
-    }
-}
-
-impl Div for Complex {
-    type Output = Complex;
-    fn div(self, o: Complex) -> Complex {
-        let d = o.re * o.re + o.im * o.im;
-        Complex::new(
-            (self.re * o.re + self.im * o.im) / d,
-            (self.im * o.re - self.re * o.im) / d,
-        )
-    }
-}
-
-/// The disk automorphism `z -> (z - a) / (1 - conj(a) z)` (`|a| < 1`), which sends `a` to 0 and
-/// the unit circle onto itself.
-pub(crate) fn disk_automorphism(a: Complex, z: Complex) -> Complex {
-    (z - a) / (Complex::ONE - a.conj() * z)
-}
+pub(crate) use koebe_discrete::mobius::{complex, disk_automorphism, point, Complex64 as Complex};
 
 /// A circle in the plane: centre and radius.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -118,7 +27,7 @@ pub(crate) fn fit_circle(points: &[Complex]) -> Option<Circle> {
         .scale(1.0 / n);
     let scale = points
         .iter()
-        .map(|&p| (p - mean).abs())
+        .map(|&p| (p - mean).norm())
         .fold(0.0f64, f64::max);
     if !(scale > 0.0 && scale.is_finite()) {
         return None;
@@ -153,7 +62,7 @@ pub(crate) fn fit_circle(points: &[Complex]) -> Option<Circle> {
         let mut b = [0.0; 3];
         for &q in &unit {
             let v = q - c;
-            let l = v.abs();
+            let l = v.norm();
             if l == 0.0 {
                 continue;
             }
@@ -170,23 +79,23 @@ pub(crate) fn fit_circle(points: &[Complex]) -> Option<Circle> {
         let Some([dx, dy, dr]) = solve3(a, b) else {
             break;
         };
-        c = c + Complex::new(dx, dy);
+        c += Complex::new(dx, dy);
         r += dr;
     }
     let center = mean + c.scale(scale);
     let radius = r * scale;
     (radius > 0.0 && center.is_finite()).then_some(Circle {
-        center: center.to_array(),
+        center: point(center),
         radius,
     })
 }
 
 /// `max_i | |p_i - c| - r | / r`: how far `points` are from lying on `circle`, relative.
 pub(crate) fn circle_deviation(points: &[Complex], circle: &Circle) -> f64 {
-    let c = Complex::from_array(circle.center);
+    let c = complex(circle.center);
     points
         .iter()
-        .map(|&p| ((p - c).abs() - circle.radius).abs() / circle.radius)
+        .map(|&p| ((p - c).norm() - circle.radius).abs() / circle.radius)
         .fold(0.0f64, f64::max)
 }
 
@@ -202,8 +111,8 @@ pub(crate) fn circularity_error(points: &[Complex]) -> f64 {
 /// `|c| t^2 - (1 + |c|^2 - r^2) t + |c| = 0`, the root in `[0, 1)`. `None` if the circle does not
 /// lie inside the unit disk.
 pub(crate) fn concentric_point(circle: &Circle) -> Option<Complex> {
-    let c = Complex::from_array(circle.center);
-    let d = c.abs();
+    let c = complex(circle.center);
+    let d = c.norm();
     let r = circle.radius;
     if (d + r).is_nan() || d + r >= 1.0 {
         return None;
@@ -298,7 +207,7 @@ mod tests {
             radius: 0.25,
         };
         let a = concentric_point(&circle).unwrap();
-        let c = Complex::from_array(circle.center);
+        let c = complex(circle.center);
         let image: Vec<Complex> = (0..40)
             .map(|k| {
                 let z = c + Complex::new(0.0, 0.157 * k as f64)
@@ -308,7 +217,7 @@ mod tests {
             })
             .collect();
         let fit = fit_circle(&image).unwrap();
-        assert!(Complex::from_array(fit.center).abs() < 1e-13, "{fit:?}");
+        assert!(complex(fit.center).norm() < 1e-13, "{fit:?}");
         assert!(circle_deviation(&image, &fit) < 1e-13);
         assert!(inside_polygon(
             &(0..40)

@@ -56,8 +56,8 @@ use crate::error::ConformalError;
 use crate::topology_check::{check_geometry, require_topology};
 use fill::{cotangents, Fill};
 use geometry::{
-    circle_deviation, circularity_error, concentric_point, disk_automorphism, fit_circle,
-    inside_polygon, Complex,
+    circle_deviation, circularity_error, complex, concentric_point, disk_automorphism, fit_circle,
+    inside_polygon, point, Complex,
 };
 use koebe_discrete::try_cotan_laplacian;
 use koebe_linalg::{Cholesky, SparseMatrix, TripletBuilder};
@@ -228,7 +228,7 @@ pub fn circle_domain_map(
         })
         .count();
     Ok(CircleDomainMap {
-        uv: z.iter().map(|p| p.to_array()).collect(),
+        uv: z.iter().map(|&p| point(p)).collect(),
         circles,
         circle_loops,
         iterations: errors.len(),
@@ -319,10 +319,7 @@ impl KoebeIteration {
                 outer_loop: Some(outer_index),
             },
         )?;
-        let mut z: Vec<Complex> = first.uv[..nv]
-            .iter()
-            .map(|&p| Complex::from_array(p))
-            .collect();
+        let mut z: Vec<Complex> = first.uv[..nv].iter().map(|&p| complex(p)).collect();
         // Orientation preserving: the input's faces counter-clockwise in the plane.
         let area: f64 = mesh
             .triangles()
@@ -421,7 +418,7 @@ impl KoebeIteration {
         let mut rhs = vec![dirichlet_rhs(laplacian, slot, &fixed, &data_f)];
         if !fresh {
             for &v in &fixed {
-                data_delta[v as usize] = -z[v as usize].abs().ln();
+                data_delta[v as usize] = -z[v as usize].norm().ln();
             }
             rhs.push(dirichlet_rhs(laplacian, slot, &fixed, &data_delta));
         }
@@ -462,7 +459,7 @@ impl KoebeIteration {
             let psi = with_solution(&nc.slot, vec![0.0; z.len()], &sol[0]);
             let s = 2.0 * PI / flux_f;
             (0..z.len())
-                .map(|v| Complex::new(-s * f[v] - z[v].abs().ln(), psi[v]).exp())
+                .map(|v| Complex::new(-s * f[v] - z[v].norm().ln(), psi[v]).exp())
                 .collect()
         } else {
             let mut delta = with_solution(slot, data_delta, &sol[1]);
@@ -497,7 +494,7 @@ impl KoebeIteration {
         let nv = laplacian.nrows();
         self.z.par_iter_mut().enumerate().for_each(|(v, p)| {
             if v < nv || slot[v] != NONE || fixed_flags[v] {
-                *p = *p * update[v];
+                *p *= update[v];
             }
         });
         if let Some(v) = self.z.iter().position(|p| !p.is_finite()) {
@@ -535,7 +532,7 @@ impl KoebeIteration {
         let depth = |p: Complex| {
             polygon
                 .iter()
-                .map(|&q| (p - q).abs())
+                .map(|&q| (p - q).norm())
                 .fold(f64::INFINITY, f64::min)
         };
         (fill.first..fill.first + fill.interior)
@@ -664,13 +661,13 @@ impl KoebeIteration {
             .for_each(|p| *p = disk_automorphism(a, *p));
         let reference = if self.hole_loops.len() > 1 {
             let next = (h + 1) % self.hole_loops.len();
-            fit(&self.z, &self.hole_loops[next]).map(|c| Complex::from_array(c.center))
+            fit(&self.z, &self.hole_loops[next]).map(|c| complex(c.center))
         } else {
             self.outer_loop.first().map(|&v| self.z[v as usize])
         };
-        if let Some(r) = reference.filter(|r| r.abs() > 0.0) {
-            let rotation = r.conj().scale(1.0 / r.abs());
-            self.z.par_iter_mut().for_each(|p| *p = *p * rotation);
+        if let Some(r) = reference.filter(|r| r.norm() > 0.0) {
+            let rotation = r.conj().scale(1.0 / r.norm());
+            self.z.par_iter_mut().for_each(|p| *p *= rotation);
         }
         Ok(())
     }
@@ -805,7 +802,7 @@ fn conjugate_along_loop(
         })
         .collect();
     let len: Vec<f64> = (0..m)
-        .map(|i| (z[lp[(i + 1) % m] as usize] - z[lp[i] as usize]).abs())
+        .map(|i| (z[lp[(i + 1) % m] as usize] - z[lp[i] as usize]).norm())
         .collect();
     let mut g = 0.0;
     for i in 0..m {

@@ -647,7 +647,7 @@ impl CetmResult {
             let periods: Vec<[f64; 2]> = seams
                 .iter()
                 .filter(|m| !tree[m.edge])
-                .map(|m| m.matrix[1])
+                .map(|m| koebe_discrete::mobius::point(m.motion.m[1]))
                 .collect();
             match periods.as_slice() {
                 [a, b] => reduce_tau(*a, *b),

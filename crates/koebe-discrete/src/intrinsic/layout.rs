@@ -25,10 +25,10 @@
 
 use super::triangle::Geometry;
 use super::{IntrinsicError, IntrinsicTriangulation};
+use crate::mobius::{
+    complex, disk_automorphism, disk_automorphism_inverse, point, Complex64, Mobius,
+};
 use std::collections::VecDeque;
-
-/// A complex number as `[re, im]`.
-type C = [f64; 2];
 
 /// A layout in the plane or the Poincare disk: positions per face corner.
 #[derive(Clone, Debug, PartialEq)]
@@ -68,15 +68,14 @@ pub struct SphericalLayout {
 pub struct SeamMotion {
     /// The edge.
     pub edge: usize,
-    /// `[a, b, c, d]`, complex numbers as `[re, im]`.
-    pub matrix: [[f64; 2]; 4],
+    /// The motion `z -> (a z + b) / (c z + d)`.
+    pub motion: Mobius,
 }
 
 impl SeamMotion {
     /// Applies the motion to the point `z`.
     pub fn apply(&self, z: [f64; 2]) -> [f64; 2] {
-        let [a, b, c, d] = self.matrix;
-        cdiv(cadd(cmul(a, z), b), cadd(cmul(c, z), d))
+        point(self.motion.apply(complex(z)))
     }
 }
 
@@ -146,20 +145,21 @@ fn planar(
     let angles = tri.corner_angles(geometry)?;
     let hyperbolic = geometry == Geometry::Hyperbolic;
     let radius = |d: f64| if hyperbolic { (0.5 * d).tanh() } else { d };
-    let place = |p: C, q: C, d: f64, theta: f64| -> C {
-        let e = [theta.cos(), theta.sin()];
-        if hyperbolic {
+    let place = |p: [f64; 2], q: [f64; 2], d: f64, theta: f64| -> [f64; 2] {
+        let (p, q) = (complex(p), complex(q));
+        let step = Complex64::from_polar(radius(d), theta);
+        point(if hyperbolic {
             // M(z) = rot * (z - p) / (1 - conj(p) z); rot = conj(w) / |w|, w = T_p(q).
-            let w = mobius_to_origin(p, q);
-            let rot = cnormalize(w);
-            let image = cmul(rot, [radius(d) * e[0], radius(d) * e[1]]);
-            mobius_from_origin(p, image)
+            let w = disk_automorphism(p, q);
+            disk_automorphism_inverse(p, w / w.norm() * step)
         } else {
-            let dir = cnormalize(csub(q, p));
-            cadd(p, cmul(dir, [d * e[0], d * e[1]]))
-        }
+            let dir = q - p;
+            p + dir / dir.norm() * step
+        })
     };
-    let inside = |z: C| z[0].is_finite() && z[1].is_finite() && (!hyperbolic || cabs(z) < 1.0);
+    let inside = |z: [f64; 2]| {
+        z[0].is_finite() && z[1].is_finite() && (!hyperbolic || complex(z).norm() < 1.0)
+    };
     let (corners, tree_edge, face_order, pieces) = develop(
         tri,
         is_cut_edge,
@@ -271,7 +271,7 @@ impl PlanarLayout {
         &self,
         cut: &CutTriangulation,
     ) -> Result<(Vec<[f64; 2]>, f64), IntrinsicError> {
-        gather_corners(cut, &self.corners, |a, b| cabs(csub(a, b)))
+        gather_corners(cut, &self.corners, |a, b| (complex(a) - complex(b)).norm())
     }
 
     /// The motion across every interior edge that the layout did not cross (see
@@ -295,20 +295,21 @@ impl PlanarLayout {
                 self.corners[f2][(c2 + 2) % 3],
                 self.corners[f2][(c2 + 1) % 3],
             );
-            let matrix = match self.geometry {
+            let [p1, q1, p2, q2] = [p1, q1, p2, q2].map(complex);
+            let motion = match self.geometry {
                 Geometry::Hyperbolic => {
                     // M_k = frame taking (p_k, q_k) to (0, positive axis); motion = M_2^{-1} M_1.
                     let m1 = frame(p1, q1);
                     let m2 = frame(p2, q2);
-                    normalize_sl2(mat_mul(mat_inverse(m2), m1))
+                    m2.inverse().compose(&m1).normalized()
                 }
                 _ => {
-                    let a = cnormalize(cdiv(csub(q2, p2), csub(q1, p1)));
-                    let b = csub(p2, cmul(a, p1));
-                    [a, b, [0.0, 0.0], [1.0, 0.0]]
+                    let a = (q2 - p2) / (q1 - p1);
+                    let a = a / a.norm();
+                    Mobius::affine(a, p2 - a * p1)
                 }
             };
-            out.push(SeamMotion { edge: e, matrix });
+            out.push(SeamMotion { edge: e, motion });
         }
         out
     }
@@ -441,85 +442,20 @@ fn find(parent: &mut [u32], mut x: u32) -> u32 {
 }
 
 /// Hyperbolic distance between two points of the Poincare disk:
-/// `2 atanh(|z - w| / |1 - conj(w) z|)`.
+/// `2 atanh(|z - w| / |1 - conj(w) z|)` ([`crate::mobius::poincare_distance`] on points).
 pub fn poincare_distance(z: [f64; 2], w: [f64; 2]) -> f64 {
-    let num = cabs(csub(z, w));
-    let den = cabs(csub([1.0, 0.0], cmul(cconj(w), z)));
-    2.0 * (num / den).atanh()
+    crate::mobius::poincare_distance(complex(z), complex(w))
 }
 
-/// `T_p(q) = (q - p) / (1 - conj(p) q)`, the disk isometry taking `p` to the origin.
-fn mobius_to_origin(p: C, q: C) -> C {
-    cdiv(csub(q, p), csub([1.0, 0.0], cmul(cconj(p), q)))
-}
-
-/// `T_p^{-1}(w) = (w + p) / (1 + conj(p) w)`; the caller has already undone the rotation of
-/// the frame (multiplied by `T_p(q) / |T_p(q)|`).
-fn mobius_from_origin(p: C, image: C) -> C {
-    cdiv(cadd(image, p), cadd([1.0, 0.0], cmul(cconj(p), image)))
-}
-
-/// The matrix of `z -> conj(w)/|w| (z - p) / (1 - conj(p) z)`, `w = T_p(q)`: takes `p` to 0
-/// and `q` to the positive real axis.
-fn frame(p: C, q: C) -> [C; 4] {
-    let r = cconj(cnormalize(mobius_to_origin(p, q)));
-    // r (z - p) / (-conj(p) z + 1)
-    normalize_sl2([r, cneg(cmul(r, p)), cneg(cconj(p)), [1.0, 0.0]])
-}
-
-fn mat_mul(x: [C; 4], y: [C; 4]) -> [C; 4] {
-    [
-        cadd(cmul(x[0], y[0]), cmul(x[1], y[2])),
-        cadd(cmul(x[0], y[1]), cmul(x[1], y[3])),
-        cadd(cmul(x[2], y[0]), cmul(x[3], y[2])),
-        cadd(cmul(x[2], y[1]), cmul(x[3], y[3])),
-    ]
-}
-
-fn mat_inverse(x: [C; 4]) -> [C; 4] {
-    [x[3], cneg(x[1]), cneg(x[2]), x[0]]
-}
-
-/// Scales a Mobius matrix to determinant 1.
-fn normalize_sl2(x: [C; 4]) -> [C; 4] {
-    let det = csub(cmul(x[0], x[3]), cmul(x[1], x[2]));
-    let s = csqrt(det);
-    x.map(|z| cdiv(z, s))
-}
-
-fn cadd(a: C, b: C) -> C {
-    [a[0] + b[0], a[1] + b[1]]
-}
-fn csub(a: C, b: C) -> C {
-    [a[0] - b[0], a[1] - b[1]]
-}
-fn cneg(a: C) -> C {
-    [-a[0], -a[1]]
-}
-fn cmul(a: C, b: C) -> C {
-    [a[0] * b[0] - a[1] * b[1], a[0] * b[1] + a[1] * b[0]]
-}
-fn cconj(a: C) -> C {
-    [a[0], -a[1]]
-}
-fn cabs(a: C) -> f64 {
-    a[0].hypot(a[1])
-}
-fn cdiv(a: C, b: C) -> C {
-    let d = b[0] * b[0] + b[1] * b[1];
-    [
-        (a[0] * b[0] + a[1] * b[1]) / d,
-        (a[1] * b[0] - a[0] * b[1]) / d,
-    ]
-}
-fn cnormalize(a: C) -> C {
-    let r = cabs(a);
-    [a[0] / r, a[1] / r]
-}
-fn csqrt(a: C) -> C {
-    let r = cabs(a).sqrt();
-    let t = 0.5 * a[1].atan2(a[0]);
-    [r * t.cos(), r * t.sin()]
+/// The matrix of `z -> conj(w)/|w| (z - p) / (1 - conj(p) z)`, `w = T_p(q)` the
+/// [`disk_automorphism`]: takes `p` to 0 and `q` to the positive real axis.
+fn frame(p: Complex64, q: Complex64) -> Mobius {
+    let w = disk_automorphism(p, q);
+    let r = (w / w.norm()).conj();
+    Mobius {
+        m: [r, -(r * p), -p.conj(), Complex64::ONE],
+    }
+    .normalized()
 }
 
 fn add3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
