@@ -14,7 +14,7 @@
 //! - [`Shard`] `I/N` picks the jobs whose identity falls in slice I of N, the same slices for any
 //!   order of the manifest, for cluster job arrays; [`merge_summaries`] joins the shards;
 //! - at the end `summary.json`, `summary.csv` and a self-contained `index.html` are written
-//!   (see [`Row`]);
+//!   (see [`Row`]; [`write_summary_files`] writes them for rows a program made itself);
 //! - [`plan`] makes a manifest from a folder of meshes.
 //!
 //! This crate sits with the applications: its business is files (manifests, summaries, markers).
@@ -36,7 +36,7 @@ pub use manifest::{Entry, InvalidEntry, Manifest, ManifestItem};
 pub use merge::merge_summaries;
 pub use plan::{plan, PlanOptions};
 pub use runner::{run_batch, BatchOptions, BatchOutcome, Done, Event, Progress};
-pub use summary::{key_figures, Figure, Row, Status, Totals, KEY_FIGURES};
+pub use summary::{key_figures, write_summary_files, Figure, Row, Status, Totals, KEY_FIGURES};
 
 use std::path::PathBuf;
 

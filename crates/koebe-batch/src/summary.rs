@@ -294,6 +294,29 @@ fn parse_row(path: &Path, number: usize, line: &str) -> Result<Row, BatchError> 
     })
 }
 
+/// Writes `summary.jsonl`, `summary.json`, `summary.csv` and `index.html` into `dir` for rows a
+/// caller made itself (a program that runs its own jobs, such as the demo), sorted by
+/// [`Row::position`], and returns the counts. `manifest` names the run in the page's title;
+/// pictures are linked when they lie inside `dir`.
+///
+/// Fails when a file cannot be written.
+pub fn write_summary_files(
+    dir: &Path,
+    manifest: &str,
+    rows: impl IntoIterator<Item = Row>,
+) -> Result<Totals, BatchError> {
+    let path = dir.join("summary.jsonl");
+    let mut lines = AtomicFile::create(&path)?;
+    for row in rows {
+        lines.write(&(serde_json::to_string(&row).expect("a row serializes") + "\n"))?;
+    }
+    lines.commit()?;
+    let mut index = RowIndex::new();
+    index.add_json_lines(&path)?;
+    index.sort();
+    write_summaries(dir, &index, manifest, None, dir)
+}
+
 /// Writes `summary.json`, `summary.csv` and `index.html` into `dir` from `rows` (in the index's
 /// order), and returns the counts. Pictures on the page are linked only when they lie inside
 /// `root` (the run's output folder).
@@ -462,6 +485,22 @@ mod tests {
             lines[1],
             "0,\"a,b.obj\",disk,failed,0.500000,\"bad \"\"a,b.obj\"\", really\",10,,,1.25,,,map=out/0.obj"
         );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn summaries_of_rows_a_program_made() {
+        let dir = std::env::temp_dir().join(format!("koebe-batch-rows-{}", std::process::id()));
+        let rows = vec![row(1, Status::Ok, "b.obj"), row(0, Status::Ok, "a.obj")];
+        let totals = write_summary_files(&dir, "demo", rows).unwrap();
+        assert_eq!(totals.ok, 2);
+        let summary: Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(summary["manifest"], "demo");
+        assert_eq!(summary["jobs"][0]["input"], "a.obj");
+        let page = std::fs::read_to_string(dir.join("index.html")).unwrap();
+        assert!(page.contains("<title>koebe batch: demo</title>"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
