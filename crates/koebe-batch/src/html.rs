@@ -80,8 +80,9 @@ pub(crate) fn write_page(
         page.write(&histogram.svg())?;
     }
     page.write("</section>\n<section>\n<h2>Jobs</h2>\n<table id=\"jobs\">\n<thead><tr>")?;
-    let mut headings = vec!["#", "input", "command", "status", "seconds"];
-    headings.extend(KEY_FIGURES.iter().map(|f| f.name));
+    let mut headings = vec!["#", "input", "command", "status"];
+    headings.extend(KEY_FIGURES.iter().map(|f| f.label));
+    headings.push("seconds");
     for h in headings {
         page.write(&format!("<th>{}</th>", escape(h)))?;
     }
@@ -97,16 +98,16 @@ pub(crate) fn write_page(
 fn table_row(row: &Row, here: &Path, root: &Path) -> String {
     let status = status_name(row.status);
     let mut tr = format!(
-        "<tr class=\"{status}\"><td data-v=\"{}\">{}</td><td>{}</td><td>{}</td><td>{status}</td>{}",
+        "<tr class=\"{status}\"><td data-v=\"{}\">{}</td><td class=\"input\">{}</td><td>{}</td><td>{status}</td>",
         row.position,
         row.position,
         escape(&row.input),
         escape(&row.command),
-        number_cell(Some(row.seconds)),
     );
     for value in key_figures(&row.report) {
         tr.push_str(&number_cell(value));
     }
+    tr.push_str(&number_cell(Some(row.seconds)));
     tr.push_str("<td class=\"pictures\">");
     for (name, path) in &row.outputs {
         if !is_picture(path) {
@@ -350,7 +351,7 @@ svg rect{fill:#4a78b5}svg line{stroke:#333}svg text{font-size:11px;fill:#333}\
 table{border-collapse:collapse}th,td{border-bottom:1px solid #ddd;padding:.25em .6em;text-align:left;vertical-align:middle}\
 th{background:#f2f2f2;cursor:pointer;position:sticky;top:0}th.nosort{cursor:default}\
 th[data-order=asc]::after{content:' \\25B2'}th[data-order=desc]::after{content:' \\25BC'}\
-td.num{text-align:right;font-variant-numeric:tabular-nums}\
+td.num{text-align:right;font-variant-numeric:tabular-nums}td.input{max-width:26em;overflow-wrap:anywhere}\
 tr.failed td{background:#fdf0f0}tr.skipped td{color:#6a6a6a}\
 td.pictures img{height:64px;margin-right:4px;border:1px solid #ccc;background:#fff}\
 .outside{font-size:.85em;color:#777}";

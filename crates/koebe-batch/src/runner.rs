@@ -21,6 +21,9 @@ use std::time::Instant;
 pub struct BatchOptions {
     /// Jobs run at the same time (worker threads), at least 1.
     pub jobs: usize,
+    /// Threads of each job's own parallel work (a rayon pool per worker, so that jobs do not
+    /// queue behind each other's parallel sections); `None`: the cores divided among the jobs.
+    pub threads_per_job: Option<usize>,
     /// Run only this slice of the manifest; `None` runs all of it.
     pub shard: Option<Shard>,
     /// Where relative output paths go, and the summaries (`DIR/summary.json`, or
@@ -38,6 +41,7 @@ impl BatchOptions {
     pub fn new(out_dir: impl Into<PathBuf>) -> Self {
         BatchOptions {
             jobs: 1,
+            threads_per_job: None,
             shard: None,
             out_dir: out_dir.into(),
             resume: false,
@@ -208,8 +212,17 @@ where
     let failure: Mutex<Option<BatchError>> = Mutex::new(None);
     let (sender, receiver) = mpsc::channel();
     let workers = options.jobs.max(1).min(planned.max(1));
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    let threads = options
+        .threads_per_job
+        .unwrap_or(cores / options.jobs.max(1))
+        .max(1);
+    let pools = (0..workers)
+        .map(|_| rayon::ThreadPoolBuilder::new().num_threads(threads).build())
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| BatchError::Options(format!("cannot start the job threads: {e}")))?;
     std::thread::scope(|scope| -> Result<(), BatchError> {
-        for _ in 0..workers {
+        for pool in &pools {
             let sender = sender.clone();
             let (items, failure, markers, execute) = (&items, &failure, &markers, &execute);
             scope.spawn(move || loop {
@@ -229,7 +242,7 @@ where
                         break;
                     }
                 };
-                let row = run_item(item, options, markers, execute, &sender);
+                let row = pool.install(|| run_item(item, options, markers, execute, &sender));
                 if sender.send(Message::Finished(Box::new(row))).is_err() {
                     break;
                 }

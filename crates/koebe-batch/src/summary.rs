@@ -89,8 +89,10 @@ impl Totals {
 /// A figure of the reports shown in the CSV columns and the page's table.
 #[derive(Clone, Copy, Debug)]
 pub struct Figure {
-    /// The column name.
+    /// The CSV column name.
     pub name: &'static str,
+    /// The page's column heading.
+    pub label: &'static str,
     /// Where the figure is in a report (a JSON pointer, RFC 6901).
     pub pointer: &'static str,
 }
@@ -100,26 +102,32 @@ pub struct Figure {
 pub const KEY_FIGURES: &[Figure] = &[
     Figure {
         name: "vertices",
+        label: "vertices",
         pointer: "/vertices",
     },
     Figure {
         name: "faces",
+        label: "faces",
         pointer: "/faces",
     },
     Figure {
         name: "flipped_faces",
+        label: "flipped",
         pointer: "/flipped_faces",
     },
     Figure {
         name: "qc_distortion_mean",
+        label: "QC mean",
         pointer: "/qc_distortion/mean",
     },
     Figure {
         name: "qc_distortion_max",
+        label: "QC max",
         pointer: "/qc_distortion/max",
     },
     Figure {
         name: "angle_error_deg_mean",
+        label: "angle error° mean",
         pointer: "/angle_error_deg/mean",
     },
 ];
