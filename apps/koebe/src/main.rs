@@ -1,7 +1,8 @@
 //! `koebe`: the command-line program of the Koebe conformal geometry toolkit.
 //!
 //! Exit status: 0 on success (for `info`, whenever the file could be read, even with problems listed),
-//! 1 with a one-line error when the job could not be done, 2 for a usage error.
+//! 1 with a one-line error when the job could not be done, 2 for a usage error; `batch` exits
+//! with the number of failed jobs.
 
 mod commands;
 mod output;
@@ -55,6 +56,9 @@ enum Command {
     Beltrami(commands::beltrami::Args),
     /// The map of a planar mesh with a prescribed Beltrami coefficient (Linear Beltrami Solver).
     Qc(commands::qc::Args),
+    /// Many jobs from one manifest: in parallel, with progress, resume and shards for cluster
+    /// job arrays; `plan` makes a manifest from a folder, `merge` joins the shards' summaries.
+    Batch(commands::batch::Args),
     /// The main job on the bundled meshes: every disk method, the sphere, annulus, rectangle,
     /// torus and hyperbolic maps, a cone flattening and curvature flows, with pictures.
     Demo(commands::demo::Args),
@@ -80,25 +84,34 @@ fn main() -> ExitCode {
         Command::Beltrami(args) => commands::beltrami::run(&args),
         Command::Qc(args) => commands::qc::run(&args),
         Command::Demo(args) => commands::demo::run(&args),
+        Command::Batch(args) => commands::batch::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
-            // One line: the chain of causes joined, outermost first, each said once (an error
-            // that shows its source in its own message is not followed by that source again).
-            let mut message = String::new();
-            for cause in err.chain() {
-                let text = cause.to_string();
-                if message.contains(&text) {
-                    continue;
-                }
-                if !message.is_empty() {
-                    message.push_str(": ");
-                }
-                message.push_str(&text);
+            if let Some(failed) = err.downcast_ref::<commands::batch::JobsFailed>() {
+                eprintln!("koebe: {failed}");
+                return ExitCode::from(failed.exit_status());
             }
-            eprintln!("koebe: error: {message}");
+            eprintln!("koebe: error: {}", one_line(&err));
             ExitCode::from(1)
         }
     }
+}
+
+/// An error in one line: the chain of causes joined, outermost first, each said once (an error
+/// that shows its source in its own message is not followed by that source again).
+pub(crate) fn one_line(err: &anyhow::Error) -> String {
+    let mut message = String::new();
+    for cause in err.chain() {
+        let text = cause.to_string();
+        if message.contains(&text) {
+            continue;
+        }
+        if !message.is_empty() {
+            message.push_str(": ");
+        }
+        message.push_str(&text);
+    }
+    message
 }

@@ -1,6 +1,7 @@
 //! One module per subcommand, and what the map commands share.
 
 pub mod annulus;
+pub mod batch;
 pub mod beltrami;
 pub mod circle_domain;
 pub mod convert;
