@@ -9,7 +9,8 @@
 //! with cones placed greedily, and runs the curvature flows to a flat torus (Yamabe) and to the
 //! hyperbolic metric of the genus-2 surface (circle packing). It
 //! writes the maps, pictures and JSON reports under the output folder (default `./koebe-demo/`),
-//! with a summary table printed and saved as `summary.md`. The meshes are compiled into the
+//! with a summary table printed and saved as `summary.md`, and the page of a batch run
+//! (`index.html`, with `summary.json` and `summary.csv`). The meshes are compiled into the
 //! program, so it runs anywhere.
 
 use crate::commands::annulus::map_annulus;
@@ -425,10 +426,12 @@ pub fn run(args: &Args) -> Result<()> {
     let summary = args.out.join("summary.md");
     std::fs::write(&summary, &table)
         .with_context(|| format!("cannot write {}", summary.display()))?;
+    crate::commands::demo_page::write_demo_page(&args.out)?;
     println!(
-        "\nmaps, pictures and reports are in {}/ (summary: {})",
+        "\nmaps, pictures and reports are in {}/ (summary: {}; open {} in a browser)",
         args.out.display(),
-        summary.display()
+        summary.display(),
+        args.out.join("index.html").display()
     );
     Ok(())
 }

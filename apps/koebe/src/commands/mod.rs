@@ -6,6 +6,7 @@ pub mod beltrami;
 pub mod circle_domain;
 pub mod convert;
 pub mod demo;
+pub mod demo_page;
 pub mod disk;
 pub mod flatten;
 pub mod hyperbolic;
