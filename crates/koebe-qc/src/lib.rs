@@ -10,11 +10,12 @@
 //! - [`teichmuller`]: Teichmuller (extremal) maps with landmarks by the QC iteration, with a
 //!   progress callback and a report of `k`, the Teichmuller distance, folds per iteration and the
 //!   spread of `|mu|`.
-//! - [`register`]: landmark registration of two disk-like surfaces through the unit disk, with a
-//!   thin-plate spline baseline ([`tps`]).
+//! - [`register`]: landmark registration of two disk-like surfaces (inner holes closed by
+//!   [`holes`]) through the unit disk, with a thin-plate spline baseline ([`tps`]).
 
 pub mod beltrami;
 pub mod error;
+pub mod holes;
 pub mod lbs;
 pub mod register;
 pub mod teichmuller;

@@ -2,7 +2,8 @@
 //! "Registration"; Lui, Lam, Yau, Gu, SIAM J. Imaging Sciences 7(1), 2014, section 5).
 //!
 //! 1. Both surfaces are mapped conformally onto the unit disk (boundary first flattening,
-//!    [`koebe_conformal::disk_map`]).
+//!    [`koebe_conformal::disk_map`]); a surface with inner holes (a face's eyes and mouth) has them
+//!    closed first ([`crate::holes`]), the longest boundary loop staying the disk's rim.
 //! 2. The target's disk is moved by the disk automorphism `z -> e^{i t} (z - a) / (1 - conj(a) z)`
 //!    that best matches its landmarks to the source's (least squares, Levenberg-Marquardt).
 //! 3. A Teichmuller map of the source's disk onto itself, boundary fixed, takes every source
@@ -15,6 +16,7 @@
 
 use crate::beltrami::{beltrami_coefficient, teichmuller_distance};
 use crate::error::QcError;
+use crate::holes::fill_inner_holes;
 use crate::lbs::{BeltramiSolver, MapConstraints};
 use crate::teichmuller::{
     count_folds, teichmuller_iterate, TeichmullerOptions, TeichmullerProgress,
@@ -94,6 +96,9 @@ pub struct RegistrationReport {
     pub converged: bool,
     /// Landmark misfit in the disk after the Mobius alignment (root mean square).
     pub alignment_residual: f64,
+    /// Inner holes closed for the disk domain, of the source and of the target
+    /// ([`crate::holes::fill_inner_holes`]).
+    pub holes_filled: [usize; 2],
 }
 
 /// A registration: every source vertex mapped onto the target surface.
@@ -142,13 +147,20 @@ pub fn register_disk(
             found: target.vertex_count(),
         });
     }
+    // Inner holes (eyes, mouth) are closed for the disk; their fans are dropped at the end.
+    let (source_filled, target_filled) = (fill_inner_holes(source)?, fill_inner_holes(target)?);
+    let holes_filled = [&source_filled, &target_filled].map(|f| f.as_ref().map_or(0, |f| f.holes));
+    let source_full = source_filled.as_ref().map_or(source, |f| &f.mesh);
+    let target_full = target_filled.as_ref().map_or(target, |f| &f.mesh);
     let disk = DiskOptions::new(DiskMethod::Bff).with_boundary(DiskBoundary::Disk);
-    let (source_map, target_map) =
-        rayon::join(|| disk_map(source, &disk), || disk_map(target, &disk));
+    let (source_map, target_map) = rayon::join(
+        || disk_map(source_full, &disk),
+        || disk_map(target_full, &disk),
+    );
     let (source_map, target_map) = (source_map?, target_map?);
     for (map, mesh, which) in [
-        (&source_map, source, "source"),
-        (&target_map, target, "target"),
+        (&source_map, source_full, "source"),
+        (&target_map, target_full, "target"),
     ] {
         let folds = count_folds(&map.uv, mesh.triangles());
         if folds > 0 {
@@ -206,7 +218,7 @@ pub fn register_disk(
                     [p[0] / r, p[1] / r]
                 })
                 .collect();
-            let mu = beltrami_coefficient(&source_map.uv, source.triangles(), &baseline_disk)?;
+            let mu = beltrami_coefficient(&source_map.uv, source_full.triangles(), &baseline_disk)?;
             let qc = TeichmullerOptions {
                 uniform_modulus: false,
                 ..options.teichmuller.clone()
@@ -215,8 +227,22 @@ pub fn register_disk(
         }
     };
     let constraints = MapConstraints::dirichlet(boundary, &images)?.with_landmarks(&pinned)?;
-    let mut solver = BeltramiSolver::new(&source_map.uv, source.triangles(), &constraints)?;
+    let mut solver = BeltramiSolver::new(&source_map.uv, source_full.triangles(), &constraints)?;
     let map = teichmuller_iterate(&mut solver, initial.as_deref(), &qc, progress)?;
+    let baseline_folds = count_folds(&baseline_disk, source_full.triangles());
+
+    // Only the surfaces' own vertices and faces from here on: a point falling into a filled hole
+    // of the target goes to the nearest face of the target's own.
+    let n = source.vertex_count();
+    let (mut disk_images, mut baseline_disk, mut source_uv) =
+        (map.uv, baseline_disk, source_map.uv);
+    for v in [&mut disk_images, &mut baseline_disk, &mut source_uv] {
+        v.truncate(n);
+    }
+    let mut target_disk = target_disk;
+    target_disk.truncate(target.vertex_count());
+    let mut mu = map.mu;
+    mu.truncate(source.face_count());
 
     let locator = PlanarLocator::new(&target_disk, target.triangles())?;
     let lift = |disk_points: &[[f64; 2]]| -> (Vec<PointLocation>, Vec<[f64; 3]>) {
@@ -227,7 +253,7 @@ pub fn register_disk(
             .collect();
         (at, points)
     };
-    let (correspondence, points) = lift(&map.uv);
+    let (correspondence, points) = lift(&disk_images);
     let (_, baseline_points) = lift(&baseline_disk);
 
     let landmark_errors: Vec<f64> = landmarks
@@ -257,19 +283,20 @@ pub fn register_disk(
         landmark_error_mean: landmark_errors.iter().sum::<f64>() / landmark_errors.len() as f64,
         vertex_error_mean: truth(&points),
         baseline_error_mean: truth(&baseline_points),
-        baseline_folds: count_folds(&baseline_disk, source.triangles()),
+        baseline_folds,
         iterations: r.iterations,
         folds_per_iteration: r.folds_per_iteration.clone(),
         converged: r.converged,
         alignment_residual,
+        holes_filled,
     };
     Ok(Registration {
         correspondence,
         points,
-        source_disk: source_map.uv,
+        source_disk: source_uv,
         target_disk,
-        disk_map: map.uv,
-        mu: map.mu,
+        disk_map: disk_images,
+        mu,
         baseline_points,
         report,
     })

@@ -139,3 +139,57 @@ fn face_registered_onto_its_jaw_opening_and_smile() {
         assert!((a - p[0]).abs() < 1e-12);
     }
 }
+
+/// The 68 Multi-PIE landmarks of the bundled ICT face (lines `NUMBER VERTEX`).
+fn ict_landmarks() -> Vec<u32> {
+    let path = koebe_testdata::bundled("face/landmarks_multipie68.txt");
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| l.split_whitespace().nth(1).unwrap().parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn ict_face_with_open_eyes_and_mouth_registered_with_its_68_landmarks() {
+    let path = koebe_testdata::bundled("face/face_area_generic_neutral_mesh.obj.gz");
+    let source = read_mesh(&path).unwrap().mesh;
+    let target = deformed(&source);
+    let landmarks: Vec<(u32, u32)> = ict_landmarks().into_iter().map(|v| (v, v)).collect();
+    assert_eq!(landmarks.len(), 68);
+    let options = RegistrationOptions {
+        identity_truth: true,
+        ..RegistrationOptions::default()
+    };
+    let reg = register_disk(&source, &target, &landmarks, &options, |_| true).unwrap();
+    let r = &reg.report;
+    // Two eyes and the mouth on each side.
+    assert_eq!(r.holes_filled, [3, 3]);
+    assert_eq!(reg.points.len(), source.vertex_count());
+    assert_eq!(reg.mu.len(), source.face_count());
+    let (lo, hi) = bounds(&target);
+    let size = ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2) + (hi[2] - lo[2]).powi(2)).sqrt();
+    let error = r.vertex_error_mean.unwrap();
+    let baseline = r.baseline_error_mean.unwrap();
+    eprintln!(
+        "ICT face: size {size:.3}, vertex error {error:.4e} ({:.3}%), baseline {baseline:.4e}, \
+         k {:.4}, folds {}, baseline folds {}",
+        100.0 * error / size,
+        r.k,
+        r.folds,
+        r.baseline_folds
+    );
+    assert!(r.landmark_error_max < 1e-9, "{}", r.landmark_error_max);
+    assert_eq!(r.folds, 0);
+    assert!(error < 0.01 * size);
+    assert!(
+        error < baseline,
+        "Koebe {error} against the spline's {baseline}"
+    );
+    // Every source vertex lands in a face of the target's own (none in a filled hole).
+    assert!(reg
+        .correspondence
+        .iter()
+        .all(|at| (at.face as usize) < target.face_count()));
+}

@@ -16,9 +16,10 @@ use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// The surface to map (a topological disk).
+    /// The surface to map: a topological disk, or a disk with holes (eyes, mouth), which are
+    /// closed for the map and left out of the output.
     source: PathBuf,
-    /// The surface it is mapped onto (a topological disk).
+    /// The surface it is mapped onto (the same kind).
     target: PathBuf,
     /// Two landmark files, `SOURCE.txt:TARGET.txt`: one vertex id (0-based) per line, the k-th
     /// landmark of one matched to the k-th of the other; or `NUMBER VERTEX` per line, matched by
@@ -191,6 +192,7 @@ pub fn run(args: &Args) -> Result<()> {
                 "folds_per_iteration": r.folds_per_iteration,
                 "converged": r.converged,
                 "alignment_residual": r.alignment_residual,
+                "holes_filled": r.holes_filled,
                 "seconds": seconds,
             }),
         )?;
