@@ -12,12 +12,15 @@
 //!   spread of `|mu|`.
 //! - [`register`]: landmark registration of two disk-like surfaces (inner holes closed by
 //!   [`holes`]) through the unit disk, with a thin-plate spline baseline ([`tps`]).
+//! - [`sphere`]: landmark point and curve registration of two closed genus-0 surfaces (cortices)
+//!   through the unit sphere, in one stereographic chart with an identity cap.
 
 pub mod beltrami;
 pub mod error;
 pub mod holes;
 pub mod lbs;
 pub mod register;
+pub mod sphere;
 pub mod teichmuller;
 pub mod tps;
 
@@ -31,6 +34,10 @@ pub use lbs::{linear_beltrami_solve, BeltramiSolver, MapConstraints};
 pub use register::{
     register_disk, resample_overlay, Registration, RegistrationOptions, RegistrationPrior,
     RegistrationReport,
+};
+pub use sphere::{
+    register_sphere, CurvePair, SphereRegistration, SphereRegistrationOptions,
+    SphereRegistrationReport,
 };
 pub use teichmuller::{
     teichmuller_iterate, teichmuller_map, TeichmullerMap, TeichmullerOptions, TeichmullerProgress,

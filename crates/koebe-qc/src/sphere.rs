@@ -1,0 +1,695 @@
+//! Landmark registration of two closed genus-0 surfaces (cortices) through the unit sphere (DESIGN
+//! section 4, "Registration"; the sphere handled in one stereographic chart as in Choi, Lam, Lui,
+//! "FLASH: fast landmark aligned spherical harmonic parameterization for genus-0 closed brain
+//! surfaces", SIAM J. Imaging Sciences 8(1), 2015).
+//!
+//! 1. Both surfaces are mapped conformally onto the sphere
+//!    ([`koebe_conformal::sphere::spherical_conformal_map`]).
+//! 2. Landmark curves (polylines of vertices) are matched by arc length: the source curve's
+//!    vertex at fraction `s` of its length goes to the point at fraction `s` of the target curve.
+//!    Together with the landmark points they fix the Mobius transformation of the target's sphere
+//!    that best matches the source's ([`fit_mobius_to_landmarks`]).
+//! 3. The sphere is turned so that the point farthest from every landmark is the north pole; a cap
+//!    around it keeps the identity, and the rest, projected stereographically onto the plane, is
+//!    mapped with the landmarks exact and the cap's rim fixed: the thin-plate spline through the
+//!    landmarks made a homeomorphism by the Beltrami machinery, or the Teichmuller map
+//!    ([`crate::teichmuller`]).
+//! 4. Each image is located on the target's sphere (two stereographic charts, barycentric weights
+//!    of the chordal triangle along the ray from the centre) and carried to the target surface.
+//!
+//! The baseline is the thin-plate spline through the same landmarks in the same chart.
+
+use crate::beltrami::{beltrami_coefficient, teichmuller_distance};
+use crate::error::QcError;
+use crate::lbs::{BeltramiSolver, MapConstraints};
+use crate::register::RegistrationPrior;
+use crate::teichmuller::{
+    count_folds, teichmuller_iterate, TeichmullerOptions, TeichmullerProgress,
+};
+use crate::tps::ThinPlateSpline;
+use koebe_conformal::sphere::{fit_mobius_to_landmarks, spherical_conformal_map, SphereOptions};
+use koebe_discrete::locate::{PlanarLocator, PointLocation};
+use koebe_linalg::Complex64;
+use koebe_mesh::TriMesh;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// A landmark curve: a polyline of source vertices matched, by arc length, to a polyline of
+/// target vertices (first to first, last to last).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CurvePair {
+    /// Vertices of the source's polyline, consecutive ones joined.
+    pub source: Vec<u32>,
+    /// Vertices of the target's polyline.
+    pub target: Vec<u32>,
+}
+
+/// Options of [`register_sphere`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SphereRegistrationOptions {
+    /// The map in the chart (see [`RegistrationPrior`]).
+    pub prior: RegistrationPrior,
+    /// The QC iteration (for [`RegistrationPrior::Spline`], `uniform_modulus` is turned off).
+    pub teichmuller: TeichmullerOptions,
+    /// Largest angular radius in degrees of the cap around the pole that keeps the identity
+    /// (shrunk to half the pole's distance from the nearest landmark).
+    pub cap_degrees: f64,
+    /// Whether vertex `i` of the source is known to correspond to vertex `i` of the target: then
+    /// the report measures vertex errors against that correspondence.
+    pub identity_truth: bool,
+}
+
+impl Default for SphereRegistrationOptions {
+    fn default() -> Self {
+        Self {
+            prior: RegistrationPrior::Spline,
+            teichmuller: TeichmullerOptions::default(),
+            cap_degrees: 30.0,
+            identity_truth: false,
+        }
+    }
+}
+
+/// How a sphere registration came out.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SphereRegistrationReport {
+    /// Folded faces of the map in the chart (the cap keeps the identity and has none).
+    pub folds: usize,
+    /// Whether the map has no fold.
+    pub homeomorphism: bool,
+    /// Area-weighted mean `|mu|` in the chart.
+    pub mu_mean: f64,
+    /// Largest `|mu|`.
+    pub mu_max: f64,
+    /// Area-weighted standard deviation of `|mu|`.
+    pub mu_std: f64,
+    /// `k` of the map (its mean `|mu|`).
+    pub k: f64,
+    /// `1/2 log((1 + k) / (1 - k))`.
+    pub teichmuller_distance: f64,
+    /// Constrained source vertices (landmark points and curve vertices).
+    pub constrained: usize,
+    /// Largest distance on the target surface between a constrained vertex's image and where it
+    /// belongs (target units).
+    pub landmark_error_max: f64,
+    /// Mean of those distances.
+    pub landmark_error_mean: f64,
+    /// Mean distance on the target surface between the mapped source vertices and the true ones
+    /// (only with [`SphereRegistrationOptions::identity_truth`]).
+    pub vertex_error_mean: Option<f64>,
+    /// Mean angle in degrees on the target's sphere between the mapped source vertices and the
+    /// true ones (with `identity_truth`).
+    pub sphere_error_mean_degrees: Option<f64>,
+    /// The same for the landmark-aligned conformal maps alone (with `identity_truth`).
+    pub conformal_error_mean_degrees: Option<f64>,
+    /// Mean distance on the target surface for the thin-plate spline baseline (with
+    /// `identity_truth`).
+    pub baseline_error_mean: Option<f64>,
+    /// Mean angle on the sphere for the baseline (with `identity_truth`).
+    pub baseline_sphere_error_degrees: Option<f64>,
+    /// Folded faces of the baseline in the chart.
+    pub baseline_folds: usize,
+    /// QC iterations.
+    pub iterations: usize,
+    /// Whether the QC iteration converged.
+    pub converged: bool,
+    /// Root mean square chordal misfit of the landmarks after the Mobius alignment.
+    pub alignment_rms: f64,
+    /// Angular radius of the identity cap in degrees.
+    pub cap_degrees: f64,
+}
+
+/// A sphere registration: every source vertex mapped onto the target surface.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SphereRegistration {
+    /// Per source vertex: the target face and barycentric weights of its image.
+    pub correspondence: Vec<PointLocation>,
+    /// Per source vertex: its image on the target surface.
+    pub points: Vec<[f64; 3]>,
+    /// The source's conformal sphere map.
+    pub source_sphere: Vec<[f64; 3]>,
+    /// The target's conformal sphere map after the Mobius alignment.
+    pub target_sphere: Vec<[f64; 3]>,
+    /// The image of each source vertex on the target's (aligned) sphere.
+    pub sphere_map: Vec<[f64; 3]>,
+    /// The Beltrami coefficient per source face in the chart (0 in the cap).
+    pub mu: Vec<Complex64>,
+    /// The baseline's images of the source vertices on the target surface.
+    pub baseline_points: Vec<[f64; 3]>,
+    /// The figures.
+    pub report: SphereRegistrationReport,
+}
+
+/// Registers the closed genus-0 surface `source` onto `target` with landmark `points` (`(source
+/// vertex, target vertex)`) and landmark `curves`, see the module documentation; `progress` is
+/// called after each QC iteration and may cancel by returning `false`.
+///
+/// Fails with [`QcError::InvalidLandmark`] for a vertex out of range or constrained twice, with
+/// [`QcError::CountMismatch`] for fewer than three constraints or (with `identity_truth`) meshes of
+/// different vertex counts, with [`QcError::Conformal`] if a surface is not a sphere, with
+/// [`QcError::InvalidArgument`] if the chart cannot be cut (no cap without landmarks), and as
+/// [`teichmuller_iterate`].
+pub fn register_sphere(
+    source: &TriMesh,
+    target: &TriMesh,
+    points: &[(u32, u32)],
+    curves: &[CurvePair],
+    options: &SphereRegistrationOptions,
+    progress: impl FnMut(&TeichmullerProgress) -> bool,
+) -> Result<SphereRegistration, QcError> {
+    if options.identity_truth && source.vertex_count() != target.vertex_count() {
+        return Err(QcError::CountMismatch {
+            what: "target vertices (identity correspondence)",
+            expected: source.vertex_count(),
+            found: target.vertex_count(),
+        });
+    }
+    let sphere = SphereOptions::default();
+    let (s, t) = rayon::join(
+        || spherical_conformal_map(source, &sphere),
+        || spherical_conformal_map(target, &sphere),
+    );
+    let (source_sphere, target_raw) = (s?.positions, t?.positions);
+
+    // Constraints: each source vertex and the point of the target's sphere (before the
+    // alignment) it must reach.
+    let pinned_raw = constraints(source, target, &target_raw, points, curves)?;
+    let from: Vec<[f64; 3]> = pinned_raw.iter().map(target_raw_point).collect();
+    let to: Vec<[f64; 3]> = pinned_raw
+        .iter()
+        .map(|c| source_sphere[c.vertex as usize])
+        .collect();
+    let fit = fit_mobius_to_landmarks(&from, &to)?;
+    let target_sphere: Vec<[f64; 3]> = target_raw
+        .par_iter()
+        .map(|&x| fit.mobius.apply(x))
+        .collect();
+    let pinned: Vec<(u32, [f64; 3])> = pinned_raw
+        .iter()
+        .zip(&from)
+        .map(|(c, &x)| (c.vertex, unit(fit.mobius.apply(x))))
+        .collect();
+
+    // The chart: the north pole farthest from the landmarks, a cap around it left alone.
+    let pole = farthest_point(&source_sphere, &pinned);
+    let nearest = pinned
+        .iter()
+        .map(|p| angle(pole, p.1))
+        .fold(f64::INFINITY, f64::min);
+    let cap = options.cap_degrees.to_radians().min(0.5 * nearest);
+    let turn = Rotation::to_north(pole);
+    let s_turned: Vec<[f64; 3]> = source_sphere.par_iter().map(|&x| turn.apply(x)).collect();
+    let chart = Chart::cut(source, &s_turned, cap)?;
+    let plane: Vec<[f64; 2]> = chart
+        .vertices
+        .iter()
+        .map(|&v| stereo(s_turned[v as usize]))
+        .collect();
+    let rim_images: Vec<[f64; 2]> = chart.rim.iter().map(|&l| plane[l as usize]).collect();
+    let local_pins: Vec<(u32, [f64; 2])> = pinned
+        .iter()
+        .map(|&(v, x)| Ok((chart.local(v)?, stereo(turn.apply(x)))))
+        .collect::<Result<_, QcError>>()?;
+
+    // The baseline: the thin-plate spline through the landmarks and (a sample of) the rim.
+    let step = (chart.rim.len() / 200).max(1);
+    let (mut centers, mut images): (Vec<[f64; 2]>, Vec<[f64; 2]>) = local_pins
+        .iter()
+        .map(|&(l, z)| (plane[l as usize], z))
+        .unzip();
+    for &l in chart.rim.iter().step_by(step) {
+        centers.push(plane[l as usize]);
+        images.push(plane[l as usize]);
+    }
+    let spline = ThinPlateSpline::new(&centers, &images)?;
+    let baseline_plane = spline.apply_all(&plane);
+    let baseline_folds = count_folds(&baseline_plane, &chart.triangles);
+    let (initial, qc) = match options.prior {
+        RegistrationPrior::Teichmuller => (None, options.teichmuller.clone()),
+        RegistrationPrior::Spline => (
+            Some(beltrami_coefficient(
+                &plane,
+                &chart.triangles,
+                &baseline_plane,
+            )?),
+            TeichmullerOptions {
+                uniform_modulus: false,
+                ..options.teichmuller.clone()
+            },
+        ),
+    };
+    let constraints =
+        MapConstraints::dirichlet(&chart.rim, &rim_images)?.with_landmarks(&local_pins)?;
+    let mut solver = BeltramiSolver::new(&plane, &chart.triangles, &constraints)?;
+    let map = teichmuller_iterate(&mut solver, initial.as_deref(), &qc, progress)?;
+
+    // Back onto the sphere: the cap keeps the identity.
+    let back = |chart_map: &[[f64; 2]]| -> Vec<[f64; 3]> {
+        let mut out = source_sphere.clone();
+        for (l, &v) in chart.vertices.iter().enumerate() {
+            out[v as usize] = turn.invert(inverse_stereo(chart_map[l]));
+        }
+        out
+    };
+    let sphere_map = back(&map.uv);
+    let baseline_sphere = back(&baseline_plane);
+    let locator = SphereLocator::new(&target_sphere, target.triangles(), &turn)?;
+    let correspondence = locator.locate_all(&sphere_map);
+    let lift = |at: &[PointLocation]| -> Vec<[f64; 3]> {
+        at.par_iter()
+            .map(|loc| {
+                koebe_discrete::locate::interpolate(target.triangles(), target.positions(), loc)
+            })
+            .collect()
+    };
+    let mapped = lift(&correspondence);
+    let baseline_points = lift(&locator.locate_all(&baseline_sphere));
+    let landmark_points =
+        lift(&locator.locate_all(&pinned.iter().map(|p| p.1).collect::<Vec<_>>()));
+    let landmark_errors: Vec<f64> = pinned
+        .iter()
+        .zip(&landmark_points)
+        .map(|(p, q)| distance(mapped[p.0 as usize], *q))
+        .collect();
+
+    let mean = |x: Vec<f64>| x.iter().sum::<f64>() / x.len().max(1) as f64;
+    let truth = |f: &dyn Fn(usize) -> f64| {
+        options
+            .identity_truth
+            .then(|| mean((0..source.vertex_count()).map(f).collect()))
+    };
+    let degrees = |m: &[[f64; 3]]| truth(&|i| angle(m[i], target_sphere[i]).to_degrees());
+    let mut mu = vec![Complex64::new(0.0, 0.0); source.face_count()];
+    for (k, &f) in chart.faces.iter().enumerate() {
+        mu[f as usize] = map.mu[k];
+    }
+    let r = &map.report;
+    let report = SphereRegistrationReport {
+        folds: r.folds,
+        homeomorphism: r.homeomorphism,
+        mu_mean: r.mu_mean,
+        mu_max: r.mu_max,
+        mu_std: r.mu_std,
+        k: r.k,
+        teichmuller_distance: teichmuller_distance(r.k),
+        constrained: pinned.len(),
+        landmark_error_max: landmark_errors.iter().copied().fold(0.0, f64::max),
+        landmark_error_mean: mean(landmark_errors),
+        vertex_error_mean: truth(&|i| distance(mapped[i], target.position(i))),
+        sphere_error_mean_degrees: degrees(&sphere_map),
+        conformal_error_mean_degrees: degrees(&source_sphere),
+        baseline_error_mean: truth(&|i| distance(baseline_points[i], target.position(i))),
+        baseline_sphere_error_degrees: degrees(&baseline_sphere),
+        baseline_folds,
+        iterations: r.iterations,
+        converged: r.converged,
+        alignment_rms: fit.rms,
+        cap_degrees: cap.to_degrees(),
+    };
+    Ok(SphereRegistration {
+        correspondence,
+        points: mapped,
+        source_sphere,
+        target_sphere,
+        sphere_map,
+        mu,
+        baseline_points,
+        report,
+    })
+}
+
+/// One constrained source vertex and where it goes on the target's sphere (before alignment):
+/// the point `(1 - t) a + t b` of the target sphere's chord from vertex `a` to vertex `b`.
+#[derive(Clone, Copy, Debug)]
+struct Pin {
+    vertex: u32,
+    chord: ([f64; 3], [f64; 3], f64),
+}
+
+fn target_raw_point(p: &Pin) -> [f64; 3] {
+    let (a, b, t) = p.chord;
+    unit([0, 1, 2].map(|k| (1.0 - t) * a[k] + t * b[k]))
+}
+
+/// The landmark points and the curve vertices matched by arc length (measured on each surface),
+/// each source vertex at most once.
+fn constraints(
+    source: &TriMesh,
+    target: &TriMesh,
+    target_sphere: &[[f64; 3]],
+    points: &[(u32, u32)],
+    curves: &[CurvePair],
+) -> Result<Vec<Pin>, QcError> {
+    let mut pins: Vec<Pin> = Vec::new();
+    let mut seen = std::collections::HashMap::new();
+    let mut add = |index: usize, vertex: u32, chord| {
+        if let Some(first) = seen.insert(vertex, index) {
+            return Err(QcError::InvalidLandmark {
+                index,
+                vertex: vertex as usize,
+                mesh: "source",
+                reason: format!("constraint {first} is on the same vertex"),
+            });
+        }
+        pins.push(Pin { vertex, chord });
+        Ok(())
+    };
+    let check = |index: usize, v: u32, mesh: &TriMesh, name: &'static str| {
+        if (v as usize) < mesh.vertex_count() {
+            Ok(v as usize)
+        } else {
+            Err(QcError::InvalidLandmark {
+                index,
+                vertex: v as usize,
+                mesh: name,
+                reason: format!("the {name} has {} vertices", mesh.vertex_count()),
+            })
+        }
+    };
+    let mut index = 0;
+    for &(s, t) in points {
+        check(index, s, source, "source")?;
+        let t = check(index, t, target, "target")?;
+        add(index, s, (target_sphere[t], target_sphere[t], 0.0))?;
+        index += 1;
+    }
+    for curve in curves {
+        for (&v, mesh, name) in curve
+            .source
+            .iter()
+            .map(|v| (v, source, "source"))
+            .chain(curve.target.iter().map(|v| (v, target, "target")))
+        {
+            check(index, v, mesh, name)?;
+        }
+        if curve.source.len() < 2 || curve.target.len() < 2 {
+            return Err(QcError::InvalidArgument(format!(
+                "landmark curve {index} needs at least two vertices on each surface"
+            )));
+        }
+        let s_len = arc_lengths(source, &curve.source);
+        let t_len = arc_lengths(target, &curve.target);
+        let (s_total, t_total) = (s_len[s_len.len() - 1], t_len[t_len.len() - 1]);
+        for (j, &v) in curve.source.iter().enumerate() {
+            let at = s_len[j] / s_total * t_total;
+            let seg = t_len
+                .partition_point(|&x| x <= at)
+                .clamp(1, t_len.len() - 1);
+            let span = t_len[seg] - t_len[seg - 1];
+            let t = if span > 0.0 {
+                ((at - t_len[seg - 1]) / span).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let (a, b) = (curve.target[seg - 1] as usize, curve.target[seg] as usize);
+            add(index, v, (target_sphere[a], target_sphere[b], t))?;
+            index += 1;
+        }
+    }
+    if pins.len() < 3 {
+        return Err(QcError::CountMismatch {
+            what: "landmark constraints (at least)",
+            expected: 3,
+            found: pins.len(),
+        });
+    }
+    Ok(pins)
+}
+
+/// Cumulative 3D arc length along a polyline of vertices.
+fn arc_lengths(mesh: &TriMesh, polyline: &[u32]) -> Vec<f64> {
+    let mut out = vec![0.0];
+    for w in polyline.windows(2) {
+        let d = distance(mesh.position(w[0] as usize), mesh.position(w[1] as usize));
+        out.push(out[out.len() - 1] + d);
+    }
+    out
+}
+
+/// The sphere point (among the vertices, sampled) farthest in angle from every pinned point.
+fn farthest_point(sphere: &[[f64; 3]], pinned: &[(u32, [f64; 3])]) -> [f64; 3] {
+    let step = (sphere.len() / 20_000).max(1);
+    sphere
+        .par_iter()
+        .step_by(step)
+        .map(|&x| {
+            let near = pinned
+                .iter()
+                .map(|p| angle(x, p.1))
+                .fold(f64::INFINITY, f64::min);
+            (near, x)
+        })
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map_or([0.0, 0.0, 1.0], |(_, x)| x)
+}
+
+/// The part of the source outside the cap, renumbered: a topological disk in the chart.
+struct Chart {
+    /// Source vertex of each chart vertex.
+    vertices: Vec<u32>,
+    /// Chart vertex of each source vertex (`u32::MAX` inside the cap).
+    index: Vec<u32>,
+    /// Source face of each chart face.
+    faces: Vec<u32>,
+    /// Chart faces in chart vertices.
+    triangles: Vec<[u32; 3]>,
+    /// The chart's boundary vertices (chart numbering).
+    rim: Vec<u32>,
+}
+
+impl Chart {
+    /// Drops the faces whose three corners are within `cap` radians of the north pole of `turned`.
+    fn cut(mesh: &TriMesh, turned: &[[f64; 3]], cap: f64) -> Result<Self, QcError> {
+        let inside = |v: u32| turned[v as usize][2] > cap.cos();
+        let faces: Vec<u32> = (0..mesh.face_count() as u32)
+            .filter(|&f| !mesh.triangles()[f as usize].iter().all(|&v| inside(v)))
+            .collect();
+        if faces.len() == mesh.face_count() {
+            return Err(QcError::InvalidArgument(format!(
+                "no face lies within {:.2} degrees of the chart's pole; the landmarks leave no room for the cap",
+                cap.to_degrees()
+            )));
+        }
+        let mut index = vec![u32::MAX; mesh.vertex_count()];
+        let mut vertices = Vec::new();
+        let triangles: Vec<[u32; 3]> = faces
+            .iter()
+            .map(|&f| {
+                mesh.triangles()[f as usize].map(|v| {
+                    if index[v as usize] == u32::MAX {
+                        index[v as usize] = vertices.len() as u32;
+                        vertices.push(v);
+                    }
+                    index[v as usize]
+                })
+            })
+            .collect();
+        let plane: Vec<[f64; 2]> = vertices
+            .iter()
+            .map(|&v| stereo(turned[v as usize]))
+            .collect();
+        let rim = crate::lbs::disk_boundary(&plane, &triangles).map_err(|err| {
+            QcError::InvalidArgument(format!(
+                "the sphere minus a cap of {:.2} degrees is not a disk: {err}",
+                cap.to_degrees()
+            ))
+        })?;
+        Ok(Chart {
+            vertices,
+            index,
+            faces,
+            triangles,
+            rim,
+        })
+    }
+
+    /// The chart vertex of source vertex `v`; a landmark inside the cap cannot be.
+    fn local(&self, v: u32) -> Result<u32, QcError> {
+        match self.index[v as usize] {
+            u32::MAX => Err(QcError::InvalidArgument(format!(
+                "vertex {v} fell inside the identity cap"
+            ))),
+            l => Ok(l),
+        }
+    }
+}
+
+/// Point location on a triangulated sphere through two stereographic charts of a turned frame:
+/// the southern half in the chart from the north pole, the northern in the chart from the south.
+struct SphereLocator<'a> {
+    sphere: &'a [[f64; 3]],
+    triangles: &'a [[u32; 3]],
+    turn: &'a Rotation,
+    charts: [(PlanarLocator, Vec<u32>); 2],
+}
+
+impl<'a> SphereLocator<'a> {
+    fn new(
+        sphere: &'a [[f64; 3]],
+        triangles: &'a [[u32; 3]],
+        turn: &'a Rotation,
+    ) -> Result<Self, QcError> {
+        let turned: Vec<[f64; 3]> = sphere.iter().map(|&x| turn.apply(x)).collect();
+        let chart = |sign: f64| -> Result<(PlanarLocator, Vec<u32>), QcError> {
+            let faces: Vec<u32> = (0..triangles.len() as u32)
+                .filter(|&f| {
+                    triangles[f as usize]
+                        .iter()
+                        .all(|&v| sign * turned[v as usize][2] < 0.6)
+                })
+                .collect();
+            let plane: Vec<[f64; 2]> = turned
+                .iter()
+                .map(|x| stereo([x[0], x[1], sign * x[2]]))
+                .collect();
+            let tris: Vec<[u32; 3]> = faces.iter().map(|&f| triangles[f as usize]).collect();
+            Ok((PlanarLocator::new(&plane, &tris)?, faces))
+        };
+        Ok(Self {
+            sphere,
+            triangles,
+            turn,
+            charts: [chart(1.0)?, chart(-1.0)?],
+        })
+    }
+
+    fn locate_all(&self, points: &[[f64; 3]]) -> Vec<PointLocation> {
+        points
+            .par_iter()
+            .map(|&x| {
+                let y = self.turn.apply(x);
+                let (k, sign) = if y[2] <= 0.0 { (0, 1.0) } else { (1, -1.0) };
+                let (locator, faces) = &self.charts[k];
+                let found = locator.locate_nearest(stereo([y[0], y[1], sign * y[2]]));
+                let face = faces[found.face as usize];
+                let [a, b, c] = self.triangles[face as usize].map(|v| self.sphere[v as usize]);
+                PointLocation {
+                    face,
+                    barycentric: ray_weights(x, a, b, c).unwrap_or(found.barycentric),
+                }
+            })
+            .collect()
+    }
+}
+
+/// Barycentric weights of the point where the ray from the origin through `x` meets the plane of
+/// the triangle `(a, b, c)`; `None` if it is parallel or the triangle degenerate.
+fn ray_weights(x: [f64; 3], a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> Option<[f64; 3]> {
+    // x = s (w_a a + w_b b + w_c c): solve [a b c] y = x, then w = y / sum(y).
+    let det = dot(a, cross(b, c));
+    if det.abs() < 1e-300 {
+        return None;
+    }
+    let y = [
+        dot(x, cross(b, c)) / det,
+        dot(a, cross(x, c)) / det,
+        dot(a, cross(b, x)) / det,
+    ];
+    let s = y[0] + y[1] + y[2];
+    (s.abs() > 1e-300 && s.is_finite()).then(|| y.map(|w| w / s))
+}
+
+/// A rotation of space as an orthonormal matrix (rows).
+#[derive(Clone, Copy, Debug)]
+struct Rotation([[f64; 3]; 3]);
+
+impl Rotation {
+    /// A rotation taking the unit vector `p` to the north pole `(0, 0, 1)`.
+    fn to_north(p: [f64; 3]) -> Self {
+        let z = unit(p);
+        let helper = if z[0].abs() < 0.9 {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
+        let x = unit(cross(helper, z));
+        let y = cross(z, x);
+        Rotation([x, y, z])
+    }
+
+    fn apply(&self, p: [f64; 3]) -> [f64; 3] {
+        self.0.map(|row| dot(row, p))
+    }
+
+    fn invert(&self, p: [f64; 3]) -> [f64; 3] {
+        let m = &self.0;
+        [0, 1, 2].map(|k| m[0][k] * p[0] + m[1][k] * p[1] + m[2][k] * p[2])
+    }
+}
+
+/// Stereographic projection from the north pole, conjugated so that counter-clockwise faces seen
+/// from outside stay counter-clockwise: `(x - i y) / (1 - z)`.
+fn stereo(p: [f64; 3]) -> [f64; 2] {
+    let d = 1.0 - p[2];
+    [p[0] / d, -p[1] / d]
+}
+
+/// The inverse of [`stereo`].
+fn inverse_stereo(w: [f64; 2]) -> [f64; 3] {
+    let r2 = w[0] * w[0] + w[1] * w[1];
+    let s = 1.0 + r2;
+    [2.0 * w[0] / s, -2.0 * w[1] / s, (r2 - 1.0) / s]
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn unit(p: [f64; 3]) -> [f64; 3] {
+    let n = dot(p, p).sqrt();
+    p.map(|c| c / n)
+}
+
+/// Angle in radians between two nonzero vectors.
+fn angle(a: [f64; 3], b: [f64; 3]) -> f64 {
+    let c = cross(a, b);
+    dot(c, c).sqrt().atan2(dot(a, b))
+}
+
+fn distance(p: [f64; 3], q: [f64; 3]) -> f64 {
+    let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
+    dot(d, d).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stereographic_chart_round_trip_and_orientation() {
+        let p = unit([0.3, -0.5, -0.4]);
+        let q = inverse_stereo(stereo(p));
+        assert!(distance(p, q) < 1e-14);
+        // A small counter-clockwise triangle around the south pole seen from outside (below).
+        let s = [[0.1, 0.0, -1.0], [0.0, -0.1, -1.0], [-0.1, 0.0, -1.0]].map(unit);
+        let [a, b, c] = s.map(stereo);
+        let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+        // Outward normal of (s0, s1, s2) points down:
+        let n = cross(
+            [s[1][0] - s[0][0], s[1][1] - s[0][1], s[1][2] - s[0][2]],
+            [s[2][0] - s[0][0], s[2][1] - s[0][1], s[2][2] - s[0][2]],
+        );
+        assert!(n[2] < 0.0 && area > 0.0);
+        let r = Rotation::to_north(unit([0.2, -0.7, 0.4]));
+        let north = r.apply(unit([0.2, -0.7, 0.4]));
+        assert!(distance(north, [0.0, 0.0, 1.0]) < 1e-14);
+        assert!(distance(r.invert(north), unit([0.2, -0.7, 0.4])) < 1e-14);
+    }
+
+    #[test]
+    fn ray_weights_of_a_vertex_and_a_centre() {
+        let (a, b, c) = ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]);
+        let w = ray_weights(unit([1.0, 1.0, 1.0]), a, b, c).unwrap();
+        assert!(w.iter().all(|x| (x - 1.0 / 3.0).abs() < 1e-14));
+        let w = ray_weights(b, a, b, c).unwrap();
+        assert!((w[1] - 1.0).abs() < 1e-14 && w[0].abs() < 1e-14);
+    }
+}
