@@ -1,0 +1,302 @@
+"""Koebe: computational conformal geometry of triangle meshes, from Python.
+
+Meshes are numpy arrays as in libigl and potpourri3d: vertices ``V`` an ``(n, 3)`` float64 array,
+triangles ``F`` an ``(m, 3)`` integer array of 0-based vertex indices. Other dtypes and memory
+orders are accepted and converted once. Each map takes the command line's options as keywords
+(``koebe disk --method lscm`` is ``disk_map(V, F, method="lscm")``) and returns a ``MapResult``
+whose ``report`` is the dictionary ``koebe ... --report`` writes (``input`` is ``None``).
+
+Every call releases the GIL while the library works, so threads run maps in parallel. Failures
+raise ``KoebeError`` (a ``ValueError``), or its subclasses ``BadInputError`` and
+``TopologyError``, with the library's message naming the vertex, face or file at fault.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Callable, Dict, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _arrays
+from . import _native
+from ._native import BadInputError, KoebeError, TopologyError
+from ._results import Distortion, MapResult, RepairResult
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "KoebeError",
+    "BadInputError",
+    "TopologyError",
+    "MapResult",
+    "Distortion",
+    "RepairResult",
+    "Bff",
+    "read_mesh",
+    "read_overlay",
+    "write_mesh",
+    "info",
+    "repair",
+    "disk_map",
+    "sphere_map",
+    "annulus_map",
+    "rectangle_map",
+    "circle_domain_map",
+    "slit_map",
+    "torus_map",
+    "hyperbolic_map",
+    "distortion",
+]
+
+Progress = Optional[Callable[[str, float], Any]]
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+# ---- files and meshes -------------------------------------------------------------------------
+
+
+def read_mesh(path: PathLike, return_info: bool = False):
+    """Reads a mesh file: OBJ, OFF, PLY, STL, GIfTI (``.surf.gii``) or a FreeSurfer surface,
+    optionally gzip-compressed (``.gz``). Polygons are fan-triangulated.
+
+    Returns ``(V, F)``; with ``return_info``, ``(V, F, info)`` where ``info`` holds ``uv`` (OBJ
+    texture coordinates, one row per vertex, or ``None``), ``format``, ``source_faces``,
+    ``polygons_triangulated`` and ``welded_vertices``. Raises ``BadInputError`` naming the file
+    and line of a parse error, ``KoebeError`` when the file cannot be opened.
+    """
+    loaded = _native.read_mesh(os.fspath(path))
+    V, F = loaded.pop("V"), loaded.pop("F")
+    return (V, F, loaded) if return_info else (V, F)
+
+
+def read_overlay(path: PathLike) -> np.ndarray:
+    """Reads a per-vertex overlay (FreeSurfer curv, GIfTI shape/func, or text with one value a
+    line) as a float64 array."""
+    return _native.read_overlay(os.fspath(path))
+
+
+def write_mesh(path: PathLike, V, F, uv=None) -> None:
+    """Writes ``V``, ``F`` in the format the file name says (OBJ, OFF, PLY, GIfTI; ``.gz``
+    compresses). ``uv`` (``(n, 2)``) is written as OBJ ``vt`` lines or PLY ``u``, ``v``. The file
+    appears complete or not at all (written to a temporary name, then renamed)."""
+    V, F = _arrays.vertices(V), _arrays.faces(F)
+    uv = None if uv is None else _arrays.points(uv, 2, "uv")
+    _native.write_mesh(os.fspath(path), V, F, uv)
+
+
+def info(V, F) -> Dict[str, Any]:
+    """Topology and validation findings of the mesh, with the keys of ``koebe info --json``:
+    ``vertices``, ``faces``, ``edges``, ``boundary_loops``, ``components``,
+    ``euler_characteristic``, ``genus`` (``None`` where undefined), ``orientable``, ``manifold``
+    and ``problems`` (each ``{"kind", "message"}``)."""
+    return _native.info(_arrays.vertices(V), _arrays.faces(F))
+
+
+def repair(V, F, weld: bool = True, weld_tolerance: Optional[float] = None,
+           largest_component: bool = False) -> RepairResult:
+    """``koebe repair``: welds coincident vertices (bitwise equal; within ``weld_tolerance`` times
+    the bounding-box diagonal; or not at all with ``weld=False``), drops faces that repeat a
+    vertex, degenerate and duplicate faces, orients consistently, removes unreferenced vertices,
+    and with ``largest_component`` keeps only the largest component. Returns a ``RepairResult``
+    with the new ``V``, ``F``, ``vertex_map`` and ``face_map`` (new index of each input vertex and
+    face, -1 if removed) and ``report`` (counts and ``lines``, the sentences the CLI prints)."""
+    out = _native.repair(_arrays.vertices(V), _arrays.faces(F), weld, weld_tolerance, largest_component)
+    return RepairResult(**out)
+
+
+# ---- maps ------------------------------------------------------------------------------------
+
+
+def _result(out: Dict[str, Any], V: np.ndarray, F: np.ndarray) -> MapResult:
+    return MapResult(
+        uv=out.get("uv"),
+        points=out.get("points"),
+        V=out.get("V", V),
+        F=out.get("F", F),
+        original_vertex=out.get("original_vertex"),
+        report=out["report"],
+    )
+
+
+def _mesh(V, F) -> Tuple[np.ndarray, np.ndarray]:
+    return _arrays.vertices(V), _arrays.faces(F)
+
+
+def _boundary_args(boundary, corners, points, angles):
+    """The disk boundary keywords as the native module takes them; ``polygon:FILE`` and
+    ``angles:FILE`` read the command line's files (rows ``vertex x y`` / ``vertex degrees``)."""
+    if isinstance(boundary, str) and ":" in boundary:
+        kind, path = boundary.split(":", 1)
+        rows = _read_rows(path, 3 if kind == "polygon" else 2)
+        if kind == "polygon":
+            corners, points = rows[:, 0], rows[:, 1:]
+        elif kind == "angles":
+            angles = rows
+        boundary = kind
+    if corners is not None:
+        corners = _arrays.index_list(corners, "corners")
+    if points is not None:
+        points = _arrays.points(points, 2, "points")
+    if angles is not None:
+        angles = _arrays.vertex_rows(angles, 2, "angles")
+    return boundary, corners, points, angles
+
+
+def _read_rows(path: str, columns: int) -> np.ndarray:
+    try:
+        rows = np.loadtxt(path, comments="#", ndmin=2)
+    except (OSError, ValueError) as err:
+        raise BadInputError(f"{path}: {err}") from None
+    if rows.size and rows.shape[1] != columns:
+        raise BadInputError(f"{path}: expected {columns} numbers a line, found {rows.shape[1]}")
+    return rows.reshape(-1, columns)
+
+
+def disk_map(V, F, method: str = "bff", boundary: Optional[str] = None, corners=None,
+             points=None, angles=None, progress: Progress = None) -> MapResult:
+    """``koebe disk``: conformal (or harmonic) map of a topological disk into the plane.
+
+    ``method``: ``tutte``, ``harmonic`` (boundary on the unit circle), ``lscm`` (two pinned
+    vertices), ``scp`` (spectral) or ``bff`` (boundary first flattening, Sawhney and Crane 2017).
+    ``boundary`` (BFF's choice; default the method's own): ``free`` (minimal area distortion),
+    ``disk``, ``polygon`` (``corners``: boundary vertices in loop order, ``points``: their images,
+    counter-clockwise), ``angles`` (``angles``: ``{vertex: exterior angle in degrees}`` or rows
+    ``(vertex, degrees)``, summing to 360), or the CLI's ``polygon:FILE`` / ``angles:FILE``.
+
+    Returns a ``MapResult`` with ``uv`` (``(n, 2)``) and the report of ``koebe disk --report``.
+    Raises ``TopologyError`` unless the mesh is a disk, ``BadInputError`` for bad arrays, a
+    boundary the method does not support, or angles that do not sum to 360 degrees.
+    """
+    V, F = _mesh(V, F)
+    boundary, corners, points, angles = _boundary_args(boundary, corners, points, angles)
+    return _result(_native.disk_map(V, F, method, boundary, corners, points, angles, progress), V, F)
+
+
+def sphere_map(V, F, refine: str = "conformal", center: str = "area", landmarks=None,
+               progress: Progress = None) -> MapResult:
+    """``koebe sphere``: conformal map of a closed genus-0 surface onto the unit sphere.
+
+    ``refine``: ``none`` (the linear map), ``conformal`` (harmonic energy descent) or ``angles``;
+    ``center``: ``area`` (Mobius-normalize the area centroid to the origin) or ``none``;
+    ``landmarks``: ``{vertex: (x, y, z)}``, rows ``(vertex, x, y, z)`` or the CLI's file.
+    Returns a ``MapResult`` with ``points`` (``(n, 3)`` unit vectors).
+    """
+    V, F = _mesh(V, F)
+    if isinstance(landmarks, (str, os.PathLike)):
+        landmarks = _read_rows(os.fspath(landmarks), 4)
+    if landmarks is not None:
+        landmarks = _arrays.vertex_rows(landmarks, 4, "landmarks")
+    return _result(_native.sphere_map(V, F, refine, center, landmarks, progress), V, F)
+
+
+def annulus_map(V, F, outer_loop: Optional[int] = None, progress: Progress = None) -> MapResult:
+    """``koebe annulus``: a genus-0 surface with two boundary loops onto ``{r < |z| < 1}``;
+    ``outer_loop`` (0 or 1, as ``info`` numbers loops) goes to the unit circle (default: the
+    longer). The report gives ``modulus`` ``(1/2 pi) log(1/r)`` and ``inner_radius``."""
+    V, F = _mesh(V, F)
+    return _result(_native.annulus_map(V, F, outer_loop, progress), V, F)
+
+
+def rectangle_map(V, F, corners=None, tube: bool = False, progress: Progress = None) -> MapResult:
+    """``koebe rectangle``: a disk with four boundary ``corners`` ``[a, b, c, d]`` (loop order,
+    ``(a, b)`` to the bottom; also ``"a,b,c,d"``) onto ``[0, 1] x [0, module]``, or with
+    ``tube=True`` a genus-0 surface with two loops cut along its shortest seam and re-cut straight
+    (the result's ``V``, ``F`` are the re-cut mesh)."""
+    V, F = _mesh(V, F)
+    if isinstance(corners, str):
+        if corners == "auto":
+            raise BadInputError("corners='auto' is not available from Python yet; give four boundary vertices")
+        try:
+            corners = [int(c) for c in corners.split(",")]
+        except ValueError:
+            raise BadInputError(f"corners: '{corners}' is not a,b,c,d") from None
+    if corners is not None:
+        corners = _arrays.index_list(corners, "corners")
+    return _result(_native.rectangle_map(V, F, corners, tube, progress), V, F)
+
+
+def circle_domain_map(V, F, outer_loop: Optional[int] = None, progress: Progress = None) -> MapResult:
+    """``koebe circle-domain``: a genus-0 surface with several boundary loops onto the unit disk
+    minus round disks (Koebe's iteration); the report lists ``circles`` and the circularity
+    error per step."""
+    V, F = _mesh(V, F)
+    return _result(_native.circle_domain_map(V, F, outer_loop, progress), V, F)
+
+
+def slit_map(V, F, kind: str, outer_loop: Optional[int] = None, inner_loop: Optional[int] = None,
+             progress: Progress = None) -> MapResult:
+    """``koebe slit``: ``kind="circular"`` (an annulus minus concentric circular slits) or
+    ``"parallel"`` (a rectangle minus vertical slits, on the surface cut along a seam: the
+    result's ``V``, ``F`` and ``original_vertex`` are the cut mesh)."""
+    V, F = _mesh(V, F)
+    return _result(_native.slit_map(V, F, kind, outer_loop, inner_loop, progress), V, F)
+
+
+def torus_map(V, F, domain: str = "cut", progress: Progress = None) -> MapResult:
+    """``koebe torus``: a closed genus-1 surface onto its flat torus ``C / (Z + tau Z)``; ``uv``
+    on the cut mesh (``domain="cut"``, with ``original_vertex``) or on the mesh re-cut to the
+    parallelogram of 1 and tau (``"parallelogram"``). The report gives ``tau``."""
+    V, F = _mesh(V, F)
+    return _result(_native.torus_map(V, F, domain, progress), V, F)
+
+
+def hyperbolic_map(V, F, progress: Progress = None) -> MapResult:
+    """``koebe hyperbolic``: a closed surface of genus >= 2 onto its fundamental polygon in the
+    Poincare disk (``uv`` on the cut mesh); the report gives the Fuchsian generators (SU(1,1)
+    matrices), the hyperbolic area ``4 pi (g - 1)`` and the relation error."""
+    V, F = _mesh(V, F)
+    return _result(_native.hyperbolic_map(V, F, progress), V, F)
+
+
+def distortion(V, F, uv) -> Distortion:
+    """Distortion of any planar map ``uv`` (``(n, 2)``, e.g. from libigl) of the mesh: the
+    summary of the map reports (``report``) and per-face ``qc_distortion``, ``beltrami_abs``,
+    ``log_area_ratio``, ``flipped`` and per-corner ``angle_error_deg``."""
+    V, F = _mesh(V, F)
+    return Distortion(**_native.distortion(V, F, _arrays.points(uv, 2, "uv")))
+
+
+# Registration (koebe-qc), remeshing (koebe-remesh) and routing (koebe-route) functions join
+# here, one wrapper each over a native function in src/maps/, as those crates land.
+
+
+class Bff:
+    """Boundary first flattening of one disk that keeps its factorizations: build once, then
+    ``flatten`` with as many boundary conditions as needed (geometry-central's ``BFF``).
+
+    ``factorizations`` counts the sparse Cholesky factorizations made (1 or 2, at construction);
+    it does not grow with ``flatten``, and each report's ``solve.factorizations`` says so.
+    """
+
+    def __init__(self, V, F):
+        V, F = _mesh(V, F)
+        self._native = _native.Bff(V, F)
+        self._V, self._F = V, F
+
+    @property
+    def factorizations(self) -> int:
+        return self._native.factorizations
+
+    @property
+    def boundary_loop(self) -> np.ndarray:
+        """The boundary vertices in loop order (surface on the left)."""
+        return self._native.boundary_loop
+
+    @property
+    def boundary_curvatures(self) -> np.ndarray:
+        """Geodesic curvature ``pi - angle sum`` at each boundary vertex, loop order, radians."""
+        return self._native.boundary_curvatures
+
+    def flatten(self, boundary: str = "free", corners=None, points=None, angles=None,
+                scale_factors=None, progress: Progress = None) -> MapResult:
+        """One flattening on the kept factorizations. ``boundary``: ``free``, ``disk``,
+        ``polygon`` (``corners``, ``points``), ``angles`` (degrees, as ``disk_map``) or
+        ``scale_factors`` (``scale_factors``: the log scale ``u`` at each vertex of
+        ``boundary_loop``; zero is ``free``)."""
+        boundary, corners, points, angles = _boundary_args(boundary, corners, points, angles)
+        if scale_factors is not None:
+            scale_factors = np.ascontiguousarray(
+                _arrays.points(np.asarray(scale_factors).reshape(-1, 1), 1, "scale_factors")[:, 0])
+        out = self._native.flatten(boundary, corners, points, angles, scale_factors, progress)
+        return _result(out, self._V, self._F)

@@ -1,0 +1,63 @@
+"""Result objects: plain data (numpy arrays and dictionaries) that pickle, copy and compare."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Dict, Optional
+
+import numpy as np
+
+
+@dataclass(eq=False)
+class MapResult:
+    """What a map returns.
+
+    - ``uv``: ``(k, 2)`` float64 coordinates in the plane or the Poincare disk (``None`` for a
+      sphere map);
+    - ``points``: ``(k, 3)`` unit vectors of a sphere map (``None`` otherwise);
+    - ``V``, ``F``: the mesh the coordinates belong to: the input, or the cut (re-cut) mesh of
+      maps that cut the surface open (torus, hyperbolic, parallel slit, tube);
+    - ``original_vertex``: for a cut mesh, the input vertex each of its vertices copies;
+    - ``report``: the dictionary ``koebe <command> --report`` writes.
+    """
+
+    uv: Optional[np.ndarray]
+    points: Optional[np.ndarray]
+    V: np.ndarray
+    F: np.ndarray
+    original_vertex: Optional[np.ndarray]
+    report: Dict[str, Any] = field(default_factory=dict)
+
+    def __repr__(self) -> str:
+        name = self.report.get("method") or self.report.get("map") or "map"
+        coords = self.uv if self.uv is not None else self.points
+        shape = None if coords is None else coords.shape
+        return (f"MapResult({name}, coordinates {shape}, mesh {self.V.shape[0]} vertices "
+                f"{self.F.shape[0]} faces, flipped_faces={self.report.get('flipped_faces')})")
+
+
+@dataclass(eq=False)
+class Distortion:
+    """Distortion of a planar map: ``report`` (the summary keys of the map reports) and per-face
+    ``qc_distortion``, ``beltrami_abs``, ``log_area_ratio`` (``(m,)``), ``flipped`` (``(m,)``
+    bool) and per-corner ``angle_error_deg`` (``(m, 3)``, degrees)."""
+
+    report: Dict[str, Any]
+    qc_distortion: np.ndarray
+    beltrami_abs: np.ndarray
+    log_area_ratio: np.ndarray
+    angle_error_deg: np.ndarray
+    flipped: np.ndarray
+
+
+@dataclass(eq=False)
+class RepairResult:
+    """A repaired mesh ``V``, ``F``; ``vertex_map`` / ``face_map`` give the new index of each input
+    vertex / face (-1 if removed); ``report`` counts what changed (``lines``: the CLI's
+    sentences)."""
+
+    V: np.ndarray
+    F: np.ndarray
+    vertex_map: np.ndarray
+    face_map: np.ndarray
+    report: Dict[str, Any]

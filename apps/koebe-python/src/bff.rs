@@ -1,0 +1,173 @@
+//! `Bff(V, F)`: boundary first flattening that keeps its factorizations, for many flattenings of
+//! one mesh (interactive boundary editing, parameter sweeps), as geometry-central's `BFF` class.
+
+use crate::arrays;
+use crate::errors::{guarded, Failure};
+use crate::maps::planar::disk_boundary;
+use crate::maps::{head, output_to_python, timed, Coordinates, MapOutput};
+use crate::progress::Progress;
+use koebe_conformal::disk::{BffExtension, BffOptions, SolveInfo};
+use koebe_conformal::{planar_distortion, DiskBoundary};
+use koebe_mesh::TriMesh;
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use serde_json::json;
+
+/// One mesh's BFF: the cotan Laplacian, angle defects and the Dirichlet and Neumann
+/// factorizations, built once; every `flatten` reuses them.
+#[pyclass(module = "koebe._native", name = "Bff")]
+pub struct Bff {
+    mesh: TriMesh,
+    bff: koebe_conformal::disk::Bff,
+}
+
+#[pymethods]
+impl Bff {
+    /// Builds the factorizations of the disk `V`, `F`.
+    #[new]
+    fn new(
+        py: Python<'_>,
+        v: PyReadonlyArray2<'_, f64>,
+        f: PyReadonlyArray2<'_, i64>,
+    ) -> PyResult<Self> {
+        let mesh = arrays::mesh(&v, &f, true)?;
+        let bff = py.detach(|| guarded(|| Ok(koebe_conformal::disk::Bff::new(&mesh)?)))?;
+        Ok(Self { mesh, bff })
+    }
+
+    /// Sparse Cholesky factorizations made so far (1 or 2; they do not grow with `flatten`).
+    #[getter]
+    fn factorizations(&self) -> usize {
+        self.bff.factorizations()
+    }
+
+    /// The boundary loop (surface on the left); `scale_factors` follow its order.
+    #[getter]
+    fn boundary_loop<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        let ids: Vec<i64> = self.bff.boundary_loop().iter().map(|&v| v as i64).collect();
+        ids.into_pyarray(py)
+    }
+
+    /// The mesh's geodesic curvature `pi - angle sum` at each boundary vertex (loop order).
+    #[getter]
+    fn boundary_curvatures<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.bff.boundary_curvatures().to_vec().into_pyarray(py)
+    }
+
+    /// One flattening: `boundary` is `free`, `disk`, `polygon` (`corners`, `points`), `angles`
+    /// (`angles`: rows vertex, degrees) or `scale_factors` (`scale_factors`: one `u` per
+    /// boundary loop vertex, in loop order).
+    #[pyo3(signature = (boundary = "free", corners = None, points = None, angles = None, scale_factors = None, progress = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn flatten<'py>(
+        &self,
+        py: Python<'py>,
+        boundary: &str,
+        corners: Option<Vec<i64>>,
+        points: Option<PyReadonlyArray2<'py, f64>>,
+        angles: Option<PyReadonlyArray2<'py, f64>>,
+        scale_factors: Option<PyReadonlyArray1<'py, f64>>,
+        progress: Option<Py<PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let target = if boundary == "scale_factors" {
+            let Some(u) = scale_factors else {
+                return Err(Failure::bad_input(
+                    "boundary 'scale_factors' needs scale_factors: one value per boundary loop vertex",
+                )
+                .into());
+            };
+            let u = u
+                .as_slice()
+                .map_err(|_| Failure::bad_input("scale_factors must be contiguous"))?
+                .to_vec();
+            if let Some(k) = u.iter().position(|x| !x.is_finite()) {
+                return Err(Failure::bad_input(format!("scale_factors[{k}] is not finite")).into());
+            }
+            Target::ScaleFactors(u)
+        } else {
+            let n = self.mesh.vertex_count();
+            Target::Boundary(disk_boundary(boundary, corners, points, angles, n)?)
+        };
+        let progress = Progress::new(progress);
+        let output = py.detach(|| guarded(|| self.run(&target, &progress)))?;
+        output_to_python(py, output)
+    }
+}
+
+/// What one flattening asks for.
+enum Target {
+    Boundary(DiskBoundary),
+    ScaleFactors(Vec<f64>),
+}
+
+impl Bff {
+    fn run(&self, target: &Target, progress: &Progress) -> Result<MapOutput, Failure> {
+        progress.report("map", 0.0)?;
+        let boundary_values = |pairs: &[(usize, f64)], role: &'static str| {
+            let m = self.bff.boundary_loop();
+            let mut out = vec![0.0; m.len()];
+            for &(v, x) in pairs {
+                let Some(k) = m.iter().position(|&b| b == v) else {
+                    return Err(Failure::from(
+                        koebe_conformal::ConformalError::InvalidVertex {
+                            vertex: v,
+                            role,
+                            reason: "it is not a boundary vertex".into(),
+                        },
+                    ));
+                };
+                out[k] = x;
+            }
+            Ok(out)
+        };
+        let ((uv, solve), seconds) = timed(|| {
+            let direct = |uv| {
+                let info = SolveInfo {
+                    factorizations: self.bff.factorizations(),
+                    iterations: 0,
+                    converged: true,
+                    residual: 0.0,
+                };
+                Ok((uv, info))
+            };
+            match target {
+                Target::ScaleFactors(u) => {
+                    direct(self.bff.flatten_from_scale_factors(u, BffExtension::Auto)?)
+                }
+                Target::Boundary(DiskBoundary::Free) => {
+                    let zero = vec![0.0; self.bff.boundary_loop().len()];
+                    direct(
+                        self.bff
+                            .flatten_from_scale_factors(&zero, BffExtension::Auto)?,
+                    )
+                }
+                Target::Boundary(DiskBoundary::Disk) => {
+                    Ok(self.bff.flatten_to_disk(&BffOptions::default())?)
+                }
+                Target::Boundary(DiskBoundary::Polygon { points, corners }) => {
+                    direct(self.bff.flatten_to_polygon(points, corners)?)
+                }
+                Target::Boundary(DiskBoundary::Angles(angles)) => {
+                    let kappa = boundary_values(angles, "exterior angle vertex")?;
+                    direct(
+                        self.bff
+                            .flatten_from_curvatures(&kappa, BffExtension::Auto)?,
+                    )
+                }
+            }
+        })?;
+        progress.report("measure", 0.9)?;
+        let distortion = planar_distortion(&self.mesh, &uv)?.report;
+        let mut report = head("method", "bff", &self.mesh, seconds);
+        report.with_distortion(&distortion, true);
+        report.set("solve", json!(solve));
+        progress.report("done", 1.0)?;
+        Ok(MapOutput {
+            coordinates: Coordinates::Plane(uv),
+            mesh: None,
+            original_vertex: None,
+            report: report.value(),
+        })
+    }
+}

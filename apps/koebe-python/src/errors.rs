@@ -1,0 +1,133 @@
+//! The exception hierarchy and the translation of the library's errors into it.
+//!
+//! `KoebeError` (a `ValueError`) is raised for every failure; `BadInputError` for arrays, options
+//! and geometry the call cannot use, `TopologyError` for a mesh whose topology does not fit the map.
+//! The message is the library error's own text, so it names the vertex, face, file or line at
+//! fault exactly as the command line does.
+
+use koebe_conformal::ConformalError;
+use koebe_mesh::io::IoError;
+use koebe_mesh::MeshError;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+pyo3::create_exception!(
+    koebe,
+    KoebeError,
+    PyValueError,
+    "A Koebe call failed; the message says why (the library's own text, naming the element at fault)."
+);
+pyo3::create_exception!(
+    koebe,
+    BadInputError,
+    KoebeError,
+    "An array, option or geometry that the call cannot use (wrong shape, index out of range, NaN, \
+     zero-area face, unknown option value, ...)."
+);
+pyo3::create_exception!(
+    koebe,
+    TopologyError,
+    KoebeError,
+    "A mesh whose topology does not fit the map (for example a disk map asked of a torus)."
+);
+
+/// A failure of a call, classified for the exception it becomes.
+#[derive(Debug)]
+pub enum Failure {
+    /// Bad arrays, options or geometry: `BadInputError`.
+    BadInput(String),
+    /// The mesh's topology does not fit: `TopologyError`.
+    Topology(String),
+    /// Anything else (a solve that failed, a file that cannot be written): `KoebeError`.
+    Other(String),
+    /// A Python exception raised by a callback, passed on unchanged.
+    Python(PyErr),
+}
+
+impl Failure {
+    /// A bad-input failure with this message.
+    pub fn bad_input(message: impl Into<String>) -> Self {
+        Self::BadInput(message.into())
+    }
+}
+
+impl From<Failure> for PyErr {
+    fn from(f: Failure) -> Self {
+        match f {
+            Failure::BadInput(m) => BadInputError::new_err(m),
+            Failure::Topology(m) => TopologyError::new_err(m),
+            Failure::Other(m) => KoebeError::new_err(m),
+            Failure::Python(e) => e,
+        }
+    }
+}
+
+impl From<PyErr> for Failure {
+    fn from(e: PyErr) -> Self {
+        Self::Python(e)
+    }
+}
+
+impl From<MeshError> for Failure {
+    fn from(e: MeshError) -> Self {
+        let message = e.to_string();
+        match e {
+            MeshError::NonManifoldEdge { .. }
+            | MeshError::NonManifoldVertex { .. }
+            | MeshError::InconsistentOrientation { .. }
+            | MeshError::Topology(_) => Self::Topology(message),
+            _ => Self::BadInput(message),
+        }
+    }
+}
+
+impl From<ConformalError> for Failure {
+    fn from(e: ConformalError) -> Self {
+        let message = e.to_string();
+        match e {
+            ConformalError::Topology { .. } => Self::Topology(message),
+            ConformalError::Mesh(inner) => match Self::from(inner) {
+                Self::Topology(_) => Self::Topology(message),
+                _ => Self::BadInput(message),
+            },
+            ConformalError::NonFiniteVertex { .. }
+            | ConformalError::DegenerateFace { .. }
+            | ConformalError::CountMismatch { .. }
+            | ConformalError::InvalidVertex { .. }
+            | ConformalError::InvalidArgument(_)
+            | ConformalError::GaussBonnet { .. }
+            | ConformalError::GaussBonnetTarget { .. } => Self::BadInput(message),
+            ConformalError::NonFiniteResult { .. }
+            | ConformalError::Linalg(_)
+            | ConformalError::Discrete(_) => Self::Other(message),
+        }
+    }
+}
+
+impl From<IoError> for Failure {
+    fn from(e: IoError) -> Self {
+        match e {
+            IoError::Os { .. } => Self::Other(e.to_string()),
+            _ => Self::BadInput(e.to_string()),
+        }
+    }
+}
+
+/// Runs `work`, turning a panic into a `KoebeError` (never an abort of the interpreter, never
+/// pyo3's `PanicException`, which is not an `Exception`).
+pub fn guarded<T>(work: impl FnOnce() -> Result<T, Failure>) -> Result<T, Failure> {
+    match catch_unwind(AssertUnwindSafe(work)) {
+        Ok(result) => result,
+        Err(payload) => {
+            let text = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown cause".to_string());
+            Err(Failure::Other(format!(
+                "internal error (please report): {text}"
+            )))
+        }
+    }
+}

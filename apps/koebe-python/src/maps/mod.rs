@@ -1,0 +1,150 @@
+//! One function per map, with the command line's options as keywords and its report as the
+//! result's `report`. Each runs the library exactly as the command does (same options, same
+//! calls), so the coordinates are the same to the bit and the report has the same keys and values
+//! (but `input`, which is `None` for arrays, and `seconds`).
+//!
+//! Registration, remeshing and routing functions join here as their crates land: a module beside
+//! `planar` and `closed` whose functions build a [`MapOutput`] and are listed in [`register`].
+
+mod closed;
+pub mod planar;
+
+use crate::arrays;
+use crate::errors::{guarded, Failure};
+use crate::progress::Progress;
+use crate::reports::{to_python, Report};
+use koebe_conformal::DistortionReport;
+use koebe_mesh::TriMesh;
+use numpy::PyReadonlyArray2;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::time::Instant;
+
+/// Where a map puts the vertices.
+pub enum Coordinates {
+    /// The plane or the Poincare disk: `uv`, one row per vertex of the output mesh.
+    Plane(Vec<[f64; 2]>),
+    /// The unit sphere: `points`, one row per vertex of the output mesh.
+    Sphere(Vec<[f64; 3]>),
+}
+
+/// What a map call returns: coordinates, the mesh they are on where it is not the input (a cut
+/// or re-cut mesh), and the report.
+pub struct MapOutput {
+    /// The coordinates.
+    pub coordinates: Coordinates,
+    /// The output mesh when the map cuts the surface open; `None`: the input mesh.
+    pub mesh: Option<TriMesh>,
+    /// For each vertex of `mesh`, the input vertex it copies (where the library says so).
+    pub original_vertex: Option<Vec<u32>>,
+    /// The command line's report.
+    pub report: serde_json::Value,
+}
+
+/// Builds the mesh of `v`, `f`, runs `work` on it with the GIL released and panics caught, and
+/// returns the output as a dictionary with `uv` or `points`, `V` and `F` of a cut mesh,
+/// `original_vertex` and `report`.
+pub fn run_map<'py>(
+    py: Python<'py>,
+    v: &PyReadonlyArray2<'_, f64>,
+    f: &PyReadonlyArray2<'_, i64>,
+    progress: Option<Py<PyAny>>,
+    work: impl FnOnce(&TriMesh, &Progress) -> Result<MapOutput, Failure> + Send,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mesh = arrays::mesh(v, f, true)?;
+    let progress = Progress::new(progress);
+    let output = py.detach(|| {
+        guarded(|| {
+            progress.report("map", 0.0)?;
+            let out = work(&mesh, &progress)?;
+            progress.report("done", 1.0)?;
+            Ok(out)
+        })
+    })?;
+    output_to_python(py, output)
+}
+
+/// The dictionary of a [`MapOutput`].
+pub fn output_to_python(py: Python<'_>, output: MapOutput) -> PyResult<Bound<'_, PyDict>> {
+    let dict = PyDict::new(py);
+    match output.coordinates {
+        Coordinates::Plane(uv) => dict.set_item("uv", arrays::to_numpy(py, uv))?,
+        Coordinates::Sphere(points) => dict.set_item("points", arrays::to_numpy(py, points))?,
+    }
+    if let Some(mesh) = &output.mesh {
+        let (v, f) = arrays::mesh_to_numpy(py, mesh);
+        dict.set_item("V", v)?;
+        dict.set_item("F", f)?;
+    }
+    if let Some(original) = output.original_vertex {
+        let original: Vec<i64> = original.into_iter().map(i64::from).collect();
+        dict.set_item(
+            "original_vertex",
+            numpy::IntoPyArray::into_pyarray(original, py),
+        )?;
+    }
+    dict.set_item("report", to_python(py, &output.report)?)?;
+    Ok(dict)
+}
+
+/// Times `map`, in seconds, as the command line does (the map alone, not the measures).
+pub fn timed<T>(map: impl FnOnce() -> Result<T, Failure>) -> Result<(T, f64), Failure> {
+    let start = Instant::now();
+    let value = map()?;
+    Ok((value, start.elapsed().as_secs_f64()))
+}
+
+/// The report head `{key: name, input, vertices, faces, seconds}` of a map of `mesh`.
+pub fn head(key: &str, name: &str, mesh: &TriMesh, seconds: f64) -> Report {
+    let mut report = Report::new(serde_json::json!({ key: name }));
+    report.with_mesh(mesh.vertex_count(), mesh.face_count(), seconds);
+    report
+}
+
+/// A planar map's report finished with its distortion, and the output.
+pub fn planar_output(
+    mut report: Report,
+    distortion: &DistortionReport,
+    uv: Vec<[f64; 2]>,
+    mesh: Option<TriMesh>,
+    original_vertex: Option<Vec<u32>>,
+) -> MapOutput {
+    report.with_distortion(distortion, true);
+    MapOutput {
+        coordinates: Coordinates::Plane(uv),
+        mesh,
+        original_vertex,
+        report: report.value(),
+    }
+}
+
+/// Parses one of `choices` (`name` in the message), or fails listing them.
+pub fn choice<T: Copy>(name: &str, value: &str, choices: &[(&str, T)]) -> Result<T, Failure> {
+    choices
+        .iter()
+        .find(|(n, _)| *n == value)
+        .map(|&(_, t)| t)
+        .ok_or_else(|| {
+            let names: Vec<&str> = choices.iter().map(|(n, _)| *n).collect();
+            Failure::bad_input(format!(
+                "unknown {name} '{value}': expected one of {}",
+                names.join(", ")
+            ))
+        })
+}
+
+/// A vertex index given by the caller, checked against `vertex_count`.
+pub fn vertex_index(value: i64, vertex_count: usize, role: &str) -> Result<usize, Failure> {
+    if value < 0 || value as u64 >= vertex_count as u64 {
+        return Err(Failure::bad_input(format!(
+            "{role} {value} is out of range (the mesh has {vertex_count} vertices)"
+        )));
+    }
+    Ok(value as usize)
+}
+
+/// Adds every map function to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    planar::register(m)?;
+    closed::register(m)
+}
