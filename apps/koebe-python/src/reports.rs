@@ -42,11 +42,16 @@ impl Report {
             .set("seconds", json!(seconds))
     }
 
-    /// Adds the DESIGN section 5 measures: `flipped_faces`, and `qc_distortion`, `beltrami_abs`,
-    /// `angle_error_deg`, `log_area_ratio` (each with `mean`, `p95`, `max`); `beltrami` false
-    /// leaves `beltrami_abs` out (the sphere report has none).
+    /// Adds the DESIGN section 5 measures: `flipped_faces`, the bijectivity certificate
+    /// (`bijective`, `degenerate_faces`, `boundary_intersections`, `wound_vertices`), and
+    /// `qc_distortion`, `beltrami_abs`, `angle_error_deg`, `log_area_ratio` (each with `mean`,
+    /// `p95`, `max`); `beltrami` false leaves `beltrami_abs` out (the sphere report has none).
     pub fn with_distortion(&mut self, d: &DistortionReport, beltrami: bool) -> &mut Self {
         self.set("flipped_faces", json!(d.flipped_faces))
+            .set("bijective", json!(d.bijective))
+            .set("degenerate_faces", json!(d.degenerate_faces))
+            .set("boundary_intersections", json!(d.boundary_intersections))
+            .set("wound_vertices", json!(d.wound_vertices))
             .set("qc_distortion", json!(d.qc_distortion));
         if beltrami {
             self.set("beltrami_abs", json!(d.beltrami_abs));
