@@ -106,9 +106,8 @@ impl Circle {
 /// Virtual coordinates of a network's surface and how the flows went.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct VirtualCoordinates {
-    /// Position of every surface vertex (`NetworkSurface` vertex order), #V by 2, scaled so that
-    /// the outer boundary's farthest vertex is at distance 1 from its vertices' centroid, which
-    /// is at the origin.
+    /// Position of every surface vertex (`NetworkSurface` vertex order), #V by 2, moved and
+    /// scaled so that the outer boundary lies on the unit circle.
     pub uv: Vec<[f64; 2]>,
     /// The fitted circle of every hole, in `NetworkSurface::holes` order.
     pub hole_circles: Vec<Circle>,
@@ -190,17 +189,25 @@ pub fn virtual_coordinates(
     })
 }
 
-/// Moves the centroid of the outer cycle's vertices to 0 and scales its farthest vertex to
-/// distance 1.
+/// Moves the circle fitted to the outer cycle's vertices ([`Circle::fit`]) onto the unit circle;
+/// when no circle fits (fewer than three vertices, collinear ones), moves their centroid to 0
+/// and their farthest to distance 1.
 fn normalize(uv: &mut [[f64; 2]], outer: &[u32]) {
-    let m = outer.len() as f64;
-    let c = outer.iter().fold([0.0; 2], |s, &v| {
-        [s[0] + uv[v as usize][0] / m, s[1] + uv[v as usize][1] / m]
-    });
-    let far = outer
-        .iter()
-        .map(|&v| (uv[v as usize][0] - c[0]).hypot(uv[v as usize][1] - c[1]))
-        .fold(0.0, f64::max);
+    let points: Vec<[f64; 2]> = outer.iter().map(|&v| uv[v as usize]).collect();
+    let (c, far) = match Circle::fit(&points) {
+        Some(circle) => (circle.center, circle.radius),
+        None => {
+            let m = points.len().max(1) as f64;
+            let c = points
+                .iter()
+                .fold([0.0; 2], |s, p| [s[0] + p[0] / m, s[1] + p[1] / m]);
+            let far = points
+                .iter()
+                .map(|p| (p[0] - c[0]).hypot(p[1] - c[1]))
+                .fold(0.0, f64::max);
+            (c, far)
+        }
+    };
     let s = if far > 0.0 { 1.0 / far } else { 1.0 };
     for p in uv.iter_mut() {
         *p = [(p[0] - c[0]) * s, (p[1] - c[1]) * s];
