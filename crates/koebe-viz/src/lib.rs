@@ -15,6 +15,7 @@
 //! | [`render_sphere`] | a sphere map seen from two opposite sides, side by side |
 //! | [`render_circles`] | circles (a circle domain, a packing), optionally over a layout |
 //! | [`render_poincare_disk`] | the unit circle and polygons in the Poincare disk, optionally over a layout |
+//! | [`render_network_panels`] | networks: nodes, links, obstacles, circles, routes, a per-node heat map, in panels |
 //! | [`render_lattice_tiling`] | a periodic layout (a flat torus) and its translates by a lattice, one cell outlined |
 //!
 //! ```
@@ -41,6 +42,7 @@ mod colormap;
 mod error;
 mod font;
 mod legend;
+mod network;
 mod overlay;
 mod picture;
 mod planar;
@@ -52,6 +54,7 @@ mod tiling;
 pub use colormap::{nice_ticks, ColorScale, Colormap, Rgb};
 pub use error::VizError;
 pub use font::{text_width, TextAnchor};
+pub use network::{render_network_panels, NetworkOptions, NetworkPanel, NetworkPath};
 pub use overlay::{
     render_circles, render_poincare_disk, Circle, CirclesOptions, Layout, PoincareOptions,
 };
