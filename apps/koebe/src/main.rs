@@ -59,6 +59,10 @@ enum Command {
     /// Many jobs from one manifest: in parallel, with progress, resume and shards for cluster
     /// job arrays; `plan` makes a manifest from a folder, `merge` joins the shards' summaries.
     Batch(commands::batch::Args),
+    /// Sensor-network routing: a study in a field with holes (greedy on true and on virtual
+    /// coordinates, GPSR, reflections), or the virtual coordinates of a given network.
+    #[command(subcommand_required = true)]
+    Route(commands::route::Args),
     /// The main job on the bundled meshes: every disk method, the sphere, annulus, rectangle,
     /// torus and hyperbolic maps, a cone flattening and curvature flows, with pictures.
     Demo(commands::demo::Args),
@@ -83,6 +87,7 @@ fn main() -> ExitCode {
         Command::Register(args) => commands::register::run(&args),
         Command::Beltrami(args) => commands::beltrami::run(&args),
         Command::Qc(args) => commands::qc::run(&args),
+        Command::Route(args) => commands::route::run(&args),
         Command::Demo(args) => commands::demo::run(&args),
         Command::Batch(args) => commands::batch::run(&args),
     };

@@ -18,6 +18,8 @@ pub mod rectangle;
 pub mod register;
 pub mod repair;
 pub mod ricci;
+pub mod route;
+pub mod route_pictures;
 pub mod slit;
 pub mod sphere;
 pub mod torus;

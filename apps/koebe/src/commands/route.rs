@@ -1,0 +1,281 @@
+//! `koebe route simulate FIELD ...`: a sensor-network routing study in a field with holes (greedy
+//! on true positions, GPSR, greedy on virtual coordinates, greedy through reflections), and
+//! `koebe route embed NETWORK.csv -o COORDS.csv`: virtual coordinates (or a circle packing) of a
+//! given network.
+
+use crate::output::{create_parent, ensure_not_input, write_json};
+use anyhow::{bail, Context, Result};
+use koebe_route::{
+    packing_embedding, simulate, virtual_coordinates, Deployment, Field, Network, NetworkSurface,
+    RadioModel, StudyOptions, SurfaceOptions, VirtualOptions,
+};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    command: RouteCommand,
+}
+
+#[derive(clap::Subcommand)]
+enum RouteCommand {
+    /// Deploy nodes in a field with holes, build the radio graph and its triangulated surface,
+    /// compute virtual coordinates (the circle-domain map) and route the same packets by greedy
+    /// on true positions, GPSR, greedy on virtual coordinates and greedy through reflections.
+    Simulate(SimulateArgs),
+    /// Virtual coordinates of a network given as CSV (`NAME,X,Y` node records and `A,B` links):
+    /// the circle-domain map of its triangulated surface, or with `--packing` a circle packing.
+    Embed(EmbedArgs),
+}
+
+#[derive(clap::Args)]
+pub struct SimulateArgs {
+    /// The field: GeoJSON (a Polygon with holes, or a Feature or FeatureCollection holding one)
+    /// or the text format (`outer` then `X Y` lines, each `hole` then its `X Y` lines).
+    field: PathBuf,
+    /// Nodes to deploy.
+    #[arg(long, default_value_t = 1000)]
+    nodes: usize,
+    /// Radio range, in field units.
+    #[arg(long, default_value_t = 1.0)]
+    radius: f64,
+    /// Radio model: `udg` (unit disk) or `quasi:ALPHA:P` (a link up to ALPHA R always, one
+    /// between ALPHA R and R with probability P).
+    #[arg(long, default_value = "udg")]
+    model: String,
+    /// Deployment: `uniform` or `grid:JITTER` (a perturbed grid, JITTER in [0, 0.5] of the
+    /// spacing).
+    #[arg(long, default_value = "uniform")]
+    deployment: String,
+    /// Seed of the deployment, the quasi-unit-disk links and the packets.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Packets to route (source and target drawn uniformly among the surface's nodes).
+    #[arg(long, default_value_t = 1000)]
+    pairs: usize,
+    /// Reflection levels of the covering space used by `greedy_reflected`.
+    #[arg(long, default_value_t = 1)]
+    reflections: usize,
+    /// JSON report: `nodes`, `edges`, `holes`, `seconds` per stage, and per method
+    /// (`greedy_true`, `gpsr`, `greedy_virtual`, `greedy_reflected`) `delivery_rate`,
+    /// `stretch_mean`, `stretch_max`, `load_max`, `load_mean`.
+    #[arg(long)]
+    report: Option<PathBuf>,
+    /// Picture: the field with the network, its holes and sample routes, the virtual
+    /// coordinates with the hole circles and the same routes, and the load of greedy on
+    /// virtual coordinates without and with reflections as heat maps.
+    #[arg(long)]
+    png: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+pub struct EmbedArgs {
+    /// The network: `NAME,X,Y` node records and `A,B` link records (a header line is allowed).
+    network: PathBuf,
+    /// Output CSV: `node,x,y` per node on the surface (with `--packing`, `node,x,y,radius`).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Embed by the maximal circle packing of the network's triangulation in the unit disk
+    /// (connectivity only: the positions are used to triangulate, not to place) instead of the
+    /// circle-domain map.
+    #[arg(long)]
+    packing: bool,
+    /// JSON report of the embedding.
+    #[arg(long)]
+    report: Option<PathBuf>,
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    match &args.command {
+        RouteCommand::Simulate(a) => run_simulate(a),
+        RouteCommand::Embed(a) => run_embed(a),
+    }
+}
+
+/// Parses `uniform` or `grid:JITTER`.
+fn parse_deployment(text: &str) -> Result<Deployment> {
+    if text == "uniform" {
+        return Ok(Deployment::Uniform);
+    }
+    if let Some(j) = text.strip_prefix("grid:") {
+        if let Ok(jitter) = j.parse::<f64>() {
+            return Ok(Deployment::PerturbedGrid { jitter });
+        }
+    }
+    bail!("deployment '{text}': expected 'uniform' or 'grid:JITTER'")
+}
+
+fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
+}
+
+fn run_simulate(args: &SimulateArgs) -> Result<()> {
+    for out in args.report.iter().chain(args.png.iter()) {
+        ensure_not_input(out, &[&args.field])?;
+    }
+    if !(args.radius.is_finite() && args.radius > 0.0) {
+        bail!("--radius must be a positive number, not {}", args.radius);
+    }
+    let label = args.field.display().to_string();
+    let field = Field::parse(&read_text(&args.field)?, &label)?;
+    let options = StudyOptions {
+        nodes: args.nodes,
+        radius: args.radius,
+        model: RadioModel::parse(&args.model)?,
+        deployment: parse_deployment(&args.deployment)?,
+        seed: args.seed,
+        pairs: args.pairs,
+        reflections: args.reflections,
+        ..StudyOptions::default()
+    };
+    let study = simulate(&field, &options).with_context(|| format!("routing study in {label}"))?;
+    let report = study.report(args.reflections);
+    println!(
+        "routing study in {label}: {} nodes, {} links (mean degree {:.1}), {} holes, {} packets",
+        report.nodes, report.edges, report.mean_degree, report.holes, report.pairs
+    );
+    let s = &report.seconds;
+    println!(
+        "  seconds: deployment {:.3}  radio graph {:.3}  triangulation {:.3}  flow {:.3}  routing {:.3}",
+        s.deployment, s.radio_graph, s.triangulation, s.flow, s.routing
+    );
+    println!(
+        "  hole circularity {:.2e}   flipped triangles {}",
+        report.circularity_max, report.flipped_faces
+    );
+    println!("  method            delivery  stretch mean/max   load max/mean");
+    for m in &study.methods {
+        let st = &m.stats;
+        println!(
+            "  {:<17} {:>7.1}%  {:>6.3} / {:<7.3}  {:>5} / {:.2}",
+            m.name,
+            100.0 * st.delivery_rate,
+            st.stretch_mean,
+            st.stretch_max,
+            st.load_max,
+            st.load_mean
+        );
+    }
+    if let Some(path) = &args.report {
+        let mut value = serde_json::to_value(&report)?;
+        if let Some(o) = value.as_object_mut() {
+            o.insert("field".into(), label.clone().into());
+            o.insert("model".into(), options.model.name().into());
+            o.insert("seed".into(), args.seed.into());
+            o.insert("radius".into(), args.radius.into());
+        }
+        write_json(path, &value)?;
+        println!("  wrote {}", path.display());
+    }
+    if let Some(png) = &args.png {
+        create_parent(png)?;
+        crate::commands::route_pictures::study_picture(png, &field, &study, &label)?;
+        println!("  wrote {}", png.display());
+    }
+    Ok(())
+}
+
+fn run_embed(args: &EmbedArgs) -> Result<()> {
+    for out in std::iter::once(&args.output).chain(args.report.iter()) {
+        ensure_not_input(out, &[&args.network])?;
+    }
+    let label = args.network.display().to_string();
+    let network = Network::parse_csv(&read_text(&args.network)?, &label)?;
+    let Some(positions) = &network.positions else {
+        bail!(
+            "{label} is an edge list without node positions: the network's triangulation is built from positions (give 'NAME,X,Y' records for the nodes)"
+        );
+    };
+    let start = Instant::now();
+    let surface =
+        NetworkSurface::build(&network.graph, positions, None, &SurfaceOptions::default())
+            .with_context(|| format!("network {label}"))?;
+    let triangulation = start.elapsed().as_secs_f64();
+    let start = Instant::now();
+    let mut text;
+    let report;
+    if args.packing {
+        let packing =
+            packing_embedding(&surface).with_context(|| format!("circle packing of {label}"))?;
+        let seconds = start.elapsed().as_secs_f64();
+        text = String::from("node,x,y,radius\n");
+        for (v, &node) in surface.node_of_vertex.iter().enumerate() {
+            let (c, r) = (packing.centers[v], packing.radii[v]);
+            text.push_str(&format!(
+                "{},{:.17e},{:.17e},{:.17e}\n",
+                network.names[node as usize], c[0], c[1], r
+            ));
+        }
+        println!(
+            "circle packing of {label}: {} of {} nodes on the surface, {} holes filled for the packing, in {:.3} s",
+            surface.vertex_count(),
+            network.names.len(),
+            packing.cones,
+            triangulation + seconds
+        );
+        println!(
+            "  tangency residual {:.2e}   Newton steps {}",
+            packing.tangency_residual, packing.iterations
+        );
+        report = serde_json::json!({
+            "embedding": "circle_packing",
+            "input": label,
+            "nodes": network.names.len(),
+            "edges": network.graph.edge_count(),
+            "surface_nodes": surface.vertex_count(),
+            "holes": surface.holes.len(),
+            "seconds": { "triangulation": triangulation, "packing": seconds },
+            "tangency_residual": packing.tangency_residual,
+            "curvature_residual": packing.curvature_residual,
+            "cones": packing.cones,
+            "flipped_faces": packing.flipped_faces,
+            "iterations": packing.iterations,
+        });
+    } else {
+        let coords = virtual_coordinates(&surface, &VirtualOptions::default())
+            .with_context(|| format!("virtual coordinates of {label}"))?;
+        let seconds = start.elapsed().as_secs_f64();
+        text = String::from("node,x,y\n");
+        for (v, &node) in surface.node_of_vertex.iter().enumerate() {
+            let p = coords.uv[v];
+            text.push_str(&format!(
+                "{},{:.17e},{:.17e}\n",
+                network.names[node as usize], p[0], p[1]
+            ));
+        }
+        println!(
+            "virtual coordinates of {label}: {} of {} nodes on the surface, {} holes, in {:.3} s",
+            surface.vertex_count(),
+            network.names.len(),
+            surface.holes.len(),
+            triangulation + seconds
+        );
+        println!(
+            "  hole circularity {:.2e}   flipped triangles {}",
+            coords.max_circularity, coords.flipped_faces
+        );
+        report = serde_json::json!({
+            "embedding": "circle_domain",
+            "input": label,
+            "nodes": network.names.len(),
+            "edges": network.graph.edge_count(),
+            "surface_nodes": surface.vertex_count(),
+            "holes": surface.holes.len(),
+            "seconds": { "triangulation": triangulation, "flow": seconds },
+            "circularity_max": coords.max_circularity,
+            "hole_circles": coords.hole_circles,
+            "flipped_faces": coords.flipped_faces,
+            "map_iterations": coords.iterations,
+        });
+    }
+    create_parent(&args.output)?;
+    std::fs::write(&args.output, text)
+        .with_context(|| format!("cannot write {}", args.output.display()))?;
+    println!("  wrote {}", args.output.display());
+    if let Some(path) = &args.report {
+        write_json(path, &report)?;
+        println!("  wrote {}", path.display());
+    }
+    Ok(())
+}
