@@ -1,0 +1,147 @@
+//! `routing`: the stages of a sensor-network routing study from 1k to 100k nodes.
+//!
+//! Per size `N`: `N` nodes on a perturbed grid (jitter 0.4) in a square field with a concave
+//! lake and a rectangular building, unit-disk links of a range that gives about 7 neighbours;
+//! then the network's triangulated surface (Delaunay triangles with three links, made a manifold
+//! disk with holes), the virtual coordinates (the circle-domain map) and the routing of
+//! `--pairs` packets by greedy forwarding on them; separately, the circle packing of the same
+//! surface (holes closed by cones). Prints one CSV row per size (or JSON with `--json`), best of
+//! `--repeat` runs per stage.
+
+use anyhow::Result;
+use clap::Parser;
+use koebe_route::routing::sample_packets;
+use koebe_route::surface::OFF_SURFACE;
+use koebe_route::{
+    deploy, greedy_route, packing_embedding, radio_graph, virtual_coordinates, Deployment, Field,
+    NetworkSurface, RadioModel, SurfaceOptions, VirtualOptions,
+};
+use rayon::prelude::*;
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(
+    about = "Triangulation, virtual coordinates, greedy routing and circle packing of sensor networks"
+)]
+struct Args {
+    /// Network sizes (nodes).
+    #[arg(long, value_delimiter = ',', default_values_t = vec![1000usize, 10000, 30000, 100000])]
+    sizes: Vec<usize>,
+    /// Packets routed per size.
+    #[arg(long, default_value_t = 10000)]
+    pairs: usize,
+    /// Runs per stage (the best is kept).
+    #[arg(long, default_value_t = 3)]
+    repeat: usize,
+    /// Print JSON instead of CSV.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The field: a square of side `s` with a concave lake and a building.
+fn field(s: f64) -> Result<Field> {
+    let p = |x: f64, y: f64| [x * s, y * s];
+    Ok(Field::rectangle(
+        [0.0, 0.0],
+        [s, s],
+        vec![
+            vec![
+                p(0.2, 0.25),
+                p(0.45, 0.2),
+                p(0.5, 0.45),
+                p(0.35, 0.35),
+                p(0.25, 0.5),
+            ],
+            vec![p(0.6, 0.6), p(0.8, 0.6), p(0.8, 0.7), p(0.6, 0.7)],
+        ],
+    )?)
+}
+
+fn best<T>(repeat: usize, mut f: impl FnMut() -> Result<T>) -> Result<(T, f64)> {
+    let mut out = None;
+    let mut seconds = f64::INFINITY;
+    for _ in 0..repeat.max(1) {
+        let t = Instant::now();
+        let value = f()?;
+        seconds = seconds.min(t.elapsed().as_secs_f64());
+        out = Some(value);
+    }
+    Ok((out.expect("at least one run"), seconds))
+}
+
+fn main() -> Result<()> {
+    let args = Args::parse();
+    let mut rows = Vec::new();
+    if !args.json {
+        println!("nodes,links,surface_nodes,triangles,holes,triangulation_s,flow_s,embed_s,route_s,delivery,packing_s,packing_tangency");
+    }
+    for &n in &args.sizes {
+        // About one node per unit area and a range of 1.5: about 7 neighbours.
+        let side = (n as f64 / 1.1 / 0.85).sqrt();
+        let field = field(side)?;
+        let positions = deploy(&field, n, Deployment::PerturbedGrid { jitter: 0.4 }, 1)?;
+        let graph = radio_graph(&positions, 1.5, RadioModel::UnitDisk, 1)?;
+        let (surface, triangulation) = best(args.repeat, || {
+            Ok(NetworkSurface::build(
+                &graph,
+                &positions,
+                Some(&field),
+                &SurfaceOptions::default(),
+            )?)
+        })?;
+        let (coords, flow) = best(args.repeat, || {
+            Ok(virtual_coordinates(&surface, &VirtualOptions::default())?)
+        })?;
+        let mut virt = vec![[f64::NAN; 2]; n];
+        let mut usable = vec![false; n];
+        for (v, &node) in surface.node_of_vertex.iter().enumerate() {
+            virt[node as usize] = coords.uv[v];
+            usable[node as usize] = true;
+        }
+        let eligible: Vec<u32> = (0..n as u32)
+            .filter(|&v| surface.vertex_of_node[v as usize] != OFF_SURFACE)
+            .collect();
+        let packets = sample_packets(&eligible, args.pairs, 7);
+        let (delivered, route) = best(args.repeat, || {
+            Ok(packets
+                .par_iter()
+                .filter(|&&p| greedy_route(&graph, &virt, Some(&usable), p).delivered)
+                .count())
+        })?;
+        let (packing, packing_s) = best(args.repeat, || Ok(packing_embedding(&surface)?))?;
+        let delivery = delivered as f64 / packets.len().max(1) as f64;
+        let row = serde_json::json!({
+            "nodes": n,
+            "links": graph.edge_count(),
+            "surface_nodes": surface.vertex_count(),
+            "triangles": surface.mesh.face_count(),
+            "holes": surface.holes.len(),
+            "triangulation_s": triangulation,
+            "flow_s": flow,
+            "embed_s": triangulation + flow,
+            "route_s": route,
+            "packets": packets.len(),
+            "delivery": delivery,
+            "circularity": coords.max_circularity,
+            "packing_s": packing_s,
+            "packing_tangency": packing.tangency_residual,
+        });
+        if args.json {
+            rows.push(row);
+        } else {
+            println!(
+                "{n},{},{},{},{},{triangulation:.4},{flow:.4},{:.4},{route:.4},{delivery},{packing_s:.4},{:.2e}",
+                graph.edge_count(),
+                surface.vertex_count(),
+                surface.mesh.face_count(),
+                surface.holes.len(),
+                triangulation + flow,
+                packing.tangency_residual
+            );
+        }
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&rows)?);
+    }
+    Ok(())
+}
