@@ -115,3 +115,59 @@ pub fn quadrilateral_map(
         factorizations: 2,
     })
 }
+
+/// Four boundary vertices of the disk `mesh` a quarter of the boundary length apart (each the
+/// boundary vertex nearest by arc length to its quarter point, after the previous corner),
+/// starting at the first vertex of the boundary loop, in the loop's order: corners for
+/// [`quadrilateral_map`] or right angles for BFF.
+///
+/// Fails with [`ConformalError::Topology`] if the mesh has no boundary loop, and with
+/// [`ConformalError::InvalidArgument`] if the loop has fewer than four vertices or is too coarse
+/// for four distinct corners.
+pub fn equal_arc_corners(mesh: &TriMesh) -> Result<[u32; 4], ConformalError> {
+    let topology = Topology::new(mesh)?;
+    let Some(boundary) = topology.boundary_loops.first() else {
+        return Err(ConformalError::Topology {
+            map: "four corners at equal arc length",
+            needs: "a boundary loop",
+            found: topology.describe(),
+        });
+    };
+    let p = mesh.positions();
+    let n = boundary.len();
+    if n < 4 {
+        return Err(ConformalError::InvalidArgument(format!(
+            "the boundary loop has {n} vertices; four corners need at least 4"
+        )));
+    }
+    let mut arc = Vec::with_capacity(n);
+    let mut total = 0.0;
+    for k in 0..n {
+        arc.push(total);
+        let (a, b) = (p[boundary[k] as usize], p[boundary[(k + 1) % n] as usize]);
+        total += koebe_mesh::geometry::norm(koebe_mesh::geometry::sub(a, b));
+    }
+    let mut index = [0usize; 4];
+    for (q, slot) in index.iter_mut().enumerate() {
+        let target = total * q as f64 / 4.0;
+        // The nearest boundary vertex by arc length.
+        let k = arc.partition_point(|&s| s < target).min(n - 1);
+        let k = if k > 0 && target - arc[k - 1] < arc[k] - target {
+            k - 1
+        } else {
+            k
+        };
+        *slot = k;
+    }
+    for q in 1..4 {
+        if index[q] <= index[q - 1] {
+            index[q] = index[q - 1] + 1;
+        }
+    }
+    if index[3] >= n {
+        return Err(ConformalError::InvalidArgument(
+            "the boundary loop is too coarse for four distinct corners".to_string(),
+        ));
+    }
+    Ok(index.map(|k| boundary[k]))
+}

@@ -110,3 +110,36 @@ fn corners_must_be_boundary_vertices_in_order() {
     assert!(err.contains("order"), "{err}");
     assert!(quadrilateral_map(&mesh, [a, b, b, d]).is_err());
 }
+
+#[test]
+fn equal_arc_corners_split_the_boundary_in_quarters() {
+    use koebe_conformal::quadrilateral::equal_arc_corners;
+    use koebe_mesh::topology::Topology;
+    // An 8 x 8 square of side 1: boundary length 4, each quarter exactly 8 boundary edges, so
+    // the corners are 8 loop steps apart (wherever the loop starts) and the map is a square.
+    let (mesh, _) = rectangle(1.0, 1.0, 8, 8);
+    let corners = equal_arc_corners(&mesh).unwrap();
+    let topology = Topology::new(&mesh).unwrap();
+    let boundary = &topology.boundary_loops[0];
+    assert_eq!(corners[0], boundary[0]);
+    let at: Vec<usize> = corners
+        .iter()
+        .map(|c| boundary.iter().position(|v| v == c).unwrap())
+        .collect();
+    assert_eq!(at, vec![0, 8, 16, 24]);
+    let map = quadrilateral_map(&mesh, corners).unwrap();
+    assert!((map.module - 1.0).abs() < 1e-9, "{}", map.module);
+    // A closed surface has no boundary to put corners on.
+    let closed = TriMesh::new(
+        vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ],
+        vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]],
+    )
+    .unwrap();
+    let err = equal_arc_corners(&closed).unwrap_err().to_string();
+    assert!(err.contains("needs a boundary loop"), "{err}");
+}

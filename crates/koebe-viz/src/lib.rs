@@ -47,6 +47,7 @@ mod overlay;
 mod picture;
 mod planar;
 mod raster;
+mod recipes;
 mod surface;
 mod texture;
 mod tiling;
@@ -62,6 +63,10 @@ pub use picture::{Frame, Picture};
 pub use planar::{
     render_layout, render_layout_heat_map, render_layout_texture, Coloring, EdgeStyle,
     LayoutOptions,
+};
+pub use recipes::{
+    conformal_polar_grid, lattice_checkerboard, lattice_coordinates, lattice_texture_coordinates,
+    render_poincare_tiling, render_torus_tiling,
 };
 pub use surface::{render_sphere, render_surface, Lighting, SphereOptions, SurfaceOptions, View};
 pub use texture::{Pattern, Texture};

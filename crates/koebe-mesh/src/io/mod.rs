@@ -23,6 +23,12 @@ mod off;
 mod ply;
 mod stl;
 mod text;
+mod vertex_files;
+
+pub use vertex_files::{
+    data_lines, encode_uv_csv, parse_angle, read_cone_file, read_curvature_file,
+    read_landmark_file, read_vertex_rows, VertexFileError,
+};
 
 pub use limits::ReadLimits;
 

@@ -1,0 +1,223 @@
+//! The maps of closed surfaces of genus at least 1 onto their universal covers: the flat torus and
+//! the fundamental polygon in the Poincare disk.
+
+use crate::error::{Context, JobError};
+use crate::job::Run;
+use crate::options::{self, TorusDomain};
+use crate::pictures;
+use crate::report::with_distortion;
+use crate::Stage;
+use koebe_conformal::hyperbolic::{
+    hyperbolic_uniformization, DiskMobius, HyperbolicMap, HyperbolicOptions,
+};
+use koebe_conformal::planar_distortion;
+use koebe_conformal::torus::torus_map;
+use koebe_mesh::topology::Topology;
+use koebe_viz::{
+    lattice_checkerboard, lattice_texture_coordinates, render_poincare_tiling, render_torus_tiling,
+    Picture,
+};
+use serde_json::{json, Value};
+use std::time::Instant;
+
+/// `torus`: the map onto the flat torus `C / (Z + tau Z)`, written on the cut `options.domain`.
+pub(crate) fn torus(run: &mut Run<'_>, options: &options::Torus) -> Result<Value, JobError> {
+    let (mesh, label) = (run.mesh, run.label);
+    run.stage(Stage::Mapping)?;
+    let start = Instant::now();
+    let map = torus_map(mesh).context(|| format!("torus map of {label}"))?;
+    let seconds = start.elapsed().as_secs_f64();
+    run.stage(Stage::Measuring)?;
+    // The distortion of the map itself, on the cut mesh (the parallelogram's pieces are pieces
+    // of its faces, mapped by the same affine maps).
+    let distortion = planar_distortion(&map.cut.mesh, &map.uv)?;
+    let periods = map.deck_transformations();
+    let (out_vertices, out_faces) = match options.domain {
+        TorusDomain::Cut => {
+            run.planar_map(&map.cut.mesh, &map.uv)?;
+            (map.cut.mesh.vertex_count(), map.cut.mesh.face_count())
+        }
+        TorusDomain::Parallelogram => {
+            let recut = map
+                .parallelogram()
+                .context(|| format!("re-cutting the torus map of {label}"))?;
+            run.planar_map(&recut.mesh, &recut.uv)?;
+            (recut.mesh.vertex_count(), recut.mesh.face_count())
+        }
+    };
+    let corner = map.uv.first().copied().unwrap_or([0.0; 2]);
+    run.png(|| {
+        render_torus_tiling(
+            &map.uv,
+            map.cut.mesh.triangles(),
+            corner,
+            periods,
+            &format!("flat torus, tau = {:.4} + {:.4} i", map.tau[0], map.tau[1]),
+        )
+    })?;
+    run.render(|| {
+        let lattice = lattice_texture_coordinates(&map.uv, corner, periods);
+        pictures::surface_texture(&map.cut.mesh, &lattice, lattice_checkerboard())
+    })?;
+    Ok(with_distortion(
+        json!({
+            "map": "torus",
+            "input": label,
+            "vertices": mesh.vertex_count(),
+            "faces": mesh.face_count(),
+            "seconds": seconds,
+            "tau": map.tau,
+            "tau_unreduced": map.tau_unreduced,
+            "cycles": map.cycles,
+            "harmonic_residual": map.harmonic_residual,
+            "factorizations": map.factorizations,
+            "domain": options.domain.name(),
+            "output_vertices": out_vertices,
+            "output_faces": out_faces,
+        }),
+        &distortion.report,
+    ))
+}
+
+/// `hyperbolic`: the fundamental polygon in the Poincare disk and its Fuchsian group.
+pub(crate) fn hyperbolic(run: &mut Run<'_>) -> Result<Value, JobError> {
+    let (mesh, label) = (run.mesh, run.label);
+    run.stage(Stage::Mapping)?;
+    let start = Instant::now();
+    let map = hyperbolic_uniformization(mesh, &HyperbolicOptions::default())
+        .context(|| format!("hyperbolic uniformization of {label}"))?;
+    let seconds = start.elapsed().as_secs_f64();
+    run.stage(Stage::Measuring)?;
+    let distortion = planar_distortion(&map.cut.mesh, &map.positions)?;
+    run.planar_map(&map.cut.mesh, &map.positions)?;
+    let boundary = if run.outputs.png.is_some() {
+        polygon_boundary(&map)?
+    } else {
+        Vec::new()
+    };
+    run.png(|| tiling_picture(&map, &boundary))?;
+    run.render(|| pictures::surface_checkerboard(&map.cut.mesh, &map.positions))?;
+    hyperbolic_report(label, mesh, &map, seconds, &distortion.report)
+}
+
+fn hyperbolic_report(
+    label: &str,
+    mesh: &koebe_mesh::TriMesh,
+    map: &HyperbolicMap,
+    seconds: f64,
+    d: &koebe_conformal::DistortionReport,
+) -> Result<Value, JobError> {
+    let mut head = serde_json::Map::new();
+    head.insert("map".into(), json!("hyperbolic"));
+    head.insert("input".into(), json!(label));
+    head.insert("vertices".into(), json!(mesh.vertex_count()));
+    head.insert("faces".into(), json!(mesh.face_count()));
+    head.insert("seconds".into(), json!(seconds));
+    head.insert("output_vertices".into(), json!(map.cut.mesh.vertex_count()));
+    if let Value::Object(measures) = serde_json::to_value(&map.report)? {
+        head.extend(measures);
+    }
+    let matrices = |g: &mut dyn Iterator<Item = &DiskMobius>| -> Vec<Value> {
+        g.map(|m| json!(m.matrix())).collect()
+    };
+    // The canonical basis a_1, b_1, ..., a_g, b_g: its relation is the product of commutators.
+    head.insert(
+        "generators".into(),
+        json!(matrices(&mut map.generators.iter().map(|g| &g.mobius))),
+    );
+    head.insert(
+        "generator_words".into(),
+        serde_json::to_value(map.generators.iter().map(|g| &g.word).collect::<Vec<_>>())?,
+    );
+    head.insert("relation".into(), serde_json::to_value(&map.relation)?);
+    // The side pairings of the cut edges off the primal tree, which the words are written in.
+    head.insert(
+        "side_generators".into(),
+        json!(matrices(&mut map.side_generators.iter().map(|g| &g.mobius))),
+    );
+    head.insert(
+        "side_generator_edges".into(),
+        json!(map
+            .side_generators
+            .iter()
+            .map(|g| g.edge)
+            .collect::<Vec<_>>()),
+    );
+    head.insert(
+        "side_relation".into(),
+        serde_json::to_value(&map.side_relation)?,
+    );
+    head.insert("polygon_sides".into(), json!(map.sides.len()));
+    // The layout's own count of flipped faces is kept; the distortion fields follow it.
+    let layout_flipped = head.remove("flipped_faces");
+    let mut value = with_distortion(Value::Object(head), d);
+    if let (Value::Object(fields), Some(flipped)) = (&mut value, layout_flipped) {
+        fields.insert("layout_flipped_faces".into(), flipped);
+    }
+    Ok(value)
+}
+
+/// The boundary polygon of the fundamental domain in the disk, in the order of its loop.
+fn polygon_boundary(map: &HyperbolicMap) -> Result<Vec<[f64; 2]>, JobError> {
+    let topology = Topology::new(&map.cut.mesh)?;
+    Ok(topology
+        .boundary_loops
+        .first()
+        .map(|l| {
+            l.iter()
+                .filter_map(|&v| map.positions.get(v as usize).copied())
+                .collect()
+        })
+        .unwrap_or_default())
+}
+
+/// The group elements of the tiling picture: the identity and the reduced words of length at
+/// most two in the generators and their inverses, without repeats (`M` and `-M` are one).
+fn short_words(generators: &[DiskMobius]) -> Vec<DiskMobius> {
+    let letters: Vec<(usize, bool, DiskMobius)> = generators
+        .iter()
+        .enumerate()
+        .flat_map(|(i, g)| [(i, false, *g), (i, true, g.inverse())])
+        .collect();
+    let identity = DiskMobius::rotation(0.0);
+    let mut words = vec![identity];
+    for &(i, inv, g) in &letters {
+        words.push(g);
+        for &(j, jinv, h) in &letters {
+            if i == j && inv != jinv {
+                continue;
+            }
+            words.push(g.compose(&h));
+        }
+    }
+    let mut distinct: Vec<DiskMobius> = Vec::with_capacity(words.len());
+    for w in words {
+        if !distinct
+            .iter()
+            .any(|v| v.inverse().compose(&w).distance_to_identity() < 1e-6)
+        {
+            distinct.push(w);
+        }
+    }
+    distinct
+}
+
+/// The Poincare disk with the fundamental polygon's layout and the outlines of its images under
+/// short words in the side pairings (which carry the polygon onto its neighbours across its
+/// sides; the canonical generators reach farther tiles).
+fn tiling_picture(
+    map: &HyperbolicMap,
+    boundary: &[[f64; 2]],
+) -> Result<Picture, koebe_viz::VizError> {
+    let generators: Vec<DiskMobius> = map.side_generators.iter().map(|g| g.mobius).collect();
+    let polygons: Vec<Vec<[f64; 2]>> = short_words(&generators)
+        .iter()
+        .map(|w| boundary.iter().map(|&z| w.apply(z)).collect())
+        .collect();
+    render_poincare_tiling(
+        &polygons,
+        &map.positions,
+        map.cut.mesh.triangles(),
+        &format!("hyperbolic tiling, genus {}", map.report.genus),
+    )
+}

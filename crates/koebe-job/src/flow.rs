@@ -1,0 +1,504 @@
+//! `flatten` and what the curvature flow jobs share: a laid-out metric ([`FlowLayout`]) and its
+//! outputs and report ([`write_flow`]).
+
+use crate::error::{Context, JobError};
+use crate::job::Run;
+use crate::options;
+use crate::pictures;
+use crate::report::distortion_fields;
+use crate::Stage;
+use koebe_conformal::distortion::{spatial_distortion, Outward};
+use koebe_conformal::flow::{
+    cetm, cone_flatten, CetmOptions, CetmResult, CetmTarget, ConeFlattening, ConeOptions,
+    ConePlacement, FlowError,
+};
+use koebe_conformal::{planar_distortion, Summary};
+use koebe_discrete::intrinsic::{CutTriangulation, IntrinsicTriangulation};
+use koebe_mesh::io::{read_cone_file, WriteOptions};
+use koebe_mesh::topology::Topology;
+use koebe_mesh::TriMesh;
+use serde_json::{json, Map, Value};
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::path::Path;
+use std::time::Instant;
+
+/// A metric laid out in the plane or the Poincare disk: the mesh it is drawn on and one position
+/// per vertex of it.
+pub(crate) struct FlowLayout {
+    /// The laid-out mesh: the input's faces on copies of its vertices (the input cut open where
+    /// the layout is cut), each copy at the 3D position of the input vertex it copies.
+    pub mesh: TriMesh,
+    /// Position of every vertex of `mesh`.
+    pub uv: Vec<[f64; 2]>,
+    /// For each vertex of `mesh`, the input vertex it copies.
+    pub original_vertex: Vec<u32>,
+    /// Largest distance between two corners of one vertex of the final triangulation in the
+    /// layout; `None` for layouts placed vertex by vertex.
+    pub seam_gap: Option<f64>,
+    /// Input faces that flips removed from the final triangulation, placed by the nearest
+    /// copies of their vertices (see [`FlowLayout::from_cut`]).
+    pub placed_by_nearest_copy: usize,
+}
+
+impl FlowLayout {
+    /// The layout `uv` of `cut` (a cut of an intrinsic triangulation whose vertices are those of
+    /// `input`, flipped or not) carried to the faces of `input`. An input face that is still a
+    /// face of the triangulation takes the cut vertices of that face (exact). A face that flips
+    /// removed takes, of the copies of its vertices, the three closest together in the layout
+    /// (the vertex with the fewest copies tried at each of its copies, the others at their
+    /// nearest copy, the smallest perimeter winning): right unless a flipped cut edge crosses
+    /// the face, which then shows as a distorted or flipped face.
+    pub fn from_cut(
+        input: &TriMesh,
+        cut: &CutTriangulation,
+        uv: Vec<[f64; 2]>,
+        seam_gap: f64,
+    ) -> Result<Self, JobError> {
+        let n = input.vertex_count();
+        let mut copies: Vec<Vec<u32>> = vec![Vec::new(); n];
+        for (c, &v) in cut.original_vertex.iter().enumerate() {
+            copies
+                .get_mut(v as usize)
+                .ok_or_else(|| {
+                    FlowError::InvalidArgument(format!(
+                        "the cut refers to vertex {v}, beyond the input"
+                    ))
+                })?
+                .push(c as u32);
+        }
+        if let Some(v) = copies.iter().position(|c| c.is_empty()) {
+            return Err(FlowError::InvalidArgument(format!(
+                "vertex {v} of the input is not in the layout"
+            ))
+            .into());
+        }
+        // The faces of the final triangulation by their (sorted) original vertices.
+        let mut kept = std::collections::HashMap::new();
+        for t in &cut.triangles {
+            let mut key = t.map(|c| cut.original_vertex[c as usize]);
+            key.sort_unstable();
+            kept.entry(key).or_insert(*t);
+        }
+        let distance = |a: u32, b: u32| {
+            let (p, q) = (uv[a as usize], uv[b as usize]);
+            (p[0] - q[0]).hypot(p[1] - q[1])
+        };
+        let nearest = |options: &[u32], to: u32| {
+            options
+                .iter()
+                .copied()
+                .min_by(|&a, &b| distance(a, to).total_cmp(&distance(b, to)))
+                .unwrap_or(to)
+        };
+        let mut placed_by_nearest_copy = 0;
+        let mut triangles = Vec::with_capacity(input.face_count());
+        for t in input.triangles() {
+            let mut key = *t;
+            key.sort_unstable();
+            if let Some(face) = kept.get(&key) {
+                let copy_of = |v: u32| {
+                    face.iter()
+                        .copied()
+                        .find(|&c| cut.original_vertex[c as usize] == v)
+                        .unwrap_or(v)
+                };
+                triangles.push(t.map(copy_of));
+                continue;
+            }
+            placed_by_nearest_copy += 1;
+            let options = t.map(|v| copies[v as usize].as_slice());
+            let anchor = (0..3).min_by_key(|&c| options[c].len()).unwrap_or(0);
+            let mut best = (*t, f64::INFINITY);
+            for &a in options[anchor] {
+                let mut face = [a; 3];
+                for c in 0..3 {
+                    if c != anchor {
+                        face[c] = nearest(options[c], a);
+                    }
+                }
+                let perimeter = distance(face[0], face[1])
+                    + distance(face[1], face[2])
+                    + distance(face[2], face[0]);
+                if perimeter < best.1 {
+                    best = (face, perimeter);
+                }
+            }
+            triangles.push(best.0);
+        }
+        let positions = input.positions();
+        let cut_positions: Vec<[f64; 3]> = cut
+            .original_vertex
+            .iter()
+            .map(|&v| positions[v as usize])
+            .collect();
+        Ok(Self {
+            mesh: TriMesh::new(cut_positions, triangles)?,
+            uv,
+            original_vertex: cut.original_vertex.clone(),
+            seam_gap: Some(seam_gap),
+            placed_by_nearest_copy,
+        })
+    }
+
+    /// The planar layout of a flat (or flat cone) metric found by CETM on `input`.
+    pub fn of_cetm(input: &TriMesh, flow: &CetmResult) -> Result<Self, JobError> {
+        let layout = flow.flat_layout()?;
+        Self::from_cut(input, &layout.cut, layout.uv, layout.seam_gap)
+    }
+}
+
+/// How a curvature flow went, with its layout.
+pub(crate) struct FlowRun {
+    /// The method, as in the report.
+    pub method: String,
+    /// Wall-clock seconds of the flow and layout.
+    pub seconds: f64,
+    /// Newton iterations (of the last flow).
+    pub iterations: usize,
+    /// `max |K - K~|` over the vertices with a curvature target, radians.
+    pub curvature_residual: f64,
+    /// Whether the residual reached the tolerance.
+    pub converged: bool,
+    /// Ptolemy flips.
+    pub flips: usize,
+    /// Cone vertices (input indices) with their curvature.
+    pub cones: Vec<(usize, f64)>,
+    /// The layout.
+    pub layout: FlowLayout,
+    /// Where the layout lies.
+    pub domain: Domain,
+    /// Fields of the report specific to the run.
+    pub extra: Map<String, Value>,
+}
+
+/// Where a flow's layout lies.
+pub(crate) enum Domain {
+    /// The plane (`FlowLayout::uv`).
+    Plane,
+    /// The Poincare disk (`FlowLayout::uv`, hyperbolic metrics).
+    Poincare,
+    /// The unit sphere: one unit vector per vertex of `FlowLayout::mesh` (`uv` is unused).
+    Sphere(Vec<[f64; 3]>),
+}
+
+/// Measures `flow`'s layout against the surface, stages what the outputs ask for and returns the
+/// report. `head` holds the command's own report fields (first in the report); `without` is the
+/// log area ratio of the same surface flattened without cones, when known.
+pub(crate) fn write_flow(
+    run: &mut Run<'_>,
+    flow: FlowRun,
+    head: Map<String, Value>,
+    without: Option<Summary>,
+) -> Result<Value, JobError> {
+    let (mesh, label) = (run.mesh, run.label);
+    run.stage(Stage::Measuring)?;
+    let layout = &flow.layout;
+    let cone_points: Vec<[f64; 2]> = layout
+        .original_vertex
+        .iter()
+        .zip(&layout.uv)
+        .filter(|(v, _)| flow.cones.iter().any(|&(c, _)| c == **v as usize))
+        .map(|(_, &p)| p)
+        .collect();
+    let title = match flow.cones.len() {
+        0 => flow.method.clone(),
+        1 => format!("{}, 1 cone", flow.method),
+        n => format!("{}, {n} cones", flow.method),
+    };
+    let distortion = match &flow.domain {
+        Domain::Sphere(sphere) => {
+            if run.outputs.render.is_some() {
+                return Err(JobError::UnsupportedOutput {
+                    command: "ricci",
+                    output: "render",
+                    reason: "--render pulls a planar checkerboard back onto the surface; a map onto the sphere has none (--png draws the sphere)",
+                });
+            }
+            let distortion =
+                spatial_distortion(&layout.mesh, sphere, Outward::FromCenter([0.0; 3]))
+                    .context(|| format!("distortion of the sphere of {label}"))?;
+            if let Some(path) = run.outputs.map.as_deref() {
+                let on_sphere = TriMesh::new(sphere.clone(), layout.mesh.triangles().to_vec())?;
+                run.files.mesh(path, &on_sphere, &WriteOptions::default())?;
+            }
+            run.png(|| {
+                pictures::sphere_faces(&layout.mesh, sphere, &distortion.per_face.qc_distortion)
+            })?;
+            distortion
+        }
+        domain => {
+            let distortion = planar_distortion(&layout.mesh, &layout.uv)
+                .context(|| format!("distortion of the layout of {label}"))?;
+            run.planar_map(&layout.mesh, &layout.uv)?;
+            let triangles = layout.mesh.triangles();
+            if matches!(domain, Domain::Poincare) {
+                run.png(|| pictures::poincare_checkerboard(triangles, &layout.uv, &title))?;
+            } else {
+                run.png(|| pictures::cone_layout(triangles, &layout.uv, &cone_points, &title))?;
+            }
+            run.render(|| pictures::surface_checkerboard(&layout.mesh, &layout.uv))?;
+            distortion
+        }
+    };
+    let d = distortion.report;
+    let mut fields = head;
+    fields.insert("method".into(), json!(flow.method));
+    fields.insert("input".into(), json!(label));
+    fields.insert("vertices".into(), json!(mesh.vertex_count()));
+    fields.insert("faces".into(), json!(mesh.face_count()));
+    fields.insert("seconds".into(), json!(flow.seconds));
+    fields.insert("iterations".into(), json!(flow.iterations));
+    fields.insert("converged".into(), json!(flow.converged));
+    fields.insert("curvature_residual".into(), json!(flow.curvature_residual));
+    fields.insert("flips".into(), json!(flow.flips));
+    let cones: Vec<Value> = flow
+        .cones
+        .iter()
+        .map(|&(vertex, curvature)| {
+            json!({
+                "vertex": vertex,
+                "curvature": curvature,
+                "cone_angle": 2.0 * PI - curvature,
+                "quarter_turns": curvature / FRAC_PI_2,
+            })
+        })
+        .collect();
+    fields.insert("cones".into(), Value::Array(cones));
+    fields.insert("output_vertices".into(), json!(layout.mesh.vertex_count()));
+    fields.insert("output_faces".into(), json!(layout.mesh.face_count()));
+    fields.insert("seam_gap".into(), json!(layout.seam_gap));
+    fields.insert(
+        "faces_off_final_triangulation".into(),
+        json!(layout.placed_by_nearest_copy),
+    );
+    fields.extend(flow.extra);
+    fields.extend(distortion_fields(&d));
+    fields.insert(
+        "log_area_ratio_without_cones".into(),
+        json!(without.as_ref()),
+    );
+    Ok(Value::Object(fields))
+}
+
+/// Where the cones of a flattening come from.
+enum Cones {
+    /// No cones.
+    None,
+    /// This many cones placed greedily.
+    Auto(usize),
+    /// Cones `(vertex, curvature)` read from a file.
+    Given(Vec<(usize, f64)>),
+}
+
+impl Cones {
+    /// Parses `none`, `auto:N` or a file name (reading the file; `vertex_count` checks the
+    /// indices).
+    fn parse(spec: &str, vertex_count: usize) -> Result<Self, JobError> {
+        if spec == "none" {
+            return Ok(Self::None);
+        }
+        if let Some(n) = spec.strip_prefix("auto:") {
+            let count: usize =
+                n.parse()
+                    .ok()
+                    .filter(|&c| c > 0)
+                    .ok_or_else(|| JobError::InvalidOption {
+                        option: "cones",
+                        reason: format!("{spec}: expected auto:N with N >= 1"),
+                    })?;
+            return Ok(Self::Auto(count));
+        }
+        Ok(Self::Given(read_cone_file(Path::new(spec), vertex_count)?))
+    }
+}
+
+/// The shape of surface a flattening is asked of.
+enum Shape {
+    Disk,
+    Sphere,
+    Torus,
+}
+
+/// `flatten`: CETM to a flat metric with the cones `options.cones`, laid out on the input faces.
+pub(crate) fn flatten(run: &mut Run<'_>, options: &options::Flatten) -> Result<Value, JobError> {
+    let (mesh, label) = (run.mesh, run.label);
+    run.stage(Stage::Reading)?;
+    let cones = Cones::parse(&options.cones, mesh.vertex_count())?;
+    let topology = Topology::new(mesh)?;
+    let loops = topology.boundary_loops.len();
+    let shape = match (topology.genus, loops) {
+        _ if !topology.manifold || !topology.orientable || topology.components != 1 => None,
+        (Some(0), 1) => Some(Shape::Disk),
+        (Some(0), 0) => Some(Shape::Sphere),
+        (Some(1), 0) => Some(Shape::Torus),
+        _ => None,
+    };
+    let Some(shape) = shape else {
+        return Err(JobError::Topology {
+            needs: "flatten needs a disk, a closed genus-0 surface with cones or a closed torus"
+                .into(),
+            input: label.to_string(),
+            found: topology.describe(),
+            hint: if loops == 0 && topology.genus.is_some_and(|g| g >= 2) {
+                " (a closed surface of genus 2 or more has no flat metric without cones, and cone flattening handles disks and spheres only; see koebe ricci --target hyperbolic)".into()
+            } else {
+                String::new()
+            },
+        });
+    };
+    let tri = IntrinsicTriangulation::from_mesh(mesh)
+        .context(|| format!("the triangulation of {label}"))?;
+    let cetm_options = CetmOptions::default();
+    run.stage(Stage::Mapping)?;
+    let start = Instant::now();
+    let flat_disk = |tri: &IntrinsicTriangulation| -> Result<CetmResult, JobError> {
+        let zero = vec![0.0; tri.vertex_count()];
+        let target = CetmTarget::flat_with_boundary_scale(tri, &zero)?;
+        cetm(tri, &target, &cetm_options).context(|| format!("flattening {label}"))
+    };
+    let mut head = Map::new();
+    head.insert(
+        "cone_placement".into(),
+        json!(match &cones {
+            Cones::None => "none".to_string(),
+            Cones::Auto(n) => format!("auto:{n}"),
+            Cones::Given(_) => "file".to_string(),
+        }),
+    );
+    let placement = match cones {
+        Cones::None => None,
+        Cones::Auto(count) => Some(ConePlacement::Greedy { count }),
+        Cones::Given(list) => Some(ConePlacement::Given(list)),
+    };
+    let (flow, without) = match (shape, placement) {
+        (Shape::Disk, None) => {
+            let flow = flat_disk(&tri)?;
+            let layout = FlowLayout::of_cetm(mesh, &flow)?;
+            (cetm_run("cetm", start, &flow, Vec::new(), layout), None)
+        }
+        (Shape::Torus, None) => {
+            let flow = flat_torus(&tri, &cetm_options)
+                .context(|| format!("flat metric of the torus {label}"))?;
+            let flat = flow.flat_layout()?;
+            let layout = FlowLayout::from_cut(mesh, &flat.cut, flat.uv, flat.seam_gap)?;
+            let mut run = cetm_run("cetm-flat-torus", start, &flow, Vec::new(), layout);
+            run.extra.insert("tau".into(), json!(flat.tau));
+            (run, None)
+        }
+        (Shape::Sphere, None) => {
+            return Err(JobError::InvalidOption {
+                option: "cones",
+                reason: format!("{label} is a closed genus-0 surface: it has no flat metric, so cones are needed: --cones auto:N (N >= 3) or --cones FILE (curvatures summing to 4 pi, e.g. eight vertices with 0.5pi each)"),
+            })
+        }
+        (shape, Some(placement)) => {
+            let method = match placement {
+                ConePlacement::Greedy { .. } => "cetm-cones-auto",
+                ConePlacement::Given(_) => "cetm-cones",
+            };
+            let cone_options = ConeOptions {
+                placement,
+                quantum: options.quarter_turns.then_some(FRAC_PI_2),
+                cetm: cetm_options.clone(),
+            };
+            let flat = cone_flatten_on_input_faces(&tri, &cone_options)
+                .context(|| format!("cone flattening of {label}"))?;
+            let flat_cones = flat.cones.iter().filter(|&&(_, k)| k == 0.0).count();
+            if flat_cones > 0 {
+                run.warnings.push(format!(
+                    "{flat_cones} of the {} cones of {label} have curvature 0 (rounded to quarter turns, they are no cones); place more cones, or do not round",
+                    flat.cones.len()
+                ));
+            }
+            let layout = FlowLayout::from_cut(mesh, &flat.cut, flat.uv.clone(), flat.seam_gap)?;
+            let mut flow = cetm_run(method, start, &flat.flow, flat.cones.clone(), layout);
+            flow.extra.insert(
+                "conformal_factor_area".into(),
+                json!({
+                    "with_cones": flat.distortion,
+                    "without_cones": flat.distortion_without_cones,
+                }),
+            );
+            flow.extra.insert(
+                "cut_edges".into(),
+                json!(flat.cut_edges.iter().filter(|&&c| c).count()),
+            );
+            // The same measure of the flattening without cones, on its own layout.
+            let plain = match shape {
+                Shape::Disk => Some(FlowLayout::of_cetm(mesh, &flat_disk(&tri)?)?),
+                Shape::Torus => {
+                    let plain = flat_torus(&tri, &cetm_options)
+                        .context(|| format!("flat metric of the torus {label}"))?;
+                    let flat = plain.flat_layout()?;
+                    Some(FlowLayout::from_cut(mesh, &flat.cut, flat.uv, flat.seam_gap)?)
+                }
+                Shape::Sphere => None,
+            };
+            let without = match plain {
+                Some(plain) => Some(
+                    planar_distortion(&plain.mesh, &plain.uv)?
+                        .report
+                        .log_area_ratio,
+                ),
+                None => None,
+            };
+            (flow, without)
+        }
+    };
+    write_flow(run, flow, head, without)
+}
+
+/// The flat metric of a torus by CETM. Its layout is cut through every vertex, so a cut edge
+/// that flips made crosses input faces, which the layout on the input faces cannot show: the
+/// flow runs on the input triangulation first, and with Ptolemy flips only if that one does not
+/// converge to a valid metric.
+pub(crate) fn flat_torus(
+    tri: &IntrinsicTriangulation,
+    options: &CetmOptions,
+) -> Result<CetmResult, FlowError> {
+    let target = CetmTarget::flat_closed(tri);
+    let fixed = cetm(tri, &target, &options.clone().with_flips(false));
+    match fixed {
+        Ok(flow) if flow.converged && flow.degenerate_faces == 0 => Ok(flow),
+        _ => cetm(tri, &target, options),
+    }
+}
+
+/// Cone flattening laid out on the input faces: as for [`flat_torus`], the flow runs on the
+/// input triangulation first, and with Ptolemy flips only if that one does not converge to a
+/// valid metric (a face cut by an edge that flips made cannot be drawn on the input faces).
+fn cone_flatten_on_input_faces(
+    tri: &IntrinsicTriangulation,
+    options: &ConeOptions,
+) -> Result<ConeFlattening, FlowError> {
+    let fixed_options = ConeOptions {
+        cetm: options.cetm.clone().with_flips(false),
+        ..options.clone()
+    };
+    match cone_flatten(tri, &fixed_options) {
+        Ok(flat) if flat.flow.converged && flat.flow.degenerate_faces == 0 => Ok(flat),
+        _ => cone_flatten(tri, options),
+    }
+}
+
+/// A [`FlowRun`] of a CETM result laid out as `layout`, timed from `start`.
+pub(crate) fn cetm_run(
+    method: &str,
+    start: Instant,
+    flow: &CetmResult,
+    cones: Vec<(usize, f64)>,
+    layout: FlowLayout,
+) -> FlowRun {
+    FlowRun {
+        method: method.to_string(),
+        seconds: start.elapsed().as_secs_f64(),
+        iterations: flow.iterations,
+        curvature_residual: flow.curvature_residual,
+        converged: flow.converged,
+        flips: flow.flips,
+        cones,
+        layout,
+        domain: Domain::Plane,
+        extra: Map::new(),
+    }
+}

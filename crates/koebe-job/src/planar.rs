@@ -1,0 +1,443 @@
+//! The maps of surfaces with boundary into the plane: disk, rectangle, annulus, circle domain and
+//! slit domains.
+
+use crate::error::{Context, JobError};
+use crate::job::Run;
+use crate::options::{self, Method, SlitKind};
+use crate::pictures;
+use crate::report::with_distortion;
+use crate::Stage;
+use koebe_conformal::annulus::{annulus_map, AnnulusOptions};
+use koebe_conformal::circle_domain::{circle_domain_map, CircleDomainOptions};
+use koebe_conformal::quadrilateral::{equal_arc_corners, quadrilateral_map};
+use koebe_conformal::slit::{circular_slit_map, parallel_slit_map, SlitOptions};
+use koebe_conformal::torus::recut_to_parallelogram;
+use koebe_conformal::{disk_map, planar_distortion, DiskBoundary, DiskMethod, DiskOptions};
+use koebe_mesh::io::read_vertex_rows;
+use koebe_mesh::TriMesh;
+use koebe_viz::{conformal_polar_grid, Texture};
+use serde_json::{json, Map, Value};
+use std::f64::consts::TAU;
+use std::path::Path;
+use std::time::Instant;
+
+/// `disk`: the map of a topological disk by `options.method`.
+pub(crate) fn disk(run: &mut Run<'_>, options: &options::Disk) -> Result<Value, JobError> {
+    let boundary = options
+        .boundary
+        .as_deref()
+        .map(parse_boundary)
+        .transpose()?;
+    let method = options.method;
+    let mut disk_options = DiskOptions::new(match method {
+        Method::Tutte => DiskMethod::Tutte,
+        Method::Harmonic => DiskMethod::Harmonic,
+        Method::Lscm => DiskMethod::Lscm,
+        Method::Scp => DiskMethod::Scp,
+        Method::Bff => DiskMethod::Bff,
+    });
+    if let Some(boundary) = boundary {
+        disk_options = disk_options.with_boundary(boundary);
+    }
+    let (mesh, label) = (run.mesh, run.label);
+    run.stage(Stage::Mapping)?;
+    let start = Instant::now();
+    let map = disk_map(mesh, &disk_options).context(|| format!("{method} map of {label}"))?;
+    let seconds = start.elapsed().as_secs_f64();
+    run.stage(Stage::Measuring)?;
+    let distortion = planar_distortion(mesh, &map.uv)?;
+    run.planar_map(mesh, &map.uv)?;
+    run.png(|| pictures::layout_distortion(mesh, &map.uv, &distortion.per_face.qc_distortion))?;
+    run.render(|| pictures::surface_checkerboard(mesh, &map.uv))?;
+    let d = distortion.report;
+    Ok(json!({
+        "method": method.name(),
+        "input": label,
+        "vertices": mesh.vertex_count(),
+        "faces": mesh.face_count(),
+        "seconds": seconds,
+        "flipped_faces": d.flipped_faces,
+        "qc_distortion": d.qc_distortion,
+        "beltrami_abs": d.beltrami_abs,
+        "angle_error_deg": d.angle_error_deg,
+        "log_area_ratio": d.log_area_ratio,
+        "solve": map.solve,
+    }))
+}
+
+/// Parses `free`, `disk`, `polygon:FILE` or `angles:FILE` (reading the file).
+fn parse_boundary(spec: &str) -> Result<DiskBoundary, JobError> {
+    match spec.split_once(':') {
+        None if spec == "free" => Ok(DiskBoundary::Free),
+        None if spec == "disk" => Ok(DiskBoundary::Disk),
+        Some(("polygon", file)) => {
+            let rows = read_vertex_rows(Path::new(file), 3)?;
+            let corners = rows.iter().map(|r| r[0] as usize).collect();
+            let points = rows.iter().map(|r| [r[1], r[2]]).collect();
+            Ok(DiskBoundary::Polygon { points, corners })
+        }
+        Some(("angles", file)) => {
+            let rows = read_vertex_rows(Path::new(file), 2)?;
+            Ok(DiskBoundary::Angles(
+                rows.iter()
+                    .map(|r| (r[0] as usize, r[1].to_radians()))
+                    .collect(),
+            ))
+        }
+        _ => Err(JobError::InvalidOption {
+            option: "boundary",
+            reason: format!(
+                "unknown boundary '{spec}': expected free, disk, polygon:FILE or angles:FILE"
+            ),
+        }),
+    }
+}
+
+/// `annulus`: the map onto `{r < |z| < 1}`.
+pub(crate) fn annulus(run: &mut Run<'_>, options: &options::Annulus) -> Result<Value, JobError> {
+    let (mesh, label) = (run.mesh, run.label);
+    let annulus_options = AnnulusOptions {
+        outer_loop: options.outer_loop,
+    };
+    run.stage(Stage::Mapping)?;
+    let start = Instant::now();
+    let map = annulus_map(mesh, &annulus_options).context(|| format!("annulus map of {label}"))?;
+    let seconds = start.elapsed().as_secs_f64();
+    run.stage(Stage::Measuring)?;
+    let distortion = planar_distortion(mesh, &map.uv)?;
+    run.planar_map(mesh, &map.uv)?;
+    let grid = conformal_polar_grid(map.inner_radius);
+    run.png(|| {
+        pictures::layout_with_circles(
+            mesh.triangles(),
+            &map.uv,
+            grid,
+            &[([0.0, 0.0], 1.0), ([0.0, 0.0], map.inner_radius)],
+            Vec::new(),
+            &format!("annulus, modulus {:.4}", map.modulus),
+        )
+    })?;
+    run.render(|| pictures::surface_texture(mesh, &map.uv, grid))?;
+    Ok(with_distortion(
+        json!({
+            "map": "annulus",
+            "input": label,
+            "vertices": mesh.vertex_count(),
+            "faces": mesh.face_count(),
+            "seconds": seconds,
+            "modulus": map.modulus,
+            "inner_radius": map.inner_radius,
+            "conjugate_period": map.conjugate_period,
+            "dirichlet_energy": map.dirichlet_energy,
+            "harmonic_residual": map.harmonic_residual,
+            "inner_loop_vertices": map.inner_loop.len(),
+            "outer_loop_vertices": map.outer_loop.len(),
+            "factorizations": map.factorizations,
+        }),
+        &distortion.report,
+    ))
+}
+
+/// `rectangle`: a disk with four corners, or a tube cut along its shortest seam, onto a
+/// rectangle.
+pub(crate) fn rectangle(
+    run: &mut Run<'_>,
+    options: &options::Rectangle,
+) -> Result<Value, JobError> {
+    let (mesh, label) = (run.mesh, run.label);
+    let corners = match options.corners.as_deref() {
+        _ if options.tube => None,
+        Some("auto") => Some(equal_arc_corners(mesh).context(|| format!("corners of {label}"))?),
+        Some(list) => Some(parse_corners(list)?),
+        None => {
+            return Err(JobError::InvalidOption {
+                option: "corners",
+                reason: "give --corners a,b,c,d, --corners auto or --tube".to_string(),
+            })
+        }
+    };
+    run.stage(Stage::Mapping)?;
+    let start = Instant::now();
+    let (out_mesh, uv, module, distortion, mut head) = match corners {
+        Some(corners) => {
+            let map = quadrilateral_map(mesh, corners)
+                .context(|| format!("quadrilateral map of {label}"))?;
+            let seconds = start.elapsed().as_secs_f64();
+            let distortion = planar_distortion(mesh, &map.uv)?;
+            let head = json!({
+                "map": "quadrilateral",
+                "seconds": seconds,
+                "module": map.module,
+                "module_from_first": map.module_from_first,
+                "module_from_second": map.module_from_second,
+                "corners": map.corners,
+                "factorizations": map.factorizations,
+            });
+            (mesh.clone(), map.uv, map.module, distortion, head)
+        }
+        None => {
+            let map = annulus_map(mesh, &AnnulusOptions::default())
+                .context(|| format!("rectangle map of the tube {label}"))?;
+            // log |z| in [log r, 0] across, the angle (2 pi around the tube) up.
+            let width = -map.inner_radius.ln();
+            let corner = map
+                .outer_loop
+                .first()
+                .and_then(|&v| map.log_polar.get(v as usize))
+                .map_or(0.0, |p| p[1]);
+            let recut = recut_to_parallelogram(
+                &map.cut.mesh,
+                &map.log_polar,
+                [-width, corner],
+                [[width, 0.0], [0.0, TAU]],
+            )
+            .context(|| format!("re-cutting the tube {label}"))?;
+            let seconds = start.elapsed().as_secs_f64();
+            // The same map, measured on the mesh cut along the seam (the re-cut pieces are
+            // pieces of its faces).
+            let distortion = planar_distortion(&map.cut.mesh, &map.log_polar)?;
+            let uv: Vec<[f64; 2]> = recut
+                .uv
+                .iter()
+                .map(|p| [p[0] / width, p[1] / width])
+                .collect();
+            let module = TAU / width;
+            let head = json!({
+                "map": "tube",
+                "seconds": seconds,
+                "module": module,
+                "annulus_modulus": map.modulus,
+                "seam_vertices": map.cut.mesh.vertex_count() - mesh.vertex_count(),
+                "output_vertices": recut.mesh.vertex_count(),
+                "output_faces": recut.mesh.face_count(),
+                "factorizations": map.factorizations,
+            });
+            (recut.mesh, uv, module, distortion, head)
+        }
+    };
+    run.stage(Stage::Measuring)?;
+    run.planar_map(&out_mesh, &uv)?;
+    // Squares anchored at the corner 0: 16 across the longer side.
+    let squares = Texture::anchored_checkerboard([0.0, 0.0], module.max(1.0) / 16.0);
+    run.png(|| {
+        pictures::layout_texture(
+            out_mesh.triangles(),
+            &uv,
+            squares,
+            &format!("rectangle, module {module:.4}"),
+        )
+    })?;
+    run.render(|| pictures::surface_texture(&out_mesh, &uv, squares))?;
+    head["input"] = json!(label);
+    head["vertices"] = json!(mesh.vertex_count());
+    head["faces"] = json!(mesh.face_count());
+    Ok(with_distortion(head, &distortion.report))
+}
+
+/// Parses `a,b,c,d` (four vertex indices).
+fn parse_corners(list: &str) -> Result<[u32; 4], JobError> {
+    let invalid = |reason: String| JobError::InvalidOption {
+        option: "corners",
+        reason,
+    };
+    let parts: Vec<&str> = list.split(',').map(str::trim).collect();
+    if parts.len() != 4 {
+        return Err(invalid(format!(
+            "--corners needs four vertex indices a,b,c,d (or auto), got {} in '{list}'",
+            parts.len()
+        )));
+    }
+    let mut corners = [0u32; 4];
+    for (c, p) in corners.iter_mut().zip(&parts) {
+        *c = p
+            .parse()
+            .map_err(|_| invalid(format!("'{p}' is not a vertex index")))?;
+    }
+    Ok(corners)
+}
+
+/// `circle-domain`: the map onto the unit disk minus round disks (Koebe's iteration).
+pub(crate) fn circle_domain(
+    run: &mut Run<'_>,
+    options: &options::CircleDomain,
+) -> Result<Value, JobError> {
+    let (mesh, label) = (run.mesh, run.label);
+    let domain_options = CircleDomainOptions {
+        outer_loop: options.outer_loop,
+        ..CircleDomainOptions::default()
+    };
+    run.stage(Stage::Mapping)?;
+    let start = Instant::now();
+    let map = circle_domain_map(mesh, &domain_options)
+        .context(|| format!("circle domain map of {label}"))?;
+    let seconds = start.elapsed().as_secs_f64();
+    run.stage(Stage::Measuring)?;
+    let distortion = planar_distortion(mesh, &map.uv)?;
+    run.planar_map(mesh, &map.uv)?;
+    let circles: Vec<([f64; 2], f64)> = map.circles.iter().map(|c| (c.center, c.radius)).collect();
+    let smallest = circles.iter().map(|c| c.1).fold(1.0, f64::min);
+    let grid = conformal_polar_grid(smallest);
+    run.png(|| {
+        pictures::layout_with_circles(
+            mesh.triangles(),
+            &map.uv,
+            grid,
+            &circles,
+            Vec::new(),
+            &format!("circle domain, {} holes", circles.len().saturating_sub(1)),
+        )
+    })?;
+    run.render(|| pictures::surface_texture(mesh, &map.uv, grid))?;
+    let circles: Vec<Value> = map
+        .circles
+        .iter()
+        .map(|c| json!({ "center": c.center, "radius": c.radius }))
+        .collect();
+    Ok(with_distortion(
+        json!({
+            "map": "circle_domain",
+            "input": label,
+            "vertices": mesh.vertex_count(),
+            "faces": mesh.face_count(),
+            "seconds": seconds,
+            "circles": circles,
+            "circle_loops": map.circle_loops,
+            "iterations": map.iterations,
+            "converged": map.converged,
+            "max_circularity_error": map.max_circularity_error,
+            "circularity_error_per_step": map.circularity_error_per_step,
+            "numeric_factorizations": map.numeric_factorizations,
+            "symbolic_factorizations": map.symbolic_factorizations,
+            "fill_vertices": map.fill_vertices,
+        }),
+        &distortion.report,
+    ))
+}
+
+/// `slit`: the map onto a circular slit domain, or its logarithm on the surface cut along a seam
+/// (a parallel slit domain).
+pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, JobError> {
+    let (mesh, label) = (run.mesh, run.label);
+    let slit_options = SlitOptions {
+        outer_loop: options.outer_loop,
+        inner_loop: options.inner_loop,
+    };
+    run.stage(Stage::Mapping)?;
+    let start = Instant::now();
+    let (head, out_mesh, uv, curves, texture, circles, title) = match options.kind {
+        SlitKind::Circular => {
+            let map = circular_slit_map(mesh, &slit_options)
+                .context(|| format!("circular slit map of {label}"))?;
+            let slits: Vec<Value> = map
+                .slits
+                .iter()
+                .map(|s| {
+                    json!({
+                        "boundary_loop": s.boundary_loop,
+                        "radius": s.radius,
+                        "angle_start": s.angle_start,
+                        "angle_end": s.angle_end,
+                    })
+                })
+                .collect();
+            let head = json!({
+                "map": "circular_slit",
+                "outer_loop": map.outer_loop,
+                "inner_loop": map.inner_loop,
+                "inner_radius": map.inner_radius,
+                "slits": slits,
+                "conjugate_periods": map.conjugate_periods,
+                "loop_values": map.loop_values,
+                "harmonic_residual": map.harmonic_residual,
+                "factorizations": map.factorizations,
+            });
+            let arcs = map
+                .slits
+                .iter()
+                .map(|s| circular_arc(s.radius, s.angle_start, s.angle_end))
+                .collect();
+            let r = map.inner_radius;
+            let circles = vec![([0.0, 0.0], 1.0), ([0.0, 0.0], r)];
+            let grid = conformal_polar_grid(r);
+            (head, None, map.uv, arcs, grid, circles, "circular slit map")
+        }
+        SlitKind::Parallel => {
+            let map = parallel_slit_map(mesh, &slit_options)
+                .context(|| format!("parallel slit map of {label}"))?;
+            let slits: Vec<Value> = map
+                .slits
+                .iter()
+                .map(|s| {
+                    json!({
+                        "boundary_loop": s.boundary_loop,
+                        "abscissa": s.abscissa,
+                        "bottom": s.bottom,
+                        "top": s.top,
+                    })
+                })
+                .collect();
+            let head = json!({
+                "map": "parallel_slit",
+                "outer_loop": map.outer_loop,
+                "inner_loop": map.inner_loop,
+                "width": map.width,
+                "height": map.height,
+                "slits": slits,
+                "conjugate_periods": map.conjugate_periods,
+                "harmonic_residual": map.harmonic_residual,
+                "factorizations": map.factorizations,
+            });
+            let segments = map
+                .slits
+                .iter()
+                .map(|s| vec![[s.abscissa, s.bottom], [s.abscissa, s.top]])
+                .collect();
+            // Squares of side 2 pi / 32, the cells of the circular map's polar grid.
+            let squares = Texture::anchored_checkerboard([0.0, 0.0], TAU / 32.0);
+            let cut = Some(map.cut.mesh);
+            (
+                head,
+                cut,
+                map.uv,
+                segments,
+                squares,
+                Vec::new(),
+                "parallel slit map",
+            )
+        }
+    };
+    let seconds = start.elapsed().as_secs_f64();
+    run.stage(Stage::Measuring)?;
+    let out_mesh: &TriMesh = out_mesh.as_ref().unwrap_or(mesh);
+    let distortion = planar_distortion(out_mesh, &uv)?;
+    run.planar_map(out_mesh, &uv)?;
+    run.png(|| {
+        pictures::layout_with_circles(out_mesh.triangles(), &uv, texture, &circles, curves, title)
+    })?;
+    run.render(|| pictures::surface_texture(out_mesh, &uv, texture))?;
+    // The common fields first, after the map's name.
+    let Value::Object(mut fields) = head else {
+        unreachable!("the head is an object")
+    };
+    let mut first = Map::new();
+    first.insert("map".into(), fields.remove("map").unwrap_or(Value::Null));
+    first.insert("input".into(), json!(label));
+    first.insert("vertices".into(), json!(mesh.vertex_count()));
+    first.insert("faces".into(), json!(mesh.face_count()));
+    first.insert("seconds".into(), json!(seconds));
+    first.append(&mut fields);
+    Ok(with_distortion(Value::Object(first), &distortion.report))
+}
+
+/// The arc of the circle of `radius` about 0 from angle `start` counterclockwise to `end`
+/// (radians, `end >= start`), as a polyline fine enough to look round.
+fn circular_arc(radius: f64, start: f64, end: f64) -> Vec<[f64; 2]> {
+    let sweep = (end - start).max(0.0);
+    let steps = ((sweep / TAU * 256.0).ceil() as usize).max(2);
+    (0..=steps)
+        .map(|k| {
+            let t = start + sweep * k as f64 / steps as f64;
+            [radius * t.cos(), radius * t.sin()]
+        })
+        .collect()
+}
