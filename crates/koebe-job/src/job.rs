@@ -4,7 +4,7 @@ use crate::error::JobError;
 use crate::options;
 use crate::output::{ensure_not_input, Outputs, Staging};
 use crate::{JobOutcome, RunContext, Stage};
-use koebe_mesh::io::read_mesh;
+use koebe_mesh::io::read_mesh_with_limits;
 use koebe_mesh::TriMesh;
 use koebe_viz::{Picture, VizError};
 use serde::{Deserialize, Serialize};
@@ -269,17 +269,21 @@ impl Job {
             .collect()
     }
 
-    /// Does the job: refuses outputs that name an input, reads the mesh, then
+    /// Does the job: refuses outputs that name an input, reads the mesh (within the context's
+    /// read limits), then
     /// [`Job::run_with_mesh`] with the input path as its name.
     pub fn run(&self, context: &RunContext) -> Result<JobOutcome, JobError> {
         let inputs = self.input_files();
         let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
         ensure_not_input(self.outputs.paths().map(PathBuf::as_path), &inputs)?;
         context.checkpoint(Stage::Reading, &self.input.display().to_string())?;
-        let loaded = read_mesh(&self.input).map_err(|source| JobError::ReadMesh {
-            path: self.input.clone(),
-            source,
-        })?;
+        let loaded =
+            read_mesh_with_limits(&self.input, context.read_limits()).map_err(|source| {
+                JobError::ReadMesh {
+                    path: self.input.clone(),
+                    source,
+                }
+            })?;
         let label = self.input.display().to_string();
         self.run_with_mesh(&loaded.mesh, &label, context)
     }

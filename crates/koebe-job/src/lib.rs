@@ -42,6 +42,7 @@ pub use error::JobError;
 pub use job::{Job, MapCommand, COMMANDS};
 pub use output::{ensure_not_input, tagged_path, Outputs};
 
+use koebe_mesh::io::ReadLimits;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -73,11 +74,13 @@ pub type ProgressFn = dyn Fn(Progress<'_>) + Send + Sync;
 
 /// What a run may be watched and stopped by: a progress callback (called at every step; must be
 /// cheap) and a cancellation flag (checked at every step; when raised the job stops with
-/// [`JobError::Cancelled`] and removes what it had staged).
+/// [`JobError::Cancelled`] and removes what it had staged); and the limits the mesh is read
+/// within.
 #[derive(Clone, Default)]
 pub struct RunContext {
     progress: Option<Arc<ProgressFn>>,
     cancel: Arc<AtomicBool>,
+    read_limits: ReadLimits,
 }
 
 impl RunContext {
@@ -96,6 +99,17 @@ impl RunContext {
     pub fn with_cancel_flag(mut self, flag: Arc<AtomicBool>) -> Self {
         self.cancel = flag;
         self
+    }
+
+    /// The same context reading meshes within `limits` (default: [`ReadLimits::default`]).
+    pub fn with_read_limits(mut self, limits: ReadLimits) -> Self {
+        self.read_limits = limits;
+        self
+    }
+
+    /// The limits the input mesh is read within.
+    pub fn read_limits(&self) -> &ReadLimits {
+        &self.read_limits
     }
 
     /// The cancellation flag.
