@@ -121,19 +121,18 @@ pub fn quadrilateral_map(
 /// starting at the first vertex of the boundary loop, in the loop's order: corners for
 /// [`quadrilateral_map`] or right angles for BFF.
 ///
-/// Fails with [`ConformalError::Topology`] if the mesh has no boundary loop, and with
-/// [`ConformalError::InvalidArgument`] if the loop has fewer than four vertices or is too coarse
-/// for four distinct corners.
-pub fn equal_arc_corners(mesh: &TriMesh) -> Result<[u32; 4], ConformalError> {
-    let topology = Topology::new(mesh)?;
-    let Some(boundary) = topology.boundary_loops.first() else {
-        return Err(ConformalError::Topology {
-            map: "four corners at equal arc length",
-            needs: "a boundary loop",
-            found: topology.describe(),
-        });
-    };
-    let p = mesh.positions();
+/// Fails with [`ConformalError::Topology`] unless `input` is a disk, and with
+/// [`ConformalError::InvalidArgument`] if its boundary has fewer than four vertices or is too
+/// coarse for four distinct corners.
+pub fn equal_arc_corners(input: &impl AsSurface) -> Result<[u32; 4], ConformalError> {
+    let surface = gate(
+        input,
+        &TopologyRequirement::disk(),
+        "four corners at equal arc length",
+        "a connected orientable manifold of genus 0 with one boundary loop",
+    )?;
+    let boundary = &surface.topology().boundary_loops[0];
+    let p = surface.mesh().positions();
     let n = boundary.len();
     if n < 4 {
         return Err(ConformalError::InvalidArgument(format!(

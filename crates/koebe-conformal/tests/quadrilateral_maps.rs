@@ -141,5 +141,5 @@ fn equal_arc_corners_split_the_boundary_in_quarters() {
     )
     .unwrap();
     let err = equal_arc_corners(&closed).unwrap_err().to_string();
-    assert!(err.contains("needs a boundary loop"), "{err}");
+    assert!(err.contains("one boundary loop"), "{err}");
 }
