@@ -59,6 +59,7 @@ pub(crate) fn torus(run: &mut Run<'_>, options: &options::Torus) -> Result<Value
         let lattice = lattice_texture_coordinates(&map.uv, corner, periods);
         pictures::surface_texture(&map.cut.mesh, &lattice, lattice_checkerboard())
     })?;
+    run.distortion = Some(distortion.report.clone());
     Ok(with_distortion(
         json!({
             "map": "torus",
@@ -97,6 +98,7 @@ pub(crate) fn hyperbolic(run: &mut Run<'_>) -> Result<Value, JobError> {
     };
     run.png(|| tiling_picture(&map, &boundary))?;
     run.render(|| pictures::surface_checkerboard(&map.cut.mesh, &map.positions))?;
+    run.distortion = Some(distortion.report.clone());
     hyperbolic_report(label, mesh, &map, seconds, &distortion.report)
 }
 

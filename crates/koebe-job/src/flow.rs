@@ -241,6 +241,7 @@ pub(crate) fn write_flow(
         }
     };
     let d = distortion.report;
+    run.distortion = Some(d.clone());
     let mut fields = head;
     fields.insert("method".into(), json!(flow.method));
     fields.insert("input".into(), json!(label));

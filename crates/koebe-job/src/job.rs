@@ -4,6 +4,7 @@ use crate::error::JobError;
 use crate::options;
 use crate::output::{ensure_not_input, Outputs, Staging};
 use crate::{JobOutcome, RunContext, Stage};
+use koebe_conformal::DistortionReport;
 use koebe_mesh::io::read_mesh_with_limits;
 use koebe_mesh::TriMesh;
 use koebe_viz::{Picture, VizError};
@@ -205,6 +206,8 @@ pub(crate) struct Run<'a> {
     pub outputs: &'a Outputs,
     pub files: Staging<'a>,
     pub warnings: Vec<String>,
+    /// The map's distortion, once measured.
+    pub distortion: Option<DistortionReport>,
     context: &'a RunContext,
 }
 
@@ -303,6 +306,7 @@ impl Job {
             outputs: &self.outputs,
             files: Staging::new(context),
             warnings: Vec::new(),
+            distortion: None,
             context,
         };
         if self.outputs.overlay_out.is_some() && !matches!(self.command, MapCommand::Sphere(_)) {
@@ -332,6 +336,7 @@ impl Job {
             report,
             written,
             warnings: run.warnings,
+            distortion: run.distortion,
         })
     }
 }

@@ -24,7 +24,8 @@
 //! Option names are the command line's long flags with `-` written `_`, values as the command line
 //! parses them; output names are the output flags (`map` is `-o`). A [`RunContext`] carries a
 //! progress callback and a cancellation flag: raising the flag stops the job at its next step, and
-//! nothing it was writing is left behind.
+//! nothing it was writing is left behind. [`summary`] gives the lines the `koebe` program prints
+//! from a report, [`invariant`] the map's conformal invariant in a phrase (the demo table's column).
 
 mod closed;
 mod error;
@@ -37,10 +38,12 @@ mod planar;
 mod report;
 mod ricci;
 mod sphere;
+mod summary;
 
 pub use error::JobError;
 pub use job::{Job, MapCommand, COMMANDS};
 pub use output::{ensure_not_input, tagged_path, Outputs};
+pub use summary::{invariant, summary};
 
 use koebe_mesh::io::ReadLimits;
 use std::path::PathBuf;
@@ -145,4 +148,8 @@ pub struct JobOutcome {
     /// Things the user should know that did not stop the job (cones of curvature 0, a layout that
     /// does not close), one sentence each.
     pub warnings: Vec<String>,
+    /// The distortion of the map as measured: the numbers of the report's distortion fields, also
+    /// where JSON cannot hold them (the infinite distortion of a degenerate image face is `null`
+    /// in the report).
+    pub distortion: Option<koebe_conformal::DistortionReport>,
 }

@@ -65,8 +65,9 @@ pub struct Disk {
     pub method: Method,
     /// The boundary: `free`, `disk`, `polygon:FILE` (lines `vertex x y`: the boundary vertex mapped to
     /// each polygon corner, counter-clockwise) or `angles:FILE` (lines `vertex degrees`: exterior
-    /// angles at boundary vertices, summing to 360). Default: the method's own (disk for tutte and
-    /// harmonic, free otherwise).
+    /// angles at boundary vertices, summing to 360) or `rectangle` (right angles at the four
+    /// boundary vertices a quarter of the boundary length apart). Default: the method's own (disk
+    /// for tutte and harmonic, free otherwise).
     #[cfg_attr(feature = "clap", arg(long))]
     pub boundary: Option<String>,
 }

@@ -17,7 +17,7 @@ use koebe_mesh::io::read_vertex_rows;
 use koebe_mesh::TriMesh;
 use koebe_viz::{conformal_polar_grid, Texture};
 use serde_json::{json, Map, Value};
-use std::f64::consts::TAU;
+use std::f64::consts::{FRAC_PI_2, TAU};
 use std::path::Path;
 use std::time::Instant;
 
@@ -26,7 +26,7 @@ pub(crate) fn disk(run: &mut Run<'_>, options: &options::Disk) -> Result<Value, 
     let boundary = options
         .boundary
         .as_deref()
-        .map(parse_boundary)
+        .map(|spec| parse_boundary(spec, run.mesh, run.label))
         .transpose()?;
     let method = options.method;
     let mut disk_options = DiskOptions::new(match method {
@@ -50,6 +50,7 @@ pub(crate) fn disk(run: &mut Run<'_>, options: &options::Disk) -> Result<Value, 
     run.png(|| pictures::layout_distortion(mesh, &map.uv, &distortion.per_face.qc_distortion))?;
     run.render(|| pictures::surface_checkerboard(mesh, &map.uv))?;
     let d = distortion.report;
+    run.distortion = Some(d.clone());
     Ok(json!({
         "method": method.name(),
         "input": label,
@@ -65,11 +66,18 @@ pub(crate) fn disk(run: &mut Run<'_>, options: &options::Disk) -> Result<Value, 
     }))
 }
 
-/// Parses `free`, `disk`, `polygon:FILE` or `angles:FILE` (reading the file).
-fn parse_boundary(spec: &str) -> Result<DiskBoundary, JobError> {
+/// Parses `free`, `disk`, `polygon:FILE`, `angles:FILE` (reading the file) or `rectangle` (the
+/// corners of `mesh`, named `label` in errors, at equal arc length).
+fn parse_boundary(spec: &str, mesh: &TriMesh, label: &str) -> Result<DiskBoundary, JobError> {
     match spec.split_once(':') {
         None if spec == "free" => Ok(DiskBoundary::Free),
         None if spec == "disk" => Ok(DiskBoundary::Disk),
+        None if spec == "rectangle" => {
+            let corners = equal_arc_corners(mesh).context(|| format!("corners of {label}"))?;
+            Ok(DiskBoundary::Angles(
+                corners.iter().map(|&v| (v as usize, FRAC_PI_2)).collect(),
+            ))
+        }
         Some(("polygon", file)) => {
             let rows = read_vertex_rows(Path::new(file), 3)?;
             let corners = rows.iter().map(|r| r[0] as usize).collect();
@@ -87,7 +95,7 @@ fn parse_boundary(spec: &str) -> Result<DiskBoundary, JobError> {
         _ => Err(JobError::InvalidOption {
             option: "boundary",
             reason: format!(
-                "unknown boundary '{spec}': expected free, disk, polygon:FILE or angles:FILE"
+                "unknown boundary '{spec}': expected free, disk, polygon:FILE, angles:FILE or rectangle"
             ),
         }),
     }
@@ -118,6 +126,7 @@ pub(crate) fn annulus(run: &mut Run<'_>, options: &options::Annulus) -> Result<V
         )
     })?;
     run.render(|| pictures::surface_texture(mesh, &map.uv, grid))?;
+    run.distortion = Some(distortion.report.clone());
     Ok(with_distortion(
         json!({
             "map": "annulus",
@@ -231,6 +240,7 @@ pub(crate) fn rectangle(
     head["input"] = json!(label);
     head["vertices"] = json!(mesh.vertex_count());
     head["faces"] = json!(mesh.face_count());
+    run.distortion = Some(distortion.report.clone());
     Ok(with_distortion(head, &distortion.report))
 }
 
@@ -293,6 +303,7 @@ pub(crate) fn circle_domain(
         .iter()
         .map(|c| json!({ "center": c.center, "radius": c.radius }))
         .collect();
+    run.distortion = Some(distortion.report.clone());
     Ok(with_distortion(
         json!({
             "map": "circle_domain",
@@ -426,6 +437,7 @@ pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, 
     first.insert("faces".into(), json!(mesh.face_count()));
     first.insert("seconds".into(), json!(seconds));
     first.append(&mut fields);
+    run.distortion = Some(distortion.report.clone());
     Ok(with_distortion(Value::Object(first), &distortion.report))
 }
 

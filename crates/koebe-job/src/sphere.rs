@@ -89,6 +89,7 @@ pub(crate) fn sphere(run: &mut Run<'_>, options: &options::Sphere) -> Result<Val
         run.files.picture(&tagged_path(png, "overlay"), &picture)?;
     }
     let d = distortion.report;
+    run.distortion = Some(d.clone());
     Ok(json!({
         "method": format!("sphere-{}", options.refine.name()),
         "input": label,
