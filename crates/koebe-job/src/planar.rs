@@ -5,7 +5,7 @@ use crate::error::{Context, JobError};
 use crate::job::Run;
 use crate::options::{self, Method, SlitKind};
 use crate::pictures;
-use crate::report::with_distortion;
+use crate::report::{with_certificate, with_distortion};
 use crate::Stage;
 use koebe_conformal::annulus::{annulus_map, AnnulusOptions};
 use koebe_conformal::circle_domain::{circle_domain_map, CircleDomainOptions};
@@ -51,19 +51,22 @@ pub(crate) fn disk(run: &mut Run<'_>, options: &options::Disk) -> Result<Value, 
     run.render(|| pictures::surface_checkerboard(mesh, &map.uv))?;
     let d = distortion.report;
     run.distortion = Some(d.clone());
-    Ok(json!({
-        "method": method.name(),
-        "input": label,
-        "vertices": mesh.vertex_count(),
-        "faces": mesh.face_count(),
-        "seconds": seconds,
-        "flipped_faces": d.flipped_faces,
-        "qc_distortion": d.qc_distortion,
-        "beltrami_abs": d.beltrami_abs,
-        "angle_error_deg": d.angle_error_deg,
-        "log_area_ratio": d.log_area_ratio,
-        "solve": map.solve,
-    }))
+    Ok(with_certificate(
+        json!({
+            "method": method.name(),
+            "input": label,
+            "vertices": mesh.vertex_count(),
+            "faces": mesh.face_count(),
+            "seconds": seconds,
+            "flipped_faces": d.flipped_faces,
+            "qc_distortion": d.qc_distortion,
+            "beltrami_abs": d.beltrami_abs,
+            "angle_error_deg": d.angle_error_deg,
+            "log_area_ratio": d.log_area_ratio,
+            "solve": map.solve,
+        }),
+        &d,
+    ))
 }
 
 /// Parses `free`, `disk`, `polygon:FILE`, `angles:FILE` (reading the file) or `rectangle` (the

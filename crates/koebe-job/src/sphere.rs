@@ -5,6 +5,7 @@ use crate::job::Run;
 use crate::options::{self, Center, Refine};
 use crate::output::tagged_path;
 use crate::pictures;
+use crate::report::with_certificate;
 use crate::Stage;
 use koebe_conformal::distortion::{spatial_distortion, Outward};
 use koebe_conformal::sphere::{
@@ -90,21 +91,24 @@ pub(crate) fn sphere(run: &mut Run<'_>, options: &options::Sphere) -> Result<Val
     }
     let d = distortion.report;
     run.distortion = Some(d.clone());
-    Ok(json!({
-        "method": format!("sphere-{}", options.refine.name()),
-        "input": label,
-        "vertices": mesh.vertex_count(),
-        "faces": mesh.face_count(),
-        "seconds": seconds,
-        "iterations": map.iterations,
-        "converged": map.converged,
-        "flipped_faces": d.flipped_faces,
-        "qc_distortion": d.qc_distortion,
-        "angle_error_deg": d.angle_error_deg,
-        "log_area_ratio": d.log_area_ratio,
-        "centroid_norm": map.centroid_norm,
-        "landmark_rms": map.landmark_rms,
-    }))
+    Ok(with_certificate(
+        json!({
+            "method": format!("sphere-{}", options.refine.name()),
+            "input": label,
+            "vertices": mesh.vertex_count(),
+            "faces": mesh.face_count(),
+            "seconds": seconds,
+            "iterations": map.iterations,
+            "converged": map.converged,
+            "flipped_faces": d.flipped_faces,
+            "qc_distortion": d.qc_distortion,
+            "angle_error_deg": d.angle_error_deg,
+            "log_area_ratio": d.log_area_ratio,
+            "centroid_norm": map.centroid_norm,
+            "landmark_rms": map.landmark_rms,
+        }),
+        &d,
+    ))
 }
 
 /// Mean of each face's three corner values.

@@ -54,8 +54,8 @@ fn headline(what: &str, report: &Value) -> String {
     )
 }
 
-/// The two distortion lines of a planar map.
-fn distortion_lines(outcome: &JobOutcome) -> [String; 2] {
+/// The distortion lines of a planar map: the measures, then the bijectivity certificate.
+fn distortion_lines(outcome: &JobOutcome) -> [String; 3] {
     let [qc_mean, qc_p95, qc_max] = measure(outcome, "qc_distortion");
     let [angle_mean, _, angle_max] = measure(outcome, "angle_error_deg");
     let [area_mean, _, area_max] = measure(outcome, "log_area_ratio");
@@ -67,7 +67,35 @@ fn distortion_lines(outcome: &JobOutcome) -> [String; 2] {
         format!(
             "  angle error (deg) mean {angle_mean:.4} max {angle_max:.3}   log area ratio mean {area_mean:.4} max {area_max:.3}"
         ),
+        certificate_line(outcome),
     ]
+}
+
+/// Whether the map is certified bijective, and what stands against it if not.
+fn certificate_line(outcome: &JobOutcome) -> String {
+    let report = &outcome.report;
+    let (bijective, degenerate, crossings, wound) = match &outcome.distortion {
+        Some(d) => (
+            d.bijective,
+            d.degenerate_faces as u64,
+            d.boundary_intersections as u64,
+            d.wound_vertices as u64,
+        ),
+        None => (
+            report["bijective"] == true,
+            count(report, "degenerate_faces"),
+            count(report, "boundary_intersections"),
+            count(report, "wound_vertices"),
+        ),
+    };
+    if bijective {
+        "  bijective: yes".to_string()
+    } else {
+        format!(
+            "  bijective: no ({} flipped, {degenerate} degenerate faces, {crossings} boundary intersections, {wound} wound vertices)",
+            flipped(outcome)
+        )
+    }
 }
 
 /// The map's conformal invariant in one short phrase, as the demo table shows it (empty for
@@ -145,6 +173,7 @@ pub fn summary(command: &MapCommand, outcome: &JobOutcome) -> Vec<String> {
                 "  quasiconformal distortion mean {qc_mean:.4} max {qc_max:.3}   centroid norm {:.2e}",
                 num(report, "centroid_norm")
             ));
+            lines.push(certificate_line(outcome));
             return lines;
         }
         MapCommand::Annulus(_) => {
