@@ -13,25 +13,14 @@
 //! (`index.html`, with `summary.json` and `summary.csv`). The meshes are compiled into the
 //! program, so it runs anywhere.
 
-use crate::commands::annulus::map_annulus;
-use crate::commands::circle_domain::map_circle_domain;
-use crate::commands::disk::{map_disk, method_name, Method};
-use crate::commands::flatten::{flatten_mesh, Cones, FlowOutcome};
-use crate::commands::hyperbolic::map_hyperbolic;
-use crate::commands::rectangle::{equal_arc_corners, map_rectangle, Shape};
-use crate::commands::ricci::{flow_name, ricci_mesh, Flow, Scheme, Target};
-use crate::commands::slit::{map_slit, Kind};
-use crate::commands::sphere::{map_sphere, refine_name, Center, Refine, SphereOutputs};
-use crate::commands::torus::{map_torus, Domain};
-use crate::output::MapOutputs;
 use anyhow::{Context, Result};
-use koebe_conformal::slit::SlitOptions;
-use koebe_conformal::{DiskBoundary, DistortionReport};
+use koebe_conformal::DistortionReport;
+use koebe_job::options::{self, Flow, Method, Scheme};
+use koebe_job::{Job, MapCommand, Outputs, RunContext};
 use koebe_mesh::io::{read_mesh_from_bytes, MeshFormat};
 use koebe_mesh::TriMesh;
-use std::f64::consts::FRAC_PI_2;
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -147,20 +136,20 @@ const FLATTEN: &[(Bundled, usize)] = &[(
 )];
 
 /// Curvature flows: a bundled mesh, its target, the flow and the circle pattern of a packing.
-const RICCI: &[(Bundled, Target, Flow, Scheme)] = &[
+const RICCI: &[(Bundled, &str, Flow, Scheme)] = &[
     (
         bundled!(
             "odedstein_torus",
             "meshes/odedstein_torus.obj",
             MeshFormat::Obj
         ),
-        Target::Flat,
+        "flat",
         Flow::Yamabe,
         Scheme::Tangency,
     ),
     (
         bundled!("cfwen_eight", "meshes/cfwen_eight.off", MeshFormat::Off),
-        Target::Hyperbolic,
+        "hyperbolic",
         Flow::Packing,
         Scheme::Inversive,
     ),
@@ -174,6 +163,7 @@ const METHODS: [Method; 5] = [
     Method::Bff,
 ];
 
+/// One line of the summary table.
 struct Row {
     mesh: &'static str,
     map: String,
@@ -185,243 +175,180 @@ struct Row {
     invariant: String,
 }
 
+/// Runs the demo's jobs on bundled meshes, keeping one table row per job.
+struct Demo {
+    out: PathBuf,
+    context: RunContext,
+    rows: Vec<Row>,
+}
+
+impl Demo {
+    /// Runs `command` on the bundled `mesh` named `name`, writing `outputs`; the row's map is
+    /// `map` (the report's `method` when `None`).
+    fn job(
+        &mut self,
+        name: &'static str,
+        mesh: &TriMesh,
+        command: MapCommand,
+        map: Option<&str>,
+        outputs: Outputs,
+    ) -> Result<()> {
+        let job = Job::new(command, name, outputs);
+        let outcome = job.run_with_mesh(mesh, name, &self.context)?;
+        for warning in &outcome.warnings {
+            eprintln!("koebe: warning: {warning}");
+        }
+        let distortion = outcome
+            .distortion
+            .with_context(|| format!("{} of {name} measured no distortion", job.command.name()))?;
+        let map = match map {
+            Some(map) => map.to_string(),
+            None => outcome.report["method"].as_str().unwrap_or("").to_string(),
+        };
+        self.rows.push(Row {
+            mesh: name,
+            map,
+            vertices: mesh.vertex_count(),
+            faces: mesh.face_count(),
+            seconds: outcome.report["seconds"].as_f64().unwrap_or(f64::NAN),
+            distortion,
+            invariant: koebe_job::invariant(&job.command, &outcome.report),
+        });
+        eprint!(".");
+        Ok(())
+    }
+
+    /// A folder of the results.
+    fn dir(&self, name: &str) -> PathBuf {
+        self.out.join(name)
+    }
+}
+
 pub fn run(args: &Args) -> Result<()> {
-    let disk_dir = args.out.join("disk");
-    let sphere_dir = args.out.join("sphere");
-    let mut rows = Vec::new();
+    let mut demo = Demo {
+        out: args.out.clone(),
+        context: RunContext::new(),
+        rows: Vec::new(),
+    };
+    let disk_dir = demo.dir("disk");
+    let rectangle_dir = demo.dir("rectangle");
     for &(name, bytes, format) in DISKS {
         let mesh = decode(name, bytes, format)?;
         for method in METHODS {
-            let tag = method_name(method);
-            let outcome = map_disk(
-                &mesh,
-                name,
+            let command = MapCommand::Disk(options::Disk {
                 method,
-                None,
-                &map_outputs(&disk_dir, name, tag),
-            )?;
-            rows.push(row(
-                name,
-                tag.to_string(),
-                &mesh,
-                outcome.seconds,
-                outcome.distortion,
-            ));
-            eprint!(".");
+                boundary: None,
+            });
+            let outputs = map_outputs(&disk_dir, name, method.name());
+            demo.job(name, &mesh, command, Some(method.name()), outputs)?;
         }
         if QUADRILATERALS.contains(&name) {
-            let corners = equal_arc_corners(&mesh).with_context(|| format!("corners of {name}"))?;
-            let tag = "rectangle";
-            let outcome = map_rectangle(
-                &mesh,
-                name,
-                Shape::Quadrilateral(corners),
-                &map_outputs(&args.out.join("rectangle"), name, tag),
-            )?;
-            let mut r = row(name, tag.into(), &mesh, outcome.seconds, outcome.distortion);
-            r.invariant = format!("module {:.5}", outcome.module);
-            rows.push(r);
-            eprint!(".");
+            let command = MapCommand::Rectangle(options::Rectangle {
+                corners: Some("auto".into()),
+                tube: false,
+            });
+            let outputs = map_outputs(&rectangle_dir, name, "rectangle");
+            demo.job(name, &mesh, command, Some("rectangle"), outputs)?;
         }
-        if !RECTANGLES.contains(&name) {
-            continue;
+        if RECTANGLES.contains(&name) {
+            let command = MapCommand::Disk(options::Disk {
+                method: Method::Bff,
+                boundary: Some("rectangle".into()),
+            });
+            let outputs = map_outputs(&disk_dir, name, "bff-rectangle");
+            demo.job(name, &mesh, command, Some("bff-rectangle"), outputs)?;
         }
-        let corners = rectangle_corners(&mesh)?;
-        let tag = "bff-rectangle";
-        let outcome = map_disk(
-            &mesh,
-            name,
-            Method::Bff,
-            Some(corners),
-            &map_outputs(&disk_dir, name, tag),
-        )?;
-        rows.push(row(
-            name,
-            tag.to_string(),
-            &mesh,
-            outcome.seconds,
-            outcome.distortion,
-        ));
-        eprint!(".");
     }
+    let sphere_dir = demo.dir("sphere");
     for &(name, bytes, format) in SPHERES {
         let mesh = decode(name, bytes, format)?;
-        let refine = Refine::Conformal;
-        let outputs = SphereOutputs {
-            sphere: sphere_dir.join(format!("{name}.surf.gii")),
+        let outputs = Outputs {
+            map: Some(sphere_dir.join(format!("{name}.surf.gii"))),
             png: Some(sphere_dir.join(format!("{name}.png"))),
             report: Some(sphere_dir.join(format!("{name}.json"))),
-            overlay_out: None,
+            ..Outputs::default()
         };
-        let outcome = map_sphere(
-            &mesh,
-            name,
-            refine,
-            Center::Area,
-            Vec::new(),
-            None,
-            &outputs,
-        )?;
-        let map = format!("sphere-{}", refine_name(refine));
-        rows.push(row(name, map, &mesh, outcome.seconds, outcome.distortion));
-        eprint!(".");
+        let command = MapCommand::Sphere(options::Sphere::default());
+        demo.job(name, &mesh, command, None, outputs)?;
     }
+    let annulus_dir = demo.dir("annulus");
     for &(name, bytes, format) in ANNULI {
         let mesh = decode(name, bytes, format)?;
-        let dir = args.out.join("annulus");
-        let outputs = MapOutputs {
-            map: dir.join(format!("{name}.annulus.obj")),
-            png: Some(dir.join(format!("{name}.annulus.layout.png"))),
-            render: Some(dir.join(format!("{name}.annulus.surface.png"))),
-            report: Some(dir.join(format!("{name}.annulus.json"))),
-        };
-        let outcome = map_annulus(&mesh, name, None, &outputs)?;
-        let mut r = row(
-            name,
-            "annulus".into(),
-            &mesh,
-            outcome.seconds,
-            outcome.distortion,
-        );
-        r.invariant = format!("modulus {:.5}", outcome.modulus);
-        rows.push(r);
-        eprint!(".");
-        let tag = "tube-rectangle";
-        let outcome = map_rectangle(
-            &mesh,
-            name,
-            Shape::Tube,
-            &map_outputs(&args.out.join("rectangle"), name, tag),
-        )?;
-        let mut r = row(name, tag.into(), &mesh, outcome.seconds, outcome.distortion);
-        r.invariant = format!("module {:.5}", outcome.module);
-        rows.push(r);
-        eprint!(".");
+        let command = MapCommand::Annulus(options::Annulus::default());
+        let outputs = map_outputs(&annulus_dir, name, "annulus");
+        demo.job(name, &mesh, command, Some("annulus"), outputs)?;
+        let command = MapCommand::Rectangle(options::Rectangle {
+            corners: None,
+            tube: true,
+        });
+        let outputs = map_outputs(&rectangle_dir, name, "tube-rectangle");
+        demo.job(name, &mesh, command, Some("tube-rectangle"), outputs)?;
     }
+    let torus_dir = demo.dir("torus");
     for &(name, bytes, format) in TORI {
         let mesh = decode(name, bytes, format)?;
-        let dir = args.out.join("torus");
-        let outputs = MapOutputs {
-            map: dir.join(format!("{name}.torus.obj")),
-            png: Some(dir.join(format!("{name}.torus.tiling.png"))),
-            render: Some(dir.join(format!("{name}.torus.surface.png"))),
-            report: Some(dir.join(format!("{name}.torus.json"))),
+        let command = MapCommand::Torus(options::Torus {
+            domain: options::TorusDomain::Parallelogram,
+        });
+        let outputs = Outputs {
+            png: Some(torus_dir.join(format!("{name}.torus.tiling.png"))),
+            ..map_outputs(&torus_dir, name, "torus")
         };
-        let outcome = map_torus(&mesh, name, &outputs, Domain::Parallelogram)?;
-        let mut r = row(
-            name,
-            "torus".into(),
-            &mesh,
-            outcome.seconds,
-            outcome.distortion,
-        );
-        r.invariant = format!("tau {:.5} + {:.5} i", outcome.tau[0], outcome.tau[1]);
-        rows.push(r);
-        eprint!(".");
+        demo.job(name, &mesh, command, Some("torus"), outputs)?;
     }
+    let domain_dir = demo.dir("circle-domain");
     for &(name, bytes, format) in CIRCLE_DOMAINS {
         let mesh = decode(name, bytes, format)?;
-        let dir = args.out.join("circle-domain");
-        let outputs = MapOutputs {
-            map: dir.join(format!("{name}.circle-domain.obj")),
-            png: Some(dir.join(format!("{name}.circle-domain.layout.png"))),
+        let command = MapCommand::CircleDomain(options::CircleDomain::default());
+        let outputs = Outputs {
             render: None,
-            report: Some(dir.join(format!("{name}.circle-domain.json"))),
+            ..map_outputs(&domain_dir, name, "circle-domain")
         };
-        let outcome = map_circle_domain(&mesh, name, None, &outputs)?;
-        let mut r = row(
-            name,
-            "circle-domain".into(),
-            &mesh,
-            outcome.seconds,
-            outcome.distortion,
-        );
-        r.invariant = format!(
-            "{} circles, {} steps, circularity {:.1e}",
-            outcome.circles.len(),
-            outcome.iterations,
-            outcome.max_circularity_error
-        );
-        rows.push(r);
-        eprint!(".");
-        let outputs = MapOutputs {
-            map: dir.join(format!("{name}.circular-slit.obj")),
-            png: Some(dir.join(format!("{name}.circular-slit.layout.png"))),
+        demo.job(name, &mesh, command, Some("circle-domain"), outputs)?;
+        let command = MapCommand::Slit(options::Slit {
+            kind: options::SlitKind::Circular,
+            outer_loop: None,
+            inner_loop: None,
+        });
+        let outputs = Outputs {
             render: None,
-            report: Some(dir.join(format!("{name}.circular-slit.json"))),
+            ..map_outputs(&domain_dir, name, "circular-slit")
         };
-        let outcome = map_slit(
-            &mesh,
-            name,
-            Kind::Circular,
-            &SlitOptions::default(),
-            &outputs,
-        )?;
-        let mut r = row(
-            name,
-            "circular-slit".into(),
-            &mesh,
-            outcome.seconds,
-            outcome.distortion,
-        );
-        r.invariant = outcome.summary.trim().to_string();
-        rows.push(r);
-        eprint!(".");
+        demo.job(name, &mesh, command, Some("circular-slit"), outputs)?;
     }
+    let hyperbolic_dir = demo.dir("hyperbolic");
     for &(name, bytes, format) in HYPERBOLIC {
         let mesh = decode(name, bytes, format)?;
-        let dir = args.out.join("hyperbolic");
-        let outputs = MapOutputs {
-            map: dir.join(format!("{name}.hyperbolic.obj")),
-            png: Some(dir.join(format!("{name}.hyperbolic.tiling.png"))),
+        let command = MapCommand::Hyperbolic(options::Hyperbolic {});
+        let outputs = Outputs {
+            png: Some(hyperbolic_dir.join(format!("{name}.hyperbolic.tiling.png"))),
             render: None,
-            report: Some(dir.join(format!("{name}.hyperbolic.json"))),
+            ..map_outputs(&hyperbolic_dir, name, "hyperbolic")
         };
-        let outcome = map_hyperbolic(&mesh, name, &outputs)?;
-        let mut r = row(
-            name,
-            "hyperbolic".into(),
-            &mesh,
-            outcome.seconds,
-            outcome.distortion,
-        );
-        r.invariant = format!(
-            "genus {}, area {:.6}",
-            outcome.genus, outcome.hyperbolic_area
-        );
-        rows.push(r);
-        eprint!(".");
+        demo.job(name, &mesh, command, Some("hyperbolic"), outputs)?;
     }
+    let flow_dir = demo.dir("flow");
     for &((name, bytes, format), cones) in FLATTEN {
         let mesh = decode(name, bytes, format)?;
-        let tag = format!("flatten-auto-{cones}");
-        let outcome = flatten_mesh(
-            &mesh,
-            name,
-            &Cones::Auto(cones),
-            false,
-            &map_outputs(&args.out.join("flow"), name, &tag),
-        )?;
-        rows.push(flow_row(name, &mesh, outcome));
-        eprint!(".");
+        let command = MapCommand::Flatten(options::Flatten {
+            cones: format!("auto:{cones}"),
+            quarter_turns: false,
+        });
+        let outputs = map_outputs(&flow_dir, name, &format!("flatten-auto-{cones}"));
+        demo.job(name, &mesh, command, None, outputs)?;
     }
-    for ((name, bytes, format), target, flow, scheme) in RICCI {
-        let (name, flow, scheme) = (*name, *flow, *scheme);
-        let mesh = decode(name, bytes, *format)?;
-        let tag = format!("ricci-{}-{}", target.name(), flow_name(flow));
-        let outcome = ricci_mesh(
-            &mesh,
-            name,
-            target,
+    for &((name, bytes, format), target, flow, scheme) in RICCI {
+        let mesh = decode(name, bytes, format)?;
+        let command = MapCommand::Ricci(options::Ricci {
+            target: target.to_string(),
             flow,
             scheme,
-            &map_outputs(&args.out.join("flow"), name, &tag),
-        )?;
-        rows.push(flow_row(name, &mesh, outcome));
-        eprint!(".");
+        });
+        let outputs = map_outputs(&flow_dir, name, &format!("ricci-{target}-{flow}"));
+        demo.job(name, &mesh, command, None, outputs)?;
     }
     eprintln!();
-    let table = table(&rows);
+    let table = table(&demo.rows);
     print!("{table}");
     let summary = args.out.join("summary.md");
     std::fs::write(&summary, &table)
@@ -443,58 +370,13 @@ fn decode(name: &str, bytes: &[u8], format: MeshFormat) -> Result<TriMesh> {
 }
 
 /// The map, layout picture, surface picture and report of the map `tag` of mesh `name` in `dir`.
-fn map_outputs(dir: &std::path::Path, name: &str, tag: &str) -> MapOutputs {
-    MapOutputs {
-        map: dir.join(format!("{name}.{tag}.obj")),
+fn map_outputs(dir: &Path, name: &str, tag: &str) -> Outputs {
+    Outputs {
+        map: Some(dir.join(format!("{name}.{tag}.obj"))),
         png: Some(dir.join(format!("{name}.{tag}.layout.png"))),
         render: Some(dir.join(format!("{name}.{tag}.surface.png"))),
         report: Some(dir.join(format!("{name}.{tag}.json"))),
-    }
-}
-
-/// The table row of a curvature flow: its residual, iterations, flips and cones as invariant.
-fn flow_row(name: &'static str, mesh: &TriMesh, outcome: FlowOutcome) -> Row {
-    let invariant = format!(
-        "{} cones, residual {:.1e}, {} iterations, {} flips",
-        outcome.cones.len(),
-        outcome.curvature_residual,
-        outcome.iterations,
-        outcome.flips
-    );
-    let mut r = row(
-        name,
-        outcome.method,
-        mesh,
-        outcome.seconds,
-        outcome.distortion,
-    );
-    r.invariant = invariant;
-    r
-}
-
-/// Four right-angle corners at the boundary vertices a quarter of the boundary length apart.
-fn rectangle_corners(mesh: &TriMesh) -> Result<DiskBoundary> {
-    let corners = equal_arc_corners(mesh)?;
-    Ok(DiskBoundary::Angles(
-        corners.iter().map(|&v| (v as usize, FRAC_PI_2)).collect(),
-    ))
-}
-
-fn row(
-    mesh: &'static str,
-    map: String,
-    m: &TriMesh,
-    seconds: f64,
-    distortion: DistortionReport,
-) -> Row {
-    Row {
-        mesh,
-        map,
-        vertices: m.vertex_count(),
-        faces: m.face_count(),
-        seconds,
-        distortion,
-        invariant: String::new(),
+        overlay_out: None,
     }
 }
 

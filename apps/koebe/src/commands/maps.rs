@@ -1,71 +1,94 @@
-//! What the map commands share: the distortion fields of their reports and of their printout.
+//! What the map commands share: the input and output flags, and the run of their job.
 
-use koebe_conformal::DistortionReport;
-use serde_json::{json, Map, Value};
+use crate::output::read_limits;
+use anyhow::Result;
+use koebe_job::{Job, JobError, JobOutcome, MapCommand, Outputs, RunContext};
+use std::path::PathBuf;
 
-/// The DESIGN section 5 measures as report fields: `flipped_faces`, and `qc_distortion`,
-/// `beltrami_abs`, `angle_error_deg`, `log_area_ratio`, each with `mean`, `p95` and `max`; then the
-/// bijectivity certificate: `bijective` and the counts behind it.
-pub fn distortion_fields(d: &DistortionReport) -> Map<String, Value> {
-    let mut map = Map::new();
-    map.insert("flipped_faces".into(), json!(d.flipped_faces));
-    map.extend(certificate_fields(d));
-    map.insert("qc_distortion".into(), json!(d.qc_distortion));
-    map.insert("beltrami_abs".into(), json!(d.beltrami_abs));
-    map.insert("angle_error_deg".into(), json!(d.angle_error_deg));
-    map.insert("log_area_ratio".into(), json!(d.log_area_ratio));
-    map
+/// The input mesh and the outputs of a map command (`#[command(flatten)]` into its arguments).
+#[derive(clap::Args)]
+pub struct MapArgs {
+    /// The input mesh (OBJ, OFF, PLY, STL, GIfTI, FreeSurfer; `.gz` allowed), of the kind of
+    /// surface the command maps.
+    pub mesh: PathBuf,
+    /// Output: the map. A planar map as OBJ (the surface with one `vt` per vertex), PLY (with
+    /// `u`, `v`) or CSV (`vertex,u,v`); a sphere map as GIfTI (`.surf.gii`, same vertex order as
+    /// the input), OBJ or PLY.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Picture of the map's domain (the layout coloured by distortion or textured with the
+    /// domain's own grid; the sphere from two opposite sides).
+    #[arg(long)]
+    pub png: Option<PathBuf>,
+    /// Shaded picture of the surface with the domain's texture pulled back through the map.
+    #[arg(long)]
+    pub render: Option<PathBuf>,
+    /// JSON report of the map, its conformal invariants and its distortion.
+    #[arg(long)]
+    pub report: Option<PathBuf>,
 }
 
-/// The bijectivity certificate as report fields: `bijective`, `degenerate_faces`,
-/// `boundary_intersections`, `wound_vertices`.
-pub fn certificate_fields(d: &DistortionReport) -> Map<String, Value> {
-    let mut map = Map::new();
-    map.insert("bijective".into(), json!(d.bijective));
-    map.insert("degenerate_faces".into(), json!(d.degenerate_faces));
-    map.insert(
-        "boundary_intersections".into(),
-        json!(d.boundary_intersections),
-    );
-    map.insert("wound_vertices".into(), json!(d.wound_vertices));
-    map
-}
-
-/// A report object: `head` (the map's own fields, in order) followed by the distortion fields.
-pub fn report(head: Value, d: &DistortionReport) -> Value {
-    let mut map = match head {
-        Value::Object(m) => m,
-        other => {
-            let mut m = Map::new();
-            m.insert("value".into(), other);
-            m
+impl MapArgs {
+    /// The job's outputs.
+    pub fn outputs(&self) -> Outputs {
+        Outputs {
+            map: Some(self.output.clone()),
+            png: self.png.clone(),
+            render: self.render.clone(),
+            report: self.report.clone(),
+            overlay_out: None,
         }
+    }
+}
+
+/// Runs `command` on the mesh of `args`, writing the outputs of `args`.
+pub fn run(command: MapCommand, args: &MapArgs) -> Result<()> {
+    run_job(&Job::new(command, &args.mesh, args.outputs())).map(|_| ())
+}
+
+/// Runs `job` within the reading limits of the environment, prints its warnings (to standard
+/// error), its summary and the files written.
+pub fn run_job(job: &Job) -> Result<JobOutcome> {
+    let context = RunContext::new().with_read_limits(read_limits()?);
+    let outcome = job.run(&context).map_err(with_limit_hint)?;
+    for warning in &outcome.warnings {
+        eprintln!("koebe: warning: {warning}");
+    }
+    for line in koebe_job::summary(&job.command, &outcome) {
+        println!("{line}");
+    }
+    for path in &outcome.written {
+        println!("  wrote {}", path.display());
+    }
+    Ok(outcome)
+}
+
+/// A mesh beyond a reading limit: the error says which environment variable raises it.
+fn with_limit_hint(err: JobError) -> anyhow::Error {
+    let hint = match &err {
+        JobError::ReadMesh { source, .. } => crate::output::limit_variable(&source.to_string()),
+        _ => None,
     };
-    map.extend(distortion_fields(d));
-    Value::Object(map)
+    let err = anyhow::Error::new(err);
+    match hint {
+        Some(variable) => err.context(format!("set {variable} to raise the limit")),
+        None => err,
+    }
 }
 
-/// Prints the two distortion lines every map command ends with.
-pub fn print_distortion(d: &DistortionReport) {
-    println!(
-        "  flipped faces {}   quasiconformal distortion mean {:.4} p95 {:.4} max {:.4}",
-        d.flipped_faces, d.qc_distortion.mean, d.qc_distortion.p95, d.qc_distortion.max
-    );
-    println!(
-        "  angle error (deg) mean {:.4} max {:.3}   log area ratio mean {:.4} max {:.3}",
-        d.angle_error_deg.mean, d.angle_error_deg.max, d.log_area_ratio.mean, d.log_area_ratio.max
-    );
-    print_certificate(d);
+/// The arguments of a map command: the mesh and the outputs, then the options of the command's
+/// job.
+#[derive(clap::Args)]
+pub struct CommandArgs<O: clap::Args> {
+    #[command(flatten)]
+    pub map: MapArgs,
+    #[command(flatten)]
+    pub options: O,
 }
 
-/// Prints whether the map is certified bijective, and what stands against it if not.
-pub fn print_certificate(d: &DistortionReport) {
-    if d.bijective {
-        println!("  bijective: yes");
-    } else {
-        println!(
-            "  bijective: no ({} flipped, {} degenerate faces, {} boundary intersections, {} wound vertices)",
-            d.flipped_faces, d.degenerate_faces, d.boundary_intersections, d.wound_vertices
-        );
+impl<O: clap::Args + Clone> CommandArgs<O> {
+    /// Runs the job `command(options)` on the mesh, writing the outputs.
+    pub fn run(&self, command: fn(O) -> MapCommand) -> Result<()> {
+        run(command(self.options.clone()), &self.map)
     }
 }

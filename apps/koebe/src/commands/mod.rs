@@ -12,7 +12,6 @@ pub mod flatten;
 pub mod hyperbolic;
 pub mod info;
 pub mod maps;
-pub mod pictures;
 pub mod qc;
 pub mod rectangle;
 pub mod register;
