@@ -76,8 +76,15 @@ pub(crate) fn write_atomically(path: &Path, text: &str) -> Result<(), BatchError
 }
 
 /// The final name a temporary file stands for, if `name` is a temporary name: `.NAME.PID.part`
-/// (this crate's [`AtomicFile`]) or `.koebe-PID-K.NAME` (the staging of `koebe_job`'s outputs).
+/// (this crate's [`AtomicFile`]) or `.koebe-PID-K.NAME` (the staging of `koebe_job`'s outputs),
+/// also a temporary name of a temporary name (a job staging the staged name it was given).
 pub(crate) fn temporary_target(name: &str) -> Option<&str> {
+    let target = staged_name(name)?;
+    Some(temporary_target(target).unwrap_or(target))
+}
+
+/// The name one temporary name stands for.
+fn staged_name(name: &str) -> Option<&str> {
     let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
     if let Some(rest) = name.strip_prefix(".koebe-") {
         let (pid, rest) = rest.split_once('-')?;
@@ -122,6 +129,10 @@ mod tests {
     #[test]
     fn temporary_names() {
         assert_eq!(temporary_target(".koebe-1234-0.face.obj"), Some("face.obj"));
+        assert_eq!(
+            temporary_target(".koebe-5-0..koebe-1234-0.face.obj"),
+            Some("face.obj")
+        );
         assert_eq!(
             temporary_target(".summary.json.77.part"),
             Some("summary.json")
