@@ -1,7 +1,7 @@
 //! `routing`: the stages of a sensor-network routing study from 1k to 100k nodes.
 //!
 //! Per size `N`: `N` nodes on a perturbed grid (jitter 0.4) in a square field with a concave
-//! lake and a rectangular building, unit-disk links of a range that gives about 7 neighbours;
+//! lake and a rectangular building, unit-disk links of a range that gives about 20 neighbours;
 //! then the network's triangulated surface (Delaunay triangles with three links, made a manifold
 //! disk with holes), the virtual coordinates (the circle-domain map) and the routing of
 //! `--pairs` packets by greedy forwarding on them; separately, the circle packing of the same
@@ -76,11 +76,11 @@ fn main() -> Result<()> {
         println!("nodes,links,surface_nodes,triangles,holes,triangulation_s,flow_s,embed_s,route_s,delivery,packing_s,packing_tangency");
     }
     for &n in &args.sizes {
-        // About one node per unit area and a range of 1.5: about 7 neighbours.
+        // About one node per unit area and a range of 2.5: about 20 neighbours.
         let side = (n as f64 / 1.1 / 0.85).sqrt();
         let field = field(side)?;
         let positions = deploy(&field, n, Deployment::PerturbedGrid { jitter: 0.4 }, 1)?;
-        let graph = radio_graph(&positions, 1.5, RadioModel::UnitDisk, 1)?;
+        let graph = radio_graph(&positions, 2.5, RadioModel::UnitDisk, 1)?;
         let (surface, triangulation) = best(args.repeat, || {
             Ok(NetworkSurface::build(
                 &graph,
