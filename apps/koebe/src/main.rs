@@ -63,6 +63,12 @@ enum Command {
     /// coordinates, GPSR, reflections), or the virtual coordinates of a given network.
     #[command(subcommand_required = true)]
     Route(commands::route::Args),
+    /// Remesh a surface on the conformal parameter domains of its charts: well-shaped triangles
+    /// of a target size (uniform or graded by curvature), faithful to the surface.
+    Remesh(commands::remesh::Args),
+    /// Mesh quality on the surface (angles, shape quality, valence, topology), and closeness to a
+    /// reference mesh (Hausdorff distance, normal deviation, flipped faces).
+    Quality(commands::quality::Args),
     /// The main job on the bundled meshes: every disk method, the sphere, annulus, rectangle,
     /// torus and hyperbolic maps, a cone flattening and curvature flows, with pictures.
     Demo(commands::demo::Args),
@@ -88,6 +94,8 @@ fn main() -> ExitCode {
         Command::Beltrami(args) => commands::beltrami::run(&args),
         Command::Qc(args) => commands::qc::run(&args),
         Command::Route(args) => commands::route::run(&args),
+        Command::Remesh(args) => commands::remesh::run(&args),
+        Command::Quality(args) => commands::quality::run(&args),
         Command::Demo(args) => commands::demo::run(&args),
         Command::Batch(args) => commands::batch::run(&args),
     };

@@ -1,0 +1,170 @@
+//! One chart's parameter domain triangulated for a target size: the constraint loop, Delaunay
+//! refinement with an angle limit, and rounds of splitting faces whose lifted (3D) area exceeds
+//! the local target, since spade has no sizing function.
+
+use crate::chart::Chart;
+use crate::error::RemeshError;
+use crate::lift::Lift;
+use crate::seams::LoopPoint;
+use koebe_conformal::{disk_map, DiskBoundary, DiskOptions};
+use koebe_discrete::delaunay::{ConstrainedDelaunay, DelaunayTriangulation, RefinementOptions};
+use koebe_discrete::locate::{interpolate_scalar, PointLocation};
+use koebe_mesh::geometry::{cross, norm, sub};
+use rayon::prelude::*;
+use std::collections::{HashMap, HashSet};
+
+/// Largest ratio of a face's lifted area to its target area `sqrt(3)/4 h^2` that is left unsplit.
+/// Splitting stops with faces between about a third and all of this, so the mean edge comes out
+/// near `h` (calibrated on a plane).
+const SPLIT_RATIO: f64 = 1.6;
+/// Rounds of splitting and refinement in one sizing.
+const MAX_SPLIT_ROUNDS: usize = 40;
+
+/// A chart with its conformal map onto the unit disk (BFF, Sawhney and Crane 2017), ready to be
+/// triangulated.
+pub(crate) struct ChartDomain<'a> {
+    pub chart: &'a Chart,
+    pub lift: Lift<'a>,
+    /// The chart's boundary loop (chart vertices, surface on the left).
+    pub boundary: Vec<u32>,
+    /// The chart map, one point per chart vertex.
+    pub uv: Vec<[f64; 2]>,
+    /// Relative target size per chart vertex.
+    pub factors: Vec<f64>,
+    /// Directed boundary edge -> (chart face, corner where the edge starts).
+    boundary_faces: HashMap<(u32, u32), (u32, usize)>,
+}
+
+/// A sized triangulation of one chart's domain with its lift. Vertex `i < loop_len` is
+/// constraint loop vertex `i`.
+pub(crate) struct SizedDomain {
+    pub triangulation: DelaunayTriangulation,
+    /// In the chart's mesh.
+    pub locations: Vec<PointLocation>,
+    pub positions: Vec<[f64; 3]>,
+}
+
+impl<'a> ChartDomain<'a> {
+    /// Maps the chart conformally onto the unit disk, or with `free` onto the domain of least
+    /// area distortion (BFF with zero scale factor on the boundary, so boundary lengths are kept);
+    /// `input_factors` are the relative sizes per input vertex.
+    pub fn new(chart: &'a Chart, input_factors: &[f64], free: bool) -> Result<Self, RemeshError> {
+        let boundary = if free {
+            DiskBoundary::Free
+        } else {
+            DiskBoundary::Disk
+        };
+        let map = disk_map(&chart.mesh, &DiskOptions::default().with_boundary(boundary))?;
+        let lift = Lift::new(&chart.mesh, &map.uv)?;
+        let mut boundary_faces = HashMap::new();
+        let b = &map.boundary_loop;
+        let on_boundary: HashSet<(u32, u32)> =
+            (0..b.len()).map(|k| (b[k], b[(k + 1) % b.len()])).collect();
+        for (f, t) in chart.mesh.triangles().iter().enumerate() {
+            for c in 0..3 {
+                let e = (t[c], t[(c + 1) % 3]);
+                if on_boundary.contains(&e) {
+                    boundary_faces.insert(e, (f as u32, c));
+                }
+            }
+        }
+        Ok(Self {
+            chart,
+            lift,
+            boundary: map.boundary_loop,
+            factors: chart
+                .vertex_origin
+                .iter()
+                .map(|&v| input_factors[v as usize])
+                .collect(),
+            uv: map.uv,
+            boundary_faces,
+        })
+    }
+
+    /// The chart face holding directed boundary edge `(a, b)` and the corner of `a` in it.
+    pub fn boundary_face(&self, a: u32, b: u32) -> (u32, usize) {
+        self.boundary_faces[&(a, b)]
+    }
+
+    /// Triangulates the domain inside `constraint` for target length `h` (at relative size 1),
+    /// adding at most about `expected_vertices` Steiner points times four; faces farther than
+    /// `max_deviation` from the surface are split too.
+    pub fn triangulate(
+        &self,
+        constraint: &[LoopPoint],
+        h: f64,
+        min_angle_deg: f64,
+        expected_vertices: usize,
+        max_deviation: Option<f64>,
+    ) -> Result<SizedDomain, RemeshError> {
+        let points: Vec<[f64; 2]> = constraint.iter().map(|p| p.uv).collect();
+        let mut cdt = ConstrainedDelaunay::new(std::slice::from_ref(&points), &[])?;
+        let refinement = RefinementOptions::new()
+            .with_angle_limit(min_angle_deg)
+            .keep_constraint_edges(true)
+            .with_max_added_vertices(4 * expected_vertices + 1000);
+        let mut complete = cdt.refine(&refinement);
+        let target_area = |len: f64| SPLIT_RATIO * 3f64.sqrt() / 4.0 * len * len;
+        let triangles = self.chart.mesh.triangles();
+        let mut round = 0;
+        loop {
+            let t = cdt.triangulation(true);
+            let (mut locations, mut positions) = self.lift.lift_all(&t.points);
+            for (v, s) in t.source.iter().enumerate() {
+                if let Some(i) = s {
+                    let p = &constraint[*i as usize];
+                    locations[v] = p.location;
+                    positions[v] = p.position;
+                }
+            }
+            if round == MAX_SPLIT_ROUNDS || !complete {
+                return Ok(SizedDomain {
+                    triangulation: t,
+                    locations,
+                    positions,
+                });
+            }
+            let size: Vec<f64> = locations
+                .par_iter()
+                .map(|l| h * interpolate_scalar(triangles, &self.factors, l))
+                .collect();
+            let split: Vec<[f64; 2]> = t
+                .triangles
+                .par_iter()
+                .filter_map(|tri| {
+                    let p = tri.map(|v| positions[v as usize]);
+                    let area = 0.5 * norm(cross(sub(p[1], p[0]), sub(p[2], p[0])));
+                    let len = tri.iter().map(|&v| size[v as usize]).sum::<f64>() / 3.0;
+                    let q = tri.map(|v| t.points[v as usize]);
+                    let centroid = [
+                        (q[0][0] + q[1][0] + q[2][0]) / 3.0,
+                        (q[0][1] + q[1][1] + q[2][1]) / 3.0,
+                    ];
+                    if area > target_area(len) {
+                        return Some(centroid);
+                    }
+                    // The surface point over the domain centroid against the flat face's centroid.
+                    let limit = max_deviation?;
+                    let on_surface = self.lift.position(&self.lift.locate(centroid));
+                    let flat = [0, 1, 2].map(|k| (p[0][k] + p[1][k] + p[2][k]) / 3.0);
+                    (norm(sub(on_surface, flat)) > limit).then_some(centroid)
+                })
+                .collect();
+            if split.is_empty() {
+                return Ok(SizedDomain {
+                    triangulation: t,
+                    locations,
+                    positions,
+                });
+            }
+            for p in split {
+                // A centroid on top of a vertex cannot happen in a face of positive area; any
+                // refusal is skipped.
+                let _ = cdt.insert(p);
+            }
+            complete = cdt.refine(&refinement);
+            round += 1;
+        }
+    }
+}

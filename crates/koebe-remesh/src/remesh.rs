@@ -1,0 +1,545 @@
+//! Remeshing a surface on the conformal parameter domains of its charts.
+//!
+//! 1. The surface is cut into disk charts ([`crate::chart`]); each is mapped conformally onto the
+//!    unit disk (BFF, Sawhney and Crane 2017), whose image, a convex polygon inscribed in the
+//!    circle, is its parameter domain. Convexity matters: every chord between two boundary
+//!    samples stays inside the map (a resampled boundary never leaves the surface), and no two
+//!    constraint edges meet at a small angle, so refinement reaches its angle limit up to the
+//!    boundary. The map of minimal area distortion (free boundary) has neither property on a scan
+//!    with a ragged boundary.
+//! 2. The chart boundaries become constraint loops sampled once per seam (module `seams`): the
+//!    input boundary vertices ([`BoundaryMode::Keep`]) or points resampled along the input edges
+//!    at the target spacing ([`BoundaryMode::Resample`]); either way every output vertex on a
+//!    boundary or seam lies on the input's edges there, and the loops are never split.
+//! 3. Delaunay refinement with an angle limit, then rounds of splitting every face whose lifted
+//!    (3D) area exceeds its local target and refining again (module `domain`). A 3D target edge
+//!    length `h` becomes a domain length `h e^-lambda` through the conformal factor, face by face,
+//!    because sizes are measured on the lifted faces. With [`TargetSize::Vertices`] the length is
+//!    calibrated until the vertex count is within 2% of the target.
+//! 4. Each vertex is lifted by point location in its chart's map and barycentric interpolation of
+//!    the input positions; the locations are returned so that any per-vertex data can be carried
+//!    over ([`Remeshed::transfer`]).
+//! 5. A 3D quality pass per chart ([`crate::improve`]) so that the angle bound holds on the
+//!    surface; seam vertices stay, and the charts are welded at their shared seam samples.
+
+use crate::chart::{charts, is_disk, ChartLayout};
+use crate::domain::{ChartDomain, SizedDomain};
+use crate::error::RemeshError;
+use crate::improve::{improve, ImproveReport};
+use crate::seams::{ChainSamples, LoopPoint, SeamGraph, SeamKey};
+use crate::sizing::curvature_size_factors;
+use koebe_discrete::delaunay::DelaunayError;
+use koebe_discrete::locate::{interpolate, PointLocation};
+use koebe_mesh::geometry::{cross, dot, sub};
+use koebe_mesh::topology::Topology;
+use koebe_mesh::TriMesh;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::collections::HashMap;
+
+/// How large the output triangles should be.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TargetSize {
+    /// About this many output vertices (within 2%, before the quality pass, which keeps the count).
+    Vertices(usize),
+    /// This edge length on the surface, in the input's units (the length at zero curvature in
+    /// adaptive mode).
+    EdgeLength(f64),
+}
+
+/// Which points make the output boundary.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BoundaryMode {
+    /// The input boundary vertices, all of them.
+    Keep,
+    /// Points on the input boundary spaced at the target length (by arc length on the surface).
+    Resample,
+}
+
+/// Options of [`remesh_surface`] and [`remesh_disk`]; `Default`: 10 000 vertices, uniform, 30 degrees, resampled
+/// boundary, 12 quality sweeps, faces split by size alone.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RemeshOptions {
+    /// Output size.
+    pub size: TargetSize,
+    /// Curvature adaptivity `C >= 0` of [`crate::sizing`] (0: uniform).
+    pub adaptive: f64,
+    /// Smallest angle to reach on the surface, degrees (at most 30: Delaunay refinement above it
+    /// may not end).
+    pub min_angle_deg: f64,
+    /// Which points make the boundary.
+    pub boundary: BoundaryMode,
+    /// Most sweeps of the 3D quality pass (edge flips and domain smoothing).
+    pub quality_sweeps: usize,
+    /// Faces whose centroid lies farther than this from the surface point over it (a share of
+    /// the input's bounding-box diagonal) are split whatever their size, so that deep narrow
+    /// creases (closed eyes, lips) that the target size would bridge get triangles of their own;
+    /// `None` (the default) splits by size alone.
+    pub max_deviation: Option<f64>,
+}
+
+impl Default for RemeshOptions {
+    fn default() -> Self {
+        Self {
+            size: TargetSize::Vertices(10_000),
+            adaptive: 0.0,
+            min_angle_deg: 30.0,
+            boundary: BoundaryMode::Resample,
+            quality_sweeps: 12,
+            max_deviation: None,
+        }
+    }
+}
+
+impl RemeshOptions {
+    /// Default options with the given size.
+    pub fn new(size: TargetSize) -> Self {
+        Self {
+            size,
+            ..Self::default()
+        }
+    }
+
+    /// These options with curvature adaptivity `c`.
+    pub fn with_adaptive(mut self, c: f64) -> Self {
+        self.adaptive = c;
+        self
+    }
+
+    /// These options with the angle bound, degrees.
+    pub fn with_min_angle(mut self, degrees: f64) -> Self {
+        self.min_angle_deg = degrees;
+        self
+    }
+
+    /// These options with faces split where they stray more than `share` of the bounding-box
+    /// diagonal from the surface.
+    pub fn with_max_deviation(mut self, share: f64) -> Self {
+        self.max_deviation = Some(share);
+        self
+    }
+
+    /// These options with the boundary mode.
+    pub fn with_boundary(mut self, boundary: BoundaryMode) -> Self {
+        self.boundary = boundary;
+        self
+    }
+}
+
+/// How a remeshing went.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RemeshReport {
+    /// How the surface was cut into charts.
+    pub layout: ChartLayout,
+    /// Number of charts.
+    pub charts: usize,
+    /// The surface edge length the last sizing round aimed at (at zero curvature).
+    pub target_edge_length: f64,
+    /// Sizing rounds (each a full triangulation of every chart) the vertex-count calibration ran.
+    pub calibration_rounds: usize,
+    /// Whether the last Delaunay refinement of every chart finished within its vertex cap.
+    pub refinement_complete: bool,
+    /// Smallest angle in the plane (the chart domains) before the 3D quality pass, degrees.
+    pub domain_min_angle_deg: f64,
+    /// Smallest angle on the surface before the quality pass, degrees.
+    pub lifted_min_angle_deg: f64,
+    /// What the quality pass did (summed over the charts).
+    pub quality: ImproveReport,
+    /// Output faces whose normal points away from the input's normal at the same place (the
+    /// input face under the face's domain centroid): faces turned inside out by the lift.
+    pub flipped_faces: usize,
+}
+
+/// A remeshed surface: plain data.
+#[derive(Clone, Debug)]
+pub struct Remeshed {
+    /// The new mesh on the surface.
+    pub mesh: TriMesh,
+    /// Each new vertex's position in its chart's parameter domain (for a vertex on a seam, in the
+    /// first chart holding it), #V by 2.
+    pub uv: Vec<[f64; 2]>,
+    /// Each new vertex's input face and barycentric weights in it, #V.
+    pub locations: Vec<PointLocation>,
+    /// The output's boundary loops.
+    pub boundary_loops: Vec<Vec<u32>>,
+    /// How it went.
+    pub report: RemeshReport,
+}
+
+impl Remeshed {
+    /// Carries per-vertex data of the input (`values[v]` for input vertex `v`, `D` components:
+    /// texture coordinates, overlays, labels as numbers) to the new vertices by barycentric
+    /// interpolation at their locations. `input_triangles` are the input's faces.
+    pub fn transfer<const D: usize>(
+        &self,
+        input_triangles: &[[u32; 3]],
+        values: &[[f64; D]],
+    ) -> Vec<[f64; D]> {
+        self.locations
+            .iter()
+            .map(|l| interpolate(input_triangles, values, l))
+            .collect()
+    }
+}
+
+/// Boundary samples are spaced at this share of the target length: about the mean edge length
+/// that splitting leaves inside, so that faces along the (unsplittable) boundary are not skinny.
+const BOUNDARY_SPACING: f64 = 0.8;
+/// Rounds of vertex-count calibration.
+const MAX_CALIBRATION_ROUNDS: usize = 8;
+/// Most doublings of the seam sampling density when a chart's resampled loop crosses itself.
+const MAX_DENSITY: usize = 16;
+
+/// Remeshes a disk-like surface (genus 0, one boundary loop) on its conformal parameter domain
+/// (see the module documentation for the steps).
+///
+/// Fails with [`RemeshError::Topology`] for any other surface (see [`remesh_surface`]), and like
+/// [`remesh_surface`].
+pub fn remesh_disk(mesh: &TriMesh, options: &RemeshOptions) -> Result<Remeshed, RemeshError> {
+    if !is_disk(mesh) {
+        let what = Topology::new(mesh)?.describe();
+        return Err(RemeshError::Topology(format!(
+            "disk remeshing needs genus 0 and one boundary loop; this mesh is {what}"
+        )));
+    }
+    remesh_surface(mesh, options)
+}
+
+/// Remeshes any connected orientable surface: a disk on its own domain, a closed genus-0 surface
+/// as two hemispheres of its sphere map, any other through its cut graph (see [`crate::chart`]),
+/// welded watertight along the seams, with the input's genus and boundary loops.
+///
+/// Fails with [`RemeshError::Topology`] for a surface that is not one connected orientable
+/// manifold, [`RemeshError::Conformal`] for a chart the disk map refuses (degenerate faces),
+/// [`RemeshError::InvalidOption`] for a size or angle out of range, and
+/// [`RemeshError::Delaunay`] when a chart's domain boundary folds over itself.
+pub fn remesh_surface(mesh: &TriMesh, options: &RemeshOptions) -> Result<Remeshed, RemeshError> {
+    check_options(options)?;
+    let (charts, layout) = charts(mesh)?;
+    let topology = Topology::new(mesh)?;
+    let factors = curvature_size_factors(mesh, &topology.is_boundary_vertex(), options.adaptive);
+    let domains = charts
+        .iter()
+        .map(|c| ChartDomain::new(c, &factors, layout == ChartLayout::CutGraph))
+        .collect::<Result<Vec<_>, RemeshError>>()?;
+    let loops: Vec<Vec<u32>> = domains
+        .iter()
+        .map(|d| {
+            d.boundary
+                .iter()
+                .map(|&v| d.chart.vertex_origin[v as usize])
+                .collect()
+        })
+        .collect();
+    let run = Run {
+        mesh,
+        domains: &domains,
+        seams: SeamGraph::new(&loops),
+        factors: &factors,
+        options,
+        diagonal: crate::quality::bounding_box_diagonal(mesh.positions()),
+        weighted_area: weighted_area(mesh, &factors),
+    };
+    let (h, rounds, sized) = run.calibrate()?;
+    run.finish(sized, h, rounds, layout)
+}
+
+/// One remeshing: the input, its charts, seams and sizes.
+struct Run<'a> {
+    mesh: &'a TriMesh,
+    domains: &'a [ChartDomain<'a>],
+    seams: SeamGraph,
+    factors: &'a [f64],
+    options: &'a RemeshOptions,
+    diagonal: f64,
+    weighted_area: f64,
+}
+
+/// Every chart triangulated for one target length, with its constraint loop.
+struct Sized {
+    charts: Vec<(Vec<LoopPoint>, SizedDomain)>,
+}
+
+impl Sized {
+    /// Vertices after the weld: each seam key once.
+    fn vertex_count(&self) -> usize {
+        let mut keys = std::collections::HashSet::new();
+        let mut inner = 0;
+        for (constraint, d) in &self.charts {
+            inner += d.triangulation.points.len() - constraint.len();
+            keys.extend(constraint.iter().map(|p| p.key));
+        }
+        inner + keys.len()
+    }
+}
+
+impl Run<'_> {
+    /// About how many vertices target length `h` gives.
+    fn expected_vertices(&self, h: f64) -> usize {
+        (2.0 * self.weighted_area / (3f64.sqrt() * h * h)).ceil() as usize
+    }
+
+    /// Triangulates every chart for target length `h`; a resampled loop whose chords cross is
+    /// resampled twice as finely, on every seam alike (up to [`MAX_DENSITY`] times).
+    fn triangulate(&self, h: f64) -> Result<Sized, RemeshError> {
+        let keep = self.options.boundary == BoundaryMode::Keep;
+        let positions = self.mesh.positions();
+        let spacing = |a: u32, b: u32| {
+            BOUNDARY_SPACING * h * 0.5 * (self.factors[a as usize] + self.factors[b as usize])
+        };
+        let mut density = 1;
+        loop {
+            let samples = self.seams.sample(positions, spacing, keep, density);
+            match self.triangulate_with(&samples, h) {
+                Err(RemeshError::Delaunay(DelaunayError::SelfIntersectingLoop { .. }))
+                    if !keep && density < MAX_DENSITY =>
+                {
+                    density *= 2;
+                }
+                other => return other,
+            }
+        }
+    }
+
+    fn triangulate_with(&self, samples: &[ChainSamples], h: f64) -> Result<Sized, RemeshError> {
+        let total = self.weighted_area.max(f64::MIN_POSITIVE);
+        let max_deviation = self.options.max_deviation.map(|d| d * self.diagonal);
+        let charts = self
+            .domains
+            .iter()
+            .map(|d| {
+                let constraint = self.seams.chart_loop(
+                    samples,
+                    &d.boundary,
+                    &d.chart.vertex_origin,
+                    &d.uv,
+                    |a, b| d.boundary_face(a, b),
+                );
+                let share = weighted_area(&d.chart.mesh, &d.factors) / total;
+                let expected = (share * self.expected_vertices(h) as f64).ceil() as usize;
+                let sized = d.triangulate(
+                    &constraint,
+                    h,
+                    self.options.min_angle_deg,
+                    expected,
+                    max_deviation,
+                )?;
+                Ok((constraint, sized))
+            })
+            .collect::<Result<Vec<_>, RemeshError>>()?;
+        Ok(Sized { charts })
+    }
+
+    /// The target length and its triangulations: the given length, or the one whose vertex
+    /// count comes closest to the target (secant steps on log(count) against log(h), slope
+    /// about -2). Returns the length, the rounds run and the triangulations.
+    fn calibrate(&self) -> Result<(f64, usize, Sized), RemeshError> {
+        let n = match self.options.size {
+            TargetSize::EdgeLength(h) => return Ok((h, 1, self.triangulate(h)?)),
+            TargetSize::Vertices(n) => n,
+        };
+        // n vertices of local size h f cover the area with about 2n faces of area
+        // sqrt(3)/4 (h f)^2.
+        let mut h = (2.0 * self.weighted_area / (3f64.sqrt() * n as f64)).sqrt();
+        let target = (n as f64).ln();
+        let mut previous: Option<(f64, f64)> = None;
+        let first = self.triangulate(h)?;
+        let mut got = (first.vertex_count() as f64).ln();
+        let mut best = ((got - target).abs(), h, first);
+        let mut rounds = 1;
+        while best.0 > 0.02 && rounds < MAX_CALIBRATION_ROUNDS {
+            let slope = match previous {
+                Some((ph, pn)) if (h.ln() - ph).abs() > 1e-12 => {
+                    ((got - pn) / (h.ln() - ph)).clamp(-3.0, -1.0)
+                }
+                _ => -2.0,
+            };
+            previous = Some((h.ln(), got));
+            h = (h.ln() + (target - got) / slope).exp();
+            let sized = self.triangulate(h)?;
+            rounds += 1;
+            got = (sized.vertex_count() as f64).ln();
+            let miss = (got - target).abs();
+            if miss < best.0 {
+                best = (miss, h, sized);
+            }
+        }
+        let (_, h, sized) = best;
+        Ok((h, rounds, sized))
+    }
+
+    /// The quality pass on every chart, the weld, and the report.
+    fn finish(
+        &self,
+        sized: Sized,
+        h: f64,
+        rounds: usize,
+        layout: ChartLayout,
+    ) -> Result<Remeshed, RemeshError> {
+        let mut report = RemeshReport {
+            layout,
+            charts: self.domains.len(),
+            target_edge_length: h,
+            calibration_rounds: rounds,
+            refinement_complete: true,
+            domain_min_angle_deg: 90.0,
+            lifted_min_angle_deg: 90.0,
+            quality: ImproveReport::default(),
+            flipped_faces: 0,
+        };
+        let mut weld: HashMap<SeamKey, u32> = HashMap::new();
+        let (mut uv, mut locations, mut positions) = (Vec::new(), Vec::new(), Vec::new());
+        let mut triangles = Vec::new();
+        for ((constraint, domain), d) in sized.charts.into_iter().zip(self.domains) {
+            let SizedDomain {
+                triangulation: t,
+                locations: mut local_locations,
+                positions: mut local_positions,
+            } = domain;
+            report.refinement_complete &= t.refinement_complete;
+            report.domain_min_angle_deg = report
+                .domain_min_angle_deg
+                .min(min_angle_planar(&t.points, &t.triangles));
+            report.lifted_min_angle_deg =
+                report
+                    .lifted_min_angle_deg
+                    .min(crate::quality::min_angle_deg(
+                        &local_positions,
+                        &t.triangles,
+                    ));
+            let mut local_uv = t.points;
+            let mut local_triangles = t.triangles;
+            let fixed: Vec<bool> = t.source.iter().map(|s| s.is_some()).collect();
+            let q = improve(
+                &mut local_uv,
+                &mut local_triangles,
+                &mut local_locations,
+                &mut local_positions,
+                &fixed,
+                &d.lift,
+                self.options.min_angle_deg,
+                self.options.quality_sweeps,
+            );
+            report.quality.sweeps = report.quality.sweeps.max(q.sweeps);
+            report.quality.flips += q.flips;
+            report.quality.moves += q.moves;
+            report.flipped_faces +=
+                flipped_against_input(d, &local_uv, &local_triangles, &local_positions);
+            // Chart vertex -> output vertex, seam vertices merged by key.
+            let index: Vec<u32> = t
+                .source
+                .iter()
+                .enumerate()
+                .map(|(v, s)| {
+                    let fresh = uv.len() as u32;
+                    let id = match s {
+                        Some(i) => *weld.entry(constraint[*i as usize].key).or_insert(fresh),
+                        None => fresh,
+                    };
+                    if id == fresh {
+                        uv.push(local_uv[v]);
+                        positions.push(local_positions[v]);
+                        let l = local_locations[v];
+                        locations.push(PointLocation {
+                            face: d.chart.face_origin[l.face as usize],
+                            barycentric: l.barycentric,
+                        });
+                    }
+                    id
+                })
+                .collect();
+            triangles.extend(
+                local_triangles
+                    .iter()
+                    .map(|tri| tri.map(|v| index[v as usize])),
+            );
+        }
+        let mesh = TriMesh::new(positions, triangles)?;
+        let boundary_loops = Topology::new(&mesh)?.boundary_loops;
+        Ok(Remeshed {
+            mesh,
+            uv,
+            locations,
+            boundary_loops,
+            report,
+        })
+    }
+}
+
+/// Faces whose lifted normal has a non-positive dot product with the chart face's normal under
+/// their domain centroid.
+fn flipped_against_input(
+    d: &ChartDomain,
+    uv: &[[f64; 2]],
+    triangles: &[[u32; 3]],
+    positions: &[[f64; 3]],
+) -> usize {
+    let input = &d.chart.mesh;
+    triangles
+        .par_iter()
+        .filter(|t| {
+            let q = t.map(|v| uv[v as usize]);
+            let centroid = [
+                (q[0][0] + q[1][0] + q[2][0]) / 3.0,
+                (q[0][1] + q[1][1] + q[2][1]) / 3.0,
+            ];
+            let at = d.lift.locate(centroid);
+            let [a, b, c] = input.triangle_positions(at.face as usize);
+            let reference = cross(sub(b, a), sub(c, a));
+            let p = t.map(|v| positions[v as usize]);
+            let normal = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+            dot(normal, reference) <= 0.0
+        })
+        .count()
+}
+
+fn check_options(options: &RemeshOptions) -> Result<(), RemeshError> {
+    let bad = |s: String| Err(RemeshError::InvalidOption(s));
+    match options.size {
+        TargetSize::Vertices(n) if n < 4 => {
+            return bad(format!("{n} target vertices (at least 4)"))
+        }
+        TargetSize::EdgeLength(h) if !(h.is_finite() && h > 0.0) => {
+            return bad(format!("edge length {h} (must be positive)"))
+        }
+        _ => {}
+    }
+    if !(options.min_angle_deg >= 0.0 && options.min_angle_deg <= 30.0) {
+        return bad(format!(
+            "minimum angle {} degrees (0 to 30: Delaunay refinement above 30 may not end)",
+            options.min_angle_deg
+        ));
+    }
+    if let Some(d) = options.max_deviation {
+        if !(d.is_finite() && d > 0.0) {
+            return bad(format!("largest deviation {d} (must be positive)"));
+        }
+    }
+    if !(options.adaptive.is_finite() && options.adaptive >= 0.0) {
+        return bad(format!(
+            "adaptivity {} (must be at least 0)",
+            options.adaptive
+        ));
+    }
+    Ok(())
+}
+
+/// `sum_f A_f / f^2` with `f` the face's mean size factor: the area in units of the local size.
+fn weighted_area(mesh: &TriMesh, factors: &[f64]) -> f64 {
+    let areas = koebe_mesh::geometry::face_areas(mesh);
+    mesh.triangles()
+        .iter()
+        .zip(&areas)
+        .map(|(t, a)| {
+            let f = t.iter().map(|&v| factors[v as usize]).sum::<f64>() / 3.0;
+            a / (f * f)
+        })
+        .sum()
+}
+
+/// Smallest corner angle of a planar triangulation, degrees.
+fn min_angle_planar(points: &[[f64; 2]], triangles: &[[u32; 3]]) -> f64 {
+    let lifted: Vec<[f64; 3]> = points.iter().map(|p| [p[0], p[1], 0.0]).collect();
+    crate::quality::min_angle_deg(&lifted, triangles)
+}
