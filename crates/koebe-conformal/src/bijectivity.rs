@@ -56,7 +56,7 @@ impl Certificate {
 
 /// Whether the triangle with edge vectors `e1`, `e2` (from its first corner) and cross product
 /// magnitude `area2` is degenerate (see [`Certificate::degenerate_faces`]).
-fn is_degenerate(area2: f64, l1: f64, l2: f64) -> bool {
+pub(crate) fn is_degenerate(area2: f64, l1: f64, l2: f64) -> bool {
     !(area2 > DEGENERATE_SINE * l1 * l2)
 }
 

@@ -52,8 +52,12 @@ pub struct FaceDistortion {
 /// Summary of a map's distortion: the figures every map reports.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct DistortionReport {
-    /// Number of faces measured.
+    /// Number of faces of the mesh.
     pub faces: usize,
+    /// Faces of zero area in the original mesh, left out of the summaries (their distortion is
+    /// undefined: their per-face values are NaN); they still count as flipped or degenerate by
+    /// their image.
+    pub zero_area_source_faces: usize,
     /// Number of flipped faces (see [`FaceDistortion::flipped`]).
     pub flipped_faces: usize,
     /// Quasiconformal distortion `sigma_max / sigma_min`.
@@ -104,7 +108,8 @@ pub enum Outward {
 ///
 /// Fails with [`ConformalError::CountMismatch`] if `uv` does not have one entry per vertex, with
 /// [`ConformalError::NonFiniteVertex`] naming a vertex with a NaN or infinite coordinate (in the mesh
-/// or in `uv`), and with [`ConformalError::DegenerateFace`] naming an original face of zero area.
+/// or in `uv`). An original face of zero area has no distortion: it is left out of the summaries
+/// and counted in [`DistortionReport::zero_area_source_faces`].
 pub fn planar_distortion(mesh: &TriMesh, uv: &[[f64; 2]]) -> Result<Distortion, ConformalError> {
     check_counts(mesh, uv.len())?;
     check_finite(uv.iter().map(|p| p.iter().all(|x| x.is_finite())))?;
@@ -402,15 +407,23 @@ where
     F: Fn(usize) -> MappedFace + Sync,
 {
     check_finite_positions(mesh)?;
-    let values: Vec<Option<FaceValues>> = (0..mesh.face_count())
+    let faces: Vec<FaceValues> = (0..mesh.face_count())
         .into_par_iter()
         .map(|f| {
             let (source, source_lengths, source_area) = source_frame(mesh, f);
             let target = image(f);
-            let (fz, fzb) = affine_wirtinger(source, target.frame)?;
-            if source_area == 0.0 {
-                return None;
-            }
+            let Some((fz, fzb)) =
+                affine_wirtinger(source, target.frame).filter(|_| source_area > 0.0)
+            else {
+                return FaceValues {
+                    qc: f64::NAN,
+                    mu: f64::NAN,
+                    angle_error_deg: [f64::NAN; 3],
+                    source_area: 0.0,
+                    target_area: target.area,
+                    flipped: target.flipped,
+                };
+            };
             let (afz, afzb) = (fz[0].hypot(fz[1]), fzb[0].hypot(fzb[1]));
             let smin = (afz - afzb).abs();
             let qc = if smin > 0.0 {
@@ -422,20 +435,16 @@ where
             let before = corner_angles_from_lengths(source_lengths);
             let after = corner_angles_from_lengths(target.lengths);
             let angle_error_deg = [0, 1, 2].map(|c| (after[c] - before[c]).abs().to_degrees());
-            Some(FaceValues {
+            FaceValues {
                 qc,
                 mu,
                 angle_error_deg,
                 source_area,
                 target_area: target.area,
                 flipped: target.flipped,
-            })
+            }
         })
         .collect();
-    let mut faces = Vec::with_capacity(values.len());
-    for (face, v) in values.into_iter().enumerate() {
-        faces.push(v.ok_or(ConformalError::DegenerateFace { face })?);
-    }
     let source_total: f64 = faces.iter().map(|v| v.source_area).sum();
     let target_total: f64 = faces.iter().map(|v| v.target_area).sum();
     let per_face = FaceDistortion {
@@ -443,20 +452,38 @@ where
         beltrami_abs: faces.iter().map(|v| v.mu).collect(),
         log_area_ratio: faces
             .iter()
-            .map(|v| (v.target_area / target_total).ln() - (v.source_area / source_total).ln())
+            .map(|v| {
+                if v.source_area > 0.0 {
+                    (v.target_area / target_total).ln() - (v.source_area / source_total).ln()
+                } else {
+                    f64::NAN
+                }
+            })
             .collect(),
         angle_error_deg: faces.iter().map(|v| v.angle_error_deg).collect(),
         flipped: faces.iter().map(|v| v.flipped).collect(),
     };
-    let weights: Vec<f64> = faces.iter().map(|v| v.source_area).collect();
+    // The summaries are over the faces of positive area (the others have no distortion).
+    let measured: Vec<usize> = (0..faces.len())
+        .filter(|&f| faces[f].source_area > 0.0)
+        .collect();
+    let pick = |values: &[f64]| -> Vec<f64> { measured.iter().map(|&f| values[f]).collect() };
+    let weights: Vec<f64> = measured.iter().map(|&f| faces[f].source_area).collect();
     let corner_weights: Vec<f64> = weights.iter().flat_map(|&w| [w / 3.0; 3]).collect();
-    let corner_errors: Vec<f64> = per_face.angle_error_deg.concat();
-    let abs_log: Vec<f64> = per_face.log_area_ratio.iter().map(|x| x.abs()).collect();
+    let corner_errors: Vec<f64> = measured
+        .iter()
+        .flat_map(|&f| per_face.angle_error_deg[f])
+        .collect();
+    let abs_log: Vec<f64> = pick(&per_face.log_area_ratio)
+        .iter()
+        .map(|x| x.abs())
+        .collect();
     let report = DistortionReport {
         faces: faces.len(),
+        zero_area_source_faces: faces.len() - measured.len(),
         flipped_faces: per_face.flipped.iter().filter(|&&x| x).count(),
-        qc_distortion: weighted_summary(&per_face.qc_distortion, &weights),
-        beltrami_abs: weighted_summary(&per_face.beltrami_abs, &weights),
+        qc_distortion: weighted_summary(&pick(&per_face.qc_distortion), &weights),
+        beltrami_abs: weighted_summary(&pick(&per_face.beltrami_abs), &weights),
         angle_error_deg: weighted_summary(&corner_errors, &corner_weights),
         log_area_ratio: weighted_summary(&abs_log, &weights),
         // Filled in by the certificate of the kind of map (see `certified`).

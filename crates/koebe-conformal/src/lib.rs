@@ -10,6 +10,7 @@ pub mod disk;
 pub mod distortion;
 pub mod error;
 pub mod flow;
+pub mod fold_repair;
 pub mod hyperbolic;
 pub mod normalize;
 pub mod quadrilateral;

@@ -85,18 +85,25 @@ pub fn require_topology(
     require_surface(&surface, need, map, needs).cloned()
 }
 
+/// Checks that every coordinate is finite; fails with [`ConformalError::NonFiniteVertex`] naming
+/// the first vertex with a coordinate that is not.
+pub fn check_finite_positions(mesh: &TriMesh) -> Result<(), ConformalError> {
+    match mesh
+        .positions()
+        .iter()
+        .position(|p| !p.iter().all(|x| x.is_finite()))
+    {
+        Some(vertex) => Err(ConformalError::NonFiniteVertex { vertex }),
+        None => Ok(()),
+    }
+}
+
 /// Checks that every coordinate is finite and no face has zero area (cotangent weights need both).
 ///
 /// Fails with [`ConformalError::NonFiniteVertex`] or [`ConformalError::DegenerateFace`] naming the
 /// first offender.
 pub fn check_geometry(mesh: &TriMesh) -> Result<(), ConformalError> {
-    if let Some(vertex) = mesh
-        .positions()
-        .iter()
-        .position(|p| !p.iter().all(|x| x.is_finite()))
-    {
-        return Err(ConformalError::NonFiniteVertex { vertex });
-    }
+    check_finite_positions(mesh)?;
     if let Some(face) = face_areas(mesh)
         .iter()
         .position(|&a| a.is_nan() || a <= 0.0)

@@ -154,6 +154,10 @@ fn bad_input_is_named() {
     assert!(err.to_string().contains("expected 3"), "{err}");
     let flat =
         TriMesh::from_planar(&[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]], vec![[0, 1, 2]]).unwrap();
-    let err = planar_distortion(&flat, &[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]).unwrap_err();
-    assert!(err.to_string().contains("face 0"), "{err}");
+    // A face of zero area has no distortion: it is counted apart and left out of the summaries.
+    let d = planar_distortion(&flat, &[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]).unwrap();
+    assert_eq!(d.report.zero_area_source_faces, 1);
+    assert_eq!(d.report.flipped_faces, 0);
+    assert!(d.report.qc_distortion.max.is_nan());
+    assert!(d.per_face.qc_distortion[0].is_nan());
 }

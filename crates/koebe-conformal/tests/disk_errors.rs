@@ -67,14 +67,6 @@ fn bad_geometry_is_named() {
         let err = disk_map(&mesh, &DiskOptions::new(method)).unwrap_err();
         assert_eq!(err, ConformalError::NonFiniteVertex { vertex: 7 });
     }
-    let (mut p, t) = ring_disk(3, |_, _| 0.0);
-    p[2] = p[1]; // faces at the edge (1, 2) collapse
-    let mesh = planar(&p, &t);
-    let err = disk_map(&mesh, &DiskOptions::new(DiskMethod::Bff)).unwrap_err();
-    assert!(
-        matches!(err, ConformalError::DegenerateFace { .. }),
-        "{err}"
-    );
 }
 
 #[test]

@@ -34,6 +34,7 @@ pub mod homology;
 pub mod intrinsic;
 pub mod locate;
 pub mod mobius;
+pub mod mollify;
 
 pub use assembly::assemble_face_blocks;
 pub use error::DiscreteError;

@@ -47,8 +47,8 @@ use super::{
     InteriorDirichlet, Slot, SolveInfo,
 };
 use crate::error::ConformalError;
+use crate::fold_repair::FoldRepair;
 use koebe_linalg::{mul_vec, SparseMatrix};
-use koebe_mesh::geometry::angle_defects;
 use koebe_mesh::{AsSurface, Surface};
 use std::f64::consts::{PI, TAU};
 
@@ -153,6 +153,10 @@ pub fn bff_map(
         uv,
         method: DiskMethod::Bff,
         boundary_loop: bff.domain.boundary_u32(),
+        mollification: bff.domain.mollification().0,
+        mollified_faces: bff.domain.mollification().1,
+        fold_repair: FoldRepair::default(),
+        fallback_from: None,
         solve: solve.unwrap_or_else(|| SolveInfo::direct(bff.factorizations())),
     })
 }
@@ -203,7 +207,7 @@ impl Bff {
             .iter()
             .map(|s| matches!(s, Slot::Boundary(_)))
             .collect();
-        let defects = angle_defects(mesh, &is_boundary);
+        let defects = domain.angle_defects(mesh, &is_boundary);
         let interior_curvature = domain.interior.iter().map(|&v| defects[v]).collect();
         let boundary_curvature = domain.boundary.iter().map(|&v| defects[v]).collect();
         let boundary_lengths = domain.boundary_edge_lengths(mesh);

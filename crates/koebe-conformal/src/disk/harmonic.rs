@@ -12,7 +12,8 @@ use super::{
     InteriorDirichlet, SolveInfo,
 };
 use crate::error::ConformalError;
-use koebe_discrete::{cotan_laplacian, uniform_laplacian};
+use crate::fold_repair::FoldRepair;
+use koebe_discrete::uniform_laplacian;
 use koebe_mesh::AsSurface;
 
 /// The edge weights of a harmonic map.
@@ -51,7 +52,7 @@ pub fn harmonic_disk_map(
     let domain = DiskDomain::new(&surface)?;
     let laplacian = match weights {
         HarmonicWeights::Uniform => uniform_laplacian(mesh),
-        HarmonicWeights::Cotan => cotan_laplacian(mesh),
+        HarmonicWeights::Cotan => domain.laplacian(mesh),
     };
     let dirichlet = InteriorDirichlet::new(&laplacian, &domain)?;
     let circle = circle_by_arc_length(&domain.boundary_edge_lengths(mesh));
@@ -72,6 +73,10 @@ pub fn harmonic_disk_map(
         uv,
         method,
         boundary_loop: domain.boundary_u32(),
+        mollification: domain.mollification().0,
+        mollified_faces: domain.mollification().1,
+        fold_repair: FoldRepair::default(),
+        fallback_from: None,
         solve: SolveInfo::direct(1),
     })
 }

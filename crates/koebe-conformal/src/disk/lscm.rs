@@ -21,6 +21,7 @@
 
 use super::{check_result, DiskDomain, DiskMap, DiskMethod, SolveInfo};
 use crate::error::ConformalError;
+use crate::fold_repair::FoldRepair;
 use koebe_linalg::{
     complex_from_parts, mul_vec, mul_vec_complex, submatrix, triplets, Cholesky, Complex64,
     HermitianCholesky, SparseMatrix, TripletBuilder,
@@ -123,6 +124,10 @@ pub fn lscm_map_with(
         uv,
         method: DiskMethod::Lscm,
         boundary_loop: domain.boundary_u32(),
+        mollification: domain.mollification().0,
+        mollified_faces: domain.mollification().1,
+        fold_repair: FoldRepair::default(),
+        fallback_from: None,
         solve: SolveInfo::direct(1),
     })
 }

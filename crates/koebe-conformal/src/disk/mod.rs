@@ -15,25 +15,25 @@
 //! area) as a [`DiskMap`].
 
 pub mod bff;
+mod domain;
 pub mod harmonic;
 pub mod lscm;
 pub mod scp;
 
 pub use bff::{bff_map, Bff, BffExtension, BffOptions, BffTarget};
-pub use harmonic::{harmonic_map, tutte_map, HarmonicWeights};
+pub use harmonic::{harmonic_disk_map, harmonic_map, tutte_map, HarmonicWeights};
 pub use lscm::{far_boundary_pair, lscm_map, lscm_map_with, LscmSystem, Pin};
 pub use scp::{scp_map, ScpOptions};
 
+pub(crate) use domain::{DiskDomain, Slot};
+
 use crate::error::ConformalError;
-use crate::topology_check::{check_geometry, require_surface};
-use koebe_discrete::cotan_laplacian;
+use crate::fold_repair::{repair_folds, FoldRepair};
 use koebe_linalg::{
     minimum_degree_ordering, mul_vec, mul_vec_complex, submatrix, Cholesky, CholeskyOrdering,
     Complex64, SparseMatrix,
 };
-use koebe_mesh::geometry::{norm, sub};
-use koebe_mesh::topology::TopologyRequirement;
-use koebe_mesh::{AsSurface, Surface, TriMesh};
+use koebe_mesh::{AsSurface, Surface};
 use serde::Serialize;
 use std::sync::OnceLock;
 
@@ -92,6 +92,9 @@ pub struct DiskOptions {
     pub scp: ScpOptions,
     /// BFF only: extension and iteration settings.
     pub bff: BffOptions,
+    /// Lay out again the faces the method flips (and rings around them) by a convex combination
+    /// map with the rest fixed ([`crate::fold_repair`]); default true.
+    pub repair_folds: bool,
 }
 
 impl Default for DiskOptions {
@@ -102,6 +105,7 @@ impl Default for DiskOptions {
             pins: None,
             scp: ScpOptions::default(),
             bff: BffOptions::default(),
+            repair_folds: true,
         }
     }
 }
@@ -118,6 +122,12 @@ impl DiskOptions {
     /// These options with the given boundary.
     pub fn with_boundary(mut self, boundary: DiskBoundary) -> Self {
         self.boundary = Some(boundary);
+        self
+    }
+
+    /// These options with fold repair on or off.
+    pub fn with_fold_repair(mut self, repair: bool) -> Self {
+        self.repair_folds = repair;
         self
     }
 }
@@ -159,6 +169,22 @@ pub struct DiskMap {
     pub boundary_loop: Vec<u32>,
     /// How the solves went.
     pub solve: SolveInfo,
+    /// The amount added to every edge length by intrinsic mollification (Sharp and Crane 2020,
+    /// see [`koebe_discrete::mollify`]) because the mesh has zero-area faces; 0 when it has none
+    /// and the mesh's own lengths were used.
+    pub mollification: f64,
+    /// Faces whose triangle inequality margin was below the mollification margin (the zero-area
+    /// faces and any nearly as thin); 0 without mollification.
+    pub mollified_faces: usize,
+    /// What the fold repair did ([`DiskOptions::repair_folds`]; all zero when the method flipped
+    /// no face or the repair was off).
+    pub fold_repair: FoldRepair,
+    /// The method asked for, when its map onto the unit disk kept folds after the repair (its
+    /// boundary is not a simple curve in double precision, as for conformal factors spanning
+    /// many orders of magnitude) and this map is the nearest bijective one instead: the
+    /// harmonic map with the boundary on the circle by arc length, or Tutte's embedding if that
+    /// folds too (see [`DiskMap::method`]). `None` when the map is the asked method's.
+    pub fallback_from: Option<DiskMethod>,
 }
 
 /// Computes the disk map that `options` asks for (see the module table for the method/boundary
@@ -168,10 +194,45 @@ pub struct DiskMap {
 /// genus 0 with one boundary loop, with [`ConformalError::NonFiniteVertex`] or
 /// [`ConformalError::DegenerateFace`] naming a bad vertex or face, with
 /// [`ConformalError::InvalidArgument`] for a boundary the method does not support, and with the
-/// method's own errors.
+/// method's own errors. Faces the method flips are repaired when
+/// [`DiskOptions::repair_folds`] is set (the default), see [`DiskMap::fold_repair`].
 pub fn disk_map(input: &impl AsSurface, options: &DiskOptions) -> Result<DiskMap, ConformalError> {
     let surface = input.as_surface()?;
-    let surface = surface.as_ref();
+    let mut map = method_map(surface.as_ref(), options)?;
+    if !options.repair_folds {
+        return Ok(map);
+    }
+    map.fold_repair = repair_folds(surface.mesh(), &mut map.uv)?;
+    let onto_disk = matches!(options.boundary, Some(DiskBoundary::Disk))
+        || matches!(options.method, DiskMethod::Tutte | DiskMethod::Harmonic);
+    if map.fold_repair.bad_faces_after == 0 || !onto_disk {
+        return Ok(map);
+    }
+    // The nearest bijective maps onto the disk: the boundary on the circle by arc length (a
+    // convex polygon) and the interior harmonic, repaired, or else Tutte's embedding.
+    for method in [DiskMethod::Harmonic, DiskMethod::Tutte] {
+        if method == options.method {
+            continue;
+        }
+        let mut other = harmonic_disk_map(
+            surface.as_ref(),
+            if method == DiskMethod::Tutte {
+                HarmonicWeights::Uniform
+            } else {
+                HarmonicWeights::Cotan
+            },
+        )?;
+        other.fold_repair = repair_folds(surface.mesh(), &mut other.uv)?;
+        if other.fold_repair.bad_faces_after == 0 {
+            other.fallback_from = Some(options.method);
+            return Ok(other);
+        }
+    }
+    Ok(map)
+}
+
+/// The map of `options.method`, without fold repair.
+fn method_map(surface: &Surface<'_>, options: &DiskOptions) -> Result<DiskMap, ConformalError> {
     let boundary = options.boundary.clone().unwrap_or(match options.method {
         DiskMethod::Tutte | DiskMethod::Harmonic => DiskBoundary::Disk,
         _ => DiskBoundary::Free,
@@ -200,87 +261,6 @@ pub fn disk_map(input: &impl AsSurface, options: &DiskOptions) -> Result<DiskMap
         (_, DiskBoundary::Disk) => unsupported("disk"),
         (_, DiskBoundary::Polygon { .. }) => unsupported("polygon"),
         (_, DiskBoundary::Angles(_)) => unsupported("prescribed-angle"),
-    }
-}
-
-/// The vertices of a disk-like mesh split into its boundary loop and its interior.
-pub(crate) struct DiskDomain {
-    /// Boundary loop, surface on the left; boundary edge `k` runs from `boundary[k]` to
-    /// `boundary[k + 1]` (cyclically).
-    pub boundary: Vec<usize>,
-    /// Interior vertices, ascending.
-    pub interior: Vec<usize>,
-    /// Per vertex: its position in `boundary` (if on the boundary) or in `interior`.
-    pub slot: Vec<Slot>,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Slot {
-    Boundary(usize),
-    Interior(usize),
-}
-
-impl DiskDomain {
-    /// [`DiskDomain::new`] and the cotan Laplacian of `mesh`, side by side (they are
-    /// independent); the Laplacian is only returned for a mesh that passed the checks.
-    pub fn with_laplacian(surface: &Surface<'_>) -> Result<(Self, SparseMatrix), ConformalError> {
-        let (domain, laplacian) =
-            rayon::join(|| Self::new(surface), || cotan_laplacian(surface.mesh()));
-        Ok((domain?, laplacian))
-    }
-
-    /// Checks that `mesh` is a disk with finite coordinates and no zero-area face, and finds its
-    /// boundary loop.
-    pub fn new(surface: &Surface<'_>) -> Result<Self, ConformalError> {
-        let mesh = surface.mesh();
-        check_geometry(mesh)?;
-        let boundary = disk_boundary_loop(surface)?;
-        let n = mesh.vertex_count();
-        let mut slot = vec![Slot::Interior(0); n];
-        for (k, &v) in boundary.iter().enumerate() {
-            slot[v] = Slot::Boundary(k);
-        }
-        let mut interior = Vec::with_capacity(n - boundary.len());
-        for (v, s) in slot.iter_mut().enumerate() {
-            if let Slot::Interior(_) = s {
-                *s = Slot::Interior(interior.len());
-                interior.push(v);
-            }
-        }
-        Ok(Self {
-            boundary,
-            interior,
-            slot,
-        })
-    }
-
-    /// Lengths of the boundary edges, `lengths[k] = |x(boundary[k+1]) - x(boundary[k])|`.
-    pub fn boundary_edge_lengths(&self, mesh: &TriMesh) -> Vec<f64> {
-        let m = self.boundary.len();
-        (0..m)
-            .map(|k| {
-                norm(sub(
-                    mesh.position(self.boundary[(k + 1) % m]),
-                    mesh.position(self.boundary[k]),
-                ))
-            })
-            .collect()
-    }
-
-    /// Boundary loop as stored `u32` indices.
-    pub fn boundary_u32(&self) -> Vec<u32> {
-        self.boundary.iter().map(|&v| v as u32).collect()
-    }
-
-    /// Puts interior and boundary values back into one per-vertex array.
-    pub fn scatter<T: Copy>(&self, interior: &[T], boundary: &[T]) -> Vec<T> {
-        self.slot
-            .iter()
-            .map(|s| match *s {
-                Slot::Boundary(k) => boundary[k],
-                Slot::Interior(k) => interior[k],
-            })
-            .collect()
     }
 }
 
@@ -576,25 +556,12 @@ pub(crate) fn check_result(uv: &[[f64; 2]], method: &'static str) -> Result<(), 
     }
 }
 
-/// The single boundary loop of a disk-like mesh, surface on the left, starting at its lowest
-/// vertex index.
-fn disk_boundary_loop(surface: &Surface<'_>) -> Result<Vec<usize>, ConformalError> {
-    let needs = "a connected orientable manifold of genus 0 with one boundary loop";
-    let topology = require_surface(surface, &TopologyRequirement::disk(), "disk map", needs)?;
-    let lp = topology
-        .boundary_loops
-        .first()
-        .ok_or_else(|| ConformalError::wrong_topology("disk map", needs, topology))?;
-    let first = (0..lp.len()).min_by_key(|&k| lp[k]).unwrap_or(0);
-    Ok((0..lp.len())
-        .map(|k| lp[(first + k) % lp.len()] as usize)
-        .collect())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use koebe_discrete::cotan_laplacian;
     use koebe_linalg::mul_vec;
+    use koebe_mesh::TriMesh;
 
     /// A unit square grid (`m^2 = 16 #V` roughly: the boundary is long) lifted onto a bump.
     fn long_boundary() -> TriMesh {

@@ -23,6 +23,7 @@
 use super::lscm::boundary_area_matrix;
 use super::{check_result, DiskDomain, DiskMap, DiskMethod, SolveInfo};
 use crate::error::ConformalError;
+use crate::fold_repair::FoldRepair;
 use crate::normalize::signed_area;
 use koebe_discrete::{boundary_mass, MassKind};
 use koebe_linalg::{
@@ -110,6 +111,10 @@ pub fn scp_map(input: &impl AsSurface, options: &ScpOptions) -> Result<DiskMap, 
         uv,
         method: DiskMethod::Scp,
         boundary_loop: domain.boundary_u32(),
+        mollification: domain.mollification().0,
+        mollified_faces: domain.mollification().1,
+        fold_repair: FoldRepair::default(),
+        fallback_from: None,
         solve: SolveInfo {
             factorizations: 1,
             iterations: outcome.iterations,

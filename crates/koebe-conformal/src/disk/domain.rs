@@ -1,0 +1,152 @@
+//! The vertices of a disk-like mesh split into its boundary loop and its interior, with the
+//! metric its maps use: the mesh's own edge lengths, or their intrinsic mollification when a face
+//! has zero area (Sharp and Crane 2020, see [`koebe_discrete::mollify`]).
+
+use crate::error::ConformalError;
+use crate::topology_check::{check_finite_positions, require_surface};
+use koebe_discrete::mollify::{angle_defects_from_lengths, mollify_if_degenerate, Mollified};
+use koebe_discrete::{cotan_laplacian, cotan_laplacian_from_lengths};
+use koebe_linalg::SparseMatrix;
+use koebe_mesh::geometry::{norm, sub};
+use koebe_mesh::topology::TopologyRequirement;
+use koebe_mesh::{Surface, TriMesh};
+
+/// The vertices of a disk-like mesh split into its boundary loop and its interior.
+pub(crate) struct DiskDomain {
+    /// Boundary loop, surface on the left; boundary edge `k` runs from `boundary[k]` to
+    /// `boundary[k + 1]` (cyclically).
+    pub boundary: Vec<usize>,
+    /// Interior vertices, ascending.
+    pub interior: Vec<usize>,
+    /// Per vertex: its position in `boundary` (if on the boundary) or in `interior`.
+    pub slot: Vec<Slot>,
+    /// The mollified metric, when the mesh has a zero-area face (its own lengths otherwise).
+    pub metric: Option<Mollified>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Slot {
+    Boundary(usize),
+    Interior(usize),
+}
+
+impl DiskDomain {
+    /// [`DiskDomain::new`] and the cotan Laplacian of `mesh` (in the mollified metric if there is
+    /// one), side by side (they are independent); the Laplacian is only returned for a mesh that
+    /// passed the checks.
+    pub fn with_laplacian(surface: &Surface<'_>) -> Result<(Self, SparseMatrix), ConformalError> {
+        let (domain, laplacian) =
+            rayon::join(|| Self::new(surface), || cotan_laplacian(surface.mesh()));
+        let domain = domain?;
+        let laplacian = match domain.metric {
+            Some(_) => domain.laplacian(surface.mesh()),
+            None => laplacian,
+        };
+        Ok((domain, laplacian))
+    }
+
+    /// Checks that `mesh` is a disk with finite coordinates, finds its boundary loop and, if a
+    /// face has zero area, mollifies the edge lengths ([`DiskDomain::metric`]).
+    pub fn new(surface: &Surface<'_>) -> Result<Self, ConformalError> {
+        let mesh = surface.mesh();
+        check_finite_positions(mesh)?;
+        let metric = mollify_if_degenerate(mesh);
+        let boundary = disk_boundary_loop(surface)?;
+        let n = mesh.vertex_count();
+        let mut slot = vec![Slot::Interior(0); n];
+        for (k, &v) in boundary.iter().enumerate() {
+            slot[v] = Slot::Boundary(k);
+        }
+        let mut interior = Vec::with_capacity(n - boundary.len());
+        for (v, s) in slot.iter_mut().enumerate() {
+            if let Slot::Interior(_) = s {
+                *s = Slot::Interior(interior.len());
+                interior.push(v);
+            }
+        }
+        Ok(Self {
+            boundary,
+            interior,
+            slot,
+            metric,
+        })
+    }
+
+    /// The amount added to every edge length by mollification and the faces that needed it
+    /// (`(0, 0)` without).
+    pub fn mollification(&self) -> (f64, usize) {
+        self.metric
+            .as_ref()
+            .map_or((0.0, 0), |m| (m.delta, m.thin_faces))
+    }
+
+    /// The cotan Laplacian of `mesh` in the domain's metric.
+    pub fn laplacian(&self, mesh: &TriMesh) -> SparseMatrix {
+        match &self.metric {
+            Some(m) => {
+                cotan_laplacian_from_lengths(mesh.vertex_count(), mesh.triangles(), &m.lengths)
+            }
+            None => cotan_laplacian(mesh),
+        }
+    }
+
+    /// The angle defect of every vertex in the domain's metric (`pi - angle sum` at the vertices
+    /// flagged in `is_boundary`, `2 pi - angle sum` elsewhere).
+    pub fn angle_defects(&self, mesh: &TriMesh, is_boundary: &[bool]) -> Vec<f64> {
+        match &self.metric {
+            Some(m) => angle_defects_from_lengths(
+                mesh.vertex_count(),
+                mesh.triangles(),
+                &m.lengths,
+                is_boundary,
+            ),
+            None => koebe_mesh::geometry::angle_defects(mesh, is_boundary),
+        }
+    }
+
+    /// Lengths of the boundary edges in the domain's metric,
+    /// `lengths[k] = |x(boundary[k+1]) - x(boundary[k])|` (plus the mollification).
+    pub fn boundary_edge_lengths(&self, mesh: &TriMesh) -> Vec<f64> {
+        let m = self.boundary.len();
+        let delta = self.mollification().0;
+        (0..m)
+            .map(|k| {
+                norm(sub(
+                    mesh.position(self.boundary[(k + 1) % m]),
+                    mesh.position(self.boundary[k]),
+                )) + delta
+            })
+            .collect()
+    }
+
+    /// Boundary loop as stored `u32` indices.
+    pub fn boundary_u32(&self) -> Vec<u32> {
+        self.boundary.iter().map(|&v| v as u32).collect()
+    }
+
+    /// Puts interior and boundary values back into one per-vertex array.
+    pub fn scatter<T: Copy>(&self, interior: &[T], boundary: &[T]) -> Vec<T> {
+        self.slot
+            .iter()
+            .map(|s| match *s {
+                Slot::Boundary(k) => boundary[k],
+                Slot::Interior(k) => interior[k],
+            })
+            .collect()
+    }
+}
+
+/// The single boundary loop of a disk-like mesh, surface on the left, starting at its lowest
+/// vertex index.
+fn disk_boundary_loop(surface: &Surface<'_>) -> Result<Vec<usize>, ConformalError> {
+    let needs = "a connected orientable manifold of genus 0 with one boundary loop";
+    let topology = require_surface(surface, &TopologyRequirement::disk(), "disk map", needs)?;
+    let lp = topology
+        .boundary_loops
+        .first()
+        .ok_or_else(|| ConformalError::wrong_topology("disk map", needs, topology))?;
+    let first = (0..lp.len()).min_by_key(|&k| lp[k]).unwrap_or(0);
+    Ok((0..lp.len())
+        .map(|k| lp[(first + k) % lp.len()] as usize)
+        .collect())
+}

@@ -1,0 +1,204 @@
+//! Repair of folds in a planar map: the flipped (or degenerate) faces and a few rings of faces
+//! around them are laid out again by a convex combination map (Tutte 1963, Floater 1997) with
+//! every other vertex held where the map put it.
+//!
+//! Each free vertex goes to the average of its neighbours (uniform weights), which is a
+//! Dirichlet problem `L_FF x_F = -L_FK x_K` for the free vertices `F` with the rest `K` fixed.
+//! Floater's theorem makes the result an embedding when the fixed ring around the region is a
+//! convex polygon; it need not be for a small region, so the region grows (1, 2, 4, ... rings)
+//! until no face is flipped or degenerate, up to the whole interior, where it is Tutte's
+//! embedding with the map's own boundary (an embedding for a convex boundary such as the unit
+//! circle). The mesh's boundary vertices never move.
+
+use crate::bijectivity::is_degenerate;
+use crate::error::ConformalError;
+use koebe_linalg::{Cholesky, TripletBuilder};
+use koebe_mesh::topology::Topology;
+use koebe_mesh::TriMesh;
+use serde::Serialize;
+
+/// How many times the region may grow (rings 1, 2, 4, ..., 2^(MAX_ROUNDS - 1)) before the
+/// whole interior is laid out.
+const MAX_ROUNDS: usize = 10;
+
+/// What a fold repair did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct FoldRepair {
+    /// Flipped or degenerate faces before the repair.
+    pub bad_faces_before: usize,
+    /// Flipped or degenerate faces after it (0 when the repair succeeded).
+    pub bad_faces_after: usize,
+    /// Vertices laid out again.
+    pub moved_vertices: usize,
+    /// Rings of faces around the bad faces in the last region laid out (0: no repair was
+    /// needed).
+    pub rings: usize,
+    /// Whether the last region was the whole interior (Tutte's embedding with the map's
+    /// boundary).
+    pub whole_interior: bool,
+}
+
+/// Faces of `uv` that are flipped (signed area `<= 0`) or degenerate (orientation not determined
+/// in double precision, as in [`crate::bijectivity::Certificate::degenerate_faces`]).
+pub fn bad_faces(mesh: &TriMesh, uv: &[[f64; 2]]) -> Vec<usize> {
+    (0..mesh.face_count())
+        .filter(|&f| {
+            let [a, b, c] = mesh.triangles()[f].map(|v| uv[v as usize]);
+            let (e1, e2) = ([b[0] - a[0], b[1] - a[1]], [c[0] - a[0], c[1] - a[1]]);
+            let signed = e1[0] * e2[1] - e1[1] * e2[0];
+            signed <= 0.0 || is_degenerate(signed, e1[0].hypot(e1[1]), e2[0].hypot(e2[1]))
+        })
+        .collect()
+}
+
+/// Repairs the folds of the planar map `uv` (#V by 2) of `mesh` in place (module
+/// documentation) and says what it did. A map without flipped or degenerate faces is left as it
+/// is.
+///
+/// Fails with [`ConformalError::CountMismatch`] if `uv` does not have one entry per vertex, with
+/// the [`koebe_mesh::MeshError`] of a mesh that is not a manifold, and with
+/// [`ConformalError::Linalg`] if a region cannot be solved (it touches no fixed vertex: a closed
+/// mesh).
+pub fn repair_folds(mesh: &TriMesh, uv: &mut [[f64; 2]]) -> Result<FoldRepair, ConformalError> {
+    if uv.len() != mesh.vertex_count() {
+        return Err(ConformalError::CountMismatch {
+            what: "map coordinates",
+            expected: mesh.vertex_count(),
+            found: uv.len(),
+        });
+    }
+    let bad = bad_faces(mesh, uv);
+    let mut report = FoldRepair {
+        bad_faces_before: bad.len(),
+        ..FoldRepair::default()
+    };
+    if bad.is_empty() {
+        return Ok(report);
+    }
+    let fixed = Topology::new(mesh)?.is_boundary_vertex();
+    let n = mesh.vertex_count();
+    let mut vertex_faces: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for (f, t) in mesh.triangles().iter().enumerate() {
+        for &v in t {
+            vertex_faces[v as usize].push(f as u32);
+        }
+    }
+    let mut seeds = bad;
+    let mut moved = vec![false; n];
+    for round in 0..=MAX_ROUNDS {
+        let rings = if round == MAX_ROUNDS {
+            usize::MAX
+        } else {
+            1 << round
+        };
+        let free = grow_region(mesh, &vertex_faces, &fixed, &seeds, rings);
+        if free.iter().all(|&f| !f) {
+            break;
+        }
+        convex_combination(mesh, &vertex_faces, &free, uv)?;
+        for v in 0..n {
+            moved[v] |= free[v];
+        }
+        if round == MAX_ROUNDS {
+            report.whole_interior = true;
+        } else {
+            report.rings = rings;
+        }
+        let now = bad_faces(mesh, uv);
+        if now.is_empty() {
+            break;
+        }
+        seeds.extend(now);
+        seeds.sort_unstable();
+        seeds.dedup();
+    }
+    report.bad_faces_after = bad_faces(mesh, uv).len();
+    report.moved_vertices = moved.iter().filter(|&&m| m).count();
+    Ok(report)
+}
+
+/// The vertices within `rings` rings of faces of the faces `seeds`, except the `fixed` ones.
+fn grow_region(
+    mesh: &TriMesh,
+    vertex_faces: &[Vec<u32>],
+    fixed: &[bool],
+    seeds: &[usize],
+    rings: usize,
+) -> Vec<bool> {
+    let n = mesh.vertex_count();
+    let mut inside = vec![false; n];
+    let mut front: Vec<usize> = Vec::new();
+    for &f in seeds {
+        for v in mesh.triangles()[f] {
+            if !inside[v as usize] {
+                inside[v as usize] = true;
+                front.push(v as usize);
+            }
+        }
+    }
+    for _ in 0..rings {
+        let mut next = Vec::new();
+        for &v in &front {
+            for &f in &vertex_faces[v] {
+                for w in mesh.triangles()[f as usize] {
+                    if !inside[w as usize] {
+                        inside[w as usize] = true;
+                        next.push(w as usize);
+                    }
+                }
+            }
+        }
+        if next.is_empty() {
+            break;
+        }
+        front = next;
+    }
+    (0..n).map(|v| inside[v] && !fixed[v]).collect()
+}
+
+/// Lays out the `free` vertices as the average of their neighbours, the others fixed.
+fn convex_combination(
+    mesh: &TriMesh,
+    vertex_faces: &[Vec<u32>],
+    free: &[bool],
+    uv: &mut [[f64; 2]],
+) -> Result<(), ConformalError> {
+    let unknowns: Vec<usize> = (0..free.len()).filter(|&v| free[v]).collect();
+    let mut slot = vec![usize::MAX; free.len()];
+    for (k, &v) in unknowns.iter().enumerate() {
+        slot[v] = k;
+    }
+    let m = unknowns.len();
+    let mut matrix = TripletBuilder::new(m, m);
+    let mut rhs = vec![0.0; 2 * m];
+    let mut neighbours = Vec::new();
+    for (k, &v) in unknowns.iter().enumerate() {
+        neighbours.clear();
+        for &f in &vertex_faces[v] {
+            neighbours.extend(
+                mesh.triangles()[f as usize]
+                    .iter()
+                    .map(|&w| w as usize)
+                    .filter(|&w| w != v),
+            );
+        }
+        neighbours.sort_unstable();
+        neighbours.dedup();
+        matrix.push(k, k, neighbours.len() as f64);
+        for &w in &neighbours {
+            if free[w] {
+                matrix.push(k, slot[w], -1.0);
+            } else {
+                rhs[k] += uv[w][0];
+                rhs[m + k] += uv[w][1];
+            }
+        }
+    }
+    let factor = Cholesky::new(&matrix.build()?)?;
+    let mut x = rhs;
+    factor.solve_in_place(&mut x, 2);
+    for (k, &v) in unknowns.iter().enumerate() {
+        uv[v] = [x[k], x[m + k]];
+    }
+    Ok(())
+}
