@@ -12,6 +12,7 @@ mod errors;
 mod maps;
 mod meshio;
 mod progress;
+mod register;
 mod reports;
 
 use pyo3::prelude::*;
@@ -26,6 +27,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("TopologyError", py.get_type::<errors::TopologyError>())?;
     meshio::register(m)?;
     maps::register(m)?;
+    register::register_functions(m)?;
     m.add_class::<bff::Bff>()?;
     Ok(())
 }

@@ -21,7 +21,7 @@ import numpy as np
 from . import _arrays
 from . import _native
 from ._native import BadInputError, KoebeError, TopologyError
-from ._results import Distortion, MapResult, RepairResult
+from ._results import Distortion, MapResult, Registration, RepairResult
 
 __version__ = "0.1.0"
 
@@ -32,6 +32,7 @@ __all__ = [
     "MapResult",
     "Distortion",
     "RepairResult",
+    "Registration",
     "Bff",
     "read_mesh",
     "read_overlay",
@@ -47,6 +48,8 @@ __all__ = [
     "torus_map",
     "hyperbolic_map",
     "distortion",
+    "register",
+    "resample_overlay",
 ]
 
 Progress = Optional[Callable[[str, float], Any]]
@@ -257,8 +260,53 @@ def distortion(V, F, uv) -> Distortion:
     return Distortion(**_native.distortion(V, F, _arrays.points(uv, 2, "uv")))
 
 
-# Registration (koebe-qc), remeshing (koebe-remesh) and routing (koebe-route) functions join
-# here, one wrapper each over a native function in src/maps/, as those crates land.
+# ---- registration ----------------------------------------------------------------------------
+
+
+def register(V, F, target_V, target_F, landmarks, prior: str = "spline",
+             identity_truth: bool = False, progress: Progress = None) -> Registration:
+    """``koebe register``: landmark registration of the disk-like surface ``V``, ``F`` (the
+    source) onto ``target_V``, ``target_F`` through the unit disk (Lui, Lam, Yau and Gu 2014):
+    both surfaces mapped conformally onto the disk, the target's disk moved by the disk
+    automorphism that best matches the landmarks, then a map of the disk onto itself taking every
+    source landmark exactly onto its target landmark, and each source vertex carried onto the
+    target surface.
+
+    ``landmarks``: rows ``(source vertex, target vertex)`` (at least three, interior vertices) or
+    a ``{source vertex: target vertex}`` mapping. ``prior``: ``spline`` (the thin-plate spline
+    through the landmarks made a homeomorphism by the Beltrami solver) or ``teichmuller`` (the
+    map of least largest angle distortion). ``identity_truth``: vertex ``i`` of the source is
+    known to correspond to vertex ``i`` of the target, and the report measures the errors.
+    ``progress`` hears ``"iteration"`` after each quasiconformal iteration.
+
+    Returns a ``Registration`` whose report has the keys of ``koebe register --report``
+    (``source`` and ``target`` are ``None``).
+    """
+    V, F = _mesh(V, F)
+    target_V, target_F = _mesh(target_V, target_F)
+    if isinstance(landmarks, dict):
+        landmarks = [[a, b] for a, b in landmarks.items()]
+    landmarks = np.asarray(landmarks)
+    if landmarks.size == 0:
+        landmarks = landmarks.reshape(0, 2)
+    pairs = _arrays.faces(landmarks, "landmarks", columns=2)
+    out = _native.register(V, F, target_V, target_F, pairs, prior, identity_truth, progress)
+    mu = out.pop("mu")
+    return Registration(mu=mu[:, 0] + 1j * mu[:, 1], **out)
+
+
+def resample_overlay(target_V, target_F, overlay, registration: Registration) -> np.ndarray:
+    """A per-vertex overlay of the target (one value per target vertex) carried onto the source
+    through ``registration`` (``koebe register --resample``): one value per source vertex."""
+    target_V, target_F = _mesh(target_V, target_F)
+    values = _arrays.points(np.asarray(overlay).reshape(-1, 1), 1, "overlay")[:, 0]
+    return _native.resample_overlay(target_V, target_F, np.ascontiguousarray(values),
+                                    np.ascontiguousarray(registration.faces, dtype=np.int64),
+                                    _arrays.points(registration.barycentric, 3, "barycentric"))
+
+
+# Remeshing (koebe-remesh) and routing (koebe-route) functions join here, one wrapper each over a
+# native function, as those crates land.
 
 
 class Bff:

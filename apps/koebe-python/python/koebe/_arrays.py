@@ -45,11 +45,11 @@ def points(values, columns: int, name: str) -> np.ndarray:
     return np.ascontiguousarray(array, dtype=np.float64)
 
 
-def faces(F, name: str = "F") -> np.ndarray:
-    """``F`` as a C-contiguous int64 ``(m, 3)`` array of 0-based vertex indices."""
+def faces(F, name: str = "F", columns: int = 3) -> np.ndarray:
+    """``F`` as a C-contiguous int64 ``(m, columns)`` array of 0-based vertex indices."""
     array = _as_array(F, name)
-    if array.ndim != 2 or array.shape[1] != 3:
-        raise BadInputError(f"{name} must have shape (m, 3); got {array.shape}")
+    if array.ndim != 2 or array.shape[1] != columns:
+        raise BadInputError(f"{name} must have shape (m, {columns}); got {array.shape}")
     return np.ascontiguousarray(indices(array, name))
 
 

@@ -61,3 +61,28 @@ class RepairResult:
     vertex_map: np.ndarray
     face_map: np.ndarray
     report: Dict[str, Any]
+
+
+@dataclass(eq=False)
+class Registration:
+    """A registration of a source surface onto a target (``koebe.register``).
+
+    - ``points``: ``(n, 3)``, each source vertex's image on the target surface;
+    - ``faces``, ``barycentric``: ``(n,)`` target face and ``(n, 3)`` weights of its corners
+      holding that image (the CSV correspondence of ``koebe register``);
+    - ``source_disk`` (``(n, 2)``), ``target_disk`` (the target's disk map after the alignment),
+      ``disk_map`` (the image of each source vertex in the target's disk);
+    - ``mu``: ``(m,)`` complex Beltrami coefficient of the map between the disks per source face;
+    - ``baseline_points``: the thin-plate spline baseline's images on the target;
+    - ``report``: the dictionary ``koebe register --report`` writes.
+    """
+
+    points: np.ndarray
+    faces: np.ndarray
+    barycentric: np.ndarray
+    source_disk: np.ndarray
+    target_disk: np.ndarray
+    disk_map: np.ndarray
+    mu: np.ndarray
+    baseline_points: np.ndarray
+    report: Dict[str, Any]
