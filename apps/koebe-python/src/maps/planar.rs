@@ -117,7 +117,14 @@ fn disk_map<'py>(
         let distortion = planar_distortion(mesh, &map.uv)?.report;
         let mut report = head("method", &name, mesh, seconds);
         report.with_distortion(&distortion, true);
-        report.set("solve", json!(map.solve));
+        report
+            .set("solve", json!(map.solve))
+            .set("mollification", json!(map.mollification))
+            .set("mollified_faces", json!(map.mollified_faces))
+            .set("zero_area_faces", json!(distortion.zero_area_source_faces))
+            .set("fold_repair", json!(map.fold_repair))
+            .set("fallback_from", json!(map.fallback_from))
+            .set("map_method", json!(map.method));
         Ok(MapOutput {
             coordinates: super::Coordinates::Plane(map.uv),
             mesh: None,
