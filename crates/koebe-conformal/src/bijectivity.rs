@@ -57,7 +57,11 @@ impl Certificate {
 /// Whether the triangle with edge vectors `e1`, `e2` (from its first corner) and cross product
 /// magnitude `area2` is degenerate (see [`Certificate::degenerate_faces`]).
 pub(crate) fn is_degenerate(area2: f64, l1: f64, l2: f64) -> bool {
-    !(area2 > DEGENERATE_SINE * l1 * l2)
+    // Not strictly greater, so a NaN area or length counts as degenerate.
+    !matches!(
+        area2.partial_cmp(&(DEGENERATE_SINE * l1 * l2)),
+        Some(std::cmp::Ordering::Greater)
+    )
 }
 
 /// The certificate of the planar map `uv` (#V by 2) of `mesh`.
@@ -350,7 +354,7 @@ mod tests {
             })
             .collect();
         let lp: Vec<u32> = (0..n as u32).collect();
-        assert_eq!(boundary_intersections(&[lp.clone()], &circle), 0);
+        assert_eq!(boundary_intersections(std::slice::from_ref(&lp), &circle), 0);
         // Lemniscate of Gerono: x = sin t... crosses itself once at the origin.
         let eight: Vec<[f64; 2]> = (0..n)
             .map(|k| {

@@ -28,7 +28,10 @@ pub fn run(args: &Args) -> Result<()> {
         .with_context(|| format!("cannot measure the map {}", args.map.display()))?;
     write_beltrami(&args.output, &mu)?;
     // A face is folded when |mu| >= 1 (or mu is not a number).
-    let folds = mu.iter().filter(|m| m.norm() >= 1.0 || m.norm().is_nan()).count();
+    let folds = mu
+        .iter()
+        .filter(|m| m.norm() >= 1.0 || m.norm().is_nan())
+        .count();
     let max = mu.iter().map(|m| m.norm()).fold(0.0, f64::max);
     println!(
         "Beltrami coefficient of {} on {} ({} faces): |mu| max {max:.4}, {folds} faces with |mu| >= 1",
