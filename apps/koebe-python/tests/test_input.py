@@ -130,13 +130,19 @@ def test_bad_options_are_bad_input(cat):
         koebe.repair(V, F, weld_tolerance=float("nan"))
 
 
-def test_degenerate_geometry_is_bad_input(cat):
+def test_zero_area_faces_are_mollified(cat):
+    # Face 3 collapsed to a point: the disk map mollifies the edge lengths (Sharp and Crane 2020)
+    # instead of refusing the mesh, and says so in its report; the map stays bijective.
     V, F = cat
     flat = V.copy()
-    flat[F[3]] = flat[F[3][0]]  # face 3 collapses to a point
-    with pytest.raises(koebe.KoebeError) as err:
-        koebe.disk_map(flat, F)
-    assert "face" in str(err.value) or "vertex" in str(err.value)
+    flat[F[3]] = flat[F[3][0]]
+    result = koebe.disk_map(flat, F)
+    assert np.isfinite(result.uv).all()
+    report = result.report
+    assert report["zero_area_faces"] >= 1
+    assert report["mollified_faces"] >= report["zero_area_faces"]
+    assert 0.0 < report["mollification"] < 1e-3
+    assert report["bijective"] and report["flipped_faces"] == 0
 
 
 def test_missing_and_bad_files():

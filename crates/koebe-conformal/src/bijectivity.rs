@@ -354,7 +354,10 @@ mod tests {
             })
             .collect();
         let lp: Vec<u32> = (0..n as u32).collect();
-        assert_eq!(boundary_intersections(std::slice::from_ref(&lp), &circle), 0);
+        assert_eq!(
+            boundary_intersections(std::slice::from_ref(&lp), &circle),
+            0
+        );
         // Lemniscate of Gerono: x = sin t... crosses itself once at the origin.
         let eight: Vec<[f64; 2]> = (0..n)
             .map(|k| {
