@@ -170,7 +170,11 @@ fn run_simulate(args: &SimulateArgs) -> Result<()> {
     }
     if let Some(png) = &args.png {
         create_parent(png)?;
-        crate::commands::route_pictures::study_picture(png, &field, &study, &label)?;
+        let name = args
+            .field
+            .file_name()
+            .map_or(label.clone(), |n| n.to_string_lossy().into_owned());
+        crate::commands::route_pictures::study_picture(png, &field, &study, &name)?;
         println!("  wrote {}", png.display());
     }
     Ok(())
