@@ -53,7 +53,7 @@ pub struct SlitOptions {
 
 /// The image of a loop other than `gamma_0`, `gamma_1` under [`circular_slit_map`]: an arc of a
 /// circle centred at 0.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct CircularSlit {
     /// Index of the loop in `Topology::boundary_loops`.
     pub boundary_loop: usize,
@@ -94,7 +94,7 @@ pub struct CircularSlitMap {
 
 /// The image of a loop other than `gamma_0`, `gamma_1` under [`parallel_slit_map`]: a vertical
 /// segment.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ParallelSlit {
     /// Index of the loop in `Topology::boundary_loops`.
     pub boundary_loop: usize,

@@ -348,24 +348,12 @@ pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, 
         SlitKind::Circular => {
             let map = circular_slit_map(mesh, &slit_options)
                 .context(|| format!("circular slit map of {label}"))?;
-            let slits: Vec<Value> = map
-                .slits
-                .iter()
-                .map(|s| {
-                    json!({
-                        "boundary_loop": s.boundary_loop,
-                        "radius": s.radius,
-                        "angle_start": s.angle_start,
-                        "angle_end": s.angle_end,
-                    })
-                })
-                .collect();
             let head = json!({
                 "map": "circular_slit",
                 "outer_loop": map.outer_loop,
                 "inner_loop": map.inner_loop,
                 "inner_radius": map.inner_radius,
-                "slits": slits,
+                "slits": map.slits,
                 "conjugate_periods": map.conjugate_periods,
                 "loop_values": map.loop_values,
                 "harmonic_residual": map.harmonic_residual,
@@ -384,25 +372,13 @@ pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, 
         SlitKind::Parallel => {
             let map = parallel_slit_map(mesh, &slit_options)
                 .context(|| format!("parallel slit map of {label}"))?;
-            let slits: Vec<Value> = map
-                .slits
-                .iter()
-                .map(|s| {
-                    json!({
-                        "boundary_loop": s.boundary_loop,
-                        "abscissa": s.abscissa,
-                        "bottom": s.bottom,
-                        "top": s.top,
-                    })
-                })
-                .collect();
             let head = json!({
                 "map": "parallel_slit",
                 "outer_loop": map.outer_loop,
                 "inner_loop": map.inner_loop,
                 "width": map.width,
                 "height": map.height,
-                "slits": slits,
+                "slits": map.slits,
                 "conjugate_periods": map.conjugate_periods,
                 "harmonic_residual": map.harmonic_residual,
                 "factorizations": map.factorizations,

@@ -333,20 +333,12 @@ fn slit_map<'py>(
             let (map, seconds) = timed(|| Ok(circular_slit_map(mesh, &options)?))?;
             progress.report("measure", 0.9)?;
             let distortion = planar_distortion(mesh, &map.uv)?.report;
-            let slits: Vec<Value> = map
-                .slits
-                .iter()
-                .map(|s| {
-                    json!({"boundary_loop": s.boundary_loop, "radius": s.radius,
-                           "angle_start": s.angle_start, "angle_end": s.angle_end})
-                })
-                .collect();
             let mut report = head("map", "circular_slit", mesh, seconds);
             report
                 .set("outer_loop", json!(map.outer_loop))
                 .set("inner_loop", json!(map.inner_loop))
                 .set("inner_radius", json!(map.inner_radius))
-                .set("slits", Value::Array(slits))
+                .set("slits", json!(map.slits))
                 .set("conjugate_periods", json!(map.conjugate_periods))
                 .set("loop_values", json!(map.loop_values))
                 .set("harmonic_residual", json!(map.harmonic_residual))
@@ -356,21 +348,13 @@ fn slit_map<'py>(
             let (map, seconds) = timed(|| Ok(parallel_slit_map(mesh, &options)?))?;
             progress.report("measure", 0.9)?;
             let distortion = planar_distortion(&map.cut.mesh, &map.uv)?.report;
-            let slits: Vec<Value> = map
-                .slits
-                .iter()
-                .map(|s| {
-                    json!({"boundary_loop": s.boundary_loop, "abscissa": s.abscissa,
-                           "bottom": s.bottom, "top": s.top})
-                })
-                .collect();
             let mut report = head("map", "parallel_slit", mesh, seconds);
             report
                 .set("outer_loop", json!(map.outer_loop))
                 .set("inner_loop", json!(map.inner_loop))
                 .set("width", json!(map.width))
                 .set("height", json!(map.height))
-                .set("slits", Value::Array(slits))
+                .set("slits", json!(map.slits))
                 .set("conjugate_periods", json!(map.conjugate_periods))
                 .set("harmonic_residual", json!(map.harmonic_residual))
                 .set("factorizations", json!(map.factorizations));
