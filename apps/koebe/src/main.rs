@@ -50,7 +50,8 @@ enum Command {
     /// Curvature flow to a prescribed curvature (flat, sphere, hyperbolic or per-vertex from a
     /// file): discrete Yamabe (CETM) or circle packing Ricci flow.
     Ricci(commands::ricci::Args),
-    /// Landmark registration of two disk-like surfaces through the unit disk.
+    /// Landmark registration of two surfaces: disk-like ones through the unit disk, closed
+    /// genus-0 ones (cortices) through the sphere.
     Register(commands::register::Args),
     /// The Beltrami coefficient of a planar map of a mesh, per face.
     Beltrami(commands::beltrami::Args),

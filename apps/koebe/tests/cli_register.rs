@@ -381,3 +381,57 @@ fn qc_recovers_a_map_from_its_own_beltrami_coefficient() {
     ]);
     assert!(err.contains("face 3"), "{err}");
 }
+
+fn write_obj(path: &Path, positions: Vec<[f64; 3]>, triangles: Vec<[u32; 3]>) {
+    let mesh = TriMesh::new(positions, triangles).unwrap();
+    write_mesh(path, &mesh, &WriteOptions::default()).unwrap();
+}
+
+#[test]
+fn sphere_registration_of_a_sphere_onto_an_ellipsoid() {
+    let dir = scratch("register-sphere");
+    let (source, target) = (dir.join("sphere.obj"), dir.join("ellipsoid.obj"));
+    let (p, t) = koebe_testdata::icosphere(3);
+    let count = p.len();
+    write_obj(&source, p, t);
+    let (p, t) = koebe_testdata::ellipsoid_icosphere(3, [1.0, 1.5, 2.5]);
+    write_obj(&target, p, t);
+    let points = landmark_file(&dir, "points.txt", &[0, 1, 2, 5]);
+    let curves = dir.join("curves.txt");
+    write_lines(&curves, &["# one curve".into(), "20 21 22".into()]);
+    let (csv, report) = (dir.join("corr.csv"), dir.join("reg.json"));
+    let landmarks = format!("{}:{}", path_str(&points), path_str(&points));
+    let curve_pair = format!("{}:{}", path_str(&curves), path_str(&curves));
+    let base = [
+        "register",
+        path_str(&source),
+        path_str(&target),
+        "--domain",
+        "sphere",
+        "--landmarks",
+        &landmarks,
+        "-o",
+        path_str(&csv),
+    ];
+    let mut args = base.to_vec();
+    args.extend(["--curves", &curve_pair, "--identity-truth"]);
+    args.extend(["--report", path_str(&report)]);
+    succeed(&args);
+    let r = read_json(&report);
+    assert_eq!(r["folds"], 0, "{r}");
+    assert_eq!(r["domain"], "sphere", "{r}");
+    assert_eq!(r["constrained"], 7, "{r}");
+    assert!(r["landmark_error_max"].as_f64().unwrap() < 1e-9, "{r}");
+    assert_eq!(read_csv(&csv).len(), count);
+    // A curve line with a vertex outside the mesh is named by file and line.
+    let bad = dir.join("bad.txt");
+    write_lines(&bad, &["20 21".into(), "3 999999".into()]);
+    let pair = format!("{}:{}", path_str(&bad), path_str(&curves));
+    let mut args = base.to_vec();
+    args.extend(["--curves", &pair]);
+    let err = fail(&args);
+    assert!(
+        err.contains(&format!("{}:2", bad.display())) && err.contains("out of range"),
+        "{err}"
+    );
+}

@@ -1,15 +1,16 @@
 //! `koebe register SOURCE TARGET --landmarks SRC.txt:TGT.txt -o CORR.csv`: landmark registration
-//! of two disk-like surfaces through the unit disk.
+//! of two disk-like surfaces through the unit disk, or (`--domain sphere`, with `--curves`) of two
+//! closed genus-0 surfaces through the sphere.
 
 mod picture;
+mod sphere;
 
 use crate::output::{create_parent, ensure_not_input, load, write_json};
 use anyhow::{anyhow, bail, Context, Result};
+use koebe_discrete::locate::PointLocation;
 use koebe_mesh::io::{write_mesh, WriteOptions};
 use koebe_mesh::TriMesh;
-use koebe_qc::{
-    register_disk, resample_overlay, QcError, Registration, RegistrationOptions, RegistrationPrior,
-};
+use koebe_qc::{register_disk, resample_overlay, QcError, RegistrationOptions, RegistrationPrior};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -25,7 +26,12 @@ pub struct Args {
     /// landmark of one matched to the k-th of the other; or `NUMBER VERTEX` per line, matched by
     /// number; `#` starts a comment. At least three, inside the surfaces (not on the boundary).
     #[arg(long)]
-    landmarks: String,
+    landmarks: Option<String>,
+    /// Two landmark curve files, `SOURCE.txt:TARGET.txt` (with `--domain sphere`): one polyline
+    /// of vertex ids per line, the k-th line of one matched to the k-th of the other by arc
+    /// length; `#` starts a comment.
+    #[arg(long)]
+    curves: Option<String>,
     /// The canonical domain both surfaces are mapped onto.
     #[arg(long, value_enum, default_value = "disk")]
     domain: Domain,
@@ -60,8 +66,10 @@ pub struct Args {
 /// The canonical domains registration runs on.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
 pub enum Domain {
-    /// The unit disk (both surfaces topological disks).
+    /// The unit disk (both surfaces topological disks, holes allowed).
     Disk,
+    /// The unit sphere (both surfaces closed, genus 0: cortices).
+    Sphere,
 }
 
 /// The map between the domains.
@@ -74,7 +82,16 @@ pub enum Prior {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let (source_landmarks, target_landmarks) = split_pair(&args.landmarks, "--landmarks")?;
+    if let Domain::Sphere = args.domain {
+        return sphere::run(args);
+    }
+    if args.curves.is_some() {
+        bail!("--curves is taken with --domain sphere only");
+    }
+    let Some(landmarks) = &args.landmarks else {
+        bail!("the disk domain needs --landmarks SOURCE.txt:TARGET.txt");
+    };
+    let (source_landmarks, target_landmarks) = split_pair(landmarks, "--landmarks")?;
     let resample = args
         .resample
         .as_deref()
@@ -108,7 +125,6 @@ pub fn run(args: &Args) -> Result<()> {
         .as_ref()
         .map(|(overlay, _)| read_values(overlay))
         .transpose()?;
-    let Domain::Disk = args.domain;
     let options = RegistrationOptions {
         prior: match args.prior {
             Prior::Spline => RegistrationPrior::Spline,
@@ -151,7 +167,7 @@ pub fn run(args: &Args) -> Result<()> {
     })?;
     let seconds = start.elapsed().as_secs_f64();
 
-    write_correspondence(&args.output, &source, &reg)?;
+    write_correspondence(&args.output, &source, &reg.correspondence, &reg.points)?;
     if let (Some((overlay_path, out)), Some(values)) = (&resample, &overlay) {
         let on_source = resample_overlay(&target, values, &reg.correspondence)
             .with_context(|| format!("cannot resample {}", overlay_path.display()))?;
@@ -226,10 +242,15 @@ pub fn run(args: &Args) -> Result<()> {
 /// Writes the correspondence: CSV `source_vertex,target_face,b0,b1,b2,x,y,z` when the name ends
 /// in `.csv`, else the source mesh with every vertex moved to its image on the target, in the
 /// mesh format the name says (OBJ, GIfTI, PLY, OFF).
-fn write_correspondence(path: &Path, source: &TriMesh, reg: &Registration) -> Result<()> {
+fn write_correspondence(
+    path: &Path,
+    source: &TriMesh,
+    correspondence: &[PointLocation],
+    points: &[[f64; 3]],
+) -> Result<()> {
     if path.to_string_lossy().to_lowercase().ends_with(".csv") {
         let mut csv = String::from("source_vertex,target_face,b0,b1,b2,x,y,z\n");
-        for (v, (at, p)) in reg.correspondence.iter().zip(&reg.points).enumerate() {
+        for (v, (at, p)) in correspondence.iter().zip(points).enumerate() {
             let b = at.barycentric;
             csv.push_str(&format!(
                 "{v},{},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e},{:.17e}\n",
@@ -239,7 +260,7 @@ fn write_correspondence(path: &Path, source: &TriMesh, reg: &Registration) -> Re
         return write_text(path, &csv);
     }
     let moved = source
-        .with_positions(reg.points.clone())
+        .with_positions(points.to_vec())
         .context("the mapped positions do not make a mesh")?;
     create_parent(path)?;
     write_mesh(path, &moved, &WriteOptions::default())
