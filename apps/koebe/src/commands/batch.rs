@@ -164,7 +164,7 @@ pub fn run(args: &Args) -> Result<()> {
 /// `--name value` flags (`true` as a bare flag, `false` left out), each output given under a
 /// temporary name beside its final path and renamed into place when the command succeeded. The
 /// report is the JSON the command wrote with `--report` (to a temporary file if the entry asks
-/// for none).
+/// for none). The child's rayon threads are those of the calling worker's pool.
 fn execute(entry: &Entry, progress: &Progress) -> Result<Done, String> {
     static STAGED: AtomicUsize = AtomicUsize::new(0);
     let temporary = |target: &Path| {
@@ -238,6 +238,11 @@ fn execute(entry: &Entry, progress: &Progress) -> Result<Done, String> {
             temp
         }
     };
+    // The job's own parallel work gets the threads of the worker's pool (`--threads`).
+    command.env(
+        "RAYON_NUM_THREADS",
+        rayon::current_num_threads().to_string(),
+    );
     stop_with_parent(&mut command);
     progress.report(0.1);
     let output = command
