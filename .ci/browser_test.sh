@@ -2,7 +2,8 @@
 # The page `koebe batch` writes, opened in headless Chromium (Debian's, installed if missing): it
 # renders without console errors or refused loads, its table has one row per job, nothing a file
 # name holds is run as script, and a screenshot is written (kept at $KOEBE_SCREENSHOT if set).
-# First a probe page with a deliberate console error checks that errors are seen at all.
+# Then the page `koebe demo` writes: one row per map. First a probe page with a deliberate console
+# error checks that errors are seen at all.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -109,4 +110,19 @@ shot="${KOEBE_SCREENSHOT:-$work/screenshot.png}"
 browse "$page" --screenshot="$shot" --window-size=1280,1400 >/dev/null
 [ -s "$shot" ] || fail "no screenshot written"
 echo "page rendered: $rows rows for $jobs jobs, no console errors; screenshot $shot"
+
+echo "== the demo's page in Chromium"
+"$koebe" demo --out "$work/demo" >/dev/null 2>"$work/demo.log" || { tail -n 5 "$work/demo.log" >&2; fail "koebe demo failed"; }
+reports=$(find "$work/demo" -mindepth 2 -name '*.json' | wc -l)
+browse "$work/demo/index.html" --dump-dom >"$work/demo-dom.html"
+errors=$(console_errors)
+[ -z "$errors" ] || fail "console errors or refused loads on the demo's page: $errors"
+demo_rows=$(python3 - "$work/demo-dom.html" <<'PY'
+import re, sys
+body = open(sys.argv[1]).read().split("<tbody>", 1)[1].split("</tbody>", 1)[0]
+print(len(re.findall(r"<tr[ >]", body)))
+PY
+)
+[ "$reports" -gt 0 ] && [ "$demo_rows" = "$reports" ] || fail "the demo's page has $demo_rows rows for $reports reports"
+echo "demo page rendered: $demo_rows rows, one per map"
 echo "browser test passed"
