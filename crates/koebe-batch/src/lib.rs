@@ -3,8 +3,9 @@
 //! A manifest lists jobs in the serialized job format (one JSON object per line, or `[[job]]`
 //! tables in TOML: `command`, `input` or `inputs`, `options`, `outputs`). [`run_batch`] runs them
 //! on a few worker threads through an executor the caller supplies (the command-line program
-//! passes one that runs each job as the `koebe` subcommand it names), so this crate knows
-//! nothing of the maps themselves:
+//! passes one that runs a map job as a `koebe_job::Job` in its own process, and any other command
+//! as the `koebe` subcommand in a child process), so this crate knows nothing of the maps
+//! themselves:
 //!
 //! - jobs stream: the manifest is read entry by entry and every finished job is appended to
 //!   `summary.jsonl` at once; nothing manifest-sized is held;

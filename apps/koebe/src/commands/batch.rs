@@ -5,18 +5,22 @@
 //! Exit status of a run: 0 when no job failed, otherwise the number of failed jobs (100 for 100
 //! or more); 1 with a one-line error when the batch itself could not run (an unreadable manifest).
 
+use crate::commands::maps::with_limit_hint;
+use crate::output::read_limits;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use koebe_batch::{
     merge_summaries, plan, run_batch, BatchOptions, Done, Entry, Event, Manifest, PlanOptions,
     Progress, Row, Shard, Status,
 };
+use koebe_job::{Job, RunContext, Stage};
 use serde_json::{Map, Value};
 use std::collections::HashSet;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 #[derive(clap::Args)]
@@ -160,12 +164,44 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
+/// Runs one manifest entry. A map command (one of [`koebe_job::COMMANDS`]) runs as its
+/// [`Job`] in this process, on the calling worker's thread pool, within the reading limits of the
+/// environment and stopped by the batch's cancellation flag; the job writes each output under a
+/// temporary name and renames it when done. Any other command runs as the `koebe` subcommand in
+/// a child process ([`execute_process`]).
+fn execute(entry: &Entry, progress: &Progress) -> Result<Done, String> {
+    if !koebe_job::COMMANDS.contains(&entry.command()) {
+        return execute_process(entry, progress);
+    }
+    let job: Job = serde_json::from_value(entry.to_value()).map_err(|e| e.to_string())?;
+    let limits = read_limits().map_err(|e| crate::one_line(&e))?;
+    let reporter = progress.clone();
+    let context = RunContext::new()
+        .with_read_limits(limits)
+        .with_cancel_flag(progress.cancel_flag())
+        .with_progress(Arc::new(move |step: koebe_job::Progress<'_>| {
+            reporter.report(match step.stage {
+                Stage::Reading => 0.1,
+                Stage::Mapping => 0.3,
+                Stage::Measuring => 0.7,
+                Stage::Writing => 0.9,
+            })
+        }));
+    let outcome = job
+        .run(&context)
+        .map_err(|e| crate::one_line(&with_limit_hint(e)))?;
+    Ok(Done {
+        report: outcome.report,
+        written: outcome.written,
+    })
+}
+
 /// Runs one manifest entry as the `koebe` subcommand it names, in a child process: options as
 /// `--name value` flags (`true` as a bare flag, `false` left out), each output given under a
 /// temporary name beside its final path and renamed into place when the command succeeded. The
 /// report is the JSON the command wrote with `--report` (to a temporary file if the entry asks
 /// for none). The child's rayon threads are those of the calling worker's pool.
-fn execute(entry: &Entry, progress: &Progress) -> Result<Done, String> {
+fn execute_process(entry: &Entry, progress: &Progress) -> Result<Done, String> {
     static STAGED: AtomicUsize = AtomicUsize::new(0);
     let temporary = |target: &Path| {
         let name = target

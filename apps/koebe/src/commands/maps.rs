@@ -64,7 +64,7 @@ pub fn run_job(job: &Job) -> Result<JobOutcome> {
 }
 
 /// A mesh beyond a reading limit: the error says which environment variable raises it.
-fn with_limit_hint(err: JobError) -> anyhow::Error {
+pub(crate) fn with_limit_hint(err: JobError) -> anyhow::Error {
     let hint = match &err {
         JobError::ReadMesh { source, .. } => crate::output::limit_variable(&source.to_string()),
         _ => None,
