@@ -2,6 +2,7 @@
 //! folder, renamed into place when done.
 
 use crate::BatchError;
+use koebe_mesh::io::{temporary_path, temporary_target};
 use std::collections::{HashMap, HashSet};
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -16,16 +17,13 @@ pub(crate) struct AtomicFile {
 }
 
 impl AtomicFile {
-    /// Starts writing `path` (as `.NAME.PID.part` beside it), creating its folder.
+    /// Starts writing `path` (under Koebe's temporary name for it, [`temporary_path`]), creating
+    /// its folder.
     pub(crate) fn create(path: &Path) -> Result<Self, BatchError> {
         if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
             std::fs::create_dir_all(parent).map_err(|e| BatchError::io(parent, e))?;
         }
-        let name = path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let temporary = path.with_file_name(format!(".{name}.{}.part", std::process::id()));
+        let temporary = temporary_path(path);
         let file = File::create(&temporary).map_err(|e| BatchError::io(&temporary, e))?;
         Ok(AtomicFile {
             path: path.to_path_buf(),
@@ -75,27 +73,6 @@ pub(crate) fn write_atomically(path: &Path, text: &str) -> Result<(), BatchError
     file.commit()
 }
 
-/// The final name a temporary file stands for, if `name` is a temporary name: `.NAME.PID.part`
-/// (this crate's [`AtomicFile`]) or `.koebe-PID-K.NAME` (the staging of `koebe_job`'s outputs),
-/// also a temporary name of a temporary name (a job staging the staged name it was given).
-pub(crate) fn temporary_target(name: &str) -> Option<&str> {
-    let target = staged_name(name)?;
-    Some(temporary_target(target).unwrap_or(target))
-}
-
-/// The name one temporary name stands for.
-fn staged_name(name: &str) -> Option<&str> {
-    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
-    if let Some(rest) = name.strip_prefix(".koebe-") {
-        let (pid, rest) = rest.split_once('-')?;
-        let (k, target) = rest.split_once('.')?;
-        return (digits(pid) && digits(k) && !target.is_empty()).then_some(target);
-    }
-    let rest = name.strip_prefix('.')?.strip_suffix(".part")?;
-    let (target, pid) = rest.rsplit_once('.')?;
-    (digits(pid) && !target.is_empty()).then_some(target)
-}
-
 /// Removes, in each folder of `targets`, the temporary files left for the names listed with it
 /// (by a run that was killed while writing them), and returns how many it removed. Files that
 /// cannot be listed or removed are left alone.
@@ -127,29 +104,12 @@ mod tests {
     use super::*;
 
     #[test]
-    fn temporary_names() {
-        assert_eq!(temporary_target(".koebe-1234-0.face.obj"), Some("face.obj"));
-        assert_eq!(
-            temporary_target(".koebe-5-0..koebe-1234-0.face.obj"),
-            Some("face.obj")
-        );
-        assert_eq!(
-            temporary_target(".summary.json.77.part"),
-            Some("summary.json")
-        );
-        assert_eq!(temporary_target(".koebe-x-0.face.obj"), None);
-        assert_eq!(temporary_target(".face.obj"), None);
-        assert_eq!(temporary_target("face.obj.12.part"), None);
-        assert_eq!(temporary_target(".koebe-12-3."), None);
-    }
-
-    #[test]
     fn sweeping_removes_only_the_listed_targets_temporaries() {
         let dir = std::env::temp_dir().join(format!("koebe-batch-sweep-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         for name in [
             ".koebe-9-0.a.obj",
-            ".a.obj.9.part",
+            ".koebe-9-2..koebe-9-1.a.obj",
             ".koebe-9-1.b.obj",
             "a.obj",
         ] {

@@ -236,7 +236,7 @@ fn resume_skips_complete_jobs_and_reruns_the_rest() {
     std::fs::remove_file(out.join("r/3.json")).unwrap();
     // What a run killed while writing leaves: temporary files beside the outputs.
     std::fs::write(out.join("r/.koebe-99-1.3.json"), "{\"half\":").unwrap();
-    std::fs::write(out.join(".4.out.99.part"), "1").unwrap();
+    std::fs::write(out.join(".koebe-99-2..koebe-99-0.4.out"), "1").unwrap();
     let mut changed = jobs.clone();
     changed[5]["options"] = json!({"note": "changed"});
     changed.swap(0, 7);
@@ -252,7 +252,7 @@ fn resume_skips_complete_jobs_and_reruns_the_rest() {
     assert_eq!(calls.load(Ordering::Relaxed), 2);
     assert!(out.join("r/3.json").is_file());
     assert!(!out.join("r/.koebe-99-1.3.json").exists());
-    assert!(!out.join(".4.out.99.part").exists());
+    assert!(!out.join(".koebe-99-2..koebe-99-0.4.out").exists());
     let summary = read_json(&out.join("summary.json"));
     let row = |k: usize| &summary["jobs"][k];
     assert_eq!(row(3)["status"], "ok");

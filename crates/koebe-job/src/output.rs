@@ -4,7 +4,7 @@
 
 use crate::error::JobError;
 use crate::RunContext;
-use koebe_mesh::io::{write_mesh, write_overlay, WriteOptions};
+use koebe_mesh::io::{temporary_path, write_mesh, write_overlay, WriteOptions};
 use koebe_mesh::TriMesh;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -86,8 +86,9 @@ impl<'c> Staging<'c> {
         }
     }
 
-    /// A temporary path for `target` in its directory (created), ending in `target`'s file name so
-    /// that writers that choose the format by extension see the same one. Checks for cancellation.
+    /// A temporary path for `target` in its directory (created), named by Koebe's one temporary
+    /// scheme ([`temporary_path`]: it ends in `target`'s file name, so writers that choose the
+    /// format by extension see the same one). Checks for cancellation.
     fn temporary(&mut self, target: &Path) -> Result<PathBuf, JobError> {
         self.context
             .checkpoint(crate::Stage::Writing, &target.display().to_string())?;
@@ -100,15 +101,7 @@ impl<'c> Staging<'c> {
                 })?;
             }
         }
-        let name = target
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let temp = target.with_file_name(format!(
-            ".koebe-{}-{}.{name}",
-            std::process::id(),
-            self.files.len()
-        ));
+        let temp = temporary_path(target);
         self.files.push((temp.clone(), target.to_path_buf()));
         Ok(temp)
     }

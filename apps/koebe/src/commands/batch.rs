@@ -14,12 +14,12 @@ use koebe_batch::{
     Progress, Row, Shard, Status,
 };
 use koebe_job::{Job, RunContext, Stage};
+use koebe_mesh::io::temporary_path;
 use serde_json::{Map, Value};
 use std::collections::HashSet;
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -202,15 +202,6 @@ fn execute(entry: &Entry, progress: &Progress) -> Result<Done, String> {
 /// report is the JSON the command wrote with `--report` (to a temporary file if the entry asks
 /// for none). The child's rayon threads are those of the calling worker's pool.
 fn execute_process(entry: &Entry, progress: &Progress) -> Result<Done, String> {
-    static STAGED: AtomicUsize = AtomicUsize::new(0);
-    let temporary = |target: &Path| {
-        let name = target
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let k = STAGED.fetch_add(1, Ordering::Relaxed);
-        target.with_file_name(format!(".koebe-{}-{k}.{name}", std::process::id()))
-    };
     let mut command = Command::new(std::env::current_exe().map_err(|e| e.to_string())?);
     command.arg(entry.command());
     command.args(entry.inputs());
@@ -239,7 +230,7 @@ fn execute_process(entry: &Entry, progress: &Progress) -> Result<Done, String> {
             std::fs::create_dir_all(parent)
                 .map_err(|e| format!("cannot create directory {}: {e}", parent.display()))?;
         }
-        let temp = temporary(&target);
+        let temp = temporary_path(&target);
         let flag = if name == "map" {
             "--output".to_string()
         } else {
@@ -253,22 +244,14 @@ fn execute_process(entry: &Entry, progress: &Progress) -> Result<Done, String> {
     }
     let mut scratch = Vec::new();
     if !entry.outputs().iter().any(|(name, _)| *name == "map") {
-        let temp = std::env::temp_dir().join(format!(
-            ".koebe-{}-{}.map.obj",
-            std::process::id(),
-            STAGED.fetch_add(1, Ordering::Relaxed)
-        ));
+        let temp = temporary_path(&std::env::temp_dir().join("map.obj"));
         command.arg("--output").arg(&temp);
         scratch.push(temp);
     }
     let report_path = match report_file {
         Some(path) => path,
         None => {
-            let temp = std::env::temp_dir().join(format!(
-                ".koebe-{}-{}.report.json",
-                std::process::id(),
-                STAGED.fetch_add(1, Ordering::Relaxed)
-            ));
+            let temp = temporary_path(&std::env::temp_dir().join("report.json"));
             command.arg("--report").arg(&temp);
             scratch.push(temp.clone());
             temp

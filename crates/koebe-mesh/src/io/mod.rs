@@ -12,8 +12,8 @@
 //! vertex and face counts beyond [`ReadLimits`] (a file of many gigabytes, a `.gz` that inflates to
 //! them, a header that declares 10^12 vertices) stop the reader with an error naming the limit.
 //!
-//! Writers write to a temporary file beside the target and rename it into place, so a failed write
-//! leaves no half-written file.
+//! Writers write to a temporary file beside the target ([`temporary_path`]) and rename it into
+//! place, so a failed write leaves no half-written file.
 
 mod freesurfer;
 mod gifti;
@@ -22,6 +22,7 @@ mod obj;
 mod off;
 mod ply;
 mod stl;
+mod temporary;
 mod text;
 mod vertex_files;
 
@@ -31,6 +32,7 @@ pub use vertex_files::{
 };
 
 pub use limits::ReadLimits;
+pub use temporary::{temporary_path, temporary_target};
 
 use crate::error::MeshError;
 use crate::trimesh::TriMesh;
@@ -612,11 +614,7 @@ fn write_file_atomically(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     } else {
         bytes
     };
-    let file_name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let temp = path.with_file_name(format!(".{file_name}.{}.partial", std::process::id()));
+    let temp = temporary_path(path);
     let result = (|| -> std::io::Result<()> {
         let mut f = std::fs::File::create(&temp)?;
         f.write_all(data)?;
