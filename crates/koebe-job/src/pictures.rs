@@ -4,7 +4,8 @@ use koebe_mesh::TriMesh;
 use koebe_viz::{
     render_circles, render_layout_heat_map, render_layout_texture, render_poincare_disk,
     render_sphere, render_surface, Circle, CirclesOptions, ColorScale, Coloring, Colormap, Layout,
-    LayoutOptions, Picture, PoincareOptions, Rgb, SphereOptions, SurfaceOptions, Texture, VizError,
+    LayoutOptions, Picture, PoincareOptions, Rgb, SphereOptions, SurfaceOptions, Texture, View,
+    VizError,
 };
 
 /// The planar layout coloured by per-face quasiconformal distortion, with a colour bar.
@@ -33,19 +34,19 @@ pub(crate) fn surface_checkerboard(mesh: &TriMesh, uv: &[[f64; 2]]) -> Result<Pi
     surface_texture(mesh, &normalized, Texture::checkerboard(24))
 }
 
-/// The surface, shaded, with `texture` evaluated at the per-vertex coordinates `uv`.
+/// The surface, shaded, with `texture` evaluated at the per-vertex coordinates `uv`, seen face on
+/// ([`View::facing`]: a flat mesh in the xz or yz plane is not drawn edge-on).
 pub(crate) fn surface_texture(
     mesh: &TriMesh,
     uv: &[[f64; 2]],
     texture: Texture,
 ) -> Result<Picture, VizError> {
     let coloring = Coloring::Texture { uv, texture };
-    render_surface(
-        mesh.positions(),
-        mesh.triangles(),
-        &coloring,
-        &SurfaceOptions::default(),
-    )
+    let options = SurfaceOptions {
+        view: View::facing(mesh.positions()),
+        ..SurfaceOptions::default()
+    };
+    render_surface(mesh.positions(), mesh.triangles(), &coloring, &options)
 }
 
 /// A planar layout filled with `texture` at its own coordinates, with `circles` (centre, radius)
@@ -216,4 +217,37 @@ pub(crate) fn poincare_checkerboard(
         ..PoincareOptions::default()
     };
     render_poincare_disk(&[], Some(&layout), &options)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_flat_mesh_in_the_xz_plane_is_drawn_face_on() {
+        // A unit square at y = 0, its planar map the identity of (x, z).
+        let mesh = TriMesh::new(
+            vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [1.0, 0.0, 1.0],
+                [0.0, 0.0, 1.0],
+            ],
+            vec![[0, 2, 1], [0, 3, 2]],
+        )
+        .unwrap();
+        let uv = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        let picture = surface_checkerboard(&mesh, &uv).unwrap();
+        let (w, h) = (picture.width(), picture.height());
+        let drawn = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .filter(|&(x, y)| picture.pixel(x, y).unwrap()[..3] != [255, 255, 255])
+            .count();
+        // Face on, the square fills most of the picture; edge-on it would be a line at most.
+        assert!(
+            drawn * 2 > (w * h) as usize,
+            "{drawn} of {} pixels drawn",
+            w * h
+        );
+    }
 }

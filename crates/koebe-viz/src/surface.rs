@@ -40,6 +40,36 @@ impl View {
         }
     }
 
+    /// A view that shows `positions` face on: the front view ([`View::default`]) unless their
+    /// bounding box is narrower in x or y than 1/20 of its largest side (a flat mesh in the xz or
+    /// yz plane would show edge-on, as a line), then the view along the box's thinnest axis: from
+    /// above (looking down -y) or from the side (looking down -x). Non-finite coordinates are
+    /// ignored; no finite position gives the front view.
+    pub fn facing(positions: &[[f64; 3]]) -> Self {
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for p in positions.iter().filter(|p| p.iter().all(|c| c.is_finite())) {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let extent: [f64; 3] = std::array::from_fn(|k| (hi[k] - lo[k]).max(0.0));
+        let largest = extent[0].max(extent[1]).max(extent[2]);
+        let thin = |k: usize| extent[k] < largest / 20.0;
+        if largest <= 0.0 || !(thin(0) || thin(1)) {
+            return View::default();
+        }
+        let thinnest = (0..3)
+            .min_by(|&a, &b| extent[a].total_cmp(&extent[b]))
+            .unwrap_or(2);
+        match thinnest {
+            0 => View::from_angles(90.0, 0.0),
+            1 => View::from_angles(0.0, 90.0),
+            _ => View::default(),
+        }
+    }
+
     /// The opposite view: looking along `-direction` with the same up vector.
     pub fn opposite(&self) -> Self {
         View {

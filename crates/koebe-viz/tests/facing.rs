@@ -1,0 +1,111 @@
+//! `View::facing`: flat meshes are seen face on whichever coordinate plane they lie in.
+
+use koebe_viz::{render_surface, Coloring, Lighting, Rgb, SurfaceOptions, View};
+
+/// A unit square (two triangles) in the plane where coordinate `normal` is `height`.
+fn square(normal: usize, height: f64) -> Vec<[f64; 3]> {
+    let (a, b) = ((normal + 1) % 3, (normal + 2) % 3);
+    [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+        .iter()
+        .map(|&[s, t]| {
+            let mut p = [0.0; 3];
+            p[normal] = height;
+            p[a] = s;
+            p[b] = t;
+            p
+        })
+        .collect()
+}
+
+const SQUARE: [[u32; 3]; 2] = [[0, 1, 2], [0, 2, 3]];
+
+fn unit(v: [f64; 3]) -> [f64; 3] {
+    let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    [v[0] / n, v[1] / n, v[2] / n]
+}
+
+#[test]
+fn flat_meshes_are_seen_along_their_normal() {
+    for (normal, direction) in [
+        (0, [-1.0, 0.0, 0.0]),
+        (1, [0.0, -1.0, 0.0]),
+        (2, [0.0, 0.0, -1.0]),
+    ] {
+        let view = View::facing(&square(normal, 0.5));
+        let d = unit(view.direction);
+        for k in 0..3 {
+            assert!((d[k] - direction[k]).abs() < 1e-12, "{normal}: {d:?}");
+        }
+    }
+    // Nearly flat (thickness 1/40 of the width) still counts as flat.
+    let mut slab = square(1, 0.0);
+    slab.extend(square(1, 0.025));
+    assert!(unit(View::facing(&slab).direction)[1] < -0.999);
+}
+
+#[test]
+fn solid_meshes_keep_the_front_view() {
+    let tetrahedron = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+    ];
+    assert_eq!(View::facing(&tetrahedron), View::default());
+    // A box thin along z is face on in the front view already.
+    let mut slab = square(2, 0.0);
+    slab.extend(square(2, 0.01));
+    assert_eq!(View::facing(&slab), View::default());
+    // Nothing finite to look at.
+    assert_eq!(View::facing(&[]), View::default());
+    assert_eq!(View::facing(&[[f64::NAN, 0.0, 0.0]]), View::default());
+}
+
+#[test]
+fn a_square_in_the_xz_plane_fills_its_picture() {
+    let positions = square(1, 0.0);
+    let colour = Rgb::hex(0xc08040);
+    let options = SurfaceOptions {
+        width: 120,
+        height: 120,
+        margin: 10,
+        view: View::facing(&positions),
+        lighting: Lighting {
+            ambient: 1.0,
+            diffuse: 0.0,
+            specular: 0.0,
+            smooth: false,
+            ..Lighting::default()
+        },
+        ..SurfaceOptions::default()
+    };
+    let picture =
+        render_surface(&positions, &SQUARE, &Coloring::Solid(colour), &options).expect("renders");
+    let frame = &picture.frames()[0];
+    // Points well inside the square, seen face on, show its colour (back face or front).
+    for p in [
+        [0.5, 0.0, 0.5],
+        [0.2, 0.0, 0.2],
+        [0.8, 0.0, 0.3],
+        [0.3, 0.0, 0.8],
+    ] {
+        let q = frame.to_pixel(p);
+        let pixel = picture
+            .pixel(q[0].floor() as u32, q[1].floor() as u32)
+            .expect("inside the picture");
+        let seen = Rgb::new(pixel[0], pixel[1], pixel[2]);
+        assert!(
+            seen == colour || seen == Rgb::hex(0x604020),
+            "{p:?} shows {seen:?}"
+        );
+    }
+    // The square fills the picture inside its margins (100 by 100 pixels), not a line of it.
+    let covered = (0..120)
+        .flat_map(|y| (0..120).map(move |x| (x, y)))
+        .filter(|&(x, y)| picture.pixel(x, y).unwrap()[..3] != [255, 255, 255])
+        .count();
+    assert!(
+        (9_000..=10_404).contains(&covered),
+        "{covered} pixels covered"
+    );
+}
