@@ -4,12 +4,13 @@
 
 use crate::chart::Chart;
 use crate::error::RemeshError;
+use crate::improve::{improve, ImproveReport};
 use crate::lift::Lift;
 use crate::seams::LoopPoint;
 use koebe_conformal::{disk_map, DiskBoundary, DiskOptions};
 use koebe_discrete::delaunay::{ConstrainedDelaunay, DelaunayTriangulation, RefinementOptions};
 use koebe_discrete::locate::{interpolate_scalar, PointLocation};
-use koebe_mesh::geometry::{cross, norm, sub};
+use koebe_mesh::geometry::{cross, dot, norm, sub};
 use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
 
@@ -17,6 +18,11 @@ use std::collections::{HashMap, HashSet};
 /// Splitting stops with faces between about a third and all of this, so the mean edge comes out
 /// near `h` (calibrated on a plane).
 const SPLIT_RATIO: f64 = 1.6;
+/// Faces under this share of their target area are not split for being inverted on the surface.
+const MIN_INVERTED_SPLIT_AREA: f64 = 1.0 / 64.0;
+/// Faces under this share of their target area are not split for their deviation from the
+/// surface.
+const MIN_DEVIATION_SPLIT_AREA: f64 = 1.0 / 64.0;
 /// Rounds of splitting and refinement in one sizing.
 const MAX_SPLIT_ROUNDS: usize = 40;
 
@@ -31,6 +37,9 @@ pub(crate) struct ChartDomain<'a> {
     pub uv: Vec<[f64; 2]>,
     /// Relative target size per chart vertex.
     pub factors: Vec<f64>,
+    /// Per chart face, its surface area over its domain area (`e^{2 lambda}`, the conformal
+    /// factor squared).
+    area_ratio: Vec<f64>,
     /// Directed boundary edge -> (chart face, corner where the edge starts).
     boundary_faces: HashMap<(u32, u32), (u32, usize)>,
 }
@@ -42,6 +51,24 @@ pub(crate) struct SizedDomain {
     /// In the chart's mesh.
     pub locations: Vec<PointLocation>,
     pub positions: Vec<[f64; 3]>,
+}
+
+/// A chart's triangulation after the 3D quality pass.
+pub(crate) struct ImprovedDomain {
+    pub uv: Vec<[f64; 2]>,
+    pub triangles: Vec<[u32; 3]>,
+    pub locations: Vec<PointLocation>,
+    pub positions: Vec<[f64; 3]>,
+    /// Per vertex, its constraint loop index (`None` for a Steiner point).
+    pub source: Vec<Option<u32>>,
+    /// Whether every Delaunay refinement finished within its vertex cap.
+    pub refinement_complete: bool,
+    /// Smallest angle in the plane and on the surface before the quality pass, degrees.
+    pub domain_min_angle_deg: f64,
+    pub lifted_min_angle_deg: f64,
+    pub report: ImproveReport,
+    /// Faces still inverted on the surface ([`Lift::inverted`]).
+    pub inverted: usize,
 }
 
 impl<'a> ChartDomain<'a> {
@@ -68,8 +95,24 @@ impl<'a> ChartDomain<'a> {
                 }
             }
         }
+        let surface_areas = koebe_mesh::geometry::face_areas(&chart.mesh);
+        let area_ratio = chart
+            .mesh
+            .triangles()
+            .iter()
+            .zip(&surface_areas)
+            .map(|(t, a)| {
+                let domain = 0.5 * orient2(t.map(|v| map.uv[v as usize]));
+                if domain > 0.0 {
+                    a / domain
+                } else {
+                    0.0
+                }
+            })
+            .collect();
         Ok(Self {
             chart,
+            area_ratio,
             lift,
             boundary: map.boundary_loop,
             factors: chart
@@ -109,15 +152,7 @@ impl<'a> ChartDomain<'a> {
         let triangles = self.chart.mesh.triangles();
         let mut round = 0;
         loop {
-            let t = cdt.triangulation(true);
-            let (mut locations, mut positions) = self.lift.lift_all(&t.points);
-            for (v, s) in t.source.iter().enumerate() {
-                if let Some(i) = s {
-                    let p = &constraint[*i as usize];
-                    locations[v] = p.location;
-                    positions[v] = p.position;
-                }
-            }
+            let (t, locations, positions) = self.lift_triangulation(&cdt, constraint);
             if round == MAX_SPLIT_ROUNDS || !complete {
                 return Ok(SizedDomain {
                     triangulation: t,
@@ -141,14 +176,34 @@ impl<'a> ChartDomain<'a> {
                         (q[0][0] + q[1][0] + q[2][0]) / 3.0,
                         (q[0][1] + q[1][1] + q[2][1]) / 3.0,
                     ];
-                    if area > target_area(len) {
+                    let at = self.lift.locate(centroid);
+                    // The surface area over the face by the conformal factor at its centroid:
+                    // over a protrusion or into a crease it exceeds the flat lifted area.
+                    let domain_area = 0.5 * orient2(q);
+                    let surface_area = area.max(domain_area * self.area_ratio[at.face as usize]);
+                    let target = target_area(len);
+                    if surface_area > target {
                         return Some(centroid);
                     }
-                    // The surface point over the domain centroid against the flat face's centroid.
+                    // Faces much smaller than their target are left alone: next to an
+                    // unsplittable boundary chord, or in a fold narrower than any face, splitting
+                    // would never end.
+                    let corner_faces = tri.map(|v| locations[v as usize].face);
+                    if surface_area >= target * MIN_INVERTED_SPLIT_AREA
+                        && self.lift.inverted(p, corner_faces, centroid)
+                    {
+                        return Some(centroid);
+                    }
+                    // The surface point over the domain centroid against the face's plane.
                     let limit = max_deviation?;
-                    let on_surface = self.lift.position(&self.lift.locate(centroid));
+                    if surface_area < target * MIN_DEVIATION_SPLIT_AREA {
+                        return None;
+                    }
+                    let on_surface = self.lift.position(&at);
                     let flat = [0, 1, 2].map(|k| (p[0][k] + p[1][k] + p[2][k]) / 3.0);
-                    (norm(sub(on_surface, flat)) > limit).then_some(centroid)
+                    let normal = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+                    let off_plane = dot(sub(on_surface, flat), normal).abs() / norm(normal);
+                    (off_plane > limit).then_some(centroid)
                 })
                 .collect();
             if split.is_empty() {
@@ -167,4 +222,82 @@ impl<'a> ChartDomain<'a> {
             round += 1;
         }
     }
+
+    /// The triangulation of `cdt` with the surface point and input location of each vertex
+    /// (constraint vertices take theirs from `constraint`, shared with the other charts).
+    fn lift_triangulation(
+        &self,
+        cdt: &ConstrainedDelaunay,
+        constraint: &[LoopPoint],
+    ) -> (DelaunayTriangulation, Vec<PointLocation>, Vec<[f64; 3]>) {
+        let t = cdt.triangulation(true);
+        let (mut locations, mut positions) = self.lift.lift_all(&t.points);
+        for (v, s) in t.source.iter().enumerate() {
+            if let Some(i) = s {
+                let p = &constraint[*i as usize];
+                locations[v] = p.location;
+                positions[v] = p.position;
+            }
+        }
+        (t, locations, positions)
+    }
+
+    /// The 3D quality pass ([`improve`]) on a sized triangulation, with the faces it leaves
+    /// inverted on the surface counted. Constraint vertices stay.
+    pub fn improve(&self, sized: SizedDomain, min_angle_deg: f64, sweeps: usize) -> ImprovedDomain {
+        let SizedDomain {
+            triangulation: t,
+            locations,
+            positions,
+        } = sized;
+        let mut out = ImprovedDomain {
+            refinement_complete: t.refinement_complete,
+            domain_min_angle_deg: min_angle_planar(&t.points, &t.triangles),
+            lifted_min_angle_deg: crate::quality::min_angle_deg(&positions, &t.triangles),
+            uv: t.points,
+            triangles: t.triangles,
+            locations,
+            positions,
+            source: t.source,
+            report: ImproveReport::default(),
+            inverted: 0,
+        };
+        let fixed: Vec<bool> = out.source.iter().map(|s| s.is_some()).collect();
+        out.report = improve(
+            &mut out.uv,
+            &mut out.triangles,
+            &mut out.locations,
+            &mut out.positions,
+            &fixed,
+            &self.lift,
+            min_angle_deg,
+            sweeps,
+        );
+        out.inverted = out
+            .triangles
+            .iter()
+            .filter(|tri| {
+                let q = tri.map(|v| out.uv[v as usize]);
+                let centroid = [
+                    (q[0][0] + q[1][0] + q[2][0]) / 3.0,
+                    (q[0][1] + q[1][1] + q[2][1]) / 3.0,
+                ];
+                let corners = tri.map(|v| out.positions[v as usize]);
+                let faces = tri.map(|v| out.locations[v as usize].face);
+                self.lift.inverted(corners, faces, centroid)
+            })
+            .count();
+        out
+    }
+}
+
+/// Smallest corner angle of a planar triangulation, degrees.
+fn min_angle_planar(points: &[[f64; 2]], triangles: &[[u32; 3]]) -> f64 {
+    let lifted: Vec<[f64; 3]> = points.iter().map(|p| [p[0], p[1], 0.0]).collect();
+    crate::quality::min_angle_deg(&lifted, triangles)
+}
+
+/// Twice the signed area of a planar triangle (positive counter-clockwise).
+fn orient2(q: [[f64; 2]; 3]) -> f64 {
+    (q[1][0] - q[0][0]) * (q[2][1] - q[0][1]) - (q[1][1] - q[0][1]) * (q[2][0] - q[0][0])
 }

@@ -1,18 +1,25 @@
 //! The 3D quality pass: a domain triangulation is Delaunay-refined in the plane, but its lift
 //! bends angles (the map is conformal only up to discretization, and the conformal factor varies
-//! across a face). Sweeps of two local moves raise the smallest lifted angle:
+//! across a face) and, where the surface folds into a slot narrower than a face (closed eyes and
+//! lips of a scan), can turn a face against the surface. Sweeps of two local moves improve the
+//! faces they touch, judged first by how many of them are inverted on the surface and then by
+//! their smallest 3D angle:
 //!
-//! - edge flips: an interior edge is flipped when the two new faces have a larger smallest 3D
-//!   angle than the two old ones and stay counter-clockwise in the domain;
+//! - edge flips: an interior edge is flipped when the two new faces score better than the two old
+//!   ones and stay counter-clockwise in the domain;
 //! - tangential smoothing in the domain: an interior vertex moves toward the centroid of its
 //!   neighbours' domain positions (full, half or quarter step) or to the best point of a compass
-//!   search around it, lifted again onto the surface, when that raises the smallest 3D angle of
-//!   its star and no face of the star flips in the domain.
+//!   search around it, lifted again onto the surface, when that improves the score of its star and
+//!   no face of the star flips in the domain.
 //!
-//! Both moves only ever raise the smallest angle of the faces they touch, so the pass never makes
-//! the worst angle worse, the domain triangulation stays embedded (every face counter-clockwise),
-//! and vertices stay on the input surface (a move inside the domain is tangential on the surface).
-//! Vertices flagged fixed (the boundary) never move.
+//! A face is inverted when its lifted normal points away from the input's normal at two or more
+//! of its four samples ([`Lift::inverted`]; the quality measure's flipped faces,
+//! [`crate::quality`], count three of four against nearest points, so this test is the
+//! stricter). A move never adds an inverted face, and
+//! never lowers the smallest angle of the faces it touches below the limit or below where it was,
+//! so the domain triangulation stays embedded (every face counter-clockwise) and vertices stay on
+//! the input surface (a move inside the domain is tangential on the surface). Vertices flagged
+//! fixed (the boundary) never move.
 
 use crate::lift::Lift;
 use crate::quality::corner_angles_deg;
@@ -36,10 +43,47 @@ const MARGIN_DEG: f64 = 4.0;
 /// Directions of the compass search of a smoothing move.
 const COMPASS_DIRECTIONS: usize = 8;
 
+/// The state the pass works on: the domain triangulation and the lift of its vertices.
+struct State<'a, 'm> {
+    uv: &'a mut [[f64; 2]],
+    triangles: &'a mut [[u32; 3]],
+    locations: &'a mut [PointLocation],
+    positions: &'a mut [[f64; 3]],
+    lift: &'a Lift<'m>,
+    limit: f64,
+}
+
+/// How good a set of faces is: inverted faces (fewer is better), then the smallest angle.
+#[derive(Clone, Copy, Debug)]
+struct Score {
+    inverted: usize,
+    min_angle: f64,
+}
+
+impl Score {
+    fn of(a: Score, b: Score) -> Score {
+        Score {
+            inverted: a.inverted + b.inverted,
+            min_angle: a.min_angle.min(b.min_angle),
+        }
+    }
+
+    /// Whether `self` improves on `old` under the angle limit `limit`: fewer inverted faces with
+    /// the smallest angle kept at least at the limit (or where it was), or as many with a larger
+    /// smallest angle.
+    fn better_than(self, old: Score, limit: f64) -> bool {
+        if self.inverted < old.inverted {
+            self.min_angle >= old.min_angle.min(limit)
+        } else {
+            self.inverted == old.inverted && self.min_angle > old.min_angle + 1e-9
+        }
+    }
+}
+
 /// Runs up to `sweeps` sweeps of flips and smoothing on the domain triangulation `uv`,
 /// `triangles` (counter-clockwise) whose vertices lift to `positions` at `locations` in the input,
-/// aiming at a smallest 3D angle of `limit_deg`. Vertices with `fixed[v]` stay. Updates all four
-/// arrays in place.
+/// aiming at a smallest 3D angle of `limit_deg` and no inverted face (see the module
+/// documentation). Vertices with `fixed[v]` stay. Updates all four arrays in place.
 #[allow(clippy::too_many_arguments)]
 pub fn improve(
     uv: &mut [[f64; 2]],
@@ -52,10 +96,17 @@ pub fn improve(
     sweeps: usize,
 ) -> ImproveReport {
     let mut report = ImproveReport::default();
-    let threshold = limit_deg + MARGIN_DEG;
+    let mut state = State {
+        uv,
+        triangles,
+        locations,
+        positions,
+        lift,
+        limit: limit_deg,
+    };
     for _ in 0..sweeps {
-        let flips = flip_sweep(uv, triangles, positions, threshold);
-        let moves = smooth_sweep(uv, triangles, locations, positions, fixed, lift, threshold);
+        let flips = state.flip_sweep();
+        let moves = state.smooth_sweep(fixed);
         report.sweeps += 1;
         report.flips += flips;
         report.moves += moves;
@@ -66,148 +117,170 @@ pub fn improve(
     report
 }
 
-fn face_min_angle(positions: &[[f64; 3]], t: [u32; 3]) -> f64 {
-    let a = corner_angles_deg(t.map(|v| positions[v as usize]));
-    a[0].min(a[1]).min(a[2])
-}
-
+/// Twice the signed domain area of `t` (positive counter-clockwise).
 fn orient(uv: &[[f64; 2]], t: [u32; 3]) -> f64 {
     let [a, b, c] = t.map(|v| uv[v as usize]);
     (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
 }
 
-/// A flip to make: the gain in smallest angle, the face across and the two new faces.
-type Flip = (f64, usize, [u32; 3], [u32; 3]);
+/// A flip to make: the new score, the face across and the two new faces.
+type Flip = (Score, usize, [u32; 3], [u32; 3]);
 
-/// One sweep of improving flips; returns how many were made. Each face takes part in at most one
-/// flip per sweep, and edges are visited in face order (deterministic).
-fn flip_sweep(
-    uv: &[[f64; 2]],
-    triangles: &mut [[u32; 3]],
-    positions: &[[f64; 3]],
-    threshold: f64,
-) -> usize {
-    // Directed edge (a, b) -> (face, corner opposite).
-    let mut sides: HashMap<(u32, u32), (usize, usize)> =
-        HashMap::with_capacity(3 * triangles.len());
-    for (f, t) in triangles.iter().enumerate() {
-        for c in 0..3 {
-            sides.insert((t[(c + 1) % 3], t[(c + 2) % 3]), (f, c));
-        }
+impl State<'_, '_> {
+    fn min_angle(&self, t: [u32; 3]) -> f64 {
+        let a = corner_angles_deg(t.map(|v| self.positions[v as usize]));
+        a[0].min(a[1]).min(a[2])
     }
-    let mut touched = vec![false; triangles.len()];
-    let mut flips = 0;
-    for f in 0..triangles.len() {
-        if touched[f] || face_min_angle(positions, triangles[f]) >= threshold {
-            continue;
-        }
-        let mut best: Option<Flip> = None;
-        for c in 0..3 {
-            let t = triangles[f];
-            let (a, b, p) = (t[(c + 1) % 3], t[(c + 2) % 3], t[c]);
-            let Some(&(g, d)) = sides.get(&(b, a)) else {
-                continue;
-            };
-            if touched[g] {
-                continue;
-            }
-            let q = triangles[g][d];
-            // The flipped edge must not exist already (that would make a double edge).
-            if sides.contains_key(&(p, q)) || sides.contains_key(&(q, p)) {
-                continue;
-            }
-            let old = face_min_angle(positions, t).min(face_min_angle(positions, triangles[g]));
-            let (n1, n2) = ([p, a, q], [q, b, p]);
-            if orient(uv, n1) <= 0.0 || orient(uv, n2) <= 0.0 {
-                continue;
-            }
-            let new = face_min_angle(positions, n1).min(face_min_angle(positions, n2));
-            if new > old + 1e-9 && best.is_none_or(|(gain, ..)| new - old > gain) {
-                best = Some((new - old, g, n1, n2));
-            }
-        }
-        if let Some((_, g, n1, n2)) = best {
-            for (face, t) in [(f, triangles[f]), (g, triangles[g])] {
-                for c in 0..3 {
-                    sides.remove(&(t[(c + 1) % 3], t[(c + 2) % 3]));
-                }
-                touched[face] = true;
-            }
-            triangles[f] = n1;
-            triangles[g] = n2;
-            for (face, t) in [(f, n1), (g, n2)] {
-                for c in 0..3 {
-                    sides.insert((t[(c + 1) % 3], t[(c + 2) % 3]), (face, c));
-                }
-            }
-            flips += 1;
-        }
-    }
-    flips
-}
 
-/// One Gauss-Seidel sweep of smoothing moves over the vertices of faces below the threshold;
-/// returns how many moves were accepted.
-fn smooth_sweep(
-    uv: &mut [[f64; 2]],
-    triangles: &[[u32; 3]],
-    locations: &mut [PointLocation],
-    positions: &mut [[f64; 3]],
-    fixed: &[bool],
-    lift: &Lift,
-    threshold: f64,
-) -> usize {
-    let n = uv.len();
-    let mut star: Vec<Vec<u32>> = vec![Vec::new(); n];
-    for (f, t) in triangles.iter().enumerate() {
-        for &v in t {
-            star[v as usize].push(f as u32);
+    /// Whether face `t` is inverted on the surface ([`Lift::inverted`]).
+    fn inverted(&self, t: [u32; 3]) -> bool {
+        let q = t.map(|v| self.uv[v as usize]);
+        let centroid = [
+            (q[0][0] + q[1][0] + q[2][0]) / 3.0,
+            (q[0][1] + q[1][1] + q[2][1]) / 3.0,
+        ];
+        self.lift.inverted(
+            t.map(|v| self.positions[v as usize]),
+            t.map(|v| self.locations[v as usize].face),
+            centroid,
+        )
+    }
+
+    fn score(&self, t: [u32; 3]) -> Score {
+        Score {
+            inverted: usize::from(self.inverted(t)),
+            min_angle: self.min_angle(t),
         }
     }
-    let mut candidates = vec![false; n];
-    for t in triangles.iter() {
-        if face_min_angle(positions, *t) < threshold {
+
+    fn star_score(&self, faces: &[u32]) -> Score {
+        faces.iter().fold(
+            Score {
+                inverted: 0,
+                min_angle: f64::INFINITY,
+            },
+            |s, &f| Score::of(s, self.score(self.triangles[f as usize])),
+        )
+    }
+
+    /// Whether face `t` takes part in a sweep: an angle near or below the limit, or inverted.
+    fn wants_work(&self, t: [u32; 3]) -> bool {
+        self.min_angle(t) < self.limit + MARGIN_DEG || self.inverted(t)
+    }
+
+    /// One sweep of improving flips; returns how many were made. Each face takes part in at most
+    /// one flip per sweep, and edges are visited in face order (deterministic).
+    fn flip_sweep(&mut self) -> usize {
+        // Directed edge (a, b) -> (face, corner opposite).
+        let mut sides: HashMap<(u32, u32), (usize, usize)> =
+            HashMap::with_capacity(3 * self.triangles.len());
+        for (f, t) in self.triangles.iter().enumerate() {
+            for c in 0..3 {
+                sides.insert((t[(c + 1) % 3], t[(c + 2) % 3]), (f, c));
+            }
+        }
+        let mut touched = vec![false; self.triangles.len()];
+        let mut flips = 0;
+        for f in 0..self.triangles.len() {
+            if touched[f] || !self.wants_work(self.triangles[f]) {
+                continue;
+            }
+            let mut best: Option<Flip> = None;
+            for c in 0..3 {
+                let t = self.triangles[f];
+                let (a, b, p) = (t[(c + 1) % 3], t[(c + 2) % 3], t[c]);
+                let Some(&(g, d)) = sides.get(&(b, a)) else {
+                    continue;
+                };
+                if touched[g] {
+                    continue;
+                }
+                let q = self.triangles[g][d];
+                // The flipped edge must not exist already (that would make a double edge).
+                if sides.contains_key(&(p, q)) || sides.contains_key(&(q, p)) {
+                    continue;
+                }
+                let (n1, n2) = ([p, a, q], [q, b, p]);
+                if orient(self.uv, n1) <= 0.0 || orient(self.uv, n2) <= 0.0 {
+                    continue;
+                }
+                let old = Score::of(self.score(t), self.score(self.triangles[g]));
+                let new = Score::of(self.score(n1), self.score(n2));
+                let beats_best = best.is_none_or(|(b, ..)| new.better_than(b, self.limit));
+                if new.better_than(old, self.limit) && beats_best {
+                    best = Some((new, g, n1, n2));
+                }
+            }
+            if let Some((_, g, n1, n2)) = best {
+                for (face, t) in [(f, self.triangles[f]), (g, self.triangles[g])] {
+                    for c in 0..3 {
+                        sides.remove(&(t[(c + 1) % 3], t[(c + 2) % 3]));
+                    }
+                    touched[face] = true;
+                }
+                self.triangles[f] = n1;
+                self.triangles[g] = n2;
+                for (face, t) in [(f, n1), (g, n2)] {
+                    for c in 0..3 {
+                        sides.insert((t[(c + 1) % 3], t[(c + 2) % 3]), (face, c));
+                    }
+                }
+                flips += 1;
+            }
+        }
+        flips
+    }
+
+    /// One Gauss-Seidel sweep of smoothing moves over the free vertices of faces that want work;
+    /// returns how many moves were accepted.
+    fn smooth_sweep(&mut self, fixed: &[bool]) -> usize {
+        let n = self.uv.len();
+        let mut star: Vec<Vec<u32>> = vec![Vec::new(); n];
+        for (f, t) in self.triangles.iter().enumerate() {
             for &v in t {
-                candidates[v as usize] = !fixed[v as usize];
+                star[v as usize].push(f as u32);
             }
         }
-    }
-    let star_min = |positions: &[[f64; 3]], faces: &[u32]| {
-        faces
-            .iter()
-            .map(|&f| face_min_angle(positions, triangles[f as usize]))
-            .fold(f64::INFINITY, f64::min)
-    };
-    let mut moves = 0;
-    for v in 0..n {
-        if !candidates[v] || star[v].is_empty() {
-            continue;
-        }
-        let faces = &star[v];
-        // Centroid of the neighbours in the domain (each neighbour counted once per face side).
-        let mut centroid = [0.0; 2];
-        let mut count = 0.0;
-        for &f in faces {
-            for &w in &triangles[f as usize] {
-                if w as usize != v {
-                    centroid[0] += uv[w as usize][0];
-                    centroid[1] += uv[w as usize][1];
-                    count += 1.0;
+        let mut candidates = vec![false; n];
+        for t in self.triangles.iter() {
+            if self.wants_work(*t) {
+                for &v in t {
+                    candidates[v as usize] = !fixed[v as usize];
                 }
             }
         }
-        centroid = [centroid[0] / count, centroid[1] / count];
-        let current = star_min(positions, faces);
-        let (old_uv, old_position, old_location) = (uv[v], positions[v], locations[v]);
+        let mut moves = 0;
+        for v in 0..n {
+            if candidates[v] && !star[v].is_empty() && self.move_vertex(v, &star[v]) {
+                moves += 1;
+            }
+        }
+        moves
+    }
+
+    /// Tries the smoothing candidates of vertex `v` with star `faces`; keeps the best one that
+    /// improves the star's score and returns whether it moved.
+    fn move_vertex(&mut self, v: usize, faces: &[u32]) -> bool {
+        let neighbours: Vec<u32> = faces
+            .iter()
+            .flat_map(|&f| self.triangles[f as usize])
+            .filter(|&w| w as usize != v)
+            .collect();
+        // Centroid of the neighbours in the domain (each counted once per face side).
+        let count = neighbours.len() as f64;
+        let old_uv = self.uv[v];
+        let mut centroid = [0.0; 2];
+        let mut reach = 0.0;
+        for &w in &neighbours {
+            let p = self.uv[w as usize];
+            centroid[0] += p[0] / count;
+            centroid[1] += p[1] / count;
+            reach += (p[0] - old_uv[0]).hypot(p[1] - old_uv[1]) / count;
+        }
+        let current = self.star_score(faces);
+        let (old_position, old_location) = (self.positions[v], self.locations[v]);
         // Candidates: steps toward the centroid, then a compass search around the vertex at a
         // quarter and an eighth of the mean distance to its neighbours in the domain.
-        let reach = faces
-            .iter()
-            .flat_map(|&f| triangles[f as usize])
-            .filter(|&w| w as usize != v)
-            .map(|w| (uv[w as usize][0] - old_uv[0]).hypot(uv[w as usize][1] - old_uv[1]))
-            .sum::<f64>()
-            / count;
         let toward = [1.0, 0.5, 0.25].map(|step| {
             [
                 old_uv[0] + step * (centroid[0] - old_uv[0]),
@@ -220,38 +293,34 @@ fn smooth_sweep(
                 std::f64::consts::TAU * (k % COMPASS_DIRECTIONS) as f64 / COMPASS_DIRECTIONS as f64;
             [old_uv[0] + r * a.cos(), old_uv[1] + r * a.sin()]
         });
-        let mut best: Option<(f64, [f64; 2], [f64; 3], PointLocation)> = None;
+        let mut best: Option<(Score, [f64; 2], [f64; 3], PointLocation)> = None;
         for p in toward.into_iter().chain(compass) {
-            if !lift.contains(p) {
+            if !self.lift.contains(p) {
                 continue;
             }
-            uv[v] = p;
+            self.uv[v] = p;
             if faces
                 .iter()
-                .any(|&f| orient(uv, triangles[f as usize]) <= 0.0)
+                .any(|&f| orient(self.uv, self.triangles[f as usize]) <= 0.0)
             {
                 continue;
             }
-            let location = lift.locate(p);
-            positions[v] = lift.position(&location);
-            let q = star_min(positions, faces);
-            if q > current + 1e-9 && best.is_none_or(|(b, ..)| q > b) {
-                best = Some((q, p, positions[v], location));
+            let location = self.lift.locate(p);
+            self.positions[v] = self.lift.position(&location);
+            self.locations[v] = location;
+            let score = self.star_score(faces);
+            let beats_best = best.is_none_or(|(b, ..)| score.better_than(b, self.limit));
+            if score.better_than(current, self.limit) && beats_best {
+                best = Some((score, p, self.positions[v], location));
             }
         }
-        match best {
-            Some((_, p, x, l)) => {
-                uv[v] = p;
-                positions[v] = x;
-                locations[v] = l;
-                moves += 1;
-            }
-            None => {
-                uv[v] = old_uv;
-                positions[v] = old_position;
-                locations[v] = old_location;
-            }
-        }
+        let (p, x, l) = match best {
+            Some((_, p, x, l)) => (p, x, l),
+            None => (old_uv, old_position, old_location),
+        };
+        self.uv[v] = p;
+        self.positions[v] = x;
+        self.locations[v] = l;
+        best.is_some()
     }
-    moves
 }

@@ -3,6 +3,7 @@
 
 use crate::error::RemeshError;
 use koebe_discrete::locate::{interpolate, PlanarLocator, PointLocation};
+use koebe_mesh::geometry::{cross, dot, sub};
 use koebe_mesh::TriMesh;
 use rayon::prelude::*;
 
@@ -47,6 +48,27 @@ impl<'a> Lift<'a> {
         let located: Vec<PointLocation> = points.par_iter().map(|&p| self.locate(p)).collect();
         let positions = located.par_iter().map(|l| self.position(l)).collect();
         (located, positions)
+    }
+
+    /// Whether a face lifted to `corners` (on the surface at input faces `corner_faces`, its
+    /// domain centroid at `centroid`) is turned against the surface: its normal points away from
+    /// the input's normal at two or more of its four samples, the input face under the domain
+    /// centroid and the input faces holding the corners. Where the surface folds into a slot
+    /// narrower than the face, a face reaching across has its corners on walls facing opposite
+    /// ways, and this test sees it even when its centroid lands on the agreeing wall.
+    pub fn inverted(
+        &self,
+        corners: [[f64; 3]; 3],
+        corner_faces: [u32; 3],
+        centroid: [f64; 2],
+    ) -> bool {
+        let normal = cross(sub(corners[1], corners[0]), sub(corners[2], corners[0]));
+        let against = |face: u32| {
+            let [a, b, c] = self.mesh.triangle_positions(face as usize);
+            dot(normal, cross(sub(b, a), sub(c, a))) <= 0.0
+        };
+        let at_corners = corner_faces.iter().filter(|&&f| against(f)).count();
+        at_corners + usize::from(against(self.locate(centroid).face)) >= 2
     }
 
     /// The input mesh.

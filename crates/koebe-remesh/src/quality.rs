@@ -8,8 +8,12 @@
 //! reference: the symmetric Hausdorff distance sampled at the vertices and face centroids of each
 //! mesh, measured to the other mesh's triangles (point-to-triangle through parry's bounding volume
 //! hierarchy), as a percentage of the reference's bounding-box diagonal; and the angle between each
-//! face normal and the reference's face normal at the nearest point (area-weighted mean and max;
-//! faces turned more than 90 degrees count as flipped).
+//! face normal and the reference's face normal at the nearest point (area-weighted mean and max).
+//! A face is flipped (inside out) when its normal is more than 90 degrees from the reference's at
+//! the nearest points of at least three of its four samples, the centroid and the three corners:
+//! on a scan whose surface folds into slots narrower than a face (closed eyes and lips), the
+//! point nearest a face's centroid may lie on the slot's opposite wall, while its corners, on the
+//! surface, find their own.
 
 use crate::error::RemeshError;
 use koebe_mesh::geometry::{cross, dot, norm, sub};
@@ -50,7 +54,7 @@ pub struct MeshQuality {
     pub normal_deviation_deg: Option<f64>,
     /// Largest such angle, degrees.
     pub normal_deviation_max_deg: Option<f64>,
-    /// Faces turned more than 90 degrees from the reference (inside out).
+    /// Faces turned inside out against the reference (see the module documentation).
     pub flipped_faces: Option<usize>,
 }
 
@@ -180,7 +184,8 @@ pub struct Comparison {
     pub normal_deviation_deg: f64,
     /// Largest normal deviation, degrees.
     pub normal_deviation_max_deg: f64,
-    /// Faces turned more than 90 degrees.
+    /// Faces turned inside out: more than 90 degrees from the reference at three of the
+    /// centroid and the corners.
     pub flipped_faces: usize,
 }
 
@@ -210,7 +215,7 @@ pub fn compare(mesh: &TriMesh, reference: &TriMesh) -> Result<Comparison, Remesh
         .reduce(|| 0.0, f64::max);
     let diagonal = bounding_box_diagonal(reference.positions());
     let reference_normals = koebe_mesh::geometry::face_normals(reference);
-    let deviations: Vec<(f64, f64)> = mesh
+    let deviations: Vec<(f64, f64, bool)> = mesh
         .triangles()
         .par_iter()
         .map(|t| {
@@ -218,12 +223,18 @@ pub fn compare(mesh: &TriMesh, reference: &TriMesh) -> Result<Comparison, Remesh
             let n = cross(sub(p[1], p[0]), sub(p[2], p[0]));
             let area2 = norm(n);
             if area2 <= 0.0 {
-                return (0.0, 0.0);
+                return (0.0, 0.0, false);
             }
             let (_, face) = b.nearest(centroid(p));
             let r = reference_normals[face];
             let cos = (dot(n, r) / area2).clamp(-1.0, 1.0);
-            (0.5 * area2, cos.acos().to_degrees())
+            // The corners' nearest reference faces: a face lying on one sheet of a narrow fold
+            // has its centroid nearer the opposite sheet, but its corners on its own.
+            let against = usize::from(cos < 0.0)
+                + p.iter()
+                    .filter(|&&corner| dot(n, reference_normals[b.nearest(corner).1]) < 0.0)
+                    .count();
+            (0.5 * area2, cos.acos().to_degrees(), against >= 3)
         })
         .collect();
     let total: f64 = deviations.iter().map(|d| d.0).sum();
@@ -232,7 +243,7 @@ pub fn compare(mesh: &TriMesh, reference: &TriMesh) -> Result<Comparison, Remesh
         normal_deviation_deg: deviations.iter().map(|d| d.0 * d.1).sum::<f64>()
             / total.max(f64::MIN_POSITIVE),
         normal_deviation_max_deg: deviations.iter().map(|d| d.1).fold(0.0, f64::max),
-        flipped_faces: deviations.iter().filter(|d| d.1 > 90.0).count(),
+        flipped_faces: deviations.iter().filter(|d| d.2).count(),
     })
 }
 

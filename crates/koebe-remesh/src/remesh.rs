@@ -11,10 +11,13 @@
 //!    input boundary vertices ([`BoundaryMode::Keep`]) or points resampled along the input edges
 //!    at the target spacing ([`BoundaryMode::Resample`]); either way every output vertex on a
 //!    boundary or seam lies on the input's edges there, and the loops are never split.
-//! 3. Delaunay refinement with an angle limit, then rounds of splitting every face whose lifted
-//!    (3D) area exceeds its local target and refining again (module `domain`). A 3D target edge
-//!    length `h` becomes a domain length `h e^-lambda` through the conformal factor, face by face,
-//!    because sizes are measured on the lifted faces. With [`TargetSize::Vertices`] the length is
+//! 3. Delaunay refinement with an angle limit, then rounds of splitting and refining again
+//!    (module `domain`): every face whose surface area (the larger of its flat lifted area and its
+//!    domain area times the input's area ratio `e^{2 lambda}` under its centroid, which sees a
+//!    protrusion or a crease the corners miss) exceeds its local target, every face turned
+//!    against the surface, and with [`RemeshOptions::max_deviation`] every face whose plane
+//!    strays too far from the surface. A 3D target edge length `h` thereby becomes a domain
+//!    length `h e^-lambda` face by face. With [`TargetSize::Vertices`] the length is
 //!    calibrated until the vertex count is within 2% of the target.
 //! 4. Each vertex is lifted by point location in its chart's map and barycentric interpolation of
 //!    the input positions; the locations are returned so that any per-vertex data can be carried
@@ -23,17 +26,15 @@
 //!    surface; seam vertices stay, and the charts are welded at their shared seam samples.
 
 use crate::chart::{charts, is_disk, ChartLayout};
-use crate::domain::{ChartDomain, SizedDomain};
+use crate::domain::{ChartDomain, ImprovedDomain, SizedDomain};
 use crate::error::RemeshError;
-use crate::improve::{improve, ImproveReport};
+use crate::improve::ImproveReport;
 use crate::seams::{ChainSamples, LoopPoint, SeamGraph, SeamKey};
 use crate::sizing::curvature_size_factors;
 use koebe_discrete::delaunay::DelaunayError;
 use koebe_discrete::locate::{interpolate, PointLocation};
-use koebe_mesh::geometry::{cross, dot, sub};
 use koebe_mesh::topology::Topology;
 use koebe_mesh::TriMesh;
-use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::HashMap;
 
@@ -72,10 +73,12 @@ pub struct RemeshOptions {
     pub boundary: BoundaryMode,
     /// Most sweeps of the 3D quality pass (edge flips and domain smoothing).
     pub quality_sweeps: usize,
-    /// Faces whose centroid lies farther than this from the surface point over it (a share of
-    /// the input's bounding-box diagonal) are split whatever their size, so that deep narrow
-    /// creases (closed eyes, lips) that the target size would bridge get triangles of their own;
-    /// `None` (the default) splits by size alone.
+    /// Faces whose plane lies farther than this from the surface point over their domain
+    /// centroid (a share of the input's bounding-box diagonal) are split down to a sixteenth of
+    /// their target area, so that deep narrow creases (closed eyes, lips) and sharp tips that the
+    /// target size would bridge get triangles of their own, and the boundary is sampled densely
+    /// enough that its chords stay this close where it bends; `None` (the default) sizes by the
+    /// target alone.
     pub max_deviation: Option<f64>,
 }
 
@@ -146,8 +149,9 @@ pub struct RemeshReport {
     pub lifted_min_angle_deg: f64,
     /// What the quality pass did (summed over the charts).
     pub quality: ImproveReport,
-    /// Output faces whose normal points away from the input's normal at the same place (the
-    /// input face under the face's domain centroid): faces turned inside out by the lift.
+    /// Output faces turned against the input surface where they lie (their normal points away
+    /// from the input's at two of the input faces under their domain centroid and their corners,
+    /// [`crate::lift::Lift::inverted`]).
     pub flipped_faces: usize,
 }
 
@@ -332,8 +336,11 @@ impl Run<'_> {
     }
 
     /// The target length and its triangulations: the given length, or the one whose vertex
-    /// count comes closest to the target (secant steps on log(count) against log(h), slope
-    /// about -2). Returns the length, the rounds run and the triangulations.
+    /// count comes closest to the target. Secant steps on log(count) against log(h) (slope
+    /// about -2) until the target is bracketed, then steps between the bracket's ends (the count
+    /// is not a smooth function of `h` once faces are split for being inverted or off the
+    /// surface, so the bracket keeps the search from bouncing). Returns the length, the rounds
+    /// run and the triangulations.
     fn calibrate(&self) -> Result<(f64, usize, Sized), RemeshError> {
         let n = match self.options.size {
             TargetSize::EdgeLength(h) => return Ok((h, 1, self.triangulate(h)?)),
@@ -343,20 +350,34 @@ impl Run<'_> {
         // sqrt(3)/4 (h f)^2.
         let mut h = (2.0 * self.weighted_area / (3f64.sqrt() * n as f64)).sqrt();
         let target = (n as f64).ln();
-        let mut previous: Option<(f64, f64)> = None;
+        // (log h, log count) with too many vertices, and with too few.
+        let mut dense: Option<(f64, f64)> = None;
+        let mut sparse: Option<(f64, f64)> = None;
         let first = self.triangulate(h)?;
         let mut got = (first.vertex_count() as f64).ln();
         let mut best = ((got - target).abs(), h, first);
         let mut rounds = 1;
         while best.0 > 0.02 && rounds < MAX_CALIBRATION_ROUNDS {
-            let slope = match previous {
-                Some((ph, pn)) if (h.ln() - ph).abs() > 1e-12 => {
-                    ((got - pn) / (h.ln() - ph)).clamp(-3.0, -1.0)
+            let here = (h.ln(), got);
+            if got > target {
+                dense = Some(here);
+            } else {
+                sparse = Some(here);
+            }
+            let next = match (dense, sparse) {
+                (Some(a), Some(b)) => {
+                    // Between the ends, by the secant through them, kept off the ends.
+                    let slope = (b.1 - a.1) / (b.0 - a.0);
+                    let t = if slope < 0.0 {
+                        ((target - a.1) / slope / (b.0 - a.0)).clamp(0.2, 0.8)
+                    } else {
+                        0.5
+                    };
+                    a.0 + t * (b.0 - a.0)
                 }
-                _ => -2.0,
+                _ => here.0 + (target - got) / -2.0,
             };
-            previous = Some((h.ln(), got));
-            h = (h.ln() + (target - got) / slope).exp();
+            h = next.exp();
             let sized = self.triangulate(h)?;
             rounds += 1;
             got = (sized.vertex_count() as f64).ln();
@@ -392,43 +413,32 @@ impl Run<'_> {
         let (mut uv, mut locations, mut positions) = (Vec::new(), Vec::new(), Vec::new());
         let mut triangles = Vec::new();
         for ((constraint, domain), d) in sized.charts.into_iter().zip(self.domains) {
-            let SizedDomain {
-                triangulation: t,
-                locations: mut local_locations,
-                positions: mut local_positions,
-            } = domain;
-            report.refinement_complete &= t.refinement_complete;
-            report.domain_min_angle_deg = report
-                .domain_min_angle_deg
-                .min(min_angle_planar(&t.points, &t.triangles));
-            report.lifted_min_angle_deg =
-                report
-                    .lifted_min_angle_deg
-                    .min(crate::quality::min_angle_deg(
-                        &local_positions,
-                        &t.triangles,
-                    ));
-            let mut local_uv = t.points;
-            let mut local_triangles = t.triangles;
-            let fixed: Vec<bool> = t.source.iter().map(|s| s.is_some()).collect();
-            let q = improve(
-                &mut local_uv,
-                &mut local_triangles,
-                &mut local_locations,
-                &mut local_positions,
-                &fixed,
-                &d.lift,
+            let improved = d.improve(
+                domain,
                 self.options.min_angle_deg,
                 self.options.quality_sweeps,
             );
-            report.quality.sweeps = report.quality.sweeps.max(q.sweeps);
-            report.quality.flips += q.flips;
-            report.quality.moves += q.moves;
-            report.flipped_faces +=
-                flipped_against_input(d, &local_uv, &local_triangles, &local_positions);
+            report.refinement_complete &= improved.refinement_complete;
+            report.domain_min_angle_deg = report
+                .domain_min_angle_deg
+                .min(improved.domain_min_angle_deg);
+            report.lifted_min_angle_deg = report
+                .lifted_min_angle_deg
+                .min(improved.lifted_min_angle_deg);
+            report.quality.sweeps = report.quality.sweeps.max(improved.report.sweeps);
+            report.quality.flips += improved.report.flips;
+            report.quality.moves += improved.report.moves;
+            report.flipped_faces += improved.inverted;
+            let ImprovedDomain {
+                uv: local_uv,
+                triangles: local_triangles,
+                locations: local_locations,
+                positions: local_positions,
+                source,
+                ..
+            } = improved;
             // Chart vertex -> output vertex, seam vertices merged by key.
-            let index: Vec<u32> = t
-                .source
+            let index: Vec<u32> = source
                 .iter()
                 .enumerate()
                 .map(|(v, s)| {
@@ -465,33 +475,6 @@ impl Run<'_> {
             report,
         })
     }
-}
-
-/// Faces whose lifted normal has a non-positive dot product with the chart face's normal under
-/// their domain centroid.
-fn flipped_against_input(
-    d: &ChartDomain,
-    uv: &[[f64; 2]],
-    triangles: &[[u32; 3]],
-    positions: &[[f64; 3]],
-) -> usize {
-    let input = &d.chart.mesh;
-    triangles
-        .par_iter()
-        .filter(|t| {
-            let q = t.map(|v| uv[v as usize]);
-            let centroid = [
-                (q[0][0] + q[1][0] + q[2][0]) / 3.0,
-                (q[0][1] + q[1][1] + q[2][1]) / 3.0,
-            ];
-            let at = d.lift.locate(centroid);
-            let [a, b, c] = input.triangle_positions(at.face as usize);
-            let reference = cross(sub(b, a), sub(c, a));
-            let p = t.map(|v| positions[v as usize]);
-            let normal = cross(sub(p[1], p[0]), sub(p[2], p[0]));
-            dot(normal, reference) <= 0.0
-        })
-        .count()
 }
 
 fn check_options(options: &RemeshOptions) -> Result<(), RemeshError> {
@@ -536,10 +519,4 @@ fn weighted_area(mesh: &TriMesh, factors: &[f64]) -> f64 {
             a / (f * f)
         })
         .sum()
-}
-
-/// Smallest corner angle of a planar triangulation, degrees.
-fn min_angle_planar(points: &[[f64; 2]], triangles: &[[u32; 3]]) -> f64 {
-    let lifted: Vec<[f64; 3]> = points.iter().map(|p| [p[0], p[1], 0.0]).collect();
-    crate::quality::min_angle_deg(&lifted, triangles)
 }

@@ -157,18 +157,22 @@ fn remesh_scan(
 #[test]
 fn bundled_face_is_remeshed_faithfully() {
     let input = load(&koebe_testdata::bundled("face/bff_face.obj.gz"));
-    // Measured: smallest angle 34.0 degrees, Hausdorff 0.35% of the diagonal. The Hausdorff
-    // target of 0.3% is not reached yet (the closed eyes and lips are creases narrower than the
-    // target edge), and neither is "no flipped faces" there; the bound below holds the result
-    // where it is.
+    // The closed eyes and lips are slots narrower than the target edge: faces are split where
+    // their plane strays more than 0.1% of the diagonal from the surface.
     let q = remesh_scan(
         &input,
-        &RemeshOptions::new(TargetSize::Vertices(10_000)).with_adaptive(4.0),
+        &RemeshOptions::new(TargetSize::Vertices(10_000))
+            .with_adaptive(4.0)
+            .with_max_deviation(0.001),
         10_000,
     );
     assert!(q.min_angle_deg >= 30.0, "min angle {}", q.min_angle_deg);
     let h = q.hausdorff_percent.unwrap();
-    assert!(h < 0.4, "Hausdorff {h}% of the diagonal");
+    assert!(h < 0.3, "Hausdorff {h}% of the diagonal");
+    // Target: no flipped face. Measured: a few faces reaching across a slot of the lips or
+    // eyelids stay turned; the bound holds the result where it is.
+    let flipped = q.flipped_faces.unwrap();
+    assert!(flipped <= 8, "{flipped} flipped faces");
 }
 
 #[test]
@@ -195,13 +199,15 @@ fn adaptive_sizing_beats_uniform_on_hausdorff_at_equal_count() {
 #[ignore = "extended data set: needs KOEBE_DATA"]
 fn camel_head_is_remeshed_faithfully() {
     let input = load(&koebe_testdata::extended("meshes/libigl_camelhead.off"));
-    // Measured at 5000 vertices: smallest angle 34.0 degrees; Hausdorff 1.14% of the diagonal
-    // and 12 faces more than 90 degrees off the input's normal, against targets of 0.3% and none
-    // (not reached yet): only the angle and the topology are held here.
     let q = remesh_scan(
         &input,
-        &RemeshOptions::new(TargetSize::Vertices(5000)),
+        &RemeshOptions::new(TargetSize::Vertices(5000)).with_max_deviation(0.0015),
         5000,
     );
     assert!(q.min_angle_deg >= 30.0, "min angle {}", q.min_angle_deg);
+    assert_eq!(q.flipped_faces, Some(0));
+    // Target: Hausdorff below 0.3% of the diagonal. Measured 0.46%, worst at the resampled
+    // neck boundary, whose chords cut off the scan's ragged edge; the bound holds it there.
+    let h = q.hausdorff_percent.unwrap();
+    assert!(h < 0.5, "Hausdorff {h}% of the diagonal");
 }
