@@ -183,17 +183,44 @@ fn bad_entries_are_recorded_and_counted_in_the_exit_status() {
         json!({"methd": "bff"}),
         false,
     ));
+    // A flow that does not converge: a torus packed toward a curvature of -7 pi at one vertex,
+    // beyond what a circle pattern can reach (each of its faces gives it an angle below pi).
+    let torus = bundled("meshes/odedstein_torus.obj");
+    let vertices = std::fs::read_to_string(&torus)
+        .unwrap()
+        .lines()
+        .filter(|l| l.starts_with("v "))
+        .count();
+    let mut target = vec!["0".to_string(); vertices];
+    target[0] = "-7pi".into();
+    for k in 0..14 {
+        target[100 + 120 * k] = "0.5pi".into();
+    }
+    let target_file = dir.join("unreachable.txt");
+    std::fs::write(&target_file, target.join("\n") + "\n").unwrap();
+    jobs.push(json!({"command": "ricci", "input": torus,
+        "options": {"target": target_file, "flow": "packing"},
+        "outputs": {"map": "torus_packing.obj"}}));
     let manifest = dir.join("jobs.jsonl");
     write_lines(&manifest, &jobs, &["{\"command\": \"disk\"".into()]);
     let out = dir.join("out");
-    assert_eq!(
-        batch(&[path(&manifest), "--jobs", "2", "--out", path(&out)]),
-        5
-    );
+    let run = koebe(&["batch", path(&manifest), "--jobs", "2", "--out", path(&out)]);
+    assert_eq!(run.status.code(), Some(6));
+    // Not a terminal: plain log lines, one per job, the failures with their messages.
+    let log = String::from_utf8_lossy(&run.stderr);
+    let lines: Vec<&str> = log.lines().collect();
+    assert_eq!(lines.first(), Some(&"koebe batch: 13 jobs"), "{log}");
+    for k in 1..=13 {
+        let prefix = format!("[{k}/13] ");
+        assert!(lines.iter().any(|l| l.starts_with(&prefix)), "{log}");
+    }
+    assert_eq!(log.matches("] FAILED ").count(), 6, "{log}");
+    assert!(log.contains("did not converge"), "{log}");
+    assert!(!log.contains('\r'), "{log}");
     let summary = read_json(&out.join("summary.json"));
     assert_eq!(
         (summary["ok"].as_u64(), summary["failed"].as_u64()),
-        (Some(7), Some(5))
+        (Some(7), Some(6))
     );
     let rows = summary["jobs"].as_array().unwrap();
     for row in &rows[..7] {
@@ -210,24 +237,26 @@ fn bad_entries_are_recorded_and_counted_in_the_exit_status() {
     assert!(error(8).contains("genus 1"), "{}", error(8));
     assert!(error(9).contains("malformed.off"), "{}", error(9));
     assert!(error(10).contains("methd"), "{}", error(10));
-    assert!(error(11).starts_with(&format!("{}:12: not JSON", manifest.display())));
+    assert!(error(11).contains("did not converge"), "{}", error(11));
+    assert!(error(12).starts_with(&format!("{}:13: not JSON", manifest.display())));
     // Nothing of the failed jobs was written.
     for name in [
         "missing.obj",
         "torus_disk.obj",
         "malformed.obj",
         "lego_typo.obj",
+        "torus_packing.obj",
     ] {
         assert!(!out.join(name).exists(), "{name}");
     }
     // A header and one record per job (a message may span lines inside its quotes).
     let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
     assert!(csv.starts_with("position,input,command,status,"));
-    let records = (0..12).filter(|k| csv.contains(&format!("\n{k},"))).count();
-    assert_eq!(records, 12);
+    let records = (0..13).filter(|k| csv.contains(&format!("\n{k},"))).count();
+    assert_eq!(records, 13);
     let page = std::fs::read_to_string(out.join("index.html")).unwrap();
     let body = &page[page.find("<tbody>").unwrap()..page.find("</tbody>").unwrap()];
-    assert_eq!(body.matches("<tr").count(), 12);
+    assert_eq!(body.matches("<tr").count(), 13);
 }
 
 #[test]

@@ -5,23 +5,22 @@
 //! Exit status of a run: 0 when no job failed, otherwise the number of failed jobs (100 for 100
 //! or more); 1 with a one-line error when the batch itself could not run (an unreadable manifest).
 
+mod progress;
+
 use crate::commands::maps::with_limit_hint;
 use crate::output::read_limits;
 use anyhow::{bail, Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
 use koebe_batch::{
-    merge_summaries, plan, run_batch, BatchOptions, Done, Entry, Event, Manifest, PlanOptions,
-    Progress, Row, Shard, Status,
+    merge_summaries, plan, run_batch, BatchOptions, Done, Entry, Manifest, PlanOptions, Progress,
+    Shard,
 };
 use koebe_job::{Job, RunContext, Stage};
 use koebe_mesh::io::temporary_path;
+use progress::Display;
 use serde_json::{Map, Value};
-use std::collections::HashSet;
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::Command;
 use std::sync::Arc;
-use std::time::Instant;
 
 #[derive(clap::Args)]
 #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
@@ -140,7 +139,7 @@ pub fn run(args: &Args) -> Result<()> {
     options.threads_per_job = args.threads;
     options.shard = args.shard;
     options.resume = args.resume;
-    let mut display = Display::new(std::io::stderr().is_terminal());
+    let mut display = Display::on_stderr();
     let outcome = run_batch(&manifest, &options, execute, &mut |event| {
         display.show(event)
     })?;
@@ -337,107 +336,6 @@ fn stop_with_parent(command: &mut Command) {
 
 #[cfg(not(target_os = "linux"))]
 fn stop_with_parent(_command: &mut Command) {}
-
-/// The progress of a run: a bar on a terminal, one line per finished job otherwise.
-struct Display {
-    bar: Option<ProgressBar>,
-    terminal: bool,
-    jobs: usize,
-    finished: usize,
-    failed: usize,
-    running: HashSet<usize>,
-    start: Instant,
-}
-
-impl Display {
-    fn new(terminal: bool) -> Self {
-        Display {
-            bar: None,
-            terminal,
-            jobs: 0,
-            finished: 0,
-            failed: 0,
-            running: HashSet::new(),
-            start: Instant::now(),
-        }
-    }
-
-    fn show(&mut self, event: Event<'_>) {
-        match event {
-            Event::Planned { jobs } => {
-                self.jobs = jobs;
-                if self.terminal {
-                    let bar = ProgressBar::new(jobs as u64);
-                    if let Ok(style) = ProgressStyle::with_template(
-                        "[{elapsed_precise}] {wide_bar} {pos}/{len} done, {msg}, ETA {eta}",
-                    ) {
-                        bar.set_style(style);
-                    }
-                    self.bar = Some(bar);
-                } else {
-                    eprintln!("koebe batch: {jobs} jobs");
-                }
-            }
-            Event::Started { entry } => {
-                self.running.insert(entry.position);
-            }
-            Event::Progress { .. } => {}
-            Event::Finished { row } => {
-                self.running.remove(&row.position);
-                self.finished += 1;
-                if row.status == Status::Failed {
-                    self.failed += 1;
-                }
-                let line = finished_line(row);
-                match &self.bar {
-                    Some(bar) => {
-                        if row.status == Status::Failed {
-                            bar.println(line);
-                        }
-                        bar.inc(1);
-                    }
-                    None => {
-                        let elapsed = self.start.elapsed().as_secs_f64();
-                        let left = self.jobs.saturating_sub(self.finished);
-                        let eta = elapsed / self.finished as f64 * left as f64;
-                        eprintln!("[{}/{}] {line} (ETA {eta:.0} s)", self.finished, self.jobs);
-                    }
-                }
-            }
-        }
-        if let Some(bar) = &self.bar {
-            bar.set_message(format!(
-                "{} failed, {} running",
-                self.failed,
-                self.running.len()
-            ));
-        }
-    }
-
-    fn finish(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish();
-        }
-    }
-}
-
-/// One line for a finished job: status, seconds, command and input, and the error if it failed.
-fn finished_line(row: &Row) -> String {
-    let status = match row.status {
-        Status::Ok => "ok",
-        Status::Failed => "FAILED",
-        Status::Skipped => "skipped",
-    };
-    let mut line = format!(
-        "{status} {:.2} s {} {}",
-        row.seconds, row.command, row.input
-    );
-    if let Some(error) = &row.error {
-        line.push_str(": ");
-        line.push_str(error);
-    }
-    line
-}
 
 fn run_plan(args: &PlanArgs) -> Result<()> {
     let (options, manifest) = parse_command_options(&args.options, args.output.clone())?;
