@@ -35,7 +35,8 @@ pub(crate) fn surface_checkerboard(mesh: &TriMesh, uv: &[[f64; 2]]) -> Result<Pi
 }
 
 /// The surface, shaded, with `texture` evaluated at the per-vertex coordinates `uv`, seen face on
-/// ([`View::facing`]: a flat mesh in the xz or yz plane is not drawn edge-on).
+/// ([`View::facing`]: a flat mesh in the xz or yz plane, or a tube along z, is not drawn
+/// edge-on).
 pub(crate) fn surface_texture(
     mesh: &TriMesh,
     uv: &[[f64; 2]],
@@ -43,7 +44,7 @@ pub(crate) fn surface_texture(
 ) -> Result<Picture, VizError> {
     let coloring = Coloring::Texture { uv, texture };
     let options = SurfaceOptions {
-        view: View::facing(mesh.positions()),
+        view: View::facing(mesh.positions(), mesh.triangles()),
         ..SurfaceOptions::default()
     };
     render_surface(mesh.positions(), mesh.triangles(), &coloring, &options)

@@ -40,33 +40,35 @@ impl View {
         }
     }
 
-    /// A view that shows `positions` face on: the front view ([`View::default`]) unless their
-    /// bounding box is narrower in x or y than 1/20 of its largest side (a flat mesh in the xz or
-    /// yz plane would show edge-on, as a line), then the view along the box's thinnest axis: from
-    /// above (looking down -y) or from the side (looking down -x). Non-finite coordinates are
-    /// ignored; no finite position gives the front view.
-    pub fn facing(positions: &[[f64; 3]]) -> Self {
-        let mut lo = [f64::INFINITY; 3];
-        let mut hi = [f64::NEG_INFINITY; 3];
-        for p in positions.iter().filter(|p| p.iter().all(|c| c.is_finite())) {
-            for k in 0..3 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
+    /// A view that shows the surface (`positions`, `triangles`) face on rather than edge-on: the
+    /// front view ([`View::default`], looking down -z) unless the faces' area projected onto the
+    /// xy plane is less than a quarter of their area projected onto the yz or the xz plane (a flat
+    /// mesh in the xz plane, a tube along z), then the axis view with the larger projected area:
+    /// from the side (looking down -x) or from above (looking down -y). The area projected along
+    /// axis `k` is half the sum over faces of `|((b - a) x (c - a))_k|`, every layer counted.
+    /// Faces with an index out of range or a non-finite coordinate are ignored; no face gives the
+    /// front view.
+    pub fn facing(positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> Self {
+        let mut projected = [0.0f64; 3];
+        for t in triangles {
+            let corner = |k: usize| positions.get(t[k] as usize).copied();
+            let (Some(a), Some(b), Some(c)) = (corner(0), corner(1), corner(2)) else {
+                continue;
+            };
+            let n = cross(sub(b, a), sub(c, a));
+            if n.iter().all(|x| x.is_finite()) {
+                for k in 0..3 {
+                    projected[k] += n[k].abs() / 2.0;
+                }
             }
         }
-        let extent: [f64; 3] = std::array::from_fn(|k| (hi[k] - lo[k]).max(0.0));
-        let largest = extent[0].max(extent[1]).max(extent[2]);
-        let thin = |k: usize| extent[k] < largest / 20.0;
-        if largest <= 0.0 || !(thin(0) || thin(1)) {
-            return View::default();
-        }
-        let thinnest = (0..3)
-            .min_by(|&a, &b| extent[a].total_cmp(&extent[b]))
-            .unwrap_or(2);
-        match thinnest {
-            0 => View::from_angles(90.0, 0.0),
-            1 => View::from_angles(0.0, 90.0),
-            _ => View::default(),
+        let side = projected[0].max(projected[1]);
+        if projected[2] * 4.0 >= side {
+            View::default()
+        } else if projected[1] > projected[0] {
+            View::from_angles(0.0, 90.0)
+        } else {
+            View::from_angles(90.0, 0.0)
         }
     }
 

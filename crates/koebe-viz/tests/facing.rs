@@ -1,4 +1,5 @@
-//! `View::facing`: flat meshes are seen face on whichever coordinate plane they lie in.
+//! `View::facing`: flat meshes and tubes are seen face on, not edge-on, whichever axis they lie
+//! along.
 
 use koebe_viz::{render_surface, Coloring, Lighting, Rgb, SurfaceOptions, View};
 
@@ -24,6 +25,29 @@ fn unit(v: [f64; 3]) -> [f64; 3] {
     [v[0] / n, v[1] / n, v[2] / n]
 }
 
+/// An open tube of radius 1 and length 3 along coordinate `axis`, 16 segments around.
+fn tube(axis: usize) -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+    let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
+    let mut positions = Vec::new();
+    for level in [0.0, 3.0] {
+        for k in 0..16 {
+            let angle = std::f64::consts::TAU * f64::from(k) / 16.0;
+            let mut p = [0.0; 3];
+            p[axis] = level;
+            p[a] = angle.cos();
+            p[b] = angle.sin();
+            positions.push(p);
+        }
+    }
+    let triangles = (0..16u32)
+        .flat_map(|k| {
+            let next = (k + 1) % 16;
+            [[k, next, 16 + next], [k, 16 + next, 16 + k]]
+        })
+        .collect();
+    (positions, triangles)
+}
+
 #[test]
 fn flat_meshes_are_seen_along_their_normal() {
     for (normal, direction) in [
@@ -31,16 +55,28 @@ fn flat_meshes_are_seen_along_their_normal() {
         (1, [0.0, -1.0, 0.0]),
         (2, [0.0, 0.0, -1.0]),
     ] {
-        let view = View::facing(&square(normal, 0.5));
+        let view = View::facing(&square(normal, 0.5), &SQUARE);
         let d = unit(view.direction);
         for k in 0..3 {
             assert!((d[k] - direction[k]).abs() < 1e-12, "{normal}: {d:?}");
         }
     }
-    // Nearly flat (thickness 1/40 of the width) still counts as flat.
-    let mut slab = square(1, 0.0);
-    slab.extend(square(1, 0.025));
-    assert!(unit(View::facing(&slab).direction)[1] < -0.999);
+}
+
+#[test]
+fn a_tube_is_seen_from_its_side() {
+    // Along z the front view looks down the tube, whose wall is then a circle of width zero.
+    let (positions, triangles) = tube(2);
+    let d = unit(View::facing(&positions, &triangles).direction);
+    assert!(
+        d[2].abs() < 1e-12 && (d[0].abs() - 1.0).abs() < 1e-12,
+        "{d:?}"
+    );
+    // Along x or y the front view shows it whole.
+    for axis in [0, 1] {
+        let (positions, triangles) = tube(axis);
+        assert_eq!(View::facing(&positions, &triangles), View::default());
+    }
 }
 
 #[test]
@@ -51,14 +87,14 @@ fn solid_meshes_keep_the_front_view() {
         [0.0, 1.0, 0.0],
         [0.0, 0.0, 1.0],
     ];
-    assert_eq!(View::facing(&tetrahedron), View::default());
-    // A box thin along z is face on in the front view already.
-    let mut slab = square(2, 0.0);
-    slab.extend(square(2, 0.01));
-    assert_eq!(View::facing(&slab), View::default());
-    // Nothing finite to look at.
-    assert_eq!(View::facing(&[]), View::default());
-    assert_eq!(View::facing(&[[f64::NAN, 0.0, 0.0]]), View::default());
+    let faces = [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];
+    assert_eq!(View::facing(&tetrahedron, &faces), View::default());
+    // Nothing to look at: no faces, faces out of range, non-finite corners.
+    assert_eq!(View::facing(&tetrahedron, &[]), View::default());
+    assert_eq!(View::facing(&tetrahedron, &[[0, 1, 9]]), View::default());
+    let mut broken = square(1, 0.0);
+    broken[2][0] = f64::NAN;
+    assert_eq!(View::facing(&broken, &SQUARE[1..]), View::default());
 }
 
 #[test]
@@ -69,7 +105,7 @@ fn a_square_in_the_xz_plane_fills_its_picture() {
         width: 120,
         height: 120,
         margin: 10,
-        view: View::facing(&positions),
+        view: View::facing(&positions, &SQUARE),
         lighting: Lighting {
             ambient: 1.0,
             diffuse: 0.0,
