@@ -143,7 +143,22 @@ fn bad_jobs_are_recorded_and_the_others_go_on() {
         (summary["ok"].as_u64(), summary["failed"].as_u64()),
         (Some(6), Some(5))
     );
+    assert_eq!(summary["skipped"].as_u64(), Some(0));
     let rows = summary["jobs"].as_array().unwrap();
+    // Every row has the fields the summary promises.
+    for row in rows {
+        for key in [
+            "input", "command", "status", "seconds", "error", "outputs", "report",
+        ] {
+            assert!(row.get(key).is_some(), "{key} missing from {row}");
+        }
+        assert!(
+            row["input"].is_string() && row["command"].is_string(),
+            "{row}"
+        );
+        assert!(row["seconds"].as_f64().is_some_and(|s| s >= 0.0), "{row}");
+        assert!(row["outputs"].is_object(), "{row}");
+    }
     let positions: Vec<u64> = rows
         .iter()
         .map(|r| r["position"].as_u64().unwrap())
