@@ -233,9 +233,74 @@ impl DiskMobius {
     }
 }
 
+/// The product `factors[0] o factors[1] o ...` (the first factor applied last, as
+/// [`DiskMobius::compose`] chains) evaluated in double-double arithmetic (about 32 significant
+/// digits, `twofloat`) and rounded to `f64` once at the end.
+///
+/// A product of isometries that move the origin far has entries of size `cosh(d / 2)`, and the
+/// rounding of each `f64` step is amplified by the partial products around it: a relator of a
+/// genus-12 surface group (48 factors with entries near 100) evaluated step by step in `f64`
+/// misses `+-I` by 1e-1, although its factors are exact to 1e-15. Evaluated here, the result is
+/// the correctly rounded product of the given factors to within a few units in the last place
+/// of its entries, so what remains measures the factors, not the evaluation.
+pub fn extended_product(factors: impl IntoIterator<Item = DiskMobius>) -> DiskMobius {
+    use twofloat::TwoFloat;
+    type C = (TwoFloat, TwoFloat);
+    let lift = |z: [f64; 2]| -> C { (TwoFloat::from(z[0]), TwoFloat::from(z[1])) };
+    let mul = |x: C, y: C| -> C { (x.0 * y.0 - x.1 * y.1, x.0 * y.1 + x.1 * y.0) };
+    let add = |x: C, y: C| -> C { (x.0 + y.0, x.1 + y.1) };
+    let conj = |x: C| -> C { (x.0, -x.1) };
+    let (mut a, mut b): (C, C) = (lift([1.0, 0.0]), lift([0.0, 0.0]));
+    for g in factors {
+        let (a2, b2) = (lift(g.a), lift(g.b));
+        // [[a, b], [conj b, conj a]] times [[a2, b2], [conj b2, conj a2]].
+        (a, b) = (
+            add(mul(a, a2), mul(b, conj(b2))),
+            add(mul(a, b2), mul(b, conj(a2))),
+        );
+    }
+    let round = |x: C| [f64::from(x.0), f64::from(x.1)];
+    DiskMobius {
+        a: round(a),
+        b: round(b),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `T_1 ... T_n T_n^-1 ... T_1^-1` is the identity; with twelve translations of length 2.9
+    /// in slowly turning directions the partial products reach entries above 1e5 and the f64
+    /// fold misses the identity by far more than the double-double product does.
+    #[test]
+    fn extended_product_of_a_far_reaching_word_is_the_identity() {
+        let steps: Vec<DiskMobius> = (0..12)
+            .map(|k| {
+                let t = 0.2 * k as f64;
+                DiskMobius::to_origin([0.9 * t.cos(), 0.9 * t.sin()])
+            })
+            .collect();
+        let word: Vec<DiskMobius> = steps
+            .iter()
+            .copied()
+            .chain(steps.iter().rev().map(DiskMobius::inverse))
+            .collect();
+        let folded = word.iter().fold(DiskMobius::IDENTITY, |m, g| m.compose(g));
+        let exact = extended_product(word.iter().copied());
+        let peak = steps
+            .iter()
+            .fold(DiskMobius::IDENTITY, |m, g| m.compose(g))
+            .a;
+        assert!(peak[0].hypot(peak[1]) > 1e5, "{peak:?}");
+        assert!(exact.distance_to_identity() < 1e-13, "{exact:?}");
+        assert!(
+            folded.distance_to_identity() > 100.0 * exact.distance_to_identity().max(1e-16),
+            "{folded:?}"
+        );
+        // A single factor comes back unchanged.
+        assert_eq!(extended_product([steps[3]]), steps[3]);
+    }
 
     #[test]
     fn disk_automorphism_moves_a_to_zero_keeps_the_circle_and_inverts() {

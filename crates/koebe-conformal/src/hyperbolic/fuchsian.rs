@@ -23,6 +23,7 @@ use super::mobius::DiskMobius;
 use super::polygon::PolygonSide;
 use crate::error::ConformalError;
 use koebe_discrete::homology::{CutMesh, EdgeRole};
+use koebe_discrete::mobius::extended_product;
 use koebe_mesh::connectivity::{Halfedge, HalfedgeMesh};
 use serde::Serialize;
 
@@ -142,7 +143,6 @@ pub(crate) fn tree_relation(
         ));
     };
     let mut word = Vec::new();
-    let mut product = DiskMobius::IDENTITY;
     let mut h = start;
     // Each halfedge is passed at most once per tour.
     for _ in 0..=he.halfedge_count() {
@@ -150,8 +150,6 @@ pub(crate) fn tree_relation(
         let mut turns = 0;
         while !is_tree(c) {
             if let Some(letter) = letter_of[c.index()] {
-                let g = &generators[letter.generator as usize].mobius;
-                product = product.compose(&if letter.inverse { g.inverse() } else { *g });
                 word.push(letter);
             }
             let Some(t) = he.twin(c) else {
@@ -168,6 +166,8 @@ pub(crate) fn tree_relation(
         }
         h = c;
         if h == start {
+            let matrices: Vec<DiskMobius> = generators.iter().map(|g| g.mobius).collect();
+            let product = word_product(&word, &matrices);
             return Ok((word, product));
         }
     }
@@ -192,13 +192,8 @@ pub(crate) fn vertex_cycle_error(
     }
     let mut worst: f64 = 0.0;
     for v in (0..he.vertex_count()).filter(|&v| on_cut[v]) {
-        let mut product = DiskMobius::IDENTITY;
-        for h in he.outgoing(v) {
-            // Counter-clockwise from face(h) to the next face across prev(h).
-            if let Some(t) = pairings[h.prev().index()] {
-                product = product.compose(&t);
-            }
-        }
+        // Counter-clockwise from face(h) to the next face across prev(h).
+        let product = extended_product(he.outgoing(v).filter_map(|h| pairings[h.prev().index()]));
         worst = worst.max(product.distance_to_identity());
     }
     worst
@@ -281,17 +276,26 @@ pub(crate) fn canonical_word(genus: usize) -> Vec<Letter> {
 
 /// `[A_1, B_1] ... [A_g, B_g]` with `[A, B] = A B A^-1 B^-1`, for `generators` in the order
 /// `A_1, B_1, ..., A_g, B_g` (an odd last one is ignored): `+-I` for a canonical basis.
+/// Evaluated in extended precision ([`extended_product`]), so that its distance to `+-I`
+/// measures the generators, not the rounding of `4 g` products of large matrices.
 pub fn commutator_product(generators: &[DiskMobius]) -> DiskMobius {
-    generators
-        .chunks_exact(2)
-        .fold(DiskMobius::IDENTITY, |product, pair| {
-            let (a, b) = (pair[0], pair[1]);
-            product
-                .compose(&a)
-                .compose(&b)
-                .compose(&a.inverse())
-                .compose(&b.inverse())
-        })
+    extended_product(
+        generators
+            .chunks_exact(2)
+            .flat_map(|pair| [pair[0], pair[1], pair[0].inverse(), pair[1].inverse()]),
+    )
+}
+
+/// The product, in order, of `matrices[k]` (or its inverse) along `word`, in extended precision.
+pub(crate) fn word_product(word: &[Letter], matrices: &[DiskMobius]) -> DiskMobius {
+    extended_product(word.iter().map(|l| {
+        let g = matrices[l.generator as usize];
+        if l.inverse {
+            g.inverse()
+        } else {
+            g
+        }
+    }))
 }
 
 /// A canonical basis of the group presented by one relator: the relator `relation` (a cyclic
@@ -405,9 +409,14 @@ pub fn canonical_basis(
             .done
             .chunks_exact(4)
             .flat_map(|block| [block[0].generator, block[1].generator])
-            .map(|g| CanonicalGenerator {
-                mobius: state.mats[g as usize],
-                word: state.words[g as usize].clone(),
+            .map(|g| {
+                // The search's matrices were composed step by step; the returned one is the
+                // word's product evaluated once in extended precision.
+                let word = state.words[g as usize].clone();
+                CanonicalGenerator {
+                    mobius: word_product(&word, matrices),
+                    word,
+                }
             })
             .collect()
     };
