@@ -73,6 +73,15 @@ pub enum DelaunayError {
         /// Input vertex the edge ends at.
         to: usize,
     },
+    /// An interior constraint edge names a vertex that is not an input vertex, or crosses another
+    /// constraint edge or passes through a vertex.
+    #[error("interior constraint edge from vertex {from} to vertex {to} names a missing vertex, crosses another constraint edge or passes through a vertex")]
+    BadConstraintEdge {
+        /// Input vertex the edge starts at.
+        from: usize,
+        /// Input vertex the edge ends at.
+        to: usize,
+    },
     /// A point inserted into an existing triangulation lies outside its convex hull or on an
     /// existing vertex.
     #[error("point ({x}, {y}) cannot be inserted: {reason}")]
@@ -225,6 +234,10 @@ pub struct ConstrainedDelaunay {
     /// Input vertex of each spade vertex (spade numbers vertices in insertion order).
     source: Vec<Option<u32>>,
     refinement_complete: bool,
+    /// The loops, for the even-odd rule once interior constraint edges exist.
+    loops: Vec<Vec<[f64; 2]>>,
+    /// Whether constraint edges that bound nothing were added.
+    interior_constraints: bool,
 }
 
 impl ConstrainedDelaunay {
@@ -287,7 +300,42 @@ impl ConstrainedDelaunay {
             cdt,
             source,
             refinement_complete: true,
+            loops: loops.to_vec(),
+            interior_constraints: false,
         })
+    }
+
+    /// Adds a constraint edge between input vertices `a` and `b` (numbered as in
+    /// [`ConstrainedDelaunay::new`]) that the triangulation keeps like a loop edge but that bounds
+    /// nothing: the faces on its two sides are inside or outside together (feature lines, cracks
+    /// that stay closed). With interior constraints, the even-odd rule is decided by point in
+    /// polygon tests of face centroids against the loops rather than by parity across edges.
+    ///
+    /// Fails with [`DelaunayError::BadConstraintEdge`] when `a` or `b` is not an input vertex, or
+    /// the edge crosses a constraint edge or passes through a vertex.
+    pub fn add_interior_constraint(&mut self, a: usize, b: usize) -> Result<(), DelaunayError> {
+        let bad = DelaunayError::BadConstraintEdge { from: a, to: b };
+        let inputs = self.source.iter().filter(|s| s.is_some()).count();
+        if a >= inputs || b >= inputs || a == b {
+            return Err(bad);
+        }
+        // Input vertices are spade's first vertices, in input order.
+        let (ha, hb) = (
+            FixedVertexHandle::from_index(a),
+            FixedVertexHandle::from_index(b),
+        );
+        if self.cdt.exists_constraint(ha, hb) {
+            return Ok(());
+        }
+        if !self.cdt.can_add_constraint(ha, hb) {
+            return Err(bad);
+        }
+        self.cdt.add_constraint(ha, hb);
+        if !self.cdt.exists_constraint(ha, hb) {
+            return Err(bad);
+        }
+        self.interior_constraints = true;
+        Ok(())
     }
 
     /// Number of vertices, input and Steiner.
@@ -387,6 +435,9 @@ impl ConstrainedDelaunay {
     /// For each inner face (by spade index), whether it lies inside an odd number of loops: a
     /// breadth-first search from the hull, flipping parity across constraint edges.
     fn inner_face_flags(&self) -> Vec<bool> {
+        if self.interior_constraints {
+            return self.inner_face_flags_by_loops();
+        }
         let n = self.cdt.num_all_faces();
         let mut parity: Vec<Option<bool>> = vec![None; n];
         let mut queue: VecDeque<FixedFaceHandle<InnerTag>> = VecDeque::new();
@@ -414,6 +465,29 @@ impl ConstrainedDelaunay {
             }
         }
         parity.into_iter().map(|p| p.unwrap_or(false)).collect()
+    }
+
+    /// The even-odd rule by crossing counts: a face is inside when a ray from its centroid
+    /// crosses an odd number of loop edges.
+    fn inner_face_flags_by_loops(&self) -> Vec<bool> {
+        let mut inside = vec![false; self.cdt.num_all_faces()];
+        for f in self.cdt.inner_faces() {
+            let [a, b, c] = f.positions();
+            let (x, y) = ((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
+            let mut odd = false;
+            for lp in &self.loops {
+                for k in 0..lp.len() {
+                    let (p, q) = (lp[k], lp[(k + 1) % lp.len()]);
+                    if (p[1] > y) != (q[1] > y)
+                        && x < p[0] + (y - p[1]) / (q[1] - p[1]) * (q[0] - p[0])
+                    {
+                        odd = !odd;
+                    }
+                }
+            }
+            inside[f.fix().index()] = odd;
+        }
+        inside
     }
 }
 

@@ -260,3 +260,52 @@ fn bad_input_is_named() {
         Err(DelaunayError::BadCoordinate { vertex: 4, .. })
     ));
 }
+
+#[test]
+fn interior_constraints_are_kept_and_bound_nothing() {
+    // A square with a hole, crossed by a zigzag feature line from the outer loop's corner to
+    // the hole's corner; after refinement the region's area is unchanged (no face dropped or
+    // added by the feature line) and the line's edges are edges of the triangulation.
+    let outer = square([0.0, 0.0], 2.0);
+    let hole = square([0.0, 0.0], 0.5);
+    let line = [[-1.2, -1.6], [-0.8, -0.9]];
+    let mut cdt = ConstrainedDelaunay::new(&[outer.clone(), hole.clone()], &line).unwrap();
+    // Vertices: outer 0..4, hole 4..8, the line's points 8 and 9.
+    for (a, b) in [(0, 8), (8, 9), (9, 4)] {
+        cdt.add_interior_constraint(a, b).unwrap();
+    }
+    let options = RefinementOptions::new()
+        .with_max_area(0.05)
+        .keep_constraint_edges(true);
+    assert!(cdt.refine(&options));
+    let t = cdt.triangulation(true);
+    assert!((total_area(&t) - (16.0 - 1.0)).abs() < 1e-12);
+    let index = |i: u32| t.source.iter().position(|s| *s == Some(i)).unwrap() as u32;
+    for (a, b) in [(0, 8), (8, 9), (9, 4)] {
+        let (a, b) = (index(a), index(b));
+        let present = t
+            .triangles
+            .iter()
+            .any(|f| (0..3).any(|c| (f[c], f[(c + 1) % 3]) == (a, b)));
+        let reverse = t
+            .triangles
+            .iter()
+            .any(|f| (0..3).any(|c| (f[c], f[(c + 1) % 3]) == (b, a)));
+        assert!(present && reverse, "edge {a}-{b} is not an interior edge");
+    }
+    for f in 0..t.triangles.len() {
+        let [a, b, c] = t.triangles[f].map(|v| t.points[v as usize]);
+        let g = [(a[0] + b[0] + c[0]) / 3.0, (a[1] + b[1] + c[1]) / 3.0];
+        assert!(!inside_polygon(g, &hole) && inside_polygon(g, &outer));
+    }
+    // A second line crossing the first, a missing vertex, and a loop edge's twin are refused or
+    // accepted as they should be.
+    let mut cdt = ConstrainedDelaunay::new(&[outer], &[[-1.0, 0.0], [1.0, 0.0]]).unwrap();
+    cdt.add_interior_constraint(4, 5).unwrap();
+    assert!(matches!(
+        cdt.add_interior_constraint(0, 2),
+        Err(DelaunayError::BadConstraintEdge { from: 0, to: 2 })
+    ));
+    assert!(cdt.add_interior_constraint(4, 9).is_err());
+    assert!(cdt.add_interior_constraint(0, 1).is_ok());
+}

@@ -6,7 +6,7 @@ use crate::chart::Chart;
 use crate::error::RemeshError;
 use crate::improve::{improve, ImproveReport};
 use crate::lift::Lift;
-use crate::seams::LoopPoint;
+use crate::seams::{ChainPoint, LoopPoint, SeamKey};
 use koebe_conformal::{disk_map, DiskBoundary, DiskOptions};
 use koebe_discrete::delaunay::{ConstrainedDelaunay, DelaunayTriangulation, RefinementOptions};
 use koebe_discrete::locate::{interpolate_scalar, PointLocation};
@@ -40,8 +40,13 @@ pub(crate) struct ChartDomain<'a> {
     /// Per chart face, its surface area over its domain area (`e^{2 lambda}`, the conformal
     /// factor squared).
     area_ratio: Vec<f64>,
-    /// Directed boundary edge -> (chart face, corner where the edge starts).
-    boundary_faces: HashMap<(u32, u32), (u32, usize)>,
+    /// Feature edges inside the chart, as input edges (smaller vertex first;
+    /// [`crate::features`]).
+    features: HashSet<[u32; 2]>,
+    /// Input vertex -> chart vertex, for the input vertices with one chart copy.
+    chart_vertex: HashMap<u32, u32>,
+    /// Directed chart edge -> (chart face, corner where the edge starts).
+    edge_faces: HashMap<(u32, u32), (u32, usize)>,
 }
 
 /// A sized triangulation of one chart's domain with its lift. Vertex `i < loop_len` is
@@ -51,6 +56,9 @@ pub(crate) struct SizedDomain {
     /// In the chart's mesh.
     pub locations: Vec<PointLocation>,
     pub positions: Vec<[f64; 3]>,
+    /// The feature edges kept, in the triangulation's input numbering (loop vertices, then the
+    /// feature samples inside the chart).
+    feature_edges: Vec<[u32; 2]>,
 }
 
 /// A chart's triangulation after the 3D quality pass.
@@ -59,8 +67,11 @@ pub(crate) struct ImprovedDomain {
     pub triangles: Vec<[u32; 3]>,
     pub locations: Vec<PointLocation>,
     pub positions: Vec<[f64; 3]>,
-    /// Per vertex, its constraint loop index (`None` for a Steiner point).
+    /// Per vertex, its constraint loop index, or past the loop the index of a feature vertex
+    /// inside the chart (`None` for a Steiner point).
     pub source: Vec<Option<u32>>,
+    /// The feature edges kept (vertices of this triangulation).
+    pub feature_edges: Vec<[u32; 2]>,
     /// Whether every Delaunay refinement finished within its vertex cap.
     pub refinement_complete: bool,
     /// Smallest angle in the plane and on the surface before the quality pass, degrees.
@@ -74,8 +85,14 @@ pub(crate) struct ImprovedDomain {
 impl<'a> ChartDomain<'a> {
     /// Maps the chart conformally onto the unit disk, or with `free` onto the domain of least
     /// area distortion (BFF with zero scale factor on the boundary, so boundary lengths are kept);
-    /// `input_factors` are the relative sizes per input vertex.
-    pub fn new(chart: &'a Chart, input_factors: &[f64], free: bool) -> Result<Self, RemeshError> {
+    /// `input_factors` are the relative sizes per input vertex, `input_features` the input's
+    /// feature edges (smaller vertex first).
+    pub fn new(
+        chart: &'a Chart,
+        input_factors: &[f64],
+        free: bool,
+        input_features: &HashSet<[u32; 2]>,
+    ) -> Result<Self, RemeshError> {
         let boundary = if free {
             DiskBoundary::Free
         } else {
@@ -83,18 +100,34 @@ impl<'a> ChartDomain<'a> {
         };
         let map = disk_map(&chart.mesh, &DiskOptions::default().with_boundary(boundary))?;
         let lift = Lift::new(&chart.mesh, &map.uv)?;
-        let mut boundary_faces = HashMap::new();
-        let b = &map.boundary_loop;
-        let on_boundary: HashSet<(u32, u32)> =
-            (0..b.len()).map(|k| (b[k], b[(k + 1) % b.len()])).collect();
+        // Interior chart edges (both directions present) whose input edge is a feature.
+        let origin = &chart.vertex_origin;
+        let mut edge_faces = HashMap::new();
         for (f, t) in chart.mesh.triangles().iter().enumerate() {
             for c in 0..3 {
-                let e = (t[c], t[(c + 1) % 3]);
-                if on_boundary.contains(&e) {
-                    boundary_faces.insert(e, (f as u32, c));
-                }
+                edge_faces.insert((t[c], t[(c + 1) % 3]), (f as u32, c));
             }
         }
+        let features: HashSet<[u32; 2]> = edge_faces
+            .keys()
+            .filter(|&&(a, b)| a < b && edge_faces.contains_key(&(b, a)))
+            .map(|&(a, b)| {
+                let (i, j) = (origin[a as usize], origin[b as usize]);
+                [i.min(j), i.max(j)]
+            })
+            .filter(|e| input_features.contains(e))
+            .collect();
+        let mut copies: HashMap<u32, Option<u32>> = HashMap::new();
+        for (v, &o) in origin.iter().enumerate() {
+            copies
+                .entry(o)
+                .and_modify(|c| *c = None)
+                .or_insert(Some(v as u32));
+        }
+        let chart_vertex = copies
+            .into_iter()
+            .filter_map(|(o, c)| Some((o, c?)))
+            .collect();
         let surface_areas = koebe_mesh::geometry::face_areas(&chart.mesh);
         let area_ratio = chart
             .mesh
@@ -121,28 +154,128 @@ impl<'a> ChartDomain<'a> {
                 .map(|&v| input_factors[v as usize])
                 .collect(),
             uv: map.uv,
-            boundary_faces,
+            features,
+            chart_vertex,
+            edge_faces,
         })
     }
 
     /// The chart face holding directed boundary edge `(a, b)` and the corner of `a` in it.
     pub fn boundary_face(&self, a: u32, b: u32) -> (u32, usize) {
-        self.boundary_faces[&(a, b)]
+        self.edge_faces[&(a, b)]
     }
 
-    /// Triangulates the domain inside `constraint` for target length `h` (at relative size 1),
+    /// The feature samples inside the chart (numbered after the loop's vertices) and the feature
+    /// edges between consecutive samples of each feature chain ([`crate::seams`] samples feature
+    /// lines like seams) that runs inside the chart, in that numbering. A chain ends at a loop
+    /// vertex where it meets the chart boundary (a seam node); a chain whose end the loop lacks
+    /// is left out.
+    fn feature_constraints(
+        &self,
+        constraint: &[LoopPoint],
+        chains: &[Vec<ChainPoint>],
+    ) -> (Vec<LoopPoint>, Vec<[u32; 2]>) {
+        let on_loop: HashMap<u32, u32> = constraint
+            .iter()
+            .enumerate()
+            .filter_map(|(i, p)| match p.key {
+                SeamKey::Node(v) => Some((v, i as u32)),
+                SeamKey::Sample { .. } => None,
+            })
+            .collect();
+        let mut is_boundary = vec![false; self.uv.len()];
+        for &v in &self.boundary {
+            is_boundary[v as usize] = true;
+        }
+        let mut points: Vec<LoopPoint> = Vec::new();
+        let mut number: HashMap<SeamKey, u32> = HashMap::new();
+        let mut edges = Vec::new();
+        for chain in chains {
+            let inside = chain.iter().all(|p| {
+                let (a, b) = p.edge;
+                self.features.contains(&[a.min(b), a.max(b)])
+            });
+            if !inside {
+                continue;
+            }
+            // Each sample: a loop vertex, or a point on its chart edge.
+            let resolved: Option<Vec<Result<u32, LoopPoint>>> = chain
+                .iter()
+                .map(|p| {
+                    if let SeamKey::Node(v) = p.key {
+                        if let Some(&i) = on_loop.get(&v) {
+                            return Some(Ok(i));
+                        }
+                    }
+                    let a = *self.chart_vertex.get(&p.edge.0)?;
+                    let b = *self.chart_vertex.get(&p.edge.1)?;
+                    let at_end = (p.t <= 0.0 && is_boundary[a as usize])
+                        || (p.t >= 1.0 && is_boundary[b as usize]);
+                    if at_end {
+                        return None;
+                    }
+                    let (face, corner) = *self.edge_faces.get(&(a, b))?;
+                    let mut barycentric = [0.0; 3];
+                    barycentric[corner] = 1.0 - p.t;
+                    barycentric[(corner + 1) % 3] = p.t;
+                    let (pa, pb) = (self.uv[a as usize], self.uv[b as usize]);
+                    Some(Err(LoopPoint {
+                        uv: [pa[0] + p.t * (pb[0] - pa[0]), pa[1] + p.t * (pb[1] - pa[1])],
+                        position: p.position,
+                        location: PointLocation { face, barycentric },
+                        key: p.key,
+                    }))
+                })
+                .collect();
+            let Some(resolved) = resolved else {
+                continue;
+            };
+            let index: Vec<u32> = resolved
+                .into_iter()
+                .map(|r| match r {
+                    Ok(i) => i,
+                    Err(point) => *number.entry(point.key).or_insert_with(|| {
+                        points.push(point);
+                        (constraint.len() + points.len() - 1) as u32
+                    }),
+                })
+                .collect();
+            edges.extend(
+                index
+                    .windows(2)
+                    .filter(|w| w[0] != w[1])
+                    .map(|w| [w[0], w[1]]),
+            );
+        }
+        (points, edges)
+    }
+
+    /// Triangulates the domain inside `constraint`, with the feature lines `feature_chains`
+    /// (sampled) kept as edges, for target length `h` (at relative size 1),
     /// adding at most about `expected_vertices` Steiner points times four; faces farther than
     /// `max_deviation` from the surface are split too.
     pub fn triangulate(
         &self,
         constraint: &[LoopPoint],
+        feature_chains: &[Vec<ChainPoint>],
         h: f64,
         min_angle_deg: f64,
         expected_vertices: usize,
         max_deviation: Option<f64>,
     ) -> Result<SizedDomain, RemeshError> {
         let points: Vec<[f64; 2]> = constraint.iter().map(|p| p.uv).collect();
-        let mut cdt = ConstrainedDelaunay::new(std::slice::from_ref(&points), &[])?;
+        let (feature_points, wanted) = self.feature_constraints(constraint, feature_chains);
+        let loose: Vec<[f64; 2]> = feature_points.iter().map(|p| p.uv).collect();
+        let mut cdt = ConstrainedDelaunay::new(std::slice::from_ref(&points), &loose)?;
+        // A feature edge the resampled boundary's chords cut (its inner end lies in the sliver
+        // between a chord and the input boundary) is left out.
+        let feature_edges: Vec<[u32; 2]> = wanted
+            .into_iter()
+            .filter(|e| {
+                cdt.add_interior_constraint(e[0] as usize, e[1] as usize)
+                    .is_ok()
+            })
+            .collect();
         let refinement = RefinementOptions::new()
             .with_angle_limit(min_angle_deg)
             .keep_constraint_edges(true)
@@ -152,12 +285,14 @@ impl<'a> ChartDomain<'a> {
         let triangles = self.chart.mesh.triangles();
         let mut round = 0;
         loop {
-            let (t, locations, positions) = self.lift_triangulation(&cdt, constraint);
+            let (t, locations, positions) =
+                self.lift_triangulation(&cdt, constraint, &feature_points);
             if round == MAX_SPLIT_ROUNDS || !complete {
                 return Ok(SizedDomain {
                     triangulation: t,
                     locations,
                     positions,
+                    feature_edges,
                 });
             }
             let size: Vec<f64> = locations
@@ -211,6 +346,7 @@ impl<'a> ChartDomain<'a> {
                     triangulation: t,
                     locations,
                     positions,
+                    feature_edges,
                 });
             }
             for p in split {
@@ -224,17 +360,24 @@ impl<'a> ChartDomain<'a> {
     }
 
     /// The triangulation of `cdt` with the surface point and input location of each vertex
-    /// (constraint vertices take theirs from `constraint`, shared with the other charts).
+    /// (constraint vertices take theirs from `constraint`, shared with the other charts,
+    /// and the feature samples from `features`).
     fn lift_triangulation(
         &self,
         cdt: &ConstrainedDelaunay,
         constraint: &[LoopPoint],
+        features: &[LoopPoint],
     ) -> (DelaunayTriangulation, Vec<PointLocation>, Vec<[f64; 3]>) {
         let t = cdt.triangulation(true);
         let (mut locations, mut positions) = self.lift.lift_all(&t.points);
         for (v, s) in t.source.iter().enumerate() {
-            if let Some(i) = s {
-                let p = &constraint[*i as usize];
+            let Some(i) = s.map(|i| i as usize) else {
+                continue;
+            };
+            let p = constraint
+                .get(i)
+                .or_else(|| features.get(i - constraint.len()));
+            if let Some(p) = p {
                 locations[v] = p.location;
                 positions[v] = p.position;
             }
@@ -249,7 +392,22 @@ impl<'a> ChartDomain<'a> {
             triangulation: t,
             locations,
             positions,
+            feature_edges,
         } = sized;
+        let mut local = HashMap::new();
+        for (v, s) in t.source.iter().enumerate() {
+            if let Some(i) = s {
+                local.insert(*i, v as u32);
+            }
+        }
+        let feature_edges: Vec<[u32; 2]> = feature_edges
+            .iter()
+            .filter_map(|e| Some([*local.get(&e[0])?, *local.get(&e[1])?]))
+            .collect();
+        let locked: HashSet<(u32, u32)> = feature_edges
+            .iter()
+            .map(|e| (e[0].min(e[1]), e[0].max(e[1])))
+            .collect();
         let mut out = ImprovedDomain {
             refinement_complete: t.refinement_complete,
             domain_min_angle_deg: min_angle_planar(&t.points, &t.triangles),
@@ -259,6 +417,7 @@ impl<'a> ChartDomain<'a> {
             locations,
             positions,
             source: t.source,
+            feature_edges,
             report: ImproveReport::default(),
             inverted: 0,
         };
@@ -269,6 +428,7 @@ impl<'a> ChartDomain<'a> {
             &mut out.locations,
             &mut out.positions,
             &fixed,
+            &locked,
             &self.lift,
             min_angle_deg,
             sweeps,

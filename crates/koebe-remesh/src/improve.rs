@@ -25,7 +25,7 @@ use crate::lift::Lift;
 use crate::quality::corner_angles_deg;
 use koebe_discrete::locate::PointLocation;
 use serde::Serialize;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// What the quality pass did.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
@@ -83,7 +83,8 @@ impl Score {
 /// Runs up to `sweeps` sweeps of flips and smoothing on the domain triangulation `uv`,
 /// `triangles` (counter-clockwise) whose vertices lift to `positions` at `locations` in the input,
 /// aiming at a smallest 3D angle of `limit_deg` and no inverted face (see the module
-/// documentation). Vertices with `fixed[v]` stay. Updates all four arrays in place.
+/// documentation). Vertices with `fixed[v]` stay, and edges in `locked` (smaller vertex first;
+/// feature edges) are never flipped. Updates all four arrays in place.
 #[allow(clippy::too_many_arguments)]
 pub fn improve(
     uv: &mut [[f64; 2]],
@@ -91,6 +92,7 @@ pub fn improve(
     locations: &mut [PointLocation],
     positions: &mut [[f64; 3]],
     fixed: &[bool],
+    locked: &HashSet<(u32, u32)>,
     lift: &Lift,
     limit_deg: f64,
     sweeps: usize,
@@ -105,7 +107,7 @@ pub fn improve(
         limit: limit_deg,
     };
     for _ in 0..sweeps {
-        let flips = state.flip_sweep();
+        let flips = state.flip_sweep(locked);
         let moves = state.smooth_sweep(fixed);
         report.sweeps += 1;
         report.flips += flips;
@@ -170,7 +172,7 @@ impl State<'_, '_> {
 
     /// One sweep of improving flips; returns how many were made. Each face takes part in at most
     /// one flip per sweep, and edges are visited in face order (deterministic).
-    fn flip_sweep(&mut self) -> usize {
+    fn flip_sweep(&mut self, locked: &HashSet<(u32, u32)>) -> usize {
         // Directed edge (a, b) -> (face, corner opposite).
         let mut sides: HashMap<(u32, u32), (usize, usize)> =
             HashMap::with_capacity(3 * self.triangles.len());
@@ -192,7 +194,7 @@ impl State<'_, '_> {
                 let Some(&(g, d)) = sides.get(&(b, a)) else {
                     continue;
                 };
-                if touched[g] {
+                if touched[g] || locked.contains(&(a.min(b), a.max(b))) {
                     continue;
                 }
                 let q = self.triangles[g][d];

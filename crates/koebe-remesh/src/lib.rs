@@ -13,12 +13,14 @@
 //!   sphere map, higher genus and several boundary loops through a cut graph), watertight, with
 //!   the input's genus and boundary loops.
 //! - [`remesh_disk`]: the same, for disk-like surfaces only.
+//! - [`features::feature_edges`]: the creases kept with [`RemeshOptions::features`].
 //! - [`mesh_quality`]: smallest angle, share under 30 degrees, shape quality, valence, genus,
 //!   boundary loops; with a reference, Hausdorff distance and normal deviation.
 
 pub mod chart;
 mod domain;
 pub mod error;
+pub mod features;
 pub mod improve;
 pub mod lift;
 pub mod quality;

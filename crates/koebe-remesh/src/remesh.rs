@@ -28,15 +28,16 @@
 use crate::chart::{charts, is_disk, ChartLayout};
 use crate::domain::{ChartDomain, ImprovedDomain, SizedDomain};
 use crate::error::RemeshError;
+use crate::features::{boundary_corners, feature_edges};
 use crate::improve::ImproveReport;
-use crate::seams::{ChainSamples, LoopPoint, SeamGraph, SeamKey};
+use crate::seams::{ChainPoint, ChainSamples, LoopPoint, SeamGraph, SeamKey};
 use crate::sizing::curvature_size_factors;
 use koebe_discrete::delaunay::DelaunayError;
 use koebe_discrete::locate::{interpolate, PointLocation};
 use koebe_mesh::topology::Topology;
 use koebe_mesh::TriMesh;
 use serde::Serialize;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// How large the output triangles should be.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -80,6 +81,9 @@ pub struct RemeshOptions {
     /// enough that its chords stay this close where it bends; `None` (the default) sizes by the
     /// target alone.
     pub max_deviation: Option<f64>,
+    /// Feature edges: input edges whose faces' normals differ by more than this many degrees are
+    /// kept as output edges ([`crate::features`]); `None` (the default) keeps none.
+    pub features: Option<f64>,
 }
 
 impl Default for RemeshOptions {
@@ -91,6 +95,7 @@ impl Default for RemeshOptions {
             boundary: BoundaryMode::Resample,
             quality_sweeps: 12,
             max_deviation: None,
+            features: None,
         }
     }
 }
@@ -120,6 +125,12 @@ impl RemeshOptions {
     /// diagonal from the surface.
     pub fn with_max_deviation(mut self, share: f64) -> Self {
         self.max_deviation = Some(share);
+        self
+    }
+
+    /// These options with the input edges sharper than `degrees` kept as feature edges.
+    pub fn with_features(mut self, degrees: f64) -> Self {
+        self.features = Some(degrees);
         self
     }
 
@@ -153,6 +164,8 @@ pub struct RemeshReport {
     /// from the input's at two of the input faces under their domain centroid and their corners,
     /// [`crate::lift::Lift::inverted`]).
     pub flipped_faces: usize,
+    /// Output edges kept on the input's feature lines (with [`RemeshOptions::features`]).
+    pub feature_edges: usize,
 }
 
 /// A remeshed surface: plain data.
@@ -167,6 +180,9 @@ pub struct Remeshed {
     pub locations: Vec<PointLocation>,
     /// The output's boundary loops.
     pub boundary_loops: Vec<Vec<u32>>,
+    /// The output edges that are input feature edges (with [`RemeshOptions::features`]), each
+    /// as its two vertices: the creases as polylines.
+    pub feature_edges: Vec<[u32; 2]>,
     /// How it went.
     pub report: RemeshReport,
 }
@@ -223,9 +239,23 @@ pub fn remesh_surface(mesh: &TriMesh, options: &RemeshOptions) -> Result<Remeshe
     let (charts, layout) = charts(mesh)?;
     let topology = Topology::new(mesh)?;
     let factors = curvature_size_factors(mesh, &topology.is_boundary_vertex(), options.adaptive);
+    let features: HashSet<[u32; 2]> = options
+        .features
+        .map(|degrees| feature_edges(mesh, degrees))
+        .unwrap_or_default()
+        .into_iter()
+        .collect();
+    let mut feature_vertices: HashSet<u32> = features.iter().flatten().copied().collect();
+    if let Some(degrees) = options.features {
+        feature_vertices.extend(boundary_corners(
+            mesh.positions(),
+            &topology.boundary_loops,
+            degrees,
+        ));
+    }
     let domains = charts
         .iter()
-        .map(|c| ChartDomain::new(c, &factors, layout == ChartLayout::CutGraph))
+        .map(|c| ChartDomain::new(c, &factors, layout == ChartLayout::CutGraph, &features))
         .collect::<Result<Vec<_>, RemeshError>>()?;
     let loops: Vec<Vec<u32>> = domains
         .iter()
@@ -239,7 +269,16 @@ pub fn remesh_surface(mesh: &TriMesh, options: &RemeshOptions) -> Result<Remeshe
     let run = Run {
         mesh,
         domains: &domains,
-        seams: SeamGraph::new(&loops),
+        seams: SeamGraph::new(&loops, &feature_vertices),
+        features: SeamGraph::new(
+            &features.iter().map(|e| e.to_vec()).collect::<Vec<_>>(),
+            &loops
+                .iter()
+                .flatten()
+                .copied()
+                .filter(|v| feature_vertices.contains(v))
+                .collect(),
+        ),
         factors: &factors,
         options,
         diagonal: crate::quality::bounding_box_diagonal(mesh.positions()),
@@ -254,6 +293,8 @@ struct Run<'a> {
     mesh: &'a TriMesh,
     domains: &'a [ChartDomain<'a>],
     seams: SeamGraph,
+    /// The feature lines, as chains sampled like seams.
+    features: SeamGraph,
     factors: &'a [f64],
     options: &'a RemeshOptions,
     diagonal: f64,
@@ -292,10 +333,12 @@ impl Run<'_> {
         let spacing = |a: u32, b: u32| {
             BOUNDARY_SPACING * h * 0.5 * (self.factors[a as usize] + self.factors[b as usize])
         };
+        let feature_samples = self.features.sample(positions, spacing, false, 1);
+        let feature_chains = self.features.chain_points(&feature_samples);
         let mut density = 1;
         loop {
             let samples = self.seams.sample(positions, spacing, keep, density);
-            match self.triangulate_with(&samples, h) {
+            match self.triangulate_with(&samples, &feature_chains, h) {
                 Err(RemeshError::Delaunay(DelaunayError::SelfIntersectingLoop { .. }))
                     if !keep && density < MAX_DENSITY =>
                 {
@@ -306,7 +349,12 @@ impl Run<'_> {
         }
     }
 
-    fn triangulate_with(&self, samples: &[ChainSamples], h: f64) -> Result<Sized, RemeshError> {
+    fn triangulate_with(
+        &self,
+        samples: &[ChainSamples],
+        feature_chains: &[Vec<ChainPoint>],
+        h: f64,
+    ) -> Result<Sized, RemeshError> {
         let total = self.weighted_area.max(f64::MIN_POSITIVE);
         let max_deviation = self.options.max_deviation.map(|d| d * self.diagonal);
         let charts = self
@@ -324,6 +372,7 @@ impl Run<'_> {
                 let expected = (share * self.expected_vertices(h) as f64).ceil() as usize;
                 let sized = d.triangulate(
                     &constraint,
+                    feature_chains,
                     h,
                     self.options.min_angle_deg,
                     expected,
@@ -408,10 +457,12 @@ impl Run<'_> {
             lifted_min_angle_deg: 90.0,
             quality: ImproveReport::default(),
             flipped_faces: 0,
+            feature_edges: 0,
         };
         let mut weld: HashMap<SeamKey, u32> = HashMap::new();
         let (mut uv, mut locations, mut positions) = (Vec::new(), Vec::new(), Vec::new());
         let mut triangles = Vec::new();
+        let mut features_out = Vec::new();
         for ((constraint, domain), d) in sized.charts.into_iter().zip(self.domains) {
             let improved = d.improve(
                 domain,
@@ -435,6 +486,7 @@ impl Run<'_> {
                 locations: local_locations,
                 positions: local_positions,
                 source,
+                feature_edges: local_features,
                 ..
             } = improved;
             // Chart vertex -> output vertex, seam vertices merged by key.
@@ -444,7 +496,10 @@ impl Run<'_> {
                 .map(|(v, s)| {
                     let fresh = uv.len() as u32;
                     let id = match s {
-                        Some(i) => *weld.entry(constraint[*i as usize].key).or_insert(fresh),
+                        Some(i) => match constraint.get(*i as usize) {
+                            Some(p) => *weld.entry(p.key).or_insert(fresh),
+                            None => fresh,
+                        },
                         None => fresh,
                     };
                     if id == fresh {
@@ -459,12 +514,14 @@ impl Run<'_> {
                     id
                 })
                 .collect();
+            features_out.extend(local_features.iter().map(|e| e.map(|v| index[v as usize])));
             triangles.extend(
                 local_triangles
                     .iter()
                     .map(|tri| tri.map(|v| index[v as usize])),
             );
         }
+        report.feature_edges = features_out.len();
         let mesh = TriMesh::new(positions, triangles)?;
         let boundary_loops = Topology::new(&mesh)?.boundary_loops;
         Ok(Remeshed {
@@ -472,6 +529,7 @@ impl Run<'_> {
             uv,
             locations,
             boundary_loops,
+            feature_edges: features_out,
             report,
         })
     }
@@ -497,6 +555,13 @@ fn check_options(options: &RemeshOptions) -> Result<(), RemeshError> {
     if let Some(d) = options.max_deviation {
         if !(d.is_finite() && d > 0.0) {
             return bad(format!("largest deviation {d} (must be positive)"));
+        }
+    }
+    if let Some(f) = options.features {
+        if !(f.is_finite() && f > 0.0 && f < 180.0) {
+            return bad(format!(
+                "feature angle {f} degrees (must lie between 0 and 180)"
+            ));
         }
     }
     if !(options.adaptive.is_finite() && options.adaptive >= 0.0) {

@@ -12,7 +12,7 @@
 
 use koebe_discrete::locate::PointLocation;
 use koebe_mesh::geometry::{norm, sub};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// The identity of a constraint vertex on a seam, shared by every chart holding it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -45,6 +45,15 @@ pub(crate) struct ChainSamples {
     points: Vec<[f64; 3]>,
 }
 
+/// One sample of a chain: on input edge `edge` at share `t` of the way from its first vertex,
+/// with its surface point and key.
+pub(crate) struct ChainPoint {
+    pub edge: (u32, u32),
+    pub t: f64,
+    pub position: [f64; 3],
+    pub key: SeamKey,
+}
+
 /// One vertex of a chart's constraint loop.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct LoopPoint {
@@ -58,8 +67,10 @@ pub(crate) struct LoopPoint {
 }
 
 impl SeamGraph {
-    /// The seam graph of the chart boundaries `loops` (each a loop of input vertices).
-    pub fn new(loops: &[Vec<u32>]) -> Self {
+    /// The seam graph of the chart boundaries `loops` (each a loop of input vertices), with the
+    /// input vertices `nodes` made nodes too where they lie on a seam (kept as samples, so that
+    /// feature lines can end at them).
+    pub fn new(loops: &[Vec<u32>], nodes: &HashSet<u32>) -> Self {
         let mut adjacent: HashMap<u32, Vec<u32>> = HashMap::new();
         for lp in loops {
             for k in 0..lp.len() {
@@ -72,7 +83,7 @@ impl SeamGraph {
             n.sort_unstable();
             n.dedup();
         }
-        let is_node = |v: u32| adjacent[&v].len() != 2;
+        let is_node = |v: u32| adjacent[&v].len() != 2 || nodes.contains(&v);
         let mut vertices: Vec<u32> = adjacent.keys().copied().collect();
         vertices.sort_unstable();
         let mut graph = SeamGraph {
@@ -163,6 +174,29 @@ impl SeamGraph {
                     samples,
                     points,
                 }
+            })
+            .collect()
+    }
+
+    /// The samples of every chain in order along it, each on its input edge.
+    pub fn chain_points(&self, samples: &[ChainSamples]) -> Vec<Vec<ChainPoint>> {
+        self.chains
+            .iter()
+            .zip(samples)
+            .enumerate()
+            .map(|(c, (chain, s))| {
+                let v = &chain.vertices;
+                (0..s.samples.len())
+                    .map(|i| {
+                        let (j, t) = segment(&s.params, s.samples[i]);
+                        ChainPoint {
+                            edge: (v[j], v[j + 1]),
+                            t,
+                            position: s.points[i],
+                            key: key(chain, c, i, s.samples.len()),
+                        }
+                    })
+                    .collect()
             })
             .collect()
     }

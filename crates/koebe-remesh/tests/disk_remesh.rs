@@ -5,6 +5,8 @@ use koebe_mesh::TriMesh;
 use koebe_remesh::{mesh_quality, remesh_disk, BoundaryMode, RemeshOptions, TargetSize};
 use std::path::Path;
 
+mod common;
+
 fn planar_disk() -> TriMesh {
     let (points, triangles) = koebe_testdata::planar_disk_with_holes(0.04, &[]);
     TriMesh::from_planar(&points, triangles).unwrap()
@@ -22,12 +24,7 @@ fn distance_to_loop(p: [f64; 3], mesh: &TriMesh, lp: &[u32]) -> f64 {
         .map(|k| {
             let a = mesh.position(lp[k] as usize);
             let b = mesh.position(lp[(k + 1) % lp.len()] as usize);
-            let e = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-            let w = [p[0] - a[0], p[1] - a[1], p[2] - a[2]];
-            let len2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
-            let t = ((w[0] * e[0] + w[1] * e[1] + w[2] * e[2]) / len2).clamp(0.0, 1.0);
-            let d = [w[0] - t * e[0], w[1] - t * e[1], w[2] - t * e[2]];
-            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+            common::to_segment(p, a, b)
         })
         .fold(f64::INFINITY, f64::min)
 }

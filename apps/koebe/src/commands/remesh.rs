@@ -37,6 +37,11 @@ pub struct Args {
     /// the surface (resolves deep creases the target size would bridge).
     #[arg(long)]
     max_deviation: Option<f64>,
+    /// Keep feature lines: input edges whose faces' normals differ by more than this many degrees
+    /// stay output edges (sampled at the target length), and boundary corners sharper than it
+    /// stay vertices.
+    #[arg(long, value_name = "DEG")]
+    features: Option<f64>,
     /// Keep every input boundary vertex instead of resampling the boundary at the target length.
     #[arg(long)]
     keep_boundary: bool,
@@ -72,6 +77,9 @@ pub fn run(args: &Args) -> Result<()> {
         } else {
             BoundaryMode::Resample
         });
+    if let Some(degrees) = args.features {
+        options = options.with_features(degrees);
+    }
     if let Some(percent) = args.max_deviation {
         options = options.with_max_deviation(percent / 100.0);
     }
