@@ -114,7 +114,7 @@ pub fn run(args: &Args) -> Result<()> {
 
 /// Input (left) and output (right) in one picture, each face coloured by its smallest angle
 /// (0 to 60 degrees), mesh edges drawn.
-fn side_by_side(path: &Path, input: &TriMesh, output: &TriMesh) -> Result<()> {
+pub(crate) fn side_by_side(path: &Path, input: &TriMesh, output: &TriMesh) -> Result<()> {
     let lo_hi = |m: &TriMesh| {
         m.positions().iter().fold(
             ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]),
