@@ -9,6 +9,14 @@
 //! until no face is flipped or degenerate, up to the whole interior, where it is Tutte's
 //! embedding with the map's own boundary (an embedding for a convex boundary such as the unit
 //! circle). The mesh's boundary vertices never move.
+//!
+//! Before the rings, each free vertex of a flipped face is moved into the kernel of its star
+//! (the points from which every edge of its link is seen counter-clockwise: an intersection of
+//! half-planes), when that kernel has interior; its centroid makes every face of the star
+//! positive. This local untangling repairs folds next to a non-convex boundary (the tip of a
+//! slit, a hole's rim), where a ring region's fixed polygon is not convex and Floater's theorem
+//! does not apply. The repair never hands back more bad faces than it was given: if neither step
+//! helps, the map with the fewest is kept.
 
 use crate::bijectivity::is_degenerate;
 use crate::error::ConformalError;
@@ -83,9 +91,14 @@ pub fn repair_folds(mesh: &TriMesh, uv: &mut [[f64; 2]]) -> Result<FoldRepair, C
             vertex_faces[v as usize].push(f as u32);
         }
     }
-    let mut seeds = bad;
     let mut moved = vec![false; n];
+    let mut seeds = untangle(mesh, &vertex_faces, &fixed, uv, &mut moved);
+    // The state with the fewest bad faces: their count, the map, the moved vertices, the rings.
+    let mut best = (seeds.len(), uv.to_vec(), moved.clone(), 0, false);
     for round in 0..=MAX_ROUNDS {
+        if seeds.is_empty() {
+            break;
+        }
         let rings = if round == MAX_ROUNDS {
             usize::MAX
         } else {
@@ -105,6 +118,15 @@ pub fn repair_folds(mesh: &TriMesh, uv: &mut [[f64; 2]]) -> Result<FoldRepair, C
             report.rings = rings;
         }
         let now = bad_faces(mesh, uv);
+        if now.len() < best.0 {
+            best = (
+                now.len(),
+                uv.to_vec(),
+                moved.clone(),
+                report.rings,
+                report.whole_interior,
+            );
+        }
         if now.is_empty() {
             break;
         }
@@ -112,9 +134,112 @@ pub fn repair_folds(mesh: &TriMesh, uv: &mut [[f64; 2]]) -> Result<FoldRepair, C
         seeds.sort_unstable();
         seeds.dedup();
     }
+    if bad_faces(mesh, uv).len() > best.0 {
+        uv.copy_from_slice(&best.1);
+        moved = best.2;
+        (report.rings, report.whole_interior) = (best.3, best.4);
+    }
     report.bad_faces_after = bad_faces(mesh, uv).len();
     report.moved_vertices = moved.iter().filter(|&&m| m).count();
     Ok(report)
+}
+
+/// Passes of the kernel untangling before the rings.
+const UNTANGLE_PASSES: usize = 8;
+
+/// The kernel step of the module documentation, repeated while it helps: every free vertex of a
+/// bad face goes to the centroid of its star's kernel (when the kernel has interior). Marks the
+/// vertices it moves and returns the faces still bad.
+fn untangle(
+    mesh: &TriMesh,
+    vertex_faces: &[Vec<u32>],
+    fixed: &[bool],
+    uv: &mut [[f64; 2]],
+    moved: &mut [bool],
+) -> Vec<usize> {
+    let tri = mesh.triangles();
+    let mut bad = bad_faces(mesh, uv);
+    for _ in 0..UNTANGLE_PASSES {
+        let mut changed = false;
+        for &f in &bad {
+            for v in tri[f].map(|v| v as usize) {
+                if fixed[v] {
+                    continue;
+                }
+                // The link edges a -> b of the faces (v, a, b), counter-clockwise.
+                let link: Vec<([f64; 2], [f64; 2])> = vertex_faces[v]
+                    .iter()
+                    .map(|&g| {
+                        let t = tri[g as usize];
+                        let c = t.iter().position(|&w| w as usize == v).unwrap_or(0);
+                        (uv[t[(c + 1) % 3] as usize], uv[t[(c + 2) % 3] as usize])
+                    })
+                    .collect();
+                if let Some(p) = kernel_centroid(&link) {
+                    uv[v] = p;
+                    moved[v] = true;
+                    changed = true;
+                }
+            }
+        }
+        let now = bad_faces(mesh, uv);
+        let done = now.is_empty() || !changed || now.len() >= bad.len();
+        bad = now;
+        if done {
+            break;
+        }
+    }
+    bad
+}
+
+/// The centroid of `{p : every (a, b) in link has p strictly left of a -> b}`, or `None` if that
+/// convex region has no interior. Clips the bounding box of the link, enlarged, by each
+/// half-plane in turn (Sutherland and Hodgman 1974).
+fn kernel_centroid(link: &[([f64; 2], [f64; 2])]) -> Option<[f64; 2]> {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in link.iter().flat_map(|(a, b)| [a, b]) {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let pad = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+    if !(pad.is_finite() && pad > 0.0) {
+        return None;
+    }
+    let (lo, hi) = ([lo[0] - pad, lo[1] - pad], [hi[0] + pad, hi[1] + pad]);
+    let mut poly = vec![lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]];
+    for &(a, b) in link {
+        let side = |p: [f64; 2]| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+        let mut out = Vec::with_capacity(poly.len() + 1);
+        for k in 0..poly.len() {
+            let (p, q) = (poly[k], poly[(k + 1) % poly.len()]);
+            let (sp, sq) = (side(p), side(q));
+            if sp > 0.0 {
+                out.push(p);
+            }
+            if (sp > 0.0) != (sq > 0.0) && sp != sq {
+                let t = sp / (sp - sq);
+                out.push([p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]);
+            }
+        }
+        poly = out;
+        if poly.len() < 3 {
+            return None;
+        }
+    }
+    // Centroid of the convex polygon by its triangle fan.
+    let (mut area, mut c) = (0.0, [0.0, 0.0]);
+    for k in 1..poly.len() - 1 {
+        let (p, q, r) = (poly[0], poly[k], poly[k + 1]);
+        let a = 0.5 * ((q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]));
+        area += a;
+        for i in 0..2 {
+            c[i] += a * (p[i] + q[i] + r[i]) / 3.0;
+        }
+    }
+    let scale = pad * pad;
+    (area > 1e-24 * scale).then(|| [c[0] / area, c[1] / area])
 }
 
 /// The vertices within `rings` rings of faces of the faces `seeds`, except the `fixed` ones.

@@ -12,6 +12,7 @@
 
 use crate::annulus::dirichlet_harmonic;
 use crate::error::ConformalError;
+use crate::fold_repair::{repair_folds, FoldRepair};
 use crate::topology_check::gate;
 use koebe_discrete::try_cotan_laplacian;
 use koebe_linalg::quadratic_form;
@@ -34,6 +35,10 @@ pub struct QuadrilateralMap {
     pub corners: [u32; 4],
     /// Sparse Cholesky factorizations computed (one per harmonic function).
     pub factorizations: usize,
+    /// What the fold repair did: faces the harmonic functions flipped (negative cotan weights
+    /// on obtuse meshes) laid out again by convex combinations with the rest held
+    /// ([`crate::fold_repair::repair_folds`]); all zero when nothing was flipped.
+    pub fold_repair: FoldRepair,
 }
 
 /// Maps the disk `mesh` with boundary corners `corners = [a, b, c, d]` (in the order of the
@@ -105,9 +110,11 @@ pub fn quadrilateral_map(
             "degenerate quadrilateral: Dirichlet energies {ef:e} and {eu:e}"
         )));
     }
-    let uv = u.iter().zip(&f).map(|(&x, &y)| [x, y / width]).collect();
+    let mut uv: Vec<[f64; 2]> = u.iter().zip(&f).map(|(&x, &y)| [x, y / width]).collect();
+    let fold_repair = repair_folds(mesh, &mut uv)?;
     Ok(QuadrilateralMap {
         uv,
+        fold_repair,
         module: 1.0 / width,
         module_from_first: 1.0 / ef,
         module_from_second: eu,

@@ -27,6 +27,7 @@
 
 use crate::annulus::from_form_error;
 use crate::error::ConformalError;
+use crate::fold_repair::{repair_folds, FoldRepair};
 use crate::topology_check::{check_geometry, require_topology};
 use koebe_discrete::forms::{
     closed_forms_dual, exterior_derivative, halfedge_value, inner_product, integrate_on_cut,
@@ -86,10 +87,14 @@ pub struct CircularSlitMap {
     pub loop_values: Vec<f64>,
     /// Largest closedness / co-closedness residual of the harmonic 1-forms.
     pub harmonic_residual: f64,
-    /// Faces whose image has signed area `<= 0`.
+    /// Faces whose image has signed area `<= 0` (after the fold repair).
     pub flipped_faces: usize,
     /// Sparse Cholesky factorizations computed (the Dirichlet block and the pinned Laplacian).
     pub factorizations: usize,
+    /// What the fold repair did: faces the harmonic functions flipped (negative cotan weights
+    /// on obtuse meshes) laid out again by convex combinations with the rest held
+    /// ([`crate::fold_repair::repair_folds`]); all zero when nothing was flipped.
+    pub fold_repair: FoldRepair,
 }
 
 /// The image of a loop other than `gamma_0`, `gamma_1` under [`parallel_slit_map`]: a vertical
@@ -128,10 +133,14 @@ pub struct ParallelSlitMap {
     pub conjugate_periods: Vec<f64>,
     /// Largest closedness / co-closedness residual of the harmonic 1-forms.
     pub harmonic_residual: f64,
-    /// Faces of the cut mesh whose image has signed area `<= 0`.
+    /// Faces of the cut mesh whose image has signed area `<= 0` (after the fold repair).
     pub flipped_faces: usize,
     /// Sparse Cholesky factorizations computed.
     pub factorizations: usize,
+    /// What the fold repair did: faces the harmonic functions flipped (negative cotan weights
+    /// on obtuse meshes) laid out again by convex combinations with the rest held
+    /// ([`crate::fold_repair::repair_folds`]); all zero when nothing was flipped.
+    pub fold_repair: FoldRepair,
 }
 
 /// Maps `mesh` (genus 0, at least two boundary loops) onto the unit disk minus a concentric disk
@@ -151,7 +160,7 @@ pub fn circular_slit_map(
     let nv = mesh.vertex_count();
     let loops = &form.topology.boundary_loops;
     let g0 = g[loops[form.outer][0] as usize];
-    let uv: Vec<[f64; 2]> = (0..nv)
+    let mut uv: Vec<[f64; 2]> = (0..nv)
         .map(|v| {
             let m = form.u[v].exp();
             let t = g[v] - g0;
@@ -194,9 +203,11 @@ pub fn circular_slit_map(
             }
         })
         .collect();
+    let fold_repair = repair_folds(mesh, &mut uv)?;
     let flipped_faces = flipped(mesh.triangles(), &uv);
     Ok(CircularSlitMap {
         uv,
+        fold_repair,
         outer_loop: form.outer,
         inner_loop: form.inner,
         inner_radius: form.loop_values[form.inner].exp(),
@@ -224,7 +235,7 @@ pub fn parallel_slit_map(
     let cut = cut_along(mesh, &form.he, &seam)?;
     let g = integrate_on_cut(&cut, &form.he, &form.conjugate).map_err(from_form_error)?;
     let g0 = g[loops[form.outer][0] as usize];
-    let uv: Vec<[f64; 2]> = cut
+    let mut uv: Vec<[f64; 2]> = cut
         .original_vertex
         .iter()
         .zip(&g)
@@ -255,9 +266,11 @@ pub fn parallel_slit_map(
             }
         })
         .collect();
+    let fold_repair = repair_folds(&cut.mesh, &mut uv)?;
     let flipped_faces = flipped(cut.mesh.triangles(), &uv);
     Ok(ParallelSlitMap {
         uv,
+        fold_repair,
         outer_loop: form.outer,
         inner_loop: form.inner,
         width: -form.loop_values[form.inner],

@@ -133,3 +133,71 @@ fn the_maze_onto_the_disk_falls_back_to_the_nearest_bijective_map() {
     assert_eq!(d.flipped_faces, 0);
     assert!(d.bijective, "{d:?}");
 }
+
+/// A fold next to a re-entrant corner of the fixed boundary: an L-shaped grid (the unit square
+/// minus its upper-right quarter) with the vertex at the inner corner's diagonal neighbour
+/// thrown across the corner. A ring region there is bounded by a non-convex polygon; the kernel
+/// step puts the star back in order.
+#[test]
+fn a_fold_at_a_reentrant_corner_is_untangled() {
+    let n = 10;
+    let (points, triangles) = unit_square_grid(n);
+    let h = 1.0 / n as f64;
+    let keep = |t: &[u32; 3]| {
+        let c = [0, 1].map(|k| t.iter().map(|&v| points[v as usize][k]).sum::<f64>() / 3.0);
+        !(c[0] > 0.5 && c[1] > 0.5)
+    };
+    let triangles: Vec<[u32; 3]> = triangles.into_iter().filter(keep).collect();
+    let mesh = koebe_mesh::repair::remove_unreferenced_vertices(&planar(&points, &triangles)).0;
+    let mut uv: Vec<[f64; 2]> = mesh.positions().iter().map(|p| [p[0], p[1]]).collect();
+    let inner = uv
+        .iter()
+        .position(|p| (p[0] - (0.5 - h)).abs() < 1e-12 && (p[1] - (0.5 - h)).abs() < 1e-12)
+        .unwrap();
+    uv[inner] = [0.5 + 0.5 * h, 0.5 + 0.5 * h];
+    let before = uv.clone();
+    assert!(!bad_faces(&mesh, &uv).is_empty());
+    let r = repair_folds(&mesh, &mut uv).unwrap();
+    assert_eq!(r.bad_faces_after, 0, "{r:?}");
+    assert!(planar_distortion(&mesh, &uv).unwrap().report.bijective);
+    // Only the thrown vertex and its free neighbours may move; the rest stays.
+    let star: Vec<usize> = mesh
+        .triangles()
+        .iter()
+        .filter(|t| t.contains(&(inner as u32)))
+        .flat_map(|t| t.iter().map(|&v| v as usize))
+        .collect();
+    assert!(
+        r.moved_vertices >= 1 && r.moved_vertices <= star.len(),
+        "{r:?}"
+    );
+    for v in (0..uv.len()).filter(|v| !star.contains(v)) {
+        assert_eq!(uv[v], before[v]);
+    }
+}
+
+/// A fold the repair cannot undo (a face whose three vertices are fixed on one line) is left as
+/// it was: no other face is flipped by the attempt, and nothing moves.
+#[test]
+fn an_unrepairable_fold_leaves_the_map_as_it_was() {
+    // A fan of four triangles around the origin, the outer ones on the boundary; the boundary
+    // vertices 1, 2, 3 lie on one line, so face [1, 2, 3] (an ear) is degenerate whatever the
+    // interior does.
+    let points = vec![
+        [0.0, 0.0],
+        [1.0, -1.0],
+        [1.0, 0.0],
+        [1.0, 1.0],
+        [-1.0, 1.0],
+        [-1.0, -1.0],
+    ];
+    let triangles = vec![[1, 2, 3], [0, 1, 3], [0, 3, 4], [0, 4, 5], [0, 5, 1]];
+    let mesh = planar(&points, &triangles);
+    let mut uv = points.clone();
+    let bad = bad_faces(&mesh, &uv);
+    assert_eq!(bad, vec![0]);
+    let r = repair_folds(&mesh, &mut uv).unwrap();
+    assert_eq!((r.bad_faces_before, r.bad_faces_after), (1, 1), "{r:?}");
+    assert_eq!(bad_faces(&mesh, &uv), vec![0]);
+    assert_eq!(uv[0], points[0]);
+}

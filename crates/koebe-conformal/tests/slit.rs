@@ -70,18 +70,14 @@ fn circular_slits_on_a_disk_with_three_holes() {
     assert_eq!(map.outer_loop, 0);
     assert_eq!(map.slits.len(), 2);
     // The map's derivative vanishes at the two ends of every slit, where the loop turns back;
-    // a face there may fold, no face elsewhere.
+    // a face there may fold (at most one per tip), and the repair untangles it.
     let tips = slit_tips(&map.uv, &loops, map.slits.iter().map(|s| s.boundary_loop));
     let folded = folded_faces(mesh.triangles(), &map.uv);
-    println!("folded faces {folded:?}, slit tips {tips:?}");
-    assert_eq!(folded.len(), map.flipped_faces);
-    assert!(folded.len() <= tips.len());
-    for f in &folded {
-        assert!(
-            mesh.triangles()[*f].iter().any(|v| tips.contains(v)),
-            "face {f}"
-        );
-    }
+    println!("fold repair {:?}, slit tips {tips:?}", map.fold_repair);
+    assert!(folded.is_empty(), "{folded:?}");
+    assert_eq!(map.flipped_faces, 0);
+    assert!(map.fold_repair.bad_faces_before <= tips.len());
+    assert_eq!(map.fold_repair.bad_faces_after, 0);
     for (l, lp) in loops.iter().enumerate() {
         let radii: Vec<f64> = lp
             .iter()
@@ -128,14 +124,11 @@ fn parallel_slits_on_a_disk_with_three_holes() {
         map.slits.iter().map(|s| s.boundary_loop),
     );
     let folded = folded_faces(map.cut.mesh.triangles(), &map.uv);
-    println!("folded faces {folded:?}");
-    assert!(folded.len() <= tips.len());
-    for f in &folded {
-        let t = map.cut.mesh.triangles()[*f];
-        assert!(t
-            .iter()
-            .any(|&v| tips.contains(&map.cut.original_vertex[v as usize])));
-    }
+    println!("fold repair {:?}", map.fold_repair);
+    assert!(folded.is_empty(), "{folded:?}");
+    assert_eq!(map.flipped_faces, 0);
+    assert!(map.fold_repair.bad_faces_before <= tips.len());
+    assert_eq!(map.fold_repair.bad_faces_after, 0);
     for s in &map.slits {
         println!(
             "slit on loop {}: x = {:.6}, y in [{:.6}, {:.6}]",
@@ -160,7 +153,8 @@ fn parallel_slits_on_a_disk_with_three_holes() {
         let extent = circular.slits[k].angle_end - circular.slits[k].angle_start;
         assert!(((s.top - s.bottom) - extent).abs() < 1e-9);
     }
-    // Exponentiating gives back the circular slit map up to a rotation.
+    // Exponentiating gives back the circular slit map up to a rotation, except at the vertices
+    // the fold repair of either map moved (near the slit tips).
     let z: Vec<(f64, f64)> = map
         .uv
         .iter()
@@ -168,12 +162,17 @@ fn parallel_slits_on_a_disk_with_three_holes() {
         .collect();
     let c0 = circular.uv[0];
     let rot = c0[1].atan2(c0[0]) - z[0].1.atan2(z[0].0);
+    let mut differ = 0;
     for (c, &v) in map.cut.original_vertex.iter().enumerate() {
         let (x, y) = z[c];
         let r = (x * rot.cos() - y * rot.sin(), x * rot.sin() + y * rot.cos());
         let q = circular.uv[v as usize];
-        assert!((r.0 - q[0]).hypot(r.1 - q[1]) < 1e-9);
+        if (r.0 - q[0]).hypot(r.1 - q[1]) >= 1e-9 {
+            differ += 1;
+        }
     }
+    let moved = circular.fold_repair.moved_vertices + map.fold_repair.moved_vertices;
+    assert!(differ <= moved, "{differ} vertices differ, {moved} moved");
 }
 
 #[test]
@@ -239,4 +238,24 @@ fn folded_faces(triangles: &[[u32; 3]], uv: &[[f64; 2]]) -> Vec<usize> {
         })
         .map(|(f, _)| f)
         .collect()
+}
+
+/// The bundled ICT face (eyes and mouth open: four boundary loops) folds 3 faces at its slit
+/// tips in both slit maps; the repair leaves none.
+#[test]
+fn the_bundled_face_maps_onto_slit_domains_without_folds() {
+    let mesh = koebe_mesh::io::read_mesh(&koebe_testdata::bundled(
+        "face/face_area_generic_neutral_mesh.obj.gz",
+    ))
+    .unwrap()
+    .mesh;
+    let options = SlitOptions::default();
+    let circular = circular_slit_map(&mesh, &options).unwrap();
+    assert!(circular.fold_repair.bad_faces_before > 0);
+    assert_eq!(circular.flipped_faces, 0);
+    assert!(folded_faces(mesh.triangles(), &circular.uv).is_empty());
+    let parallel = parallel_slit_map(&mesh, &options).unwrap();
+    assert!(parallel.fold_repair.bad_faces_before > 0);
+    assert_eq!(parallel.flipped_faces, 0);
+    assert!(folded_faces(parallel.cut.mesh.triangles(), &parallel.uv).is_empty());
 }

@@ -190,6 +190,7 @@ pub(crate) fn rectangle(
                 "module_from_second": map.module_from_second,
                 "corners": map.corners,
                 "factorizations": map.factorizations,
+                "fold_repair": map.fold_repair,
             });
             (mesh.clone(), map.uv, map.module, distortion, head)
         }
@@ -329,6 +330,7 @@ pub(crate) fn circle_domain(
             "numeric_factorizations": map.numeric_factorizations,
             "symbolic_factorizations": map.symbolic_factorizations,
             "fill_vertices": map.fill_vertices,
+            "fold_repair": map.fold_repair,
         }),
         &distortion.report,
     ))
@@ -358,6 +360,7 @@ pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, 
                 "loop_values": map.loop_values,
                 "harmonic_residual": map.harmonic_residual,
                 "factorizations": map.factorizations,
+                "fold_repair": map.fold_repair,
             });
             let arcs = map
                 .slits
@@ -382,6 +385,7 @@ pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, 
                 "conjugate_periods": map.conjugate_periods,
                 "harmonic_residual": map.harmonic_residual,
                 "factorizations": map.factorizations,
+                "fold_repair": map.fold_repair,
             });
             let segments = map
                 .slits

@@ -53,6 +53,7 @@ pub use geometry::Circle;
 
 use crate::annulus::{annulus_map, AnnulusOptions};
 use crate::error::ConformalError;
+use crate::fold_repair::{repair_folds, FoldRepair};
 use crate::topology_check::{check_geometry, require_topology};
 use fill::{cotangents, Fill};
 use geometry::{
@@ -128,6 +129,10 @@ pub struct CircleDomainMap {
     pub fill_vertices: usize,
     /// Faces of the input whose image has signed area `<= 0`.
     pub flipped_faces: usize,
+    /// What the fold repair did: flipped faces of the Koebe iteration's last layout laid out
+    /// again by convex combinations with the rest held
+    /// ([`crate::fold_repair::repair_folds`]); all zero when nothing was flipped.
+    pub fold_repair: FoldRepair,
 }
 
 /// Maps `mesh` (a connected orientable manifold of genus 0 with at least two boundary loops)
@@ -219,16 +224,19 @@ pub fn circle_domain_map(
         circles.push(circle);
         circle_loops.push(l);
     }
+    let mut uv: Vec<[f64; 2]> = z.iter().map(|&p| point(p)).collect();
+    let fold_repair = repair_folds(mesh, &mut uv)?;
     let flipped_faces = mesh
         .triangles()
         .iter()
         .filter(|t| {
-            let [a, b, c] = t.map(|v| z[v as usize]);
-            (b.re - a.re) * (c.im - a.im) - (b.im - a.im) * (c.re - a.re) <= 0.0
+            let [a, b, c] = t.map(|v| uv[v as usize]);
+            (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) <= 0.0
         })
         .count();
     Ok(CircleDomainMap {
-        uv: z.iter().map(|&p| point(p)).collect(),
+        uv,
+        fold_repair,
         circles,
         circle_loops,
         iterations: errors.len(),
