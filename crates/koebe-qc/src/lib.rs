@@ -17,10 +17,12 @@
 
 pub mod beltrami;
 pub mod error;
+pub mod features;
 pub mod holes;
 pub mod lbs;
 pub mod register;
 pub mod sphere;
+mod spherical;
 pub mod teichmuller;
 pub mod tps;
 
@@ -29,6 +31,7 @@ pub use beltrami::{
     wirtinger_derivatives, Wirtinger,
 };
 pub use error::QcError;
+pub use features::{FeatureOptions, FeaturePair, FeatureReport};
 pub use koebe_linalg::Complex64;
 pub use lbs::{linear_beltrami_solve, BeltramiSolver, MapConstraints};
 pub use register::{
@@ -36,8 +39,8 @@ pub use register::{
     RegistrationReport,
 };
 pub use sphere::{
-    register_sphere, CurvePair, SphereRegistration, SphereRegistrationOptions,
-    SphereRegistrationReport,
+    register_sphere, register_sphere_with_features, CurvePair, SphereRegistration,
+    SphereRegistrationOptions, SphereRegistrationReport,
 };
 pub use teichmuller::{
     teichmuller_iterate, teichmuller_map, TeichmullerMap, TeichmullerOptions, TeichmullerProgress,

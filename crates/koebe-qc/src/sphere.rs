@@ -21,14 +21,18 @@
 
 use crate::beltrami::{beltrami_coefficient, teichmuller_distance};
 use crate::error::QcError;
+use crate::features::{
+    match_features, standardize, FeatureField, FeatureOptions, FeaturePair, FeatureReport,
+};
 use crate::lbs::{BeltramiSolver, MapConstraints};
 use crate::register::RegistrationPrior;
+use crate::spherical::{angle, distance, inverse_stereo, stereo, unit, Rotation, SphereLocator};
 use crate::teichmuller::{
-    count_folds, teichmuller_iterate, TeichmullerOptions, TeichmullerProgress,
+    count_folds, modulus_statistics, teichmuller_iterate, TeichmullerOptions, TeichmullerProgress,
 };
 use crate::tps::ThinPlateSpline;
 use koebe_conformal::sphere::{fit_mobius_to_landmarks, spherical_conformal_map, SphereOptions};
-use koebe_discrete::locate::{PlanarLocator, PointLocation};
+use koebe_discrete::locate::PointLocation;
 use koebe_linalg::Complex64;
 use koebe_mesh::TriMesh;
 use rayon::prelude::*;
@@ -54,6 +58,8 @@ pub struct SphereRegistrationOptions {
     /// Largest angular radius in degrees of the cap around the pole that keeps the identity
     /// (shrunk to half the pole's distance from the nearest landmark).
     pub cap_degrees: f64,
+    /// The intensity term (with [`register_sphere_with_features`]).
+    pub features: FeatureOptions,
     /// Whether vertex `i` of the source is known to correspond to vertex `i` of the target: then
     /// the report measures vertex errors against that correspondence.
     pub identity_truth: bool,
@@ -65,6 +71,7 @@ impl Default for SphereRegistrationOptions {
             prior: RegistrationPrior::Spline,
             teichmuller: TeichmullerOptions::default(),
             cap_degrees: 30.0,
+            features: FeatureOptions::default(),
             identity_truth: false,
         }
     }
@@ -117,6 +124,9 @@ pub struct SphereRegistrationReport {
     pub alignment_rms: f64,
     /// Angular radius of the identity cap in degrees.
     pub cap_degrees: f64,
+    /// How the intensity term went (with features).
+    #[serde(flatten)]
+    pub features: Option<FeatureReport>,
 }
 
 /// A sphere registration: every source vertex mapped onto the target surface.
@@ -157,6 +167,38 @@ pub fn register_sphere(
     options: &SphereRegistrationOptions,
     progress: impl FnMut(&TeichmullerProgress) -> bool,
 ) -> Result<SphereRegistration, QcError> {
+    register_sphere_with_features(source, target, points, curves, None, options, progress)
+}
+
+/// [`register_sphere`] with an intensity term: after the QC iteration, the per-vertex
+/// `features` of the source are matched to the target's by demons rounds projected back onto
+/// homeomorphisms with the landmarks exact ([`crate::features`]).
+///
+/// Fails as [`register_sphere`], and with [`QcError::CountMismatch`] for a feature without one
+/// value per vertex.
+pub fn register_sphere_with_features(
+    source: &TriMesh,
+    target: &TriMesh,
+    points: &[(u32, u32)],
+    curves: &[CurvePair],
+    features: Option<&FeaturePair>,
+    options: &SphereRegistrationOptions,
+    progress: impl FnMut(&TeichmullerProgress) -> bool,
+) -> Result<SphereRegistration, QcError> {
+    if let Some(f) = features {
+        for (values, mesh, what) in [
+            (&f.source, source, "source feature values (one per vertex)"),
+            (&f.target, target, "target feature values (one per vertex)"),
+        ] {
+            if values.len() != mesh.vertex_count() {
+                return Err(QcError::CountMismatch {
+                    what,
+                    expected: mesh.vertex_count(),
+                    found: values.len(),
+                });
+            }
+        }
+    }
     if options.identity_truth && source.vertex_count() != target.vertex_count() {
         return Err(QcError::CountMismatch {
             what: "target vertices (identity correspondence)",
@@ -242,6 +284,45 @@ pub fn register_sphere(
         MapConstraints::dirichlet(&chart.rim, &rim_images)?.with_landmarks(&local_pins)?;
     let mut solver = BeltramiSolver::new(&plane, &chart.triangles, &constraints)?;
     let map = teichmuller_iterate(&mut solver, initial.as_deref(), &qc, progress)?;
+    let (chart_map, chart_mu, feature_report) = match features {
+        None => (map.uv, map.mu, None),
+        Some(f) => {
+            // The target's feature in the same chart, without the faces around its pole.
+            let turned: Vec<[f64; 3]> = target_sphere.par_iter().map(|&x| turn.apply(x)).collect();
+            let limit = (0.5 * cap).cos();
+            let faces: Vec<[u32; 3]> = target
+                .triangles()
+                .iter()
+                .filter(|t| t.iter().all(|&v| turned[v as usize][2] < limit))
+                .copied()
+                .collect();
+            let target_plane: Vec<[f64; 2]> = turned.iter().map(|&x| stereo(x)).collect();
+            let field = FeatureField::new(&target_plane, faces, &f.target)?;
+            let standard = standardize(&f.source);
+            let on_chart: Vec<f64> = chart
+                .vertices
+                .iter()
+                .map(|&v| standard[v as usize])
+                .collect();
+            let mut free = vec![true; chart.vertices.len()];
+            for &l in chart.rim.iter().chain(local_pins.iter().map(|(l, _)| l)) {
+                free[l as usize] = false;
+            }
+            let metric = |w: [f64; 2]| 2.0 / (1.0 + w[0] * w[0] + w[1] * w[1]);
+            let (uv, mu, report) = match_features(
+                &mut solver,
+                map.uv,
+                &on_chart,
+                &free,
+                &field,
+                metric,
+                &options.features,
+            )?;
+            (uv, mu, Some(report))
+        }
+    };
+    let folds = count_folds(&chart_map, &chart.triangles);
+    let (mu_mean, mu_std, mu_max) = modulus_statistics(&chart_mu, &solver.face_areas());
 
     // Back onto the sphere: the cap keeps the identity.
     let back = |chart_map: &[[f64; 2]]| -> Vec<[f64; 3]> {
@@ -251,7 +332,7 @@ pub fn register_sphere(
         }
         out
     };
-    let sphere_map = back(&map.uv);
+    let sphere_map = back(&chart_map);
     let baseline_sphere = back(&baseline_plane);
     let locator = SphereLocator::new(&target_sphere, target.triangles(), &turn)?;
     let correspondence = locator.locate_all(&sphere_map);
@@ -281,17 +362,17 @@ pub fn register_sphere(
     let degrees = |m: &[[f64; 3]]| truth(&|i| angle(m[i], target_sphere[i]).to_degrees());
     let mut mu = vec![Complex64::new(0.0, 0.0); source.face_count()];
     for (k, &f) in chart.faces.iter().enumerate() {
-        mu[f as usize] = map.mu[k];
+        mu[f as usize] = chart_mu[k];
     }
     let r = &map.report;
     let report = SphereRegistrationReport {
-        folds: r.folds,
-        homeomorphism: r.homeomorphism,
-        mu_mean: r.mu_mean,
-        mu_max: r.mu_max,
-        mu_std: r.mu_std,
-        k: r.k,
-        teichmuller_distance: teichmuller_distance(r.k),
+        folds,
+        homeomorphism: folds == 0,
+        mu_mean,
+        mu_max,
+        mu_std,
+        k: mu_mean,
+        teichmuller_distance: teichmuller_distance(mu_mean),
         constrained: pinned.len(),
         landmark_error_max: landmark_errors.iter().copied().fold(0.0, f64::max),
         landmark_error_mean: mean(landmark_errors),
@@ -305,6 +386,7 @@ pub fn register_sphere(
         converged: r.converged,
         alignment_rms: fit.rms,
         cap_degrees: cap.to_degrees(),
+        features: feature_report,
     };
     Ok(SphereRegistration {
         correspondence,
@@ -511,185 +593,5 @@ impl Chart {
             ))),
             l => Ok(l),
         }
-    }
-}
-
-/// Point location on a triangulated sphere through two stereographic charts of a turned frame:
-/// the southern half in the chart from the north pole, the northern in the chart from the south.
-struct SphereLocator<'a> {
-    sphere: &'a [[f64; 3]],
-    triangles: &'a [[u32; 3]],
-    turn: &'a Rotation,
-    charts: [(PlanarLocator, Vec<u32>); 2],
-}
-
-impl<'a> SphereLocator<'a> {
-    fn new(
-        sphere: &'a [[f64; 3]],
-        triangles: &'a [[u32; 3]],
-        turn: &'a Rotation,
-    ) -> Result<Self, QcError> {
-        let turned: Vec<[f64; 3]> = sphere.iter().map(|&x| turn.apply(x)).collect();
-        let chart = |sign: f64| -> Result<(PlanarLocator, Vec<u32>), QcError> {
-            let faces: Vec<u32> = (0..triangles.len() as u32)
-                .filter(|&f| {
-                    triangles[f as usize]
-                        .iter()
-                        .all(|&v| sign * turned[v as usize][2] < 0.6)
-                })
-                .collect();
-            let plane: Vec<[f64; 2]> = turned
-                .iter()
-                .map(|x| stereo([x[0], x[1], sign * x[2]]))
-                .collect();
-            let tris: Vec<[u32; 3]> = faces.iter().map(|&f| triangles[f as usize]).collect();
-            Ok((PlanarLocator::new(&plane, &tris)?, faces))
-        };
-        Ok(Self {
-            sphere,
-            triangles,
-            turn,
-            charts: [chart(1.0)?, chart(-1.0)?],
-        })
-    }
-
-    fn locate_all(&self, points: &[[f64; 3]]) -> Vec<PointLocation> {
-        points
-            .par_iter()
-            .map(|&x| {
-                let y = self.turn.apply(x);
-                let (k, sign) = if y[2] <= 0.0 { (0, 1.0) } else { (1, -1.0) };
-                let (locator, faces) = &self.charts[k];
-                let found = locator.locate_nearest(stereo([y[0], y[1], sign * y[2]]));
-                let face = faces[found.face as usize];
-                let [a, b, c] = self.triangles[face as usize].map(|v| self.sphere[v as usize]);
-                PointLocation {
-                    face,
-                    barycentric: ray_weights(x, a, b, c).unwrap_or(found.barycentric),
-                }
-            })
-            .collect()
-    }
-}
-
-/// Barycentric weights of the point where the ray from the origin through `x` meets the plane of
-/// the triangle `(a, b, c)`; `None` if it is parallel or the triangle degenerate.
-fn ray_weights(x: [f64; 3], a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> Option<[f64; 3]> {
-    // x = s (w_a a + w_b b + w_c c): solve [a b c] y = x, then w = y / sum(y).
-    let det = dot(a, cross(b, c));
-    if det.abs() < 1e-300 {
-        return None;
-    }
-    let y = [
-        dot(x, cross(b, c)) / det,
-        dot(a, cross(x, c)) / det,
-        dot(a, cross(b, x)) / det,
-    ];
-    let s = y[0] + y[1] + y[2];
-    (s.abs() > 1e-300 && s.is_finite()).then(|| y.map(|w| w / s))
-}
-
-/// A rotation of space as an orthonormal matrix (rows).
-#[derive(Clone, Copy, Debug)]
-struct Rotation([[f64; 3]; 3]);
-
-impl Rotation {
-    /// A rotation taking the unit vector `p` to the north pole `(0, 0, 1)`.
-    fn to_north(p: [f64; 3]) -> Self {
-        let z = unit(p);
-        let helper = if z[0].abs() < 0.9 {
-            [1.0, 0.0, 0.0]
-        } else {
-            [0.0, 1.0, 0.0]
-        };
-        let x = unit(cross(helper, z));
-        let y = cross(z, x);
-        Rotation([x, y, z])
-    }
-
-    fn apply(&self, p: [f64; 3]) -> [f64; 3] {
-        self.0.map(|row| dot(row, p))
-    }
-
-    fn invert(&self, p: [f64; 3]) -> [f64; 3] {
-        let m = &self.0;
-        [0, 1, 2].map(|k| m[0][k] * p[0] + m[1][k] * p[1] + m[2][k] * p[2])
-    }
-}
-
-/// Stereographic projection from the north pole, conjugated so that counter-clockwise faces seen
-/// from outside stay counter-clockwise: `(x - i y) / (1 - z)`.
-fn stereo(p: [f64; 3]) -> [f64; 2] {
-    let d = 1.0 - p[2];
-    [p[0] / d, -p[1] / d]
-}
-
-/// The inverse of [`stereo`].
-fn inverse_stereo(w: [f64; 2]) -> [f64; 3] {
-    let r2 = w[0] * w[0] + w[1] * w[1];
-    let s = 1.0 + r2;
-    [2.0 * w[0] / s, -2.0 * w[1] / s, (r2 - 1.0) / s]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn unit(p: [f64; 3]) -> [f64; 3] {
-    let n = dot(p, p).sqrt();
-    p.map(|c| c / n)
-}
-
-/// Angle in radians between two nonzero vectors.
-fn angle(a: [f64; 3], b: [f64; 3]) -> f64 {
-    let c = cross(a, b);
-    dot(c, c).sqrt().atan2(dot(a, b))
-}
-
-fn distance(p: [f64; 3], q: [f64; 3]) -> f64 {
-    let d = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
-    dot(d, d).sqrt()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn stereographic_chart_round_trip_and_orientation() {
-        let p = unit([0.3, -0.5, -0.4]);
-        let q = inverse_stereo(stereo(p));
-        assert!(distance(p, q) < 1e-14);
-        // A small counter-clockwise triangle around the south pole seen from outside (below).
-        let s = [[0.1, 0.0, -1.0], [0.0, -0.1, -1.0], [-0.1, 0.0, -1.0]].map(unit);
-        let [a, b, c] = s.map(stereo);
-        let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-        // Outward normal of (s0, s1, s2) points down:
-        let n = cross(
-            [s[1][0] - s[0][0], s[1][1] - s[0][1], s[1][2] - s[0][2]],
-            [s[2][0] - s[0][0], s[2][1] - s[0][1], s[2][2] - s[0][2]],
-        );
-        assert!(n[2] < 0.0 && area > 0.0);
-        let r = Rotation::to_north(unit([0.2, -0.7, 0.4]));
-        let north = r.apply(unit([0.2, -0.7, 0.4]));
-        assert!(distance(north, [0.0, 0.0, 1.0]) < 1e-14);
-        assert!(distance(r.invert(north), unit([0.2, -0.7, 0.4])) < 1e-14);
-    }
-
-    #[test]
-    fn ray_weights_of_a_vertex_and_a_centre() {
-        let (a, b, c) = ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]);
-        let w = ray_weights(unit([1.0, 1.0, 1.0]), a, b, c).unwrap();
-        assert!(w.iter().all(|x| (x - 1.0 / 3.0).abs() < 1e-14));
-        let w = ray_weights(b, a, b, c).unwrap();
-        assert!((w[1] - 1.0).abs() < 1e-14 && w[0].abs() < 1e-14);
     }
 }

@@ -5,7 +5,8 @@
 use koebe_mesh::io::read_mesh;
 use koebe_mesh::TriMesh;
 use koebe_qc::{
-    register_sphere, CurvePair, RegistrationPrior, SphereRegistrationOptions, TeichmullerOptions,
+    register_sphere, register_sphere_with_features, CurvePair, FeaturePair, RegistrationPrior,
+    SphereRegistrationOptions, TeichmullerOptions,
 };
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -149,16 +150,19 @@ fn every(polyline: &[u32], step: usize) -> Vec<u32> {
     out
 }
 
-fn register(pial: &TriMesh, white: &TriMesh, curves: &[Vec<u32>]) -> koebe_qc::SphereRegistration {
-    // Every third curve vertex is matched (by arc length), leaving the map room between them.
-    let pairs: Vec<CurvePair> = curves
+/// Every third curve vertex is matched (by arc length), leaving the map room between them.
+fn curve_pairs(curves: &[Vec<u32>]) -> Vec<CurvePair> {
+    curves
         .iter()
         .map(|c| CurvePair {
             source: every(c, 3),
             target: every(c, 3),
         })
-        .collect();
-    let options = SphereRegistrationOptions {
+        .collect()
+}
+
+fn options() -> SphereRegistrationOptions {
+    SphereRegistrationOptions {
         identity_truth: true,
         prior: RegistrationPrior::Teichmuller,
         teichmuller: TeichmullerOptions {
@@ -166,8 +170,28 @@ fn register(pial: &TriMesh, white: &TriMesh, curves: &[Vec<u32>]) -> koebe_qc::S
             ..TeichmullerOptions::default()
         },
         ..SphereRegistrationOptions::default()
+    }
+}
+
+fn register(pial: &TriMesh, white: &TriMesh, curves: &[Vec<u32>]) -> koebe_qc::SphereRegistration {
+    register_sphere(pial, white, &[], &curve_pairs(curves), &options(), |_| true).unwrap()
+}
+
+/// The fsaverage5 surfaces with their sulcal depth.
+fn fsaverage5() -> (TriMesh, TriMesh, Vec<f64>) {
+    let read = |name: &str| {
+        read_mesh(&koebe_testdata::extended(&format!(
+            "brain/fsaverage5/{name}"
+        )))
+        .unwrap()
+        .mesh
     };
-    register_sphere(pial, white, &[], &pairs, &options, |_| true).unwrap()
+    let (pial, white) = (read("pial_left.gii.gz"), read("white_left.gii.gz"));
+    let depth = sulcal_depth(&koebe_testdata::extended(
+        "brain/fsaverage5/fsaverage5_sulc_left.txt",
+    ));
+    assert_eq!(depth.len(), pial.vertex_count());
+    (pial, white, depth)
 }
 
 /// The target is a mean error below 2 degrees; with eight curves this registration reaches
@@ -177,20 +201,7 @@ fn register(pial: &TriMesh, white: &TriMesh, curves: &[Vec<u32>]) -> koebe_qc::S
 #[test]
 #[ignore = "needs the extended data set (KOEBE_DATA) with fsaverage5; about a minute unoptimized"]
 fn fsaverage5_pial_onto_white_with_sulcal_curves() {
-    let pial = read_mesh(&koebe_testdata::extended(
-        "brain/fsaverage5/pial_left.gii.gz",
-    ))
-    .unwrap()
-    .mesh;
-    let white = read_mesh(&koebe_testdata::extended(
-        "brain/fsaverage5/white_left.gii.gz",
-    ))
-    .unwrap()
-    .mesh;
-    let depth = sulcal_depth(&koebe_testdata::extended(
-        "brain/fsaverage5/fsaverage5_sulc_left.txt",
-    ));
-    assert_eq!(depth.len(), pial.vertex_count());
+    let (pial, white, depth) = fsaverage5();
     let curves = sulcal_curves(&pial, &depth, 8);
     assert!(curves.len() >= 6, "{} curves", curves.len());
     let reg = register(&pial, &white, &curves);
@@ -208,4 +219,44 @@ fn fsaverage5_pial_onto_white_with_sulcal_curves() {
     );
     assert!(error < baseline, "{error} against the spline's {baseline}");
     assert!(r.vertex_error_mean.unwrap() < r.baseline_error_mean.unwrap());
+}
+
+/// The intensity term on the same pair: the sulcal depth of each vertex (one overlay of the
+/// subject, so the same values on both surfaces) matched between Beltrami projections, with the
+/// eight curves exact. It must bring the mean error on the sphere below 2 degrees and below that
+/// of the curves alone and of the spline, keep every curve vertex exact and fold nothing.
+#[test]
+#[ignore = "needs the extended data set (KOEBE_DATA) with fsaverage5; a few minutes unoptimized"]
+fn fsaverage5_sulcal_depth_matched_between_beltrami_projections() {
+    let (pial, white, depth) = fsaverage5();
+    let curves = sulcal_curves(&pial, &depth, 8);
+    let features = FeaturePair {
+        source: depth.clone(),
+        target: depth,
+    };
+    let pairs = curve_pairs(&curves);
+    let reg = register_sphere_with_features(
+        &pial,
+        &white,
+        &[],
+        &pairs,
+        Some(&features),
+        &options(),
+        |_| true,
+    )
+    .unwrap();
+    let r = &reg.report;
+    eprintln!("{} curves with sulcal depth: {r:#?}", curves.len());
+    let plain = register(&pial, &white, &curves).report;
+    assert_eq!(r.folds, 0);
+    assert!(r.landmark_error_max < 1e-9, "{}", r.landmark_error_max);
+    let feature = r.features.as_ref().unwrap();
+    assert!(feature.feature_error_after < feature.feature_error_before);
+    let error = r.sphere_error_mean_degrees.unwrap();
+    let without = plain.sphere_error_mean_degrees.unwrap();
+    assert!(
+        error < without,
+        "{error} against {without} without the feature"
+    );
+    assert!(error < r.baseline_sphere_error_degrees.unwrap());
 }
