@@ -1,5 +1,5 @@
-//! `register`: landmark registration of two disk-like surfaces through the unit disk (koebe-qc's
-//! `register_disk`, as `koebe register`), and `resample_overlay` through its correspondence.
+//! `register`: landmark registration of two disk-like surfaces through the unit disk (koebe-job's
+//! `register_meshes`, the job `koebe register` runs), and `resample_overlay` through its correspondence.
 
 use crate::arrays;
 use crate::errors::{guarded, Failure};
@@ -7,13 +7,12 @@ use crate::maps::vertex_index;
 use crate::progress::Progress;
 use crate::reports::to_python;
 use koebe_discrete::locate::PointLocation;
-use koebe_qc::{register_disk, QcError, RegistrationOptions, RegistrationPrior};
+use koebe_job::{register_meshes, JobError, RegisterInput, RegisterOptions, Registered};
+use koebe_qc::{QcError, RegistrationPrior, TeichmullerOptions};
 use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use serde_json::json;
 use std::cell::RefCell;
-use std::time::Instant;
 
 impl From<QcError> for Failure {
     fn from(e: QcError) -> Self {
@@ -34,6 +33,16 @@ impl From<QcError> for Failure {
             | QcError::Cancelled { .. } => Failure::Other(message),
             _ => Failure::BadInput(message),
         }
+    }
+}
+
+/// The failure of a registration job: the registration's own error as above, anything else (a
+/// report that cannot be built) as it says.
+fn job_failure(e: JobError) -> Failure {
+    match e {
+        JobError::Qc(inner) => Failure::from(inner),
+        JobError::InvalidOption { .. } => Failure::BadInput(e.to_string()),
+        other => Failure::Other(other.to_string()),
     }
 }
 
@@ -76,20 +85,29 @@ fn register<'py>(
             ))
         })
         .collect::<Result<Vec<_>, Failure>>()?;
-    let options = RegistrationOptions {
+    let options = RegisterOptions {
         prior: prior_value,
         identity_truth,
-        ..RegistrationOptions::default()
+        ..RegisterOptions::default()
     };
+    let input = RegisterInput {
+        source: &source,
+        target: &target,
+        source_name: None,
+        target_name: None,
+        landmarks: &pairs,
+        curves: &[],
+        features: None,
+    };
+    let max_iterations = TeichmullerOptions::default().max_iterations;
     let progress = Progress::new(progress);
-    let (reg, seconds) = py.detach(|| {
+    let outcome = py.detach(|| {
         guarded(|| {
             progress.report("map", 0.0)?;
             // A raising callable stops the QC iteration; its exception is what the call raises.
             let raised = RefCell::new(None);
-            let start = Instant::now();
-            let result = register_disk(&source, &target, &pairs, &options, |step| {
-                let fraction = step.iteration as f64 / options.teichmuller.max_iterations as f64;
+            let result = register_meshes(&input, &options, |step| {
+                let fraction = step.iteration as f64 / max_iterations as f64;
                 match progress.report("iteration", fraction.min(1.0)) {
                     Ok(()) => true,
                     Err(e) => {
@@ -101,43 +119,14 @@ fn register<'py>(
             if let Some(e) = raised.into_inner() {
                 return Err(e);
             }
-            let reg = result?;
-            let seconds = start.elapsed().as_secs_f64();
+            let outcome = result.map_err(job_failure)?;
             progress.report("done", 1.0)?;
-            Ok((reg, seconds))
+            Ok(outcome)
         })
     })?;
-    let r = &reg.report;
-    let report = json!({
-        "command": "register",
-        "source": null,
-        "target": null,
-        "domain": "disk",
-        "prior": options.prior,
-        "landmarks": pairs.len(),
-        "source_vertices": source.vertex_count(),
-        "source_faces": source.face_count(),
-        "target_vertices": target.vertex_count(),
-        "target_faces": target.face_count(),
-        "folds": r.folds,
-        "homeomorphism": r.homeomorphism,
-        "mu_mean": r.mu_mean,
-        "mu_max": r.mu_max,
-        "mu_std": r.mu_std,
-        "k": r.k,
-        "teichmuller_distance": r.teichmuller_distance,
-        "landmark_error_max": r.landmark_error_max,
-        "landmark_error_mean": r.landmark_error_mean,
-        "vertex_error_mean": r.vertex_error_mean,
-        "baseline_error_mean": r.baseline_error_mean,
-        "baseline_folds": r.baseline_folds,
-        "iterations": r.iterations,
-        "folds_per_iteration": r.folds_per_iteration,
-        "converged": r.converged,
-        "alignment_residual": r.alignment_residual,
-        "holes_filled": r.holes_filled,
-        "seconds": seconds,
-    });
+    let (Registered::Disk(reg), report) = (outcome.registered, outcome.report) else {
+        return Err(Failure::Other("the disk domain gave another registration".into()).into());
+    };
     let dict = PyDict::new(py);
     dict.set_item("points", arrays::to_numpy(py, reg.points))?;
     let faces: Vec<i64> = reg

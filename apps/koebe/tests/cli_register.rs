@@ -435,3 +435,72 @@ fn sphere_registration_of_a_sphere_onto_an_ellipsoid() {
         "{err}"
     );
 }
+
+#[test]
+fn sphere_registration_matches_a_feature_between_beltrami_projections() {
+    let dir = scratch("register-feature");
+    let (source, target) = (dir.join("sphere.obj"), dir.join("ellipsoid.obj"));
+    let (p, t) = koebe_testdata::icosphere(4);
+    // A smooth feature of the sphere's points, carried by the same vertex on both surfaces.
+    let feature: Vec<String> = p
+        .iter()
+        .map(|x| format!("{}", (3.0 * x[0]).sin() + (2.0 * x[1]).cos() * x[2]))
+        .collect();
+    write_obj(&source, p, t);
+    let (p, t) = koebe_testdata::ellipsoid_icosphere(4, [1.0, 1.3, 1.8]);
+    write_obj(&target, p, t);
+    let overlay = dir.join("feature.txt");
+    write_lines(&overlay, &feature);
+    let points = landmark_file(&dir, "points.txt", &[0, 1, 2, 5, 7]);
+    let landmarks = format!("{}:{}", path_str(&points), path_str(&points));
+    let features = format!("{}:{}", path_str(&overlay), path_str(&overlay));
+    let (csv, plain, matched) = (
+        dir.join("c.csv"),
+        dir.join("plain.json"),
+        dir.join("f.json"),
+    );
+    let base = [
+        "register",
+        path_str(&source),
+        path_str(&target),
+        "--domain",
+        "sphere",
+        "--landmarks",
+        &landmarks,
+        "--identity-truth",
+        "-o",
+        path_str(&csv),
+    ];
+    let mut args = base.to_vec();
+    args.extend(["--report", path_str(&plain)]);
+    succeed(&args);
+    let mut args = base.to_vec();
+    args.extend(["--feature", &features, "--report", path_str(&matched)]);
+    succeed(&args);
+    let (plain, r) = (read_json(&plain), read_json(&matched));
+    assert_eq!(r["folds"], 0, "{r}");
+    assert_eq!(r["features"], true, "{r}");
+    assert!(r["landmark_error_max"].as_f64().unwrap() < 1e-9, "{r}");
+    let (before, after) = (
+        r["feature_error_before"].as_f64().unwrap(),
+        r["feature_error_after"].as_f64().unwrap(),
+    );
+    assert!(after < 0.5 * before, "{before} -> {after}");
+    let error = r["sphere_error_mean_degrees"].as_f64().unwrap();
+    let without = plain["sphere_error_mean_degrees"].as_f64().unwrap();
+    assert!(
+        error < without,
+        "{error} degrees against {without} without the feature"
+    );
+    // An overlay of the wrong length is refused, naming the file.
+    let short = dir.join("short.txt");
+    write_lines(&short, &["1.0".into(), "2.0".into()]);
+    let pair = format!("{}:{}", path_str(&short), path_str(&overlay));
+    let mut args = base.to_vec();
+    args.extend(["--feature", &pair]);
+    let err = fail(&args);
+    assert!(
+        err.contains("short.txt") && err.contains("one value per vertex"),
+        "{err}"
+    );
+}

@@ -126,6 +126,9 @@ pub enum JobError {
     /// An intrinsic triangulation could not be built.
     #[error(transparent)]
     Intrinsic(#[from] IntrinsicError),
+    /// A registration failed (a landmark refused, a surface of the wrong topology).
+    #[error(transparent)]
+    Qc(#[from] koebe_qc::QcError),
     /// A picture could not be drawn or encoded.
     #[error(transparent)]
     Viz(#[from] VizError),

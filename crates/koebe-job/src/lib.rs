@@ -35,6 +35,7 @@ pub mod options;
 mod output;
 mod pictures;
 mod planar;
+pub mod register;
 mod report;
 mod ricci;
 mod sphere;
@@ -43,6 +44,7 @@ mod summary;
 pub use error::JobError;
 pub use job::{Job, MapCommand, COMMANDS};
 pub use output::{ensure_not_input, tagged_path, Outputs};
+pub use register::{register_meshes, RegisterDomain, RegisterInput, RegisterOptions, Registered};
 pub use summary::{invariant, summary};
 
 use koebe_mesh::io::ReadLimits;

@@ -2,18 +2,21 @@
 //! of two disk-like surfaces through the unit disk, or (`--domain sphere`, with `--curves`) of two
 //! closed genus-0 surfaces through the sphere.
 
+mod files;
 mod picture;
-mod sphere;
 
 use crate::output::{create_parent, ensure_not_input, load, write_json};
 use anyhow::{anyhow, bail, Context, Result};
+use files::{pair_landmarks, read_curves, read_landmarks, read_values, split_pair};
 use koebe_discrete::locate::PointLocation;
+use koebe_job::{
+    register_meshes, JobError, RegisterDomain, RegisterInput, RegisterOptions, Registered,
+};
 use koebe_mesh::io::{write_mesh, WriteOptions};
 use koebe_mesh::TriMesh;
-use koebe_qc::{register_disk, resample_overlay, QcError, RegistrationOptions, RegistrationPrior};
-use serde_json::json;
+use koebe_qc::{resample_overlay, CurvePair, FeaturePair, QcError, RegistrationPrior};
+use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -32,9 +35,14 @@ pub struct Args {
     /// length; `#` starts a comment.
     #[arg(long)]
     curves: Option<String>,
+    /// Two per-vertex overlays, `SOURCE:TARGET` (with `--domain sphere`): one number per line
+    /// (sulcal depth, curvature, any feature), matched by an intensity term between Beltrami
+    /// projections with the landmarks kept exact.
+    #[arg(long)]
+    feature: Option<String>,
     /// The canonical domain both surfaces are mapped onto.
     #[arg(long, value_enum, default_value = "disk")]
-    domain: Domain,
+    domain: RegisterDomain,
     /// The map between the domains: `spline` (the thin-plate spline through the landmarks made a
     /// homeomorphism) or `teichmuller` (constant |mu|, the least largest angle distortion).
     #[arg(long, value_enum, default_value = "spline")]
@@ -63,15 +71,6 @@ pub struct Args {
     png: Option<PathBuf>,
 }
 
-/// The canonical domains registration runs on.
-#[derive(Clone, Copy, Debug, clap::ValueEnum)]
-pub enum Domain {
-    /// The unit disk (both surfaces topological disks, holes allowed).
-    Disk,
-    /// The unit sphere (both surfaces closed, genus 0: cortices).
-    Sphere,
-}
-
 /// The map between the domains.
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
 pub enum Prior {
@@ -82,71 +81,112 @@ pub enum Prior {
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    if let Domain::Sphere = args.domain {
-        return sphere::run(args);
-    }
-    if args.curves.is_some() {
+    let sphere = matches!(args.domain, RegisterDomain::Sphere);
+    if args.curves.is_some() && !sphere {
         bail!("--curves is taken with --domain sphere only");
     }
-    let Some(landmarks) = &args.landmarks else {
-        bail!("the disk domain needs --landmarks SOURCE.txt:TARGET.txt");
-    };
-    let (source_landmarks, target_landmarks) = split_pair(landmarks, "--landmarks")?;
-    let resample = args
-        .resample
-        .as_deref()
-        .map(|r| split_pair(r, "--resample"))
-        .transpose()?;
-    let inputs: Vec<&Path> = [
-        &args.source,
-        &args.target,
-        &source_landmarks,
-        &target_landmarks,
-    ]
-    .into_iter()
-    .map(PathBuf::as_path)
-    .chain(resample.as_ref().map(|r| r.0.as_path()))
-    .collect();
-    for out in [&args.output]
-        .into_iter()
-        .chain(args.report.iter())
-        .chain(args.png.iter())
-        .chain(resample.as_ref().map(|r| &r.1))
+    if args.feature.is_some() && !sphere {
+        bail!("--feature is taken with --domain sphere only");
+    }
+    if args.png.is_some() && sphere {
+        bail!("--png draws the disk domain's pictures; leave it out with --domain sphere");
+    }
+    if args.landmarks.is_none() && (!sphere || args.curves.is_none()) {
+        bail!(if sphere {
+            "--domain sphere needs --landmarks or --curves (or both)"
+        } else {
+            "the disk domain needs --landmarks SOURCE.txt:TARGET.txt"
+        });
+    }
+    let pair =
+        |value: &Option<String>, flag| value.as_deref().map(|v| split_pair(v, flag)).transpose();
+    let landmark_files = pair(&args.landmarks, "--landmarks")?;
+    let curve_files = pair(&args.curves, "--curves")?;
+    let resample = pair(&args.resample, "--resample")?;
+    let feature_files = pair(&args.feature, "--feature")?;
+    let mut inputs: Vec<&Path> = vec![&args.source, &args.target];
+    for (a, b) in landmark_files
+        .iter()
+        .chain(&curve_files)
+        .chain(&feature_files)
     {
+        inputs.extend([a.as_path(), b.as_path()]);
+    }
+    inputs.extend(resample.as_ref().map(|r| r.0.as_path()));
+    let outputs: Vec<&PathBuf> = [&args.output]
+        .into_iter()
+        .chain(resample.as_ref().map(|r| &r.1))
+        .chain(args.png.iter())
+        .chain(args.report.iter())
+        .collect();
+    for out in &outputs {
         ensure_not_input(out, &inputs)?;
     }
     let source = load(&args.source)?.mesh;
     let target = load(&args.target)?.mesh;
-    let from = read_landmarks(&source_landmarks, source.vertex_count())?;
-    let to = read_landmarks(&target_landmarks, target.vertex_count())?;
-    let matched = pair_landmarks((&source_landmarks, &from), (&target_landmarks, &to))?;
+    let matched = match &landmark_files {
+        Some((s, t)) => {
+            let from = read_landmarks(s, source.vertex_count())?;
+            let to = read_landmarks(t, target.vertex_count())?;
+            pair_landmarks((s, &from), (t, &to))?
+        }
+        None => Vec::new(),
+    };
     let pairs: Vec<(u32, u32)> = matched.iter().map(|(a, b)| (a.vertex, b.vertex)).collect();
+    let curves = match &curve_files {
+        Some((s, t)) => curve_pairs(s, t, &source, &target)?,
+        None => Vec::new(),
+    };
+    let features = feature_files
+        .as_ref()
+        .map(|(s, t)| -> Result<FeaturePair> {
+            Ok(FeaturePair {
+                source: read_overlay(s, source.vertex_count())?,
+                target: read_overlay(t, target.vertex_count())?,
+            })
+        })
+        .transpose()?;
     let overlay = resample
         .as_ref()
         .map(|(overlay, _)| read_values(overlay))
         .transpose()?;
-    let options = RegistrationOptions {
+    let (source_name, target_name) = (
+        args.source.display().to_string(),
+        args.target.display().to_string(),
+    );
+    let input = RegisterInput {
+        source: &source,
+        target: &target,
+        source_name: Some(&source_name),
+        target_name: Some(&target_name),
+        landmarks: &pairs,
+        curves: &curves,
+        features: features.as_ref(),
+    };
+    let options = RegisterOptions {
+        domain: args.domain,
         prior: match args.prior {
             Prior::Spline => RegistrationPrior::Spline,
             Prior::Teichmuller => RegistrationPrior::Teichmuller,
         },
         identity_truth: args.identity_truth,
-        ..RegistrationOptions::default()
     };
-    let start = Instant::now();
-    let reg = register_disk(&source, &target, &pairs, &options, |_| true).map_err(|err| {
-        // A landmark the registration refuses is named by its file and line.
-        let named = match &err {
-            QcError::InvalidLandmark {
-                index,
-                mesh,
-                reason,
-                ..
-            } => {
+    let outcome = register_meshes(&input, &options, |_| true).map_err(|err| {
+        // A landmark point the registration refuses is named by its file and line.
+        let named = match (&err, &landmark_files) {
+            (
+                JobError::Qc(QcError::InvalidLandmark {
+                    index,
+                    mesh,
+                    reason,
+                    ..
+                }),
+                Some((source_file, target_file)),
+            ) if *index < matched.len() => {
                 let (path, l) = if *mesh == "source" {
-                    (&source_landmarks, matched[*index].0)
+                    (source_file, matched[*index].0)
                 } else {
-                    (&target_landmarks, matched[*index].1)
+                    (target_file, matched[*index].1)
                 };
                 Some(anyhow!(
                     "{}:{}: landmark on vertex {} cannot be used: {reason}",
@@ -158,85 +198,98 @@ pub fn run(args: &Args) -> Result<()> {
             _ => None,
         };
         named.unwrap_or_else(|| {
-            anyhow::Error::new(err).context(format!(
-                "cannot register {} onto {}",
-                args.source.display(),
-                args.target.display()
-            ))
+            anyhow::Error::new(err)
+                .context(format!("cannot register {source_name} onto {target_name}"))
         })
     })?;
-    let seconds = start.elapsed().as_secs_f64();
-
-    write_correspondence(&args.output, &source, &reg.correspondence, &reg.points)?;
+    let reg = &outcome.registered;
+    write_correspondence(&args.output, &source, reg.correspondence(), reg.points())?;
     if let (Some((overlay_path, out)), Some(values)) = (&resample, &overlay) {
-        let on_source = resample_overlay(&target, values, &reg.correspondence)
+        let on_source = resample_overlay(&target, values, reg.correspondence())
             .with_context(|| format!("cannot resample {}", overlay_path.display()))?;
         let text: String = on_source.iter().map(|x| format!("{x:.17e}\n")).collect();
         write_text(out, &text)?;
     }
-    if let Some(path) = &args.png {
-        picture::registration_picture(path, &source, &target, &pairs, &reg)?;
+    if let (Some(path), Registered::Disk(disk)) = (&args.png, reg) {
+        picture::registration_picture(path, &source, &target, &pairs, disk)?;
     }
-    let r = &reg.report;
     if let Some(path) = &args.report {
-        write_json(
-            path,
-            &json!({
-                "command": "register",
-                "source": args.source.display().to_string(),
-                "target": args.target.display().to_string(),
-                "domain": "disk",
-                "prior": options.prior,
-                "landmarks": pairs.len(),
-                "source_vertices": source.vertex_count(),
-                "source_faces": source.face_count(),
-                "target_vertices": target.vertex_count(),
-                "target_faces": target.face_count(),
-                "folds": r.folds,
-                "homeomorphism": r.homeomorphism,
-                "mu_mean": r.mu_mean,
-                "mu_max": r.mu_max,
-                "mu_std": r.mu_std,
-                "k": r.k,
-                "teichmuller_distance": r.teichmuller_distance,
-                "landmark_error_max": r.landmark_error_max,
-                "landmark_error_mean": r.landmark_error_mean,
-                "vertex_error_mean": r.vertex_error_mean,
-                "baseline_error_mean": r.baseline_error_mean,
-                "baseline_folds": r.baseline_folds,
-                "iterations": r.iterations,
-                "folds_per_iteration": r.folds_per_iteration,
-                "converged": r.converged,
-                "alignment_residual": r.alignment_residual,
-                "holes_filled": r.holes_filled,
-                "seconds": seconds,
-            }),
-        )?;
+        write_json(path, &outcome.report)?;
     }
+    print_summary(&outcome.report, &outputs);
+    Ok(())
+}
+
+/// A per-vertex overlay file: one number per line, as many as `vertex_count`.
+fn read_overlay(path: &Path, vertex_count: usize) -> Result<Vec<f64>> {
+    let values = read_values(path)?;
+    if values.len() != vertex_count {
+        bail!(
+            "{} has {} values but its mesh has {vertex_count} vertices (one value per vertex)",
+            path.display(),
+            values.len()
+        );
+    }
+    Ok(values)
+}
+
+/// The landmark curves of two curve files, the k-th line of one matched to the k-th of the other.
+fn curve_pairs(s: &Path, t: &Path, source: &TriMesh, target: &TriMesh) -> Result<Vec<CurvePair>> {
+    let from = read_curves(s, source.vertex_count())?;
+    let to = read_curves(t, target.vertex_count())?;
+    if from.len() != to.len() {
+        bail!(
+            "{} lists {} curves but {} lists {}: the sets must have the same size",
+            s.display(),
+            from.len(),
+            t.display(),
+            to.len()
+        );
+    }
+    Ok(from
+        .into_iter()
+        .zip(to)
+        .map(|(source, target)| CurvePair { source, target })
+        .collect())
+}
+
+/// The lines printed after a registration, from its report.
+fn print_summary(r: &Value, written: &[&PathBuf]) {
+    let text = |key: &str| r[key].as_str().unwrap_or("").to_string();
+    let number = |key: &str| r[key].as_f64();
     println!(
-        "registered {} ({} vertices) onto {} ({} vertices) with {} landmarks in {seconds:.3} s",
-        args.source.display(),
-        source.vertex_count(),
-        args.target.display(),
-        target.vertex_count(),
-        pairs.len()
+        "registered {} ({} vertices) onto {} ({} vertices) through the {} with {} landmarks{} in {:.3} s",
+        text("source"),
+        r["source_vertices"],
+        text("target"),
+        r["target_vertices"],
+        text("domain"),
+        r["landmarks"],
+        match r["curves"].as_u64() {
+            Some(c) if c > 0 => format!(" and {c} curves"),
+            _ => String::new(),
+        },
+        number("seconds").unwrap_or(0.0)
     );
     println!(
         "  folds {}, k {:.4}, |mu| max {:.4}, landmark error max {:.3e}",
-        r.folds, r.k, r.mu_max, r.landmark_error_max
+        r["folds"],
+        number("k").unwrap_or(f64::NAN),
+        number("mu_max").unwrap_or(f64::NAN),
+        number("landmark_error_max").unwrap_or(f64::NAN)
     );
-    if let (Some(e), Some(b)) = (r.vertex_error_mean, r.baseline_error_mean) {
+    if let (Some(e), Some(b)) = (number("vertex_error_mean"), number("baseline_error_mean")) {
         println!("  mean vertex error {e:.4e} (thin-plate spline baseline {b:.4e})");
     }
-    for path in [&args.output]
-        .into_iter()
-        .chain(resample.as_ref().map(|r| &r.1))
-        .chain(args.png.iter())
-        .chain(args.report.iter())
-    {
+    if let (Some(e), Some(b)) = (
+        number("sphere_error_mean_degrees"),
+        number("baseline_sphere_error_degrees"),
+    ) {
+        println!("  mean error on the sphere {e:.3} degrees (thin-plate spline baseline {b:.3})");
+    }
+    for path in written {
         println!("  wrote {}", path.display());
     }
-    Ok(())
 }
 
 /// Writes the correspondence: CSV `source_vertex,target_face,b0,b1,b2,x,y,z` when the name ends
@@ -265,152 +318,6 @@ fn write_correspondence(
     create_parent(path)?;
     write_mesh(path, &moved, &WriteOptions::default())
         .with_context(|| format!("cannot write {}", path.display()))
-}
-
-/// `A:B` split at its last colon into two paths.
-fn split_pair(text: &str, flag: &str) -> Result<(PathBuf, PathBuf)> {
-    match text.rsplit_once(':') {
-        Some((a, b)) if !a.is_empty() && !b.is_empty() => Ok((a.into(), b.into())),
-        _ => bail!("{flag} takes two paths as A:B, got {text:?}"),
-    }
-}
-
-/// One landmark of a file: its number if the line gives one (`NUMBER VERTEX`), its vertex and
-/// the 1-based line it is on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Landmark {
-    /// The landmark's number (the first of two columns), if the file numbers its landmarks.
-    pub label: Option<u64>,
-    /// The 0-based vertex id.
-    pub vertex: u32,
-    /// The line of the file.
-    pub line: usize,
-}
-
-/// The landmarks of a file: one vertex id per line, or `NUMBER VERTEX` (as the bundled ICT face
-/// landmarks are written), `#` starting a comment. Refuses a line that is neither, a mix of the
-/// two forms, an id `>= vertex_count`, a vertex or a number listed twice, and an empty file.
-pub fn read_landmarks(path: &Path, vertex_count: usize) -> Result<Vec<Landmark>> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let mut out: Vec<Landmark> = Vec::new();
-    for (k, raw) in text.lines().enumerate() {
-        let line = k + 1;
-        let content = raw.split('#').next().unwrap_or("").trim();
-        if content.is_empty() {
-            continue;
-        }
-        let at = || format!("{}:{line}", path.display());
-        let fields: Vec<&str> = content.split_whitespace().collect();
-        let integer = |f: &str| f.parse::<u64>().ok();
-        let (label, id) = match fields[..] {
-            [v] => (None, integer(v)),
-            [n, v] => match integer(n) {
-                Some(n) => (Some(n), integer(v)),
-                None => (None, None),
-            },
-            _ => (None, None),
-        };
-        let Some(id) = id else {
-            bail!(
-                "{}: {content:?} is not a landmark (one vertex id, or a landmark number and a \
-                 vertex id, per line)",
-                at()
-            );
-        };
-        if let Some(first) = out.first() {
-            if first.label.is_some() != label.is_some() {
-                bail!(
-                    "{}: {content:?} mixes the forms of the file (line {} has {} columns)",
-                    at(),
-                    first.line,
-                    if first.label.is_some() { 2 } else { 1 }
-                );
-            }
-        }
-        if id >= vertex_count as u64 {
-            bail!(
-                "{}: vertex {id} is out of range (the mesh has {vertex_count} vertices)",
-                at()
-            );
-        }
-        let vertex = id as u32;
-        if let Some(other) = out.iter().find(|l| l.vertex == vertex) {
-            bail!(
-                "{}: vertex {id} is already a landmark (line {}); two landmarks cannot share a vertex",
-                at(),
-                other.line
-            );
-        }
-        if let Some(other) = out.iter().find(|l| label.is_some() && l.label == label) {
-            bail!(
-                "{}: landmark number {} is already given (line {})",
-                at(),
-                label.unwrap_or_default(),
-                other.line
-            );
-        }
-        out.push(Landmark {
-            label,
-            vertex,
-            line,
-        });
-    }
-    if out.is_empty() {
-        bail!("{} lists no landmark", path.display());
-    }
-    Ok(out)
-}
-
-/// The landmark pairs of two files: matched by number when both files number their landmarks,
-/// else line by line. Refuses sets of different sizes and a number one file lacks.
-pub fn pair_landmarks(
-    (source_path, source): (&Path, &[Landmark]),
-    (target_path, target): (&Path, &[Landmark]),
-) -> Result<Vec<(Landmark, Landmark)>> {
-    if source.len() != target.len() {
-        bail!(
-            "{} lists {} landmarks but {} lists {}: the sets must have the same size",
-            source_path.display(),
-            source.len(),
-            target_path.display(),
-            target.len()
-        );
-    }
-    if source[0].label.is_none() || target[0].label.is_none() {
-        return Ok(source.iter().copied().zip(target.iter().copied()).collect());
-    }
-    source
-        .iter()
-        .map(|s| match target.iter().find(|t| t.label == s.label) {
-            Some(t) => Ok((*s, *t)),
-            None => bail!(
-                "{}:{}: landmark number {} has no match in {}",
-                source_path.display(),
-                s.line,
-                s.label.unwrap_or_default(),
-                target_path.display()
-            ),
-        })
-        .collect()
-}
-
-/// One number per line (`#` comments), naming the file and line of a bad entry.
-fn read_values(path: &Path) -> Result<Vec<f64>> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let mut out = Vec::new();
-    for (k, raw) in text.lines().enumerate() {
-        let content = raw.split('#').next().unwrap_or("").trim();
-        if content.is_empty() {
-            continue;
-        }
-        let x: f64 = content.parse().map_err(|_| {
-            anyhow::anyhow!("{}:{}: {content:?} is not a number", path.display(), k + 1)
-        })?;
-        out.push(x);
-    }
-    Ok(out)
 }
 
 fn write_text(path: &Path, text: &str) -> Result<()> {
