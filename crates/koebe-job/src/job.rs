@@ -3,6 +3,7 @@
 use crate::error::JobError;
 use crate::options;
 use crate::output::{ensure_not_input, Outputs, Staging};
+use crate::unused::Expansion;
 use crate::{JobOutcome, RunContext, Stage};
 use koebe_conformal::DistortionReport;
 use koebe_mesh::io::read_mesh_with_limits;
@@ -294,17 +295,38 @@ impl Job {
     /// Does the job on a mesh already in memory (the job's `input` is not read), naming it
     /// `label` in errors and the report: maps, measures, draws and writes. On success every output
     /// is in place; on failure or cancellation none is written (nothing half-written is left).
+    ///
+    /// Vertices no face uses are left out of the map and come back, with their ids, in every
+    /// per-vertex output (without coordinates; see the `unused` module) and in the report's
+    /// `vertices`, beside `unreferenced_vertices`.
     pub fn run_with_mesh(
         &self,
         mesh: &TriMesh,
         label: &str,
         context: &RunContext,
     ) -> Result<JobOutcome, JobError> {
+        let Some((compact, expansion)) = Expansion::of(mesh) else {
+            return self.run_on(mesh, label, context, None);
+        };
+        self.run_on(&compact, label, context, Some(expansion))
+    }
+
+    /// [`Job::run_with_mesh`] on a mesh every vertex of which a face uses, its per-vertex
+    /// outputs renumbered by `expansion` when given.
+    fn run_on(
+        &self,
+        mesh: &TriMesh,
+        label: &str,
+        context: &RunContext,
+        expansion: Option<Expansion>,
+    ) -> Result<JobOutcome, JobError> {
+        let mut files = Staging::new(context);
+        files.expansion = expansion;
         let mut run = Run {
             mesh,
             label,
             outputs: &self.outputs,
-            files: Staging::new(context),
+            files,
             warnings: Vec::new(),
             distortion: None,
             context,
@@ -328,6 +350,16 @@ impl Job {
             MapCommand::Flatten(o) => crate::flow::flatten(&mut run, o)?,
             MapCommand::Ricci(o) => crate::ricci::ricci(&mut run, o)?,
         };
+        let mut report = report;
+        if let (Some(e), Some(fields)) = (&run.files.expansion, report.as_object_mut()) {
+            fields.insert("vertices".into(), e.vertex_count().into());
+            fields.insert("unreferenced_vertices".into(), e.unused().into());
+            run.warnings.push(format!(
+                "{} vertices are used by no face: mapped without them, written without \
+                 coordinates under their ids",
+                e.unused()
+            ));
+        }
         if let Some(path) = &self.outputs.report {
             run.files.json(path, &report)?;
         }

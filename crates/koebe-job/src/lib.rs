@@ -40,6 +40,7 @@ mod report;
 mod ricci;
 mod sphere;
 mod summary;
+mod unused;
 
 pub use error::JobError;
 pub use job::{Job, MapCommand, COMMANDS};

@@ -3,6 +3,7 @@
 //! error or a cancellation leaves no file, half-written or not; no output may name an input.
 
 use crate::error::JobError;
+use crate::unused::Expansion;
 use crate::RunContext;
 use koebe_mesh::io::{temporary_path, write_mesh, write_overlay, WriteOptions};
 use koebe_mesh::TriMesh;
@@ -76,6 +77,9 @@ pub(crate) struct Staging<'c> {
     /// (temporary, final) paths, in the order written.
     files: Vec<(PathBuf, PathBuf)>,
     context: &'c RunContext,
+    /// The input's numbering, when the job maps a mesh without the input's unused vertices:
+    /// per-vertex outputs on that mesh are written back in it.
+    pub(crate) expansion: Option<Expansion>,
 }
 
 impl<'c> Staging<'c> {
@@ -83,6 +87,7 @@ impl<'c> Staging<'c> {
         Self {
             files: Vec::new(),
             context,
+            expansion: None,
         }
     }
 
@@ -114,7 +119,17 @@ impl<'c> Staging<'c> {
         options: &WriteOptions<'_>,
     ) -> Result<(), JobError> {
         let temp = self.temporary(target)?;
-        write_mesh(&temp, mesh, options)?;
+        match &self.expansion {
+            Some(e) if e.applies_to(mesh.vertex_count()) => {
+                let uv = options.uv.map(|uv| e.rows(uv, [f64::NAN; 2]));
+                let options = WriteOptions {
+                    uv: uv.as_deref(),
+                    ..*options
+                };
+                write_mesh(&temp, &e.mesh(mesh), &options)?;
+            }
+            _ => write_mesh(&temp, mesh, options)?,
+        }
         Ok(())
     }
 
@@ -127,7 +142,13 @@ impl<'c> Staging<'c> {
         uv: &[[f64; 2]],
     ) -> Result<(), JobError> {
         if target.to_string_lossy().to_lowercase().ends_with(".csv") {
-            return self.bytes(target, &koebe_mesh::io::encode_uv_csv(uv));
+            let bytes = match &self.expansion {
+                Some(e) if e.applies_to(uv.len()) => {
+                    koebe_mesh::io::encode_uv_csv(&e.rows(uv, [f64::NAN; 2]))
+                }
+                _ => koebe_mesh::io::encode_uv_csv(uv),
+            };
+            return self.bytes(target, &bytes);
         }
         let options = WriteOptions {
             uv: Some(uv),
@@ -139,7 +160,12 @@ impl<'c> Staging<'c> {
     /// Stages a per-vertex overlay (GIfTI for `.gii` names, text otherwise).
     pub(crate) fn overlay(&mut self, target: &Path, values: &[f64]) -> Result<(), JobError> {
         let temp = self.temporary(target)?;
-        write_overlay(&temp, values)?;
+        match &self.expansion {
+            Some(e) if e.applies_to(values.len()) => {
+                write_overlay(&temp, &e.rows(values, f64::NAN))?
+            }
+            _ => write_overlay(&temp, values)?,
+        }
         Ok(())
     }
 

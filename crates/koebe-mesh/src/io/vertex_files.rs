@@ -218,11 +218,16 @@ pub fn read_landmark_file(path: &Path) -> Result<Vec<(u32, [f64; 3])>, VertexFil
 }
 
 /// Encodes a planar map as CSV: a header `vertex,u,v`, then one line a vertex with its
-/// coordinates to 17 significant digits (they read back to the same `f64`).
+/// coordinates to 17 significant digits (they read back to the same `f64`). A vertex without
+/// coordinates (NaN: one no face uses) has empty `u` and `v` fields.
 pub fn encode_uv_csv(uv: &[[f64; 2]]) -> Vec<u8> {
     let mut text = String::from("vertex,u,v\n");
     for (i, p) in uv.iter().enumerate() {
-        text.push_str(&format!("{i},{:.17e},{:.17e}\n", p[0], p[1]));
+        if p[0].is_nan() || p[1].is_nan() {
+            text.push_str(&format!("{i},,\n"));
+        } else {
+            text.push_str(&format!("{i},{:.17e},{:.17e}\n", p[0], p[1]));
+        }
     }
     text.into_bytes()
 }

@@ -1,0 +1,132 @@
+//! Vertices no face uses, carried through a job with their ids.
+//!
+//! Atlas surfaces keep vertices that no face uses (flat patches cut from a sphere, scans with
+//! holes cut out) because per-vertex overlays index them by vertex id. The maps need every
+//! vertex in a face, so a job maps the mesh without them and writes every per-vertex output with
+//! the input's numbering: an unused vertex gets no map coordinates, written as NaN in mesh files
+//! (OBJ `vt` and the positions of a map onto the sphere, PLY, GIfTI, OFF) and overlays and as
+//! empty fields in CSV maps; a planar map written as the surface keeps the input positions of
+//! every vertex. The report counts them (`unreferenced_vertices`).
+
+use koebe_mesh::TriMesh;
+
+/// How to put the input's numbering back on outputs of its compacted mesh.
+pub(crate) struct Expansion {
+    /// Vertices of the input.
+    vertex_count: usize,
+    /// Per vertex of the compacted mesh, its id in the input.
+    input_vertex: Vec<u32>,
+    /// The input's positions.
+    input_positions: Vec<[f64; 3]>,
+}
+
+impl Expansion {
+    /// The mesh without unused vertices and the expansion back, or `None` when every vertex is
+    /// used.
+    pub(crate) fn of(mesh: &TriMesh) -> Option<(TriMesh, Expansion)> {
+        let (compact, new_of_old) = koebe_mesh::repair::remove_unreferenced_vertices(mesh);
+        if compact.vertex_count() == mesh.vertex_count() {
+            return None;
+        }
+        let mut input_vertex = vec![0u32; compact.vertex_count()];
+        for (old, new) in new_of_old.iter().enumerate() {
+            if let Some(new) = new {
+                input_vertex[*new as usize] = old as u32;
+            }
+        }
+        let expansion = Expansion {
+            vertex_count: mesh.vertex_count(),
+            input_vertex,
+            input_positions: mesh.positions().to_vec(),
+        };
+        Some((compact, expansion))
+    }
+
+    /// Vertices of the input.
+    pub(crate) fn vertex_count(&self) -> usize {
+        self.vertex_count
+    }
+
+    /// Vertices of the input that no face uses.
+    pub(crate) fn unused(&self) -> usize {
+        self.vertex_count - self.input_vertex.len()
+    }
+
+    /// Whether `rows` are per vertex of the compacted mesh (and so are expanded); outputs on
+    /// other vertex sets (a mesh cut open along seams) keep their own numbering.
+    pub(crate) fn applies_to(&self, rows: usize) -> bool {
+        rows == self.input_vertex.len()
+    }
+
+    /// `rows` (one per compacted vertex) in the input's numbering, `fill` for unused vertices.
+    pub(crate) fn rows<T: Copy>(&self, rows: &[T], fill: T) -> Vec<T> {
+        let mut out = vec![fill; self.vertex_count];
+        for (row, &v) in rows.iter().zip(&self.input_vertex) {
+            out[v as usize] = *row;
+        }
+        out
+    }
+
+    /// `mesh` (on the compacted vertices) with the input's numbering. Unused vertices are at
+    /// NaN when `mesh` has new positions (a map onto the sphere), at their input positions when
+    /// it is the input itself (a planar map written as the surface with texture coordinates).
+    pub(crate) fn mesh(&self, mesh: &TriMesh) -> TriMesh {
+        let same = mesh
+            .positions()
+            .iter()
+            .zip(&self.input_vertex)
+            .all(|(p, &v)| *p == self.input_positions[v as usize]);
+        let positions = if same {
+            self.input_positions.clone()
+        } else {
+            self.rows(mesh.positions(), [f64::NAN; 3])
+        };
+        let triangles = mesh
+            .triangles()
+            .iter()
+            .map(|t| t.map(|v| self.input_vertex[v as usize]))
+            .collect();
+        // The ids are in range by construction.
+        TriMesh::new(positions, triangles).unwrap_or_else(|_| mesh.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unused_vertices_come_back_as_nan_with_their_ids() {
+        let positions = vec![
+            [9.0, 9.0, 9.0],
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [7.0, 7.0, 7.0],
+            [0.0, 1.0, 0.0],
+        ];
+        let mesh = TriMesh::new(positions.clone(), vec![[1, 2, 4]]).unwrap();
+        let (compact, e) = Expansion::of(&mesh).unwrap();
+        assert_eq!(compact.vertex_count(), 3);
+        assert_eq!(e.unused(), 2);
+        assert!(e.applies_to(3) && !e.applies_to(5));
+        let back = e.mesh(&compact);
+        assert_eq!(back.triangles(), mesh.triangles());
+        assert_eq!(back.positions(), mesh.positions());
+        let moved: Vec<[f64; 3]> = compact
+            .positions()
+            .iter()
+            .map(|p| [p[1], p[0], 1.0])
+            .collect();
+        let mapped = e.mesh(&TriMesh::new(moved.clone(), compact.triangles().to_vec()).unwrap());
+        for (k, v) in [1, 2, 4].into_iter().enumerate() {
+            assert_eq!(mapped.positions()[v], moved[k]);
+        }
+        assert!(mapped.positions()[0][0].is_nan() && mapped.positions()[3][2].is_nan());
+        assert_eq!(
+            e.rows(&[1.0, 2.0, 3.0], -1.0),
+            vec![-1.0, 1.0, 2.0, -1.0, 3.0]
+        );
+        let full = TriMesh::new(positions, vec![[0, 1, 2], [3, 4, 1]]).unwrap();
+        assert!(Expansion::of(&full).is_none());
+    }
+}
