@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{fail, run_map, scratch, texture_coordinates, write_planar_obj, MapRun};
+use common::{fail, run_map, scratch, texture_coordinates, write_obj, write_planar_obj, MapRun};
 
 use koebe_testdata::bundled;
 use serde_json::Value;
@@ -50,18 +50,6 @@ fn assert_flow_keys(report: &Value) {
             assert!(report[key][stat].is_number(), "{key}.{stat}: {report}");
         }
     }
-}
-
-/// Writes a 3D mesh as OBJ.
-fn write_obj(path: &Path, positions: &[[f64; 3]], triangles: &[[u32; 3]]) {
-    let mut text = String::new();
-    for p in positions {
-        text.push_str(&format!("v {} {} {}\n", p[0], p[1], p[2]));
-    }
-    for t in triangles {
-        text.push_str(&format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1));
-    }
-    std::fs::write(path, text).unwrap();
 }
 
 /// The vertices of `mesh` farthest along +-x, +-y, +-z (six distinct vertices of a blob).

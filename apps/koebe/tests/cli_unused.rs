@@ -4,31 +4,15 @@
 
 mod common;
 
-use common::{read_json, scratch, succeed};
+use common::{read_json, scratch, succeed, write_obj};
 use std::path::Path;
-
-/// Writes `positions` and `triangles` as OBJ.
-fn write_obj(path: &Path, positions: &[[f64; 3]], triangles: &[[u32; 3]]) {
-    let mut text = String::new();
-    for p in positions {
-        text.push_str(&format!("v {:.17e} {:.17e} {:.17e}\n", p[0], p[1], p[2]));
-    }
-    for t in triangles {
-        text.push_str(&format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1));
-    }
-    std::fs::write(path, text).unwrap();
-}
 
 /// Positions, triangles and, per vertex, its index in the mesh it came from (`None`: inserted).
 type Inserted = (Vec<[f64; 3]>, Vec<[u32; 3]>, Vec<Option<usize>>);
 
 /// The mesh with unused vertices inserted at the input ids `at` (sorted), and, per vertex of the
 /// result, its index in the original mesh (`None` for an inserted one).
-fn with_unused(
-    positions: &[[f64; 3]],
-    triangles: &[[u32; 3]],
-    at: &[usize],
-) -> Inserted {
+fn with_unused(positions: &[[f64; 3]], triangles: &[[u32; 3]], at: &[usize]) -> Inserted {
     let mut out = Vec::new();
     let mut origin = Vec::new();
     let mut new_id = vec![0u32; positions.len()];

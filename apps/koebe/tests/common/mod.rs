@@ -76,6 +76,18 @@ pub fn texture_coordinates(path: &Path) -> Vec<[f64; 2]> {
         .collect()
 }
 
+/// Writes a 3D mesh as OBJ (positions to the digits that read back to the same `f64`).
+pub fn write_obj(path: &Path, positions: &[[f64; 3]], triangles: &[[u32; 3]]) {
+    let mut text = String::new();
+    for p in positions {
+        text.push_str(&format!("v {} {} {}\n", p[0], p[1], p[2]));
+    }
+    for t in triangles {
+        text.push_str(&format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1));
+    }
+    std::fs::write(path, text).unwrap();
+}
+
 /// Writes a planar mesh as OBJ (z = 0), each triangle counter-clockwise.
 pub fn write_planar_obj(path: &Path, points: &[[f64; 2]], triangles: &[[u32; 3]]) {
     let mut text = String::new();
