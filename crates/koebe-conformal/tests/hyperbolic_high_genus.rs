@@ -41,14 +41,21 @@ fn genus_eight_generators_are_unimodular_and_nearly_satisfy_the_relation() {
     assert!(r.vertex_cycle_error < 1e-8, "{}", r.vertex_cycle_error);
 }
 
-/// The figures of the note: genus 2 to 12 at 15k to 31k vertices.
+/// Genus 2 to 12 at 15k to 31k vertices: each converges to a flat-curvature metric with a
+/// canonical, unimodular basis of 2 g hyperbolic generators; the relation errors are printed
+/// (the figures of the note: 1e-11 at genus 2, 7e-8 at genus 8, 1e-3 to 1e-2 at genus 12).
 #[test]
-#[ignore = "measurement: prints the relation errors at genus 2 to 12 (about 30 s)"]
-fn measure() {
+#[ignore = "extended: genus 2 to 12 at 15k to 31k vertices (about 30 s)"]
+fn genus_two_to_twelve() {
     for (g, h) in [(2, 0.04), (4, 0.04), (8, 0.04), (12, 0.04), (12, 0.028)] {
         let mesh = doubled_disk_with_holes(g, h);
         let map = hyperbolic_uniformization(&mesh, &HyperbolicOptions::default()).unwrap();
         let r = &map.report;
+        assert!(r.converged && r.curvature_residual < 1e-10, "{r:?}");
+        assert_eq!(map.generators.len(), 2 * g);
+        assert!(r.canonical_relation);
+        assert!(r.determinant_error < 1e-9, "{}", r.determinant_error);
+        assert!(r.min_abs_trace > 2.0, "{}", r.min_abs_trace);
         println!(
             "genus {g}, {} vertices: curvature {:.1e}, relation {:.2e}, side relation {:.2e}, \
              vertex cycles {:.2e}, determinant {:.2e}, largest |a| {:.1}",
