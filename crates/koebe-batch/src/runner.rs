@@ -147,13 +147,18 @@ enum Message {
 /// Runs the jobs of `manifest` (those of `options.shard`) with `execute`, `options.jobs` at a
 /// time, and writes the summaries.
 ///
+/// Output names held at a time while `--resume` sweeps the temporary files an interrupted run
+/// left: the output folders are listed once per this many names, and no more are held.
+pub(crate) const SWEEP_BATCH: usize = 4096;
+
 /// `execute(entry, progress)` does one whole job: reads the inputs, writes every output of
 /// `entry.outputs()` (under a temporary name, renamed when complete) and returns the job's report
 /// and the files it wrote, or an error message. A job that returns an error or panics, a job that
 /// returns without writing one of its files and a manifest entry that is not a valid job are
 /// recorded as failed, and the other jobs go on. With `resume`, temporary files that an
-/// interrupted run left beside this run's outputs are removed first (the names of
-/// this run's outputs are then held while the manifest is counted). `observe` sees each [`Event`] on the calling thread. The manifest is read
+/// interrupted run left beside this run's outputs are removed first, while the manifest is
+/// counted (4096 output names at a time). `observe` sees each [`Event`] on the calling
+/// thread. The manifest is read
 /// twice (once to count the jobs) and never held; each finished job's row is appended to
 /// `summary.jsonl` in the summary folder when it ends, and `summary.json`, `summary.csv` and
 /// `index.html` are written from those rows at the end, in manifest order.
@@ -180,6 +185,7 @@ where
     let in_shard = |item: &ManifestItem| options.shard.is_none_or(|s| s.contains(item.id()));
     let mut planned = 0;
     let mut temporaries: HashMap<PathBuf, HashSet<String>> = HashMap::new();
+    let mut held = 0;
     for item in manifest.items(out_dir)? {
         let item = item?;
         if !in_shard(&item) {
@@ -197,7 +203,13 @@ where
                 if let (Some(folder), Some(name)) = (path.parent(), path.file_name()) {
                     let names = temporaries.entry(folder.to_path_buf()).or_default();
                     names.insert(name.to_string_lossy().into_owned());
+                    held += 1;
                 }
+            }
+            if held >= SWEEP_BATCH {
+                sweep(&temporaries);
+                temporaries.clear();
+                held = 0;
             }
         }
     }

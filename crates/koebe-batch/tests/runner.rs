@@ -402,3 +402,47 @@ fn the_page_escapes_everything_and_lists_every_job() {
     assert_eq!(page.matches("<svg").count(), 3);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn resume_sweeps_temporaries_of_a_manifest_larger_than_one_sweep() {
+    // 3000 jobs of two outputs: more names than one sweep holds (4096), so the temporary files
+    // of the first and the last job are found in different sweeps.
+    let dir = folder("sweep");
+    let jobs: Vec<Value> = (0..3000)
+        .map(|k| {
+            json!({"command": "square", "input": dir.join("absent.txt"),
+                   "outputs": {"map": format!("m/{k}.out"), "report": format!("r/{k}.json")}})
+        })
+        .collect();
+    let manifest = dir.join("jobs.jsonl");
+    write_manifest(&manifest, &jobs, &[]);
+    let out = dir.join("out");
+    let left = [
+        "m/.koebe-99-0.0.out",
+        "r/.koebe-99-1.0.json",
+        "m/.koebe-99-2.2999.out",
+        "r/.koebe-99-3..koebe-99-4.2999.json",
+    ];
+    for name in left {
+        let path = out.join(name);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(&path, "half").unwrap();
+    }
+    // A temporary name of a file no job writes stays.
+    std::fs::write(out.join("m/.koebe-99-5.other.out"), "x").unwrap();
+    let mut options = BatchOptions::new(&out);
+    options.resume = true;
+    let outcome = run_batch(
+        &Manifest::open(&manifest).unwrap(),
+        &options,
+        |_: &Entry, _: &Progress| Err("no input".to_string()),
+        &mut |_| {},
+    )
+    .unwrap();
+    assert_eq!(outcome.totals.failed, 3000);
+    for name in left {
+        assert!(!out.join(name).exists(), "{name} left behind");
+    }
+    assert!(out.join("m/.koebe-99-5.other.out").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
