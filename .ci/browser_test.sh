@@ -2,7 +2,8 @@
 # The page `koebe batch` writes, opened in headless Chromium (Debian's, installed if missing): it
 # renders without console errors or refused loads, its table has one row per job, nothing a file
 # name holds is run as script, and a screenshot is written (kept at $KOEBE_SCREENSHOT if set).
-# Then the page `koebe demo` writes: one row per map. First a probe page with a deliberate console
+# The table sorts by a clicked column and every thumbnail loads and links its picture. Then the
+# page `koebe demo` writes: one row per map. First a probe page with a deliberate console
 # error checks that errors are seen at all.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -110,6 +111,54 @@ shot="${KOEBE_SCREENSHOT:-$work/screenshot.png}"
 browse "$page" --screenshot="$shot" --window-size=1280,1400 >/dev/null
 [ -s "$shot" ] || fail "no screenshot written"
 echo "page rendered: $rows rows for $jobs jobs, no console errors; screenshot $shot"
+
+echo "== sorting the table and loading the thumbnails in Chromium"
+# The same page with a probe script after it: clicks the seconds heading twice (ascending, then
+# descending) and records the column's order and the thumbnails that did not load.
+probe="$work/out/probe.html"
+{
+    cat "$page"
+    cat <<'JS'
+<script>
+var heads = Array.prototype.slice.call(document.querySelectorAll('#jobs th'));
+var col = heads.findIndex(function (h) { return h.textContent.trim() === 'seconds'; });
+function order() {
+    return Array.prototype.map.call(document.querySelectorAll('#jobs tbody tr'),
+        function (r) { return r.cells[col].dataset.v; }).join(',');
+}
+heads[col].click();
+document.body.dataset.ascending = order();
+heads[col].click();
+document.body.dataset.descending = order();
+window.addEventListener('load', function () {
+    var images = Array.prototype.slice.call(document.querySelectorAll('#jobs img'));
+    document.body.dataset.images = images.length;
+    document.body.dataset.broken = images.filter(function (i) { return !(i.naturalWidth > 0); }).length;
+    document.body.dataset.unlinked = images.filter(function (i) {
+        return !(i.parentElement.tagName === 'A' && i.parentElement.getAttribute('href') === i.getAttribute('src'));
+    }).length;
+});
+</script>
+JS
+} >"$probe"
+browse "$probe" --dump-dom --virtual-time-budget=10000 --window-size=1280,4000 >"$work/probe-dom.html"
+errors=$(console_errors)
+[ -z "$errors" ] || fail "console errors while sorting: $errors"
+python3 - "$work/probe-dom.html" "$jobs" <<'PY' || fail "sorting or thumbnails are not as expected"
+import re, sys
+text = open(sys.argv[1]).read()
+body = re.search(r"<body([^>]*)>", text).group(1)
+data = dict(re.findall(r'data-([a-z]+)="([^"]*)"', body))
+asc = [float(v) for v in data["ascending"].split(",")]
+desc = [float(v) for v in data["descending"].split(",")]
+assert len(asc) == int(sys.argv[2]), f"{len(asc)} rows sorted"
+assert asc == sorted(asc), f"ascending: {asc}"
+assert desc == sorted(asc, reverse=True), f"descending: {desc}"
+assert int(data["images"]) > 0, "no thumbnails"
+assert data["broken"] == "0", f"{data['broken']} of {data['images']} thumbnails did not load"
+assert data["unlinked"] == "0", f"{data['unlinked']} thumbnails do not link to their picture"
+print(f"sorted {len(asc)} rows both ways; {data['images']} thumbnails loaded, each linking its picture")
+PY
 
 echo "== the demo's page in Chromium"
 "$koebe" demo --out "$work/demo" >/dev/null 2>"$work/demo.log" || { tail -n 5 "$work/demo.log" >&2; fail "koebe demo failed"; }
