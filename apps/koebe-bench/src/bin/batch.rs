@@ -4,9 +4,9 @@
 //!
 //! 1. the wall time against the sum of the jobs' own seconds (from its `summary.json`) divided by
 //!    2 (the runner's target is within 1.2 times);
-//! 2. the peak memory: of the runner process itself, and of the runner and its running jobs
-//!    together (resident sets sampled every 20 ms), against that of the largest job (the most
-//!    vertices) run alone.
+//! 2. the peak memory: of the runner process itself (map jobs run inside it), and of the runner
+//!    and any child processes together (resident sets sampled every 20 ms), against that of the
+//!    largest job (the most vertices) run alone, in a batch of one and as its own `koebe` command.
 //!
 //! Each job gets one thread (`--threads 1`), so that two jobs fill the two cores and the figure
 //! measures the runner, not the maps' own parallelism. Prints one JSON object.
@@ -101,6 +101,21 @@ fn main() -> Result<()> {
     let single = dir.join("single.jsonl");
     std::fs::write(&single, job(largest).to_string() + "\n")?;
     let alone = run(&koebe, &single, &dir.join("alone"), 1)?;
+    // The same job as its own `koebe` command, without the runner.
+    let (command, mesh, method) = JOBS[largest % JOBS.len()];
+    let own_dir = dir.join("own");
+    std::fs::create_dir_all(&own_dir)?;
+    let mut own = Command::new(&koebe);
+    own.arg(command).arg(bundled(mesh));
+    if !method.is_empty() {
+        own.args(["--method", method]);
+    }
+    own.arg("--output")
+        .arg(own_dir.join("map.obj"))
+        .arg("--report")
+        .arg(own_dir.join("report.json"))
+        .env("RAYON_NUM_THREADS", "1");
+    let (own_seconds, own_peak_mb, _) = measure(own)?;
     let seconds: Vec<f64> = rows.iter().filter_map(|j| j["seconds"].as_f64()).collect();
     let result = json!({
         "jobs": args.count,
@@ -109,9 +124,10 @@ fn main() -> Result<()> {
         "max_job_seconds": seconds.iter().copied().fold(0.0, f64::max),
         "wall_jobs_2": two.wall,
         "jobs_2_over_half_sum": two.wall / (job_seconds / 2.0),
-        "largest_job": {"input": JOBS[largest % JOBS.len()].1, "command": JOBS[largest % JOBS.len()].0,
+        "largest_job": {"input": mesh, "command": command, "method": method,
                         "vertices": vertices(largest),
-                        "peak_rss_mb_with_runner": alone.tree_peak_mb, "seconds": alone.wall},
+                        "peak_rss_mb_in_a_batch_of_one": alone.runner_peak_mb, "seconds_in_a_batch_of_one": alone.wall,
+                        "peak_rss_mb_own_command": own_peak_mb, "seconds_own_command": own_seconds},
         "runner_peak_rss_mb": two.runner_peak_mb,
         "runner_and_jobs_peak_rss_mb": two.tree_peak_mb,
     });
@@ -135,22 +151,38 @@ struct Run {
 /// Runs `koebe batch MANIFEST --jobs N --threads 1 --out OUT`; its wall time, peak resident
 /// memory and summary.
 fn run(koebe: &Path, manifest: &Path, out: &Path, jobs: usize) -> Result<Run> {
-    let start = Instant::now();
-    let mut child = Command::new(koebe)
+    let mut command = Command::new(koebe);
+    command
         .arg("batch")
         .arg(manifest)
         .args(["--jobs", &jobs.to_string(), "--threads", "1", "--out"])
-        .arg(out)
+        .arg(out);
+    let (wall, runner_peak_mb, tree_peak_mb) = measure(command)?;
+    let text = std::fs::read_to_string(out.join("summary.json"))?;
+    Ok(Run {
+        wall,
+        runner_peak_mb,
+        tree_peak_mb,
+        summary: serde_json::from_str(&text)?,
+    })
+}
+
+/// Runs `command` to its end, sampling every 20 ms; its wall time, its own peak resident set
+/// (`VmHWM`) and the largest sampled sum of its and its children's resident sets, in MB. Fails
+/// if it does not succeed.
+fn measure(mut command: Command) -> Result<(f64, f64, f64)> {
+    let start = Instant::now();
+    let mut child = command
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .spawn()?;
     let pid = child.id();
-    let (mut runner_kb, mut tree_kb) = (0u64, 0u64);
+    let (mut own_kb, mut tree_kb) = (0u64, 0u64);
     let status = loop {
         if let Some(status) = child.try_wait()? {
             break status;
         }
-        runner_kb = runner_kb.max(status_field(pid, "VmHWM:").unwrap_or(0));
+        own_kb = own_kb.max(status_field(pid, "VmHWM:").unwrap_or(0));
         let tree: u64 = std::iter::once(pid)
             .chain(children(pid))
             .filter_map(|p| status_field(p, "VmRSS:"))
@@ -160,15 +192,9 @@ fn run(koebe: &Path, manifest: &Path, out: &Path, jobs: usize) -> Result<Run> {
     };
     let wall = start.elapsed().as_secs_f64();
     if !status.success() {
-        bail!("koebe batch {} exited with {status}", manifest.display());
+        bail!("{command:?} exited with {status}");
     }
-    let text = std::fs::read_to_string(out.join("summary.json"))?;
-    Ok(Run {
-        wall,
-        runner_peak_mb: runner_kb as f64 / 1024.0,
-        tree_peak_mb: tree_kb as f64 / 1024.0,
-        summary: serde_json::from_str(&text)?,
-    })
+    Ok((wall, own_kb as f64 / 1024.0, tree_kb as f64 / 1024.0))
 }
 
 /// A `/proc/PID/status` field in KiB (`VmRSS:`, `VmHWM:`), if the process is still there.
