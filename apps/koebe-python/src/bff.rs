@@ -4,15 +4,17 @@
 use crate::arrays;
 use crate::errors::{guarded, Failure};
 use crate::maps::planar::disk_boundary;
-use crate::maps::{head, output_to_python, timed, Coordinates, MapOutput};
+use crate::maps::{output_to_python, planar_output, timed, MapOutput};
 use crate::progress::Progress;
 use koebe_conformal::disk::{BffExtension, BffOptions, SolveInfo};
-use koebe_conformal::{planar_distortion, DiskBoundary};
+use koebe_conformal::fold_repair::FoldRepair;
+use koebe_conformal::{planar_distortion, DiskBoundary, DiskMap, DiskMethod};
+use koebe_job::options::Method;
+use koebe_job::reports::{disk_report, ReportHead};
 use koebe_mesh::TriMesh;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use serde_json::json;
 
 /// One mesh's BFF: the cotan Laplacian, angle defects and the Dirichlet and Neumann
 /// factorizations, built once; every `flatten` reuses them.
@@ -159,15 +161,24 @@ impl Bff {
         })?;
         progress.report("measure", 0.9)?;
         let distortion = planar_distortion(&self.mesh, &uv)?.report;
-        let mut report = head("method", "bff", &self.mesh, seconds);
-        report.with_distortion(&distortion, true);
-        report.set("solve", json!(solve));
+        // The report of `koebe disk --method bff`: a BFF map with its own lengths, no repair.
+        let map = DiskMap {
+            uv,
+            method: DiskMethod::Bff,
+            boundary_loop: self.bff.boundary_loop().iter().map(|&v| v as u32).collect(),
+            solve,
+            mollification: 0.0,
+            mollified_faces: 0,
+            fold_repair: FoldRepair::default(),
+            fallback_from: None,
+        };
+        let report = disk_report(
+            &ReportHead::new(None, &self.mesh, seconds),
+            Method::Bff,
+            &map,
+            &distortion,
+        );
         progress.report("done", 1.0)?;
-        Ok(MapOutput {
-            coordinates: Coordinates::Plane(uv),
-            mesh: None,
-            original_vertex: None,
-            report: report.value(),
-        })
+        Ok(planar_output(map.uv, None, None, report))
     }
 }

@@ -5,7 +5,9 @@
 //! The message is the library error's own text, so it names the vertex, face, file or line at
 //! fault exactly as the command line does.
 
+use koebe_conformal::flow::FlowError;
 use koebe_conformal::ConformalError;
+use koebe_job::JobError;
 use koebe_mesh::io::IoError;
 use koebe_mesh::MeshError;
 use pyo3::exceptions::PyValueError;
@@ -49,6 +51,17 @@ impl Failure {
     /// A bad-input failure with this message.
     pub fn bad_input(message: impl Into<String>) -> Self {
         Self::BadInput(message.into())
+    }
+
+    /// The same failure with its message after `context: ` (as the command line says which step
+    /// failed).
+    pub fn with_context(self, context: &str) -> Self {
+        match self {
+            Self::BadInput(m) => Self::BadInput(format!("{context}: {m}")),
+            Self::Topology(m) => Self::Topology(format!("{context}: {m}")),
+            Self::Other(m) => Self::Other(format!("{context}: {m}")),
+            Self::Python(e) => Self::Python(e),
+        }
     }
 }
 
@@ -112,6 +125,60 @@ impl From<IoError> for Failure {
             _ => Self::BadInput(e.to_string()),
         }
     }
+}
+
+impl From<JobError> for Failure {
+    /// The command line's one-line message (the error and its causes, each once), classified by
+    /// the innermost error that says what was wrong.
+    fn from(e: JobError) -> Self {
+        let message = one_line(&e);
+        let kind = |f: Failure| match f {
+            Failure::BadInput(_) => Failure::BadInput(message.clone()),
+            Failure::Topology(_) => Failure::Topology(message.clone()),
+            _ => Failure::Other(message.clone()),
+        };
+        kind(classify(e))
+    }
+}
+
+/// The failure kind of a job error (its message is replaced by the caller).
+fn classify(e: JobError) -> Failure {
+    match e {
+        JobError::Context { source, .. } => classify(*source),
+        JobError::Topology { .. } => Failure::Topology(String::new()),
+        JobError::InvalidOption { .. }
+        | JobError::Options { .. }
+        | JobError::VertexFile(_)
+        | JobError::ReadMesh { .. } => Failure::BadInput(String::new()),
+        JobError::Io(io) => Failure::from(io),
+        JobError::Mesh(mesh) => Failure::from(mesh),
+        JobError::Conformal(conformal) => Failure::from(conformal),
+        JobError::Flow(flow) => match flow {
+            FlowError::GaussBonnet { .. }
+            | FlowError::InvalidTarget { .. }
+            | FlowError::CountMismatch { .. }
+            | FlowError::InvalidArgument(_) => Failure::BadInput(String::new()),
+            FlowError::Mesh(mesh) => Failure::from(mesh),
+            FlowError::Conformal(conformal) => Failure::from(conformal),
+            _ => Failure::Other(String::new()),
+        },
+        _ => Failure::Other(String::new()),
+    }
+}
+
+/// An error and its causes in one line, each cause once (as the `koebe` program prints them).
+fn one_line(e: &dyn std::error::Error) -> String {
+    let mut message = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        let text = c.to_string();
+        if !message.contains(&text) {
+            message.push_str(": ");
+            message.push_str(&text);
+        }
+        cause = c.source();
+    }
+    message
 }
 
 /// Runs `work`, turning a panic into a `KoebeError` (never an abort of the interpreter, never

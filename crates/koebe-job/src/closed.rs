@@ -5,13 +5,13 @@ use crate::error::{Context, JobError};
 use crate::job::Run;
 use crate::options::{self, TorusDomain};
 use crate::pictures;
-use crate::report::with_distortion;
+use crate::report::{with_distortion, ReportHead};
 use crate::Stage;
 use koebe_conformal::hyperbolic::{
     hyperbolic_uniformization, DiskMobius, HyperbolicMap, HyperbolicOptions,
 };
-use koebe_conformal::planar_distortion;
-use koebe_conformal::torus::torus_map;
+use koebe_conformal::torus::{torus_map, TorusMap};
+use koebe_conformal::{planar_distortion, DistortionReport};
 use koebe_mesh::topology::Topology;
 use koebe_viz::{
     lattice_checkerboard, lattice_texture_coordinates, render_poincare_tiling, render_torus_tiling,
@@ -59,25 +59,43 @@ pub(crate) fn torus(run: &mut Run<'_>, options: &options::Torus) -> Result<Value
         let lattice = lattice_texture_coordinates(&map.uv, corner, periods);
         pictures::surface_texture(&map.cut.mesh, &lattice, lattice_checkerboard())
     })?;
-    run.distortion = Some(distortion.report.clone());
-    Ok(with_distortion(
-        json!({
-            "map": "torus",
-            "input": label,
-            "vertices": mesh.vertex_count(),
-            "faces": mesh.face_count(),
-            "seconds": seconds,
-            "tau": map.tau,
-            "tau_unreduced": map.tau_unreduced,
-            "cycles": map.cycles,
-            "harmonic_residual": map.harmonic_residual,
-            "factorizations": map.factorizations,
-            "domain": options.domain.name(),
-            "output_vertices": out_vertices,
-            "output_faces": out_faces,
-        }),
+    let report = torus_report(
+        &ReportHead::new(Some(label), mesh, seconds),
+        &map,
+        options.domain,
+        (out_vertices, out_faces),
         &distortion.report,
-    ))
+    );
+    run.distortion = Some(distortion.report);
+    Ok(report)
+}
+
+/// The report of `koebe torus`: the map `map` of the mesh of `head`, written on `domain` (`output`
+/// vertices and faces), with the distortion `d` of the map on the cut mesh.
+pub fn torus_report(
+    head: &ReportHead<'_>,
+    map: &TorusMap,
+    domain: TorusDomain,
+    output: (usize, usize),
+    d: &DistortionReport,
+) -> Value {
+    with_distortion(
+        head.with(
+            "map",
+            "torus",
+            json!({
+                "tau": map.tau,
+                "tau_unreduced": map.tau_unreduced,
+                "cycles": map.cycles,
+                "harmonic_residual": map.harmonic_residual,
+                "factorizations": map.factorizations,
+                "domain": domain.name(),
+                "output_vertices": output.0,
+                "output_faces": output.1,
+            }),
+        ),
+        d,
+    )
 }
 
 /// `hyperbolic`: the fundamental polygon in the Poincare disk and its Fuchsian group.
@@ -98,46 +116,49 @@ pub(crate) fn hyperbolic(run: &mut Run<'_>) -> Result<Value, JobError> {
     };
     run.png(|| tiling_picture(&map, &boundary))?;
     run.render(|| pictures::surface_checkerboard(&map.cut.mesh, &map.positions))?;
-    run.distortion = Some(distortion.report.clone());
-    hyperbolic_report(label, mesh, &map, seconds, &distortion.report)
+    let report = hyperbolic_report(
+        &ReportHead::new(Some(label), mesh, seconds),
+        &map,
+        &distortion.report,
+    )?;
+    run.distortion = Some(distortion.report);
+    Ok(report)
 }
 
-fn hyperbolic_report(
-    label: &str,
-    mesh: &koebe_mesh::TriMesh,
+/// The report of `koebe hyperbolic`: the uniformization `map` of the mesh of `head`, with its
+/// Fuchsian group (SU(1,1) matrices of the canonical generators and of the side pairings, their
+/// words and relations) and the distortion `d` of the layout on the cut mesh.
+pub fn hyperbolic_report(
+    head: &ReportHead<'_>,
     map: &HyperbolicMap,
-    seconds: f64,
-    d: &koebe_conformal::DistortionReport,
+    d: &DistortionReport,
 ) -> Result<Value, JobError> {
-    let mut head = serde_json::Map::new();
-    head.insert("map".into(), json!("hyperbolic"));
-    head.insert("input".into(), json!(label));
-    head.insert("vertices".into(), json!(mesh.vertex_count()));
-    head.insert("faces".into(), json!(mesh.face_count()));
-    head.insert("seconds".into(), json!(seconds));
-    head.insert("output_vertices".into(), json!(map.cut.mesh.vertex_count()));
+    let Value::Object(mut fields) = head.with("map", "hyperbolic", json!({})) else {
+        unreachable!("a report head is an object")
+    };
+    fields.insert("output_vertices".into(), json!(map.cut.mesh.vertex_count()));
     if let Value::Object(measures) = serde_json::to_value(&map.report)? {
-        head.extend(measures);
+        fields.extend(measures);
     }
     let matrices = |g: &mut dyn Iterator<Item = &DiskMobius>| -> Vec<Value> {
         g.map(|m| json!(m.matrix())).collect()
     };
     // The canonical basis a_1, b_1, ..., a_g, b_g: its relation is the product of commutators.
-    head.insert(
+    fields.insert(
         "generators".into(),
         json!(matrices(&mut map.generators.iter().map(|g| &g.mobius))),
     );
-    head.insert(
+    fields.insert(
         "generator_words".into(),
         serde_json::to_value(map.generators.iter().map(|g| &g.word).collect::<Vec<_>>())?,
     );
-    head.insert("relation".into(), serde_json::to_value(&map.relation)?);
+    fields.insert("relation".into(), serde_json::to_value(&map.relation)?);
     // The side pairings of the cut edges off the primal tree, which the words are written in.
-    head.insert(
+    fields.insert(
         "side_generators".into(),
         json!(matrices(&mut map.side_generators.iter().map(|g| &g.mobius))),
     );
-    head.insert(
+    fields.insert(
         "side_generator_edges".into(),
         json!(map
             .side_generators
@@ -145,14 +166,14 @@ fn hyperbolic_report(
             .map(|g| g.edge)
             .collect::<Vec<_>>()),
     );
-    head.insert(
+    fields.insert(
         "side_relation".into(),
         serde_json::to_value(&map.side_relation)?,
     );
-    head.insert("polygon_sides".into(), json!(map.sides.len()));
+    fields.insert("polygon_sides".into(), json!(map.sides.len()));
     // The layout's own count of flipped faces is kept; the distortion fields follow it.
-    let layout_flipped = head.remove("flipped_faces");
-    let mut value = with_distortion(Value::Object(head), d);
+    let layout_flipped = fields.remove("flipped_faces");
+    let mut value = with_distortion(Value::Object(fields), d);
     if let (Value::Object(fields), Some(flipped)) = (&mut value, layout_flipped) {
         fields.insert("layout_flipped_faces".into(), flipped);
     }

@@ -1,5 +1,6 @@
-//! `flatten` and what the curvature flow jobs share: a laid-out metric ([`FlowLayout`]) and its
-//! outputs and report ([`write_flow`]).
+//! `flatten` and what the curvature flow jobs share: a laid-out metric ([`FlowLayout`]), a
+//! finished flow ([`FlowRun`]), its distortion ([`flow_distortion`]), outputs ([`write_flow`]) and
+//! report ([`flow_report`]).
 
 use crate::error::{Context, JobError};
 use crate::job::Run;
@@ -7,12 +8,13 @@ use crate::options;
 use crate::pictures;
 use crate::report::distortion_fields;
 use crate::Stage;
+use koebe_conformal::distortion::Distortion;
 use koebe_conformal::distortion::{spatial_distortion, Outward};
 use koebe_conformal::flow::{
     cetm, cone_flatten, CetmOptions, CetmResult, CetmTarget, ConeFlattening, ConeOptions,
     ConePlacement, FlowError,
 };
-use koebe_conformal::{planar_distortion, Summary};
+use koebe_conformal::{planar_distortion, DistortionReport, Summary};
 use koebe_discrete::intrinsic::{CutTriangulation, IntrinsicTriangulation};
 use koebe_mesh::io::{read_cone_file, WriteOptions};
 use koebe_mesh::topology::Topology;
@@ -24,7 +26,8 @@ use std::time::Instant;
 
 /// A metric laid out in the plane or the Poincare disk: the mesh it is drawn on and one position
 /// per vertex of it.
-pub(crate) struct FlowLayout {
+#[derive(Clone, Debug)]
+pub struct FlowLayout {
     /// The laid-out mesh: the input's faces on copies of its vertices (the input cut open where
     /// the layout is cut), each copy at the 3D position of the input vertex it copies.
     pub mesh: TriMesh,
@@ -48,7 +51,7 @@ impl FlowLayout {
     /// (the vertex with the fewest copies tried at each of its copies, the others at their
     /// nearest copy, the smallest perimeter winning): right unless a flipped cut edge crosses
     /// the face, which then shows as a distorted or flipped face.
-    pub fn from_cut(
+    pub(crate) fn from_cut(
         input: &TriMesh,
         cut: &CutTriangulation,
         uv: Vec<[f64; 2]>,
@@ -141,14 +144,16 @@ impl FlowLayout {
     }
 
     /// The planar layout of a flat (or flat cone) metric found by CETM on `input`.
-    pub fn of_cetm(input: &TriMesh, flow: &CetmResult) -> Result<Self, JobError> {
+    pub(crate) fn of_cetm(input: &TriMesh, flow: &CetmResult) -> Result<Self, JobError> {
         let layout = flow.flat_layout()?;
         Self::from_cut(input, &layout.cut, layout.uv, layout.seam_gap)
     }
 }
 
-/// How a curvature flow went, with its layout.
-pub(crate) struct FlowRun {
+/// How a curvature flow went, with its layout: everything the report of `koebe flatten` or
+/// `koebe ricci` says (see [`flow_report`]).
+#[derive(Clone, Debug)]
+pub struct FlowRun {
     /// The method, as in the report.
     pub method: String,
     /// Wall-clock seconds of the flow and layout.
@@ -169,10 +174,18 @@ pub(crate) struct FlowRun {
     pub domain: Domain,
     /// Fields of the report specific to the run.
     pub extra: Map<String, Value>,
+    /// The command's own report fields (`cone_placement`; `target` and `flow`).
+    pub head: Map<String, Value>,
+    /// The log area ratio of the same surface flattened without cones, where it is measured
+    /// (cone flattenings of disks and tori).
+    pub without_cones: Option<Summary>,
+    /// Things the user should know that did not stop the flow, one sentence each.
+    pub warnings: Vec<String>,
 }
 
 /// Where a flow's layout lies.
-pub(crate) enum Domain {
+#[derive(Clone, Debug)]
+pub enum Domain {
     /// The plane (`FlowLayout::uv`).
     Plane,
     /// The Poincare disk (`FlowLayout::uv`, hyperbolic metrics).
@@ -181,17 +194,33 @@ pub(crate) enum Domain {
     Sphere(Vec<[f64; 3]>),
 }
 
+/// The distortion of `flow`'s layout against the surface (`label` names it in errors): planar
+/// in the plane and the Poincare disk, spatial on the sphere (DESIGN section 5).
+pub fn flow_distortion(flow: &FlowRun, label: &str) -> Result<Distortion, JobError> {
+    let layout = &flow.layout;
+    match &flow.domain {
+        Domain::Sphere(sphere) => {
+            spatial_distortion(&layout.mesh, sphere, Outward::FromCenter([0.0; 3]))
+                .context(|| format!("distortion of the sphere of {label}"))
+        }
+        _ => planar_distortion(&layout.mesh, &layout.uv)
+            .context(|| format!("distortion of the layout of {label}")),
+    }
+}
+
 /// Measures `flow`'s layout against the surface, stages what the outputs ask for and returns the
-/// report. `head` holds the command's own report fields (first in the report); `without` is the
-/// log area ratio of the same surface flattened without cones, when known.
-pub(crate) fn write_flow(
-    run: &mut Run<'_>,
-    flow: FlowRun,
-    head: Map<String, Value>,
-    without: Option<Summary>,
-) -> Result<Value, JobError> {
+/// report.
+pub(crate) fn write_flow(run: &mut Run<'_>, flow: FlowRun) -> Result<Value, JobError> {
     let (mesh, label) = (run.mesh, run.label);
     run.stage(Stage::Measuring)?;
+    if matches!(flow.domain, Domain::Sphere(_)) && run.outputs.render.is_some() {
+        return Err(JobError::UnsupportedOutput {
+            command: "ricci",
+            output: "render",
+            reason: "--render pulls a planar checkerboard back onto the surface; a map onto the sphere has none (--png draws the sphere)",
+        });
+    }
+    let distortion = flow_distortion(&flow, label)?;
     let layout = &flow.layout;
     let cone_points: Vec<[f64; 2]> = layout
         .original_vertex
@@ -205,30 +234,16 @@ pub(crate) fn write_flow(
         1 => format!("{}, 1 cone", flow.method),
         n => format!("{}, {n} cones", flow.method),
     };
-    let distortion = match &flow.domain {
+    let qc = &distortion.per_face.qc_distortion;
+    match &flow.domain {
         Domain::Sphere(sphere) => {
-            if run.outputs.render.is_some() {
-                return Err(JobError::UnsupportedOutput {
-                    command: "ricci",
-                    output: "render",
-                    reason: "--render pulls a planar checkerboard back onto the surface; a map onto the sphere has none (--png draws the sphere)",
-                });
-            }
-            let distortion =
-                spatial_distortion(&layout.mesh, sphere, Outward::FromCenter([0.0; 3]))
-                    .context(|| format!("distortion of the sphere of {label}"))?;
             if let Some(path) = run.outputs.map.as_deref() {
                 let on_sphere = TriMesh::new(sphere.clone(), layout.mesh.triangles().to_vec())?;
                 run.files.mesh(path, &on_sphere, &WriteOptions::default())?;
             }
-            run.png(|| {
-                pictures::sphere_faces(&layout.mesh, sphere, &distortion.per_face.qc_distortion)
-            })?;
-            distortion
+            run.png(|| pictures::sphere_faces(&layout.mesh, sphere, qc))?;
         }
         domain => {
-            let distortion = planar_distortion(&layout.mesh, &layout.uv)
-                .context(|| format!("distortion of the layout of {label}"))?;
             run.planar_map(&layout.mesh, &layout.uv)?;
             let triangles = layout.mesh.triangles();
             if matches!(domain, Domain::Poincare) {
@@ -237,14 +252,25 @@ pub(crate) fn write_flow(
                 run.png(|| pictures::cone_layout(triangles, &layout.uv, &cone_points, &title))?;
             }
             run.render(|| pictures::surface_checkerboard(&layout.mesh, &layout.uv))?;
-            distortion
         }
-    };
-    let d = distortion.report;
-    run.distortion = Some(d.clone());
-    let mut fields = head;
+    }
+    let report = flow_report(Some(label), mesh, &flow, &distortion.report);
+    run.distortion = Some(distortion.report);
+    Ok(report)
+}
+
+/// The report of `koebe flatten` and `koebe ricci`: the flow `flow` of the mesh of `head`
+/// with the distortion `d` of its layout ([`flow_distortion`]).
+pub fn flow_report(
+    input: Option<&str>,
+    mesh: &TriMesh,
+    flow: &FlowRun,
+    d: &DistortionReport,
+) -> Value {
+    let layout = &flow.layout;
+    let mut fields = flow.head.clone();
     fields.insert("method".into(), json!(flow.method));
-    fields.insert("input".into(), json!(label));
+    fields.insert("input".into(), json!(input));
     fields.insert("vertices".into(), json!(mesh.vertex_count()));
     fields.insert("faces".into(), json!(mesh.face_count()));
     fields.insert("seconds".into(), json!(flow.seconds));
@@ -272,17 +298,18 @@ pub(crate) fn write_flow(
         "faces_off_final_triangulation".into(),
         json!(layout.placed_by_nearest_copy),
     );
-    fields.extend(flow.extra);
-    fields.extend(distortion_fields(&d));
+    fields.extend(flow.extra.clone());
+    fields.extend(distortion_fields(d));
     fields.insert(
         "log_area_ratio_without_cones".into(),
-        json!(without.as_ref()),
+        json!(flow.without_cones.as_ref()),
     );
-    Ok(Value::Object(fields))
+    Value::Object(fields)
 }
 
-/// Where the cones of a flattening come from.
-enum Cones {
+/// Where the cones of a flattening come from (`koebe flatten --cones`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Cones {
     /// No cones.
     None,
     /// This many cones placed greedily.
@@ -294,7 +321,7 @@ enum Cones {
 impl Cones {
     /// Parses `none`, `auto:N` or a file name (reading the file; `vertex_count` checks the
     /// indices).
-    fn parse(spec: &str, vertex_count: usize) -> Result<Self, JobError> {
+    pub fn parse(spec: &str, vertex_count: usize) -> Result<Self, JobError> {
         if spec == "none" {
             return Ok(Self::None);
         }
@@ -325,6 +352,24 @@ pub(crate) fn flatten(run: &mut Run<'_>, options: &options::Flatten) -> Result<V
     let (mesh, label) = (run.mesh, run.label);
     run.stage(Stage::Reading)?;
     let cones = Cones::parse(&options.cones, mesh.vertex_count())?;
+    run.stage(Stage::Mapping)?;
+    let flow = flatten_surface(mesh, label, cones, options.quarter_turns)?;
+    run.warnings.extend(flow.warnings.iter().cloned());
+    write_flow(run, flow)
+}
+
+/// Cone flattening (`koebe flatten`) of `mesh` (named `label` in errors and warnings): CETM
+/// (Springborn, Schroder and Pinkall 2008) to a flat metric with the cones `cones` (their
+/// curvatures rounded to multiples of pi/2 with `quarter_turns`), cut through the cones and laid
+/// out on the input faces. A disk without cones is flattened with its boundary free (minimal
+/// area distortion), a torus onto its flat torus; a closed genus-0 surface needs cones.
+pub fn flatten_surface(
+    mesh: &TriMesh,
+    label: &str,
+    cones: Cones,
+    quarter_turns: bool,
+) -> Result<FlowRun, JobError> {
+    let mut warnings = Vec::new();
     let topology = Topology::new(mesh)?;
     let loops = topology.boundary_loops.len();
     let shape = match (topology.genus, loops) {
@@ -350,7 +395,6 @@ pub(crate) fn flatten(run: &mut Run<'_>, options: &options::Flatten) -> Result<V
     let tri = IntrinsicTriangulation::from_mesh(mesh)
         .context(|| format!("the triangulation of {label}"))?;
     let cetm_options = CetmOptions::default();
-    run.stage(Stage::Mapping)?;
     let start = Instant::now();
     let flat_disk = |tri: &IntrinsicTriangulation| -> Result<CetmResult, JobError> {
         let zero = vec![0.0; tri.vertex_count()];
@@ -382,9 +426,9 @@ pub(crate) fn flatten(run: &mut Run<'_>, options: &options::Flatten) -> Result<V
                 .context(|| format!("flat metric of the torus {label}"))?;
             let flat = flow.flat_layout()?;
             let layout = FlowLayout::from_cut(mesh, &flat.cut, flat.uv, flat.seam_gap)?;
-            let mut run = cetm_run("cetm-flat-torus", start, &flow, Vec::new(), layout);
-            run.extra.insert("tau".into(), json!(flat.tau));
-            (run, None)
+            let mut torus = cetm_run("cetm-flat-torus", start, &flow, Vec::new(), layout);
+            torus.extra.insert("tau".into(), json!(flat.tau));
+            (torus, None)
         }
         (Shape::Sphere, None) => {
             return Err(JobError::InvalidOption {
@@ -399,14 +443,14 @@ pub(crate) fn flatten(run: &mut Run<'_>, options: &options::Flatten) -> Result<V
             };
             let cone_options = ConeOptions {
                 placement,
-                quantum: options.quarter_turns.then_some(FRAC_PI_2),
+                quantum: quarter_turns.then_some(FRAC_PI_2),
                 cetm: cetm_options.clone(),
             };
             let flat = cone_flatten_on_input_faces(&tri, &cone_options)
                 .context(|| format!("cone flattening of {label}"))?;
             let flat_cones = flat.cones.iter().filter(|&&(_, k)| k == 0.0).count();
             if flat_cones > 0 {
-                run.warnings.push(format!(
+                warnings.push(format!(
                     "{flat_cones} of the {} cones of {label} have curvature 0 (rounded to quarter turns, they are no cones); place more cones, or do not round",
                     flat.cones.len()
                 ));
@@ -446,7 +490,11 @@ pub(crate) fn flatten(run: &mut Run<'_>, options: &options::Flatten) -> Result<V
             (flow, without)
         }
     };
-    write_flow(run, flow, head, without)
+    let mut flow = flow;
+    flow.head = head;
+    flow.without_cones = without;
+    flow.warnings = warnings;
+    Ok(flow)
 }
 
 /// The flat metric of a torus by CETM. Its layout is cut through every vertex, so a cut edge
@@ -501,5 +549,8 @@ pub(crate) fn cetm_run(
         layout,
         domain: Domain::Plane,
         extra: Map::new(),
+        head: Map::new(),
+        without_cones: None,
+        warnings: Vec::new(),
     }
 }

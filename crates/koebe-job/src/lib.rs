@@ -26,6 +26,8 @@
 //! progress callback and a cancellation flag: raising the flag stops the job at its next step, and
 //! nothing it was writing is left behind. [`summary`] gives the lines the `koebe` program prints
 //! from a report, [`invariant`] the map's conformal invariant in a phrase (the demo table's column).
+//! [`reports`] builds each map's report from the library's result, for callers that run the map
+//! themselves (the Python package), so that their reports are the command line's by construction.
 
 mod closed;
 mod error;
@@ -37,6 +39,7 @@ mod pictures;
 mod planar;
 pub mod register;
 mod report;
+pub mod reports;
 mod ricci;
 mod sphere;
 mod summary;

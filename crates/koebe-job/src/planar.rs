@@ -5,18 +5,23 @@ use crate::error::{Context, JobError};
 use crate::job::Run;
 use crate::options::{self, Method, SlitKind};
 use crate::pictures;
-use crate::report::{with_certificate, with_distortion};
+use crate::report::{with_certificate, with_distortion, ReportHead};
 use crate::Stage;
-use koebe_conformal::annulus::{annulus_map, AnnulusOptions};
-use koebe_conformal::circle_domain::{circle_domain_map, CircleDomainOptions};
-use koebe_conformal::quadrilateral::{equal_arc_corners, quadrilateral_map};
-use koebe_conformal::slit::{circular_slit_map, parallel_slit_map, SlitOptions};
+use koebe_conformal::annulus::{annulus_map, AnnulusMap, AnnulusOptions};
+use koebe_conformal::circle_domain::{circle_domain_map, CircleDomainMap, CircleDomainOptions};
+use koebe_conformal::quadrilateral::{equal_arc_corners, quadrilateral_map, QuadrilateralMap};
+use koebe_conformal::slit::{
+    circular_slit_map, parallel_slit_map, CircularSlitMap, ParallelSlitMap, SlitOptions,
+};
 use koebe_conformal::torus::recut_to_parallelogram;
-use koebe_conformal::{disk_map, planar_distortion, DiskBoundary, DiskMethod, DiskOptions};
+use koebe_conformal::{
+    disk_map, planar_distortion, ConformalError, DiskBoundary, DiskMap, DiskMethod, DiskOptions,
+    DistortionReport,
+};
 use koebe_mesh::io::read_vertex_rows;
 use koebe_mesh::TriMesh;
 use koebe_viz::{conformal_polar_grid, Texture};
-use serde_json::{json, Map, Value};
+use serde_json::{json, Value};
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::path::Path;
 use std::time::Instant;
@@ -50,29 +55,45 @@ pub(crate) fn disk(run: &mut Run<'_>, options: &options::Disk) -> Result<Value, 
     run.png(|| pictures::layout_distortion(mesh, &map.uv, &distortion.per_face.qc_distortion))?;
     run.render(|| pictures::surface_checkerboard(mesh, &map.uv))?;
     let d = distortion.report;
-    run.distortion = Some(d.clone());
-    Ok(with_certificate(
-        json!({
-            "method": method.name(),
-            "input": label,
-            "vertices": mesh.vertex_count(),
-            "faces": mesh.face_count(),
-            "seconds": seconds,
-            "flipped_faces": d.flipped_faces,
-            "qc_distortion": d.qc_distortion,
-            "beltrami_abs": d.beltrami_abs,
-            "angle_error_deg": d.angle_error_deg,
-            "log_area_ratio": d.log_area_ratio,
-            "solve": map.solve,
-            "mollification": map.mollification,
-            "mollified_faces": map.mollified_faces,
-            "zero_area_faces": d.zero_area_source_faces,
-            "fold_repair": map.fold_repair,
-            "fallback_from": map.fallback_from,
-            "map_method": map.method,
-        }),
+    let report = disk_report(
+        &ReportHead::new(Some(label), mesh, seconds),
+        method,
+        &map,
         &d,
-    ))
+    );
+    run.distortion = Some(d);
+    Ok(report)
+}
+
+/// The report of `koebe disk`: the disk map `map` of the mesh of `head` by `method`, with its
+/// distortion `d` (DESIGN section 5).
+pub fn disk_report(
+    head: &ReportHead<'_>,
+    method: Method,
+    map: &DiskMap,
+    d: &DistortionReport,
+) -> Value {
+    with_certificate(
+        head.with(
+            "method",
+            method.name(),
+            json!({
+                "flipped_faces": d.flipped_faces,
+                "qc_distortion": d.qc_distortion,
+                "beltrami_abs": d.beltrami_abs,
+                "angle_error_deg": d.angle_error_deg,
+                "log_area_ratio": d.log_area_ratio,
+                "solve": map.solve,
+                "mollification": map.mollification,
+                "mollified_faces": map.mollified_faces,
+                "zero_area_faces": d.zero_area_source_faces,
+                "fold_repair": map.fold_repair,
+                "fallback_from": map.fallback_from,
+                "map_method": map.method,
+            }),
+        ),
+        d,
+    )
 }
 
 /// Parses `free`, `disk`, `polygon:FILE`, `angles:FILE` (reading the file) or `rectangle` (the
@@ -135,25 +156,34 @@ pub(crate) fn annulus(run: &mut Run<'_>, options: &options::Annulus) -> Result<V
         )
     })?;
     run.render(|| pictures::surface_texture(mesh, &map.uv, grid))?;
-    run.distortion = Some(distortion.report.clone());
-    Ok(with_distortion(
-        json!({
-            "map": "annulus",
-            "input": label,
-            "vertices": mesh.vertex_count(),
-            "faces": mesh.face_count(),
-            "seconds": seconds,
-            "modulus": map.modulus,
-            "inner_radius": map.inner_radius,
-            "conjugate_period": map.conjugate_period,
-            "dirichlet_energy": map.dirichlet_energy,
-            "harmonic_residual": map.harmonic_residual,
-            "inner_loop_vertices": map.inner_loop.len(),
-            "outer_loop_vertices": map.outer_loop.len(),
-            "factorizations": map.factorizations,
-        }),
+    let report = annulus_report(
+        &ReportHead::new(Some(label), mesh, seconds),
+        &map,
         &distortion.report,
-    ))
+    );
+    run.distortion = Some(distortion.report);
+    Ok(report)
+}
+
+/// The report of `koebe annulus`: the map `map` of the mesh of `head`, with its distortion `d`.
+pub fn annulus_report(head: &ReportHead<'_>, map: &AnnulusMap, d: &DistortionReport) -> Value {
+    with_distortion(
+        head.with(
+            "map",
+            "annulus",
+            json!({
+                "modulus": map.modulus,
+                "inner_radius": map.inner_radius,
+                "conjugate_period": map.conjugate_period,
+                "dirichlet_energy": map.dirichlet_energy,
+                "harmonic_residual": map.harmonic_residual,
+                "inner_loop_vertices": map.inner_loop.len(),
+                "outer_loop_vertices": map.outer_loop.len(),
+                "factorizations": map.factorizations,
+            }),
+        ),
+        d,
+    )
 }
 
 /// `rectangle`: a disk with four corners, or a tube cut along its shortest seam, onto a
@@ -176,62 +206,32 @@ pub(crate) fn rectangle(
     };
     run.stage(Stage::Mapping)?;
     let start = Instant::now();
-    let (out_mesh, uv, module, distortion, mut head) = match corners {
+    let (out_mesh, uv, module, distortion, report) = match corners {
         Some(corners) => {
             let map = quadrilateral_map(mesh, corners)
                 .context(|| format!("quadrilateral map of {label}"))?;
             let seconds = start.elapsed().as_secs_f64();
             let distortion = planar_distortion(mesh, &map.uv)?;
-            let head = json!({
-                "map": "quadrilateral",
-                "seconds": seconds,
-                "module": map.module,
-                "module_from_first": map.module_from_first,
-                "module_from_second": map.module_from_second,
-                "corners": map.corners,
-                "factorizations": map.factorizations,
-                "fold_repair": map.fold_repair,
-            });
-            (mesh.clone(), map.uv, map.module, distortion, head)
+            let report = quadrilateral_report(
+                &ReportHead::new(Some(label), mesh, seconds),
+                &map,
+                &distortion.report,
+            );
+            (mesh.clone(), map.uv, map.module, distortion, report)
         }
         None => {
-            let map = annulus_map(mesh, &AnnulusOptions::default())
-                .context(|| format!("rectangle map of the tube {label}"))?;
-            // log |z| in [log r, 0] across, the angle (2 pi around the tube) up.
-            let width = -map.inner_radius.ln();
-            let corner = map
-                .outer_loop
-                .first()
-                .and_then(|&v| map.log_polar.get(v as usize))
-                .map_or(0.0, |p| p[1]);
-            let recut = recut_to_parallelogram(
-                &map.cut.mesh,
-                &map.log_polar,
-                [-width, corner],
-                [[width, 0.0], [0.0, TAU]],
-            )
-            .context(|| format!("re-cutting the tube {label}"))?;
+            let tube =
+                tube_rectangle(mesh).context(|| format!("rectangle map of the tube {label}"))?;
             let seconds = start.elapsed().as_secs_f64();
             // The same map, measured on the mesh cut along the seam (the re-cut pieces are
             // pieces of its faces).
-            let distortion = planar_distortion(&map.cut.mesh, &map.log_polar)?;
-            let uv: Vec<[f64; 2]> = recut
-                .uv
-                .iter()
-                .map(|p| [p[0] / width, p[1] / width])
-                .collect();
-            let module = TAU / width;
-            let head = json!({
-                "map": "tube",
-                "seconds": seconds,
-                "module": module,
-                "annulus_modulus": map.modulus,
-                "seam_vertices": map.cut.mesh.vertex_count() - mesh.vertex_count(),
-                "output_vertices": recut.mesh.vertex_count(),
-                "output_faces": recut.mesh.face_count(),
-                "factorizations": map.factorizations,
-            });
-            (recut.mesh, uv, module, distortion, head)
+            let distortion = planar_distortion(&tube.annulus.cut.mesh, &tube.annulus.log_polar)?;
+            let report = tube_report(
+                &ReportHead::new(Some(label), mesh, seconds),
+                &tube,
+                &distortion.report,
+            );
+            (tube.mesh, tube.uv, tube.module, distortion, report)
         }
     };
     run.stage(Stage::Measuring)?;
@@ -247,11 +247,98 @@ pub(crate) fn rectangle(
         )
     })?;
     run.render(|| pictures::surface_texture(&out_mesh, &uv, squares))?;
-    head["input"] = json!(label);
-    head["vertices"] = json!(mesh.vertex_count());
-    head["faces"] = json!(mesh.face_count());
-    run.distortion = Some(distortion.report.clone());
-    Ok(with_distortion(head, &distortion.report))
+    run.distortion = Some(distortion.report);
+    Ok(report)
+}
+
+/// The report of `koebe rectangle --corners`: the map `map` of the disk of `head` onto a rectangle,
+/// found in `seconds`, with its distortion `d`.
+pub fn quadrilateral_report(
+    head: &ReportHead<'_>,
+    map: &QuadrilateralMap,
+    d: &DistortionReport,
+) -> Value {
+    with_distortion(
+        head.with(
+            "map",
+            "quadrilateral",
+            json!({
+                "module": map.module,
+                "module_from_first": map.module_from_first,
+                "module_from_second": map.module_from_second,
+                "corners": map.corners,
+                "factorizations": map.factorizations,
+                "fold_repair": map.fold_repair,
+            }),
+        ),
+        d,
+    )
+}
+
+/// A tube mapped onto the rectangle `[0, 1] x [0, module]` (`koebe rectangle --tube`).
+#[derive(Clone, Debug)]
+pub struct TubeRectangle {
+    /// The annulus map of the tube; its log-polar coordinates on the tube cut along its seam
+    /// are the map before scaling.
+    pub annulus: AnnulusMap,
+    /// The tube re-cut along a straight line of the map (faces split there).
+    pub mesh: TriMesh,
+    /// Position of every vertex of `mesh`: its image is exactly the rectangle.
+    pub uv: Vec<[f64; 2]>,
+    /// The rectangle's height over its width, `2 pi / log(1/r)` for the annulus `r < |z| < 1`.
+    pub module: f64,
+}
+
+/// The conformal map of a tube (a genus-0 surface with two boundary loops) onto a rectangle: the
+/// annulus map's logarithm `(log |z|, arg z)` in `[log r, 0] x [0, 2 pi]`, re-cut along the
+/// straight line through the first outer loop vertex so the image is exactly the rectangle, and
+/// scaled to width 1.
+pub fn tube_rectangle(mesh: &TriMesh) -> Result<TubeRectangle, ConformalError> {
+    let annulus = annulus_map(mesh, &AnnulusOptions::default())?;
+    // log |z| in [log r, 0] across, the angle (2 pi around the tube) up.
+    let width = -annulus.inner_radius.ln();
+    let corner = annulus
+        .outer_loop
+        .first()
+        .and_then(|&v| annulus.log_polar.get(v as usize))
+        .map_or(0.0, |p| p[1]);
+    let recut = recut_to_parallelogram(
+        &annulus.cut.mesh,
+        &annulus.log_polar,
+        [-width, corner],
+        [[width, 0.0], [0.0, TAU]],
+    )?;
+    let uv = recut
+        .uv
+        .iter()
+        .map(|p| [p[0] / width, p[1] / width])
+        .collect();
+    Ok(TubeRectangle {
+        annulus,
+        mesh: recut.mesh,
+        uv,
+        module: TAU / width,
+    })
+}
+
+/// The report of `koebe rectangle --tube`: the map `tube` of the mesh of `head`, with the
+/// distortion `d` of its log-polar map on the tube cut along the seam.
+pub fn tube_report(head: &ReportHead<'_>, tube: &TubeRectangle, d: &DistortionReport) -> Value {
+    with_distortion(
+        head.with(
+            "map",
+            "tube",
+            json!({
+                "module": tube.module,
+                "annulus_modulus": tube.annulus.modulus,
+                "seam_vertices": tube.annulus.cut.mesh.vertex_count() - head.mesh.vertex_count(),
+                "output_vertices": tube.mesh.vertex_count(),
+                "output_faces": tube.mesh.face_count(),
+                "factorizations": tube.annulus.factorizations,
+            }),
+        ),
+        d,
+    )
 }
 
 /// Parses `a,b,c,d` (four vertex indices).
@@ -308,32 +395,46 @@ pub(crate) fn circle_domain(
         )
     })?;
     run.render(|| pictures::surface_texture(mesh, &map.uv, grid))?;
+    let report = circle_domain_report(
+        &ReportHead::new(Some(label), mesh, seconds),
+        &map,
+        &distortion.report,
+    );
+    run.distortion = Some(distortion.report);
+    Ok(report)
+}
+
+/// The report of `koebe circle-domain`: the map `map` of the mesh of `head`, with its distortion
+/// `d`.
+pub fn circle_domain_report(
+    head: &ReportHead<'_>,
+    map: &CircleDomainMap,
+    d: &DistortionReport,
+) -> Value {
     let circles: Vec<Value> = map
         .circles
         .iter()
         .map(|c| json!({ "center": c.center, "radius": c.radius }))
         .collect();
-    run.distortion = Some(distortion.report.clone());
-    Ok(with_distortion(
-        json!({
-            "map": "circle_domain",
-            "input": label,
-            "vertices": mesh.vertex_count(),
-            "faces": mesh.face_count(),
-            "seconds": seconds,
-            "circles": circles,
-            "circle_loops": map.circle_loops,
-            "iterations": map.iterations,
-            "converged": map.converged,
-            "max_circularity_error": map.max_circularity_error,
-            "circularity_error_per_step": map.circularity_error_per_step,
-            "numeric_factorizations": map.numeric_factorizations,
-            "symbolic_factorizations": map.symbolic_factorizations,
-            "fill_vertices": map.fill_vertices,
-            "fold_repair": map.fold_repair,
-        }),
-        &distortion.report,
-    ))
+    with_distortion(
+        head.with(
+            "map",
+            "circle_domain",
+            json!({
+                "circles": circles,
+                "circle_loops": map.circle_loops,
+                "iterations": map.iterations,
+                "converged": map.converged,
+                "max_circularity_error": map.max_circularity_error,
+                "circularity_error_per_step": map.circularity_error_per_step,
+                "numeric_factorizations": map.numeric_factorizations,
+                "symbolic_factorizations": map.symbolic_factorizations,
+                "fill_vertices": map.fill_vertices,
+                "fold_repair": map.fold_repair,
+            }),
+        ),
+        d,
+    )
 }
 
 /// `slit`: the map onto a circular slit domain, or its logarithm on the surface cut along a seam
@@ -346,12 +447,83 @@ pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, 
     };
     run.stage(Stage::Mapping)?;
     let start = Instant::now();
-    let (head, out_mesh, uv, curves, texture, circles, title) = match options.kind {
+    let (report, distortion, out_mesh, uv, curves, texture, circles, title) = match options.kind {
         SlitKind::Circular => {
             let map = circular_slit_map(mesh, &slit_options)
                 .context(|| format!("circular slit map of {label}"))?;
-            let head = json!({
-                "map": "circular_slit",
+            let seconds = start.elapsed().as_secs_f64();
+            run.stage(Stage::Measuring)?;
+            let distortion = planar_distortion(mesh, &map.uv)?;
+            let report = circular_slit_report(
+                &ReportHead::new(Some(label), mesh, seconds),
+                &map,
+                &distortion.report,
+            );
+            let arcs = map
+                .slits
+                .iter()
+                .map(|s| circular_arc(s.radius, s.angle_start, s.angle_end))
+                .collect();
+            let r = map.inner_radius;
+            let circles = vec![([0.0, 0.0], 1.0), ([0.0, 0.0], r)];
+            let grid = conformal_polar_grid(r);
+            let title = "circular slit map";
+            (report, distortion, None, map.uv, arcs, grid, circles, title)
+        }
+        SlitKind::Parallel => {
+            let map = parallel_slit_map(mesh, &slit_options)
+                .context(|| format!("parallel slit map of {label}"))?;
+            let seconds = start.elapsed().as_secs_f64();
+            run.stage(Stage::Measuring)?;
+            let distortion = planar_distortion(&map.cut.mesh, &map.uv)?;
+            let report = parallel_slit_report(
+                &ReportHead::new(Some(label), mesh, seconds),
+                &map,
+                &distortion.report,
+            );
+            let segments = map
+                .slits
+                .iter()
+                .map(|s| vec![[s.abscissa, s.bottom], [s.abscissa, s.top]])
+                .collect();
+            // Squares of side 2 pi / 32, the cells of the circular map's polar grid.
+            let squares = Texture::anchored_checkerboard([0.0, 0.0], TAU / 32.0);
+            let cut = Some(map.cut.mesh);
+            let title = "parallel slit map";
+            (
+                report,
+                distortion,
+                cut,
+                map.uv,
+                segments,
+                squares,
+                Vec::new(),
+                title,
+            )
+        }
+    };
+    let out_mesh: &TriMesh = out_mesh.as_ref().unwrap_or(mesh);
+    run.planar_map(out_mesh, &uv)?;
+    run.png(|| {
+        pictures::layout_with_circles(out_mesh.triangles(), &uv, texture, &circles, curves, title)
+    })?;
+    run.render(|| pictures::surface_texture(out_mesh, &uv, texture))?;
+    run.distortion = Some(distortion.report);
+    Ok(report)
+}
+
+/// The report of `koebe slit --kind circular`: the map `map` of the mesh of `head`, with its
+/// distortion `d`.
+pub fn circular_slit_report(
+    head: &ReportHead<'_>,
+    map: &CircularSlitMap,
+    d: &DistortionReport,
+) -> Value {
+    with_distortion(
+        head.with(
+            "map",
+            "circular_slit",
+            json!({
                 "outer_loop": map.outer_loop,
                 "inner_loop": map.inner_loop,
                 "inner_radius": map.inner_radius,
@@ -361,22 +533,24 @@ pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, 
                 "harmonic_residual": map.harmonic_residual,
                 "factorizations": map.factorizations,
                 "fold_repair": map.fold_repair,
-            });
-            let arcs = map
-                .slits
-                .iter()
-                .map(|s| circular_arc(s.radius, s.angle_start, s.angle_end))
-                .collect();
-            let r = map.inner_radius;
-            let circles = vec![([0.0, 0.0], 1.0), ([0.0, 0.0], r)];
-            let grid = conformal_polar_grid(r);
-            (head, None, map.uv, arcs, grid, circles, "circular slit map")
-        }
-        SlitKind::Parallel => {
-            let map = parallel_slit_map(mesh, &slit_options)
-                .context(|| format!("parallel slit map of {label}"))?;
-            let head = json!({
-                "map": "parallel_slit",
+            }),
+        ),
+        d,
+    )
+}
+
+/// The report of `koebe slit --kind parallel`: the map `map` of the mesh of `head`, with the
+/// distortion `d` of the map on the cut mesh.
+pub fn parallel_slit_report(
+    head: &ReportHead<'_>,
+    map: &ParallelSlitMap,
+    d: &DistortionReport,
+) -> Value {
+    with_distortion(
+        head.with(
+            "map",
+            "parallel_slit",
+            json!({
                 "outer_loop": map.outer_loop,
                 "inner_loop": map.inner_loop,
                 "width": map.width,
@@ -386,48 +560,10 @@ pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, 
                 "harmonic_residual": map.harmonic_residual,
                 "factorizations": map.factorizations,
                 "fold_repair": map.fold_repair,
-            });
-            let segments = map
-                .slits
-                .iter()
-                .map(|s| vec![[s.abscissa, s.bottom], [s.abscissa, s.top]])
-                .collect();
-            // Squares of side 2 pi / 32, the cells of the circular map's polar grid.
-            let squares = Texture::anchored_checkerboard([0.0, 0.0], TAU / 32.0);
-            let cut = Some(map.cut.mesh);
-            (
-                head,
-                cut,
-                map.uv,
-                segments,
-                squares,
-                Vec::new(),
-                "parallel slit map",
-            )
-        }
-    };
-    let seconds = start.elapsed().as_secs_f64();
-    run.stage(Stage::Measuring)?;
-    let out_mesh: &TriMesh = out_mesh.as_ref().unwrap_or(mesh);
-    let distortion = planar_distortion(out_mesh, &uv)?;
-    run.planar_map(out_mesh, &uv)?;
-    run.png(|| {
-        pictures::layout_with_circles(out_mesh.triangles(), &uv, texture, &circles, curves, title)
-    })?;
-    run.render(|| pictures::surface_texture(out_mesh, &uv, texture))?;
-    // The common fields first, after the map's name.
-    let Value::Object(mut fields) = head else {
-        unreachable!("the head is an object")
-    };
-    let mut first = Map::new();
-    first.insert("map".into(), fields.remove("map").unwrap_or(Value::Null));
-    first.insert("input".into(), json!(label));
-    first.insert("vertices".into(), json!(mesh.vertex_count()));
-    first.insert("faces".into(), json!(mesh.face_count()));
-    first.insert("seconds".into(), json!(seconds));
-    first.append(&mut fields);
-    run.distortion = Some(distortion.report.clone());
-    Ok(with_distortion(Value::Object(first), &distortion.report))
+            }),
+        ),
+        d,
+    )
 }
 
 /// The arc of the circle of `radius` about 0 from angle `start` counterclockwise to `end`

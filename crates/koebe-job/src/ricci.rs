@@ -28,9 +28,9 @@ use std::f64::consts::{PI, SQRT_2};
 use std::path::Path;
 use std::time::Instant;
 
-/// A target curvature.
+/// A target curvature (`koebe ricci --target`).
 #[derive(Clone, Debug, PartialEq)]
-enum Target {
+pub enum Target {
     /// Flat: a disk with its boundary scale fixed, or a torus.
     Flat,
     /// The round unit sphere.
@@ -43,7 +43,7 @@ enum Target {
 
 impl Target {
     /// Parses `flat`, `sphere`, `hyperbolic` or a file name (reading the file).
-    fn parse(spec: &str, vertex_count: usize) -> Result<Self, JobError> {
+    pub fn parse(spec: &str, vertex_count: usize) -> Result<Self, JobError> {
         Ok(match spec {
             "flat" => Self::Flat,
             "sphere" => Self::Sphere,
@@ -53,7 +53,7 @@ impl Target {
     }
 
     /// The name in the report.
-    fn name(&self) -> &'static str {
+    pub fn name(&self) -> &'static str {
         match self {
             Self::Flat => "flat",
             Self::Sphere => "sphere",
@@ -96,6 +96,22 @@ pub(crate) fn ricci(
     let (mesh, label) = (run.mesh, run.label);
     run.stage(Stage::Reading)?;
     let target = Target::parse(&options.target, mesh.vertex_count())?;
+    run.stage(Stage::Mapping)?;
+    let flow = ricci_flow(mesh, label, &target, options.flow, options.scheme)?;
+    run.warnings.extend(flow.warnings.iter().cloned());
+    write_flow(run, flow)
+}
+
+/// The curvature flow `flow` (`koebe ricci`) of `mesh` (named `label` in errors and warnings)
+/// to `target`, with the circle pattern `scheme` for packings, laid out. Fails naming the
+/// topology when the target does not fit it, and when a circle packing flow does not converge.
+pub fn ricci_flow(
+    mesh: &TriMesh,
+    label: &str,
+    target: &Target,
+    flow: Flow,
+    scheme: Scheme,
+) -> Result<FlowRun, JobError> {
     let topology = Topology::new(mesh)?;
     let shape = shape_of(&topology);
     let fits = match target {
@@ -135,13 +151,13 @@ pub(crate) fn ricci(
             hint: hint.to_string(),
         });
     }
-    run.stage(Stage::Mapping)?;
     let start = Instant::now();
-    let mut flow = match options.flow {
-        Flow::Yamabe => yamabe(mesh, label, &target, shape, start)?,
-        Flow::Packing => packing(mesh, label, &target, shape, options.scheme, start)?,
+    let flow_kind = flow;
+    let mut flow = match flow_kind {
+        Flow::Yamabe => yamabe(mesh, label, target, shape, start)?,
+        Flow::Packing => packing(mesh, label, target, shape, scheme, start)?,
     };
-    if let Target::Curvatures(k) = &target {
+    if let Target::Curvatures(k) = target {
         let tri = IntrinsicTriangulation::from_mesh(mesh)?;
         let boundary = tri.boundary_vertex_flags();
         flow.cones = k
@@ -151,17 +167,16 @@ pub(crate) fn ricci(
             .map(|(v, &kv)| (v, kv))
             .collect();
         if shape == Shape::Disk && !flow.cones.is_empty() {
-            run.warnings.push(format!(
+            flow.warnings.push(format!(
                 "{} interior vertices of the disk {label} have a nonzero target; the layout is not cut through them and does not close around them (seam gap {:.3e}); koebe flatten --cones FILE cuts through cones",
                 flow.cones.len(),
                 flow.layout.seam_gap.unwrap_or(f64::NAN)
             ));
         }
     }
-    let mut head = Map::new();
-    head.insert("target".into(), json!(target.name()));
-    head.insert("flow".into(), json!(options.flow.name()));
-    write_flow(run, flow, head, None)
+    flow.head.insert("target".into(), json!(target.name()));
+    flow.head.insert("flow".into(), json!(flow_kind.name()));
+    Ok(flow)
 }
 
 /// The discrete Yamabe flow (CETM with Ptolemy flips; hyperbolic uniformization for the
@@ -231,6 +246,9 @@ fn spherical(mesh: &TriMesh, label: &str, start: Instant) -> Result<FlowRun, Job
         },
         domain: Domain::Sphere(map.positions),
         extra,
+        head: Map::new(),
+        without_cones: None,
+        warnings: Vec::new(),
     })
 }
 
@@ -262,6 +280,9 @@ fn hyperbolic_yamabe(mesh: &TriMesh, label: &str, start: Instant) -> Result<Flow
         },
         domain: Domain::Poincare,
         extra,
+        head: Map::new(),
+        without_cones: None,
+        warnings: Vec::new(),
     })
 }
 
@@ -357,6 +378,9 @@ fn packing(
         layout,
         domain,
         extra,
+        head: Map::new(),
+        without_cones: None,
+        warnings: Vec::new(),
     })
 }
 

@@ -5,12 +5,13 @@ use crate::job::Run;
 use crate::options::{self, Center, Refine};
 use crate::output::tagged_path;
 use crate::pictures;
-use crate::report::with_certificate;
+use crate::report::{with_certificate, ReportHead};
 use crate::Stage;
 use koebe_conformal::distortion::{spatial_distortion, Outward};
 use koebe_conformal::sphere::{
-    spherical_conformal_map, SphereCenter, SphereLandmark, SphereOptions, SphereRefine,
+    spherical_conformal_map, SphereCenter, SphereLandmark, SphereMap, SphereOptions, SphereRefine,
 };
+use koebe_conformal::DistortionReport;
 use koebe_mesh::io::{read_landmark_file, read_overlay, WriteOptions};
 use koebe_mesh::TriMesh;
 use serde_json::{json, Value};
@@ -90,25 +91,42 @@ pub(crate) fn sphere(run: &mut Run<'_>, options: &options::Sphere) -> Result<Val
         run.files.picture(&tagged_path(png, "overlay"), &picture)?;
     }
     let d = distortion.report;
-    run.distortion = Some(d.clone());
-    Ok(with_certificate(
-        json!({
-            "method": format!("sphere-{}", options.refine.name()),
-            "input": label,
-            "vertices": mesh.vertex_count(),
-            "faces": mesh.face_count(),
-            "seconds": seconds,
-            "iterations": map.iterations,
-            "converged": map.converged,
-            "flipped_faces": d.flipped_faces,
-            "qc_distortion": d.qc_distortion,
-            "angle_error_deg": d.angle_error_deg,
-            "log_area_ratio": d.log_area_ratio,
-            "centroid_norm": map.centroid_norm,
-            "landmark_rms": map.landmark_rms,
-        }),
+    let report = sphere_report(
+        &ReportHead::new(Some(label), mesh, seconds),
+        options.refine,
+        &map,
         &d,
-    ))
+    );
+    run.distortion = Some(d);
+    Ok(report)
+}
+
+/// The report of `koebe sphere`: the map `map` of the mesh of `head` onto the sphere with the
+/// refinement `refine`, found in `seconds`, with its distortion `d` (spatial, so no Beltrami
+/// coefficient).
+pub fn sphere_report(
+    head: &ReportHead<'_>,
+    refine: Refine,
+    map: &SphereMap,
+    d: &DistortionReport,
+) -> Value {
+    with_certificate(
+        head.with(
+            "method",
+            format!("sphere-{}", refine.name()),
+            json!({
+                "iterations": map.iterations,
+                "converged": map.converged,
+                "flipped_faces": d.flipped_faces,
+                "qc_distortion": d.qc_distortion,
+                "angle_error_deg": d.angle_error_deg,
+                "log_area_ratio": d.log_area_ratio,
+                "centroid_norm": map.centroid_norm,
+                "landmark_rms": map.landmark_rms,
+            }),
+        ),
+        d,
+    )
 }
 
 /// Mean of each face's three corner values.

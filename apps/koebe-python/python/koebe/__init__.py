@@ -14,6 +14,7 @@ raise ``KoebeError`` (a ``ValueError``), or its subclasses ``BadInputError`` and
 from __future__ import annotations
 
 import os
+import warnings
 from typing import Any, Callable, Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -23,12 +24,19 @@ from . import _native
 from ._native import BadInputError, KoebeError, TopologyError
 from ._results import Distortion, MapResult, Registration, RepairResult
 
+
+class KoebeWarning(UserWarning):
+    """A call went through with a caveat the command line prints as a warning (cones of
+    curvature 0 after rounding, a layout that does not close around a target); the same
+    sentences are in the result's ``warnings``."""
+
 __version__ = "0.1.0"
 
 __all__ = [
     "KoebeError",
     "BadInputError",
     "TopologyError",
+    "KoebeWarning",
     "MapResult",
     "Distortion",
     "RepairResult",
@@ -47,6 +55,8 @@ __all__ = [
     "slit_map",
     "torus_map",
     "hyperbolic_map",
+    "flatten",
+    "ricci_flow",
     "distortion",
     "register",
     "resample_overlay",
@@ -112,6 +122,8 @@ def repair(V, F, weld: bool = True, weld_tolerance: Optional[float] = None,
 
 
 def _result(out: Dict[str, Any], V: np.ndarray, F: np.ndarray) -> MapResult:
+    for message in out.get("warnings", []):
+        warnings.warn(message, KoebeWarning, stacklevel=3)
     return MapResult(
         uv=out.get("uv"),
         points=out.get("points"),
@@ -119,6 +131,7 @@ def _result(out: Dict[str, Any], V: np.ndarray, F: np.ndarray) -> MapResult:
         F=out.get("F", F),
         original_vertex=out.get("original_vertex"),
         report=out["report"],
+        warnings=list(out.get("warnings", [])),
     )
 
 
@@ -250,6 +263,61 @@ def hyperbolic_map(V, F, progress: Progress = None) -> MapResult:
     matrices), the hyperbolic area ``4 pi (g - 1)`` and the relation error."""
     V, F = _mesh(V, F)
     return _result(_native.hyperbolic_map(V, F, progress), V, F)
+
+
+def flatten(V, F, cones="none", quarter_turns: bool = False, progress: Progress = None) -> MapResult:
+    """``koebe flatten``: a flat metric with few cone singularities by CETM (Springborn,
+    Schroder and Pinkall 2008), cut through the cones and laid out on the input faces.
+
+    ``cones``: ``"none"`` (a disk flattened with its boundary free, minimal area distortion; a
+    torus onto its flat torus), ``"auto:N"`` (N cones placed greedily where the flattening
+    stretches most), a cone file of the CLI (lines ``VERTEX CURVATURE``), or the cones
+    themselves as ``{vertex: curvature}`` or rows ``(vertex, curvature)`` (radians,
+    ``2 pi - cone angle``; on a closed genus-0 surface they sum to ``4 pi``).
+    ``quarter_turns`` rounds the curvatures of ``auto`` cones to multiples of ``pi / 2``.
+
+    Returns a ``MapResult`` with ``uv`` on the cut mesh ``V``, ``F`` (``original_vertex`` maps
+    its vertices to the input's) and the report of ``koebe flatten --report``; a cone given as
+    rows or a dictionary is reported as ``cone_placement: "file"``, as the CLI's file is.
+    Raises ``TopologyError`` for a surface that is no disk, sphere or torus, ``BadInputError``
+    for bad cones (a sphere without cones, curvatures that break Gauss-Bonnet).
+    """
+    V, F = _mesh(V, F)
+    rows = None
+    if isinstance(cones, os.PathLike):
+        cones = os.fspath(cones)
+    if not isinstance(cones, str):
+        rows, cones = _arrays.vertex_rows(cones, 2, "cones"), None
+    return _result(_native.flatten(V, F, cones, rows, quarter_turns, progress), V, F)
+
+
+def ricci_flow(V, F, target="flat", flow: str = "yamabe", scheme: str = "tangency",
+               progress: Progress = None) -> MapResult:
+    """``koebe ricci``: a discrete curvature flow to a prescribed curvature, laid out.
+
+    ``target``: ``"flat"`` (a disk with its boundary scale fixed, or a torus), ``"sphere"`` (a
+    closed genus-0 surface onto the unit sphere), ``"hyperbolic"`` (genus >= 2, curvature -1,
+    laid out in the Poincare disk), a curvature file of the CLI, or one target curvature per
+    vertex as an array (Gaussian curvature inside, geodesic on the boundary; summing to
+    ``2 pi chi``). ``flow``: ``"yamabe"`` (vertex scaling with intrinsic Delaunay flips,
+    Springborn, Schroder and Pinkall 2008; Bobenko, Pinkall and Springborn 2015 for the
+    hyperbolic target) or ``"packing"`` (circle packing Ricci flow, Chow and Luo 2003) with
+    ``scheme`` ``"tangency"``, ``"thurston"`` or ``"inversive"``.
+
+    Returns a ``MapResult``: ``uv`` on the cut mesh ``V``, ``F`` (``original_vertex``), or
+    ``points`` on the unit sphere for the sphere target; the report of ``koebe ricci --report``
+    (a target array is reported as ``target: "file"``). Raises ``TopologyError`` naming the
+    surface when the target does not fit it, ``KoebeError`` when a packing flow does not
+    converge.
+    """
+    V, F = _mesh(V, F)
+    curvatures = None
+    if isinstance(target, os.PathLike):
+        target = os.fspath(target)
+    if not isinstance(target, str):
+        values = np.asarray(target).reshape(-1, 1)
+        curvatures, target = np.ascontiguousarray(_arrays.points(values, 1, "curvatures")[:, 0]), None
+    return _result(_native.ricci_flow(V, F, target, curvatures, flow, scheme, progress), V, F)
 
 
 def distortion(V, F, uv) -> Distortion:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Dict, Optional
+from typing import Any, Dict, List, Optional
 
 import numpy as np
 
@@ -18,7 +18,9 @@ class MapResult:
     - ``V``, ``F``: the mesh the coordinates belong to: the input, or the cut (re-cut) mesh of
       maps that cut the surface open (torus, hyperbolic, parallel slit, tube);
     - ``original_vertex``: for a cut mesh, the input vertex each of its vertices copies;
-    - ``report``: the dictionary ``koebe <command> --report`` writes.
+    - ``report``: the dictionary ``koebe <command> --report`` writes;
+    - ``warnings``: the warnings the command line prints for the same call (also issued as
+      ``koebe.KoebeWarning``).
     """
 
     uv: Optional[np.ndarray]
@@ -27,6 +29,7 @@ class MapResult:
     F: np.ndarray
     original_vertex: Optional[np.ndarray]
     report: Dict[str, Any] = field(default_factory=dict)
+    warnings: List[str] = field(default_factory=list)
 
     def __repr__(self) -> str:
         name = self.report.get("method") or self.report.get("map") or "map"
@@ -86,3 +89,4 @@ class Registration:
     mu: np.ndarray
     baseline_points: np.ndarray
     report: Dict[str, Any]
+

@@ -1,20 +1,21 @@
 //! Maps of closed surfaces: `sphere_map` (genus 0), `torus_map` (genus 1) and `hyperbolic_map`
 //! (genus 2 and more).
 
-use super::{choice, head, planar_output, run_map, timed, vertex_index, Coordinates, MapOutput};
+use super::{choice, planar_output, run_map, timed, vertex_index, Coordinates, MapOutput};
 use crate::arrays;
 use crate::errors::Failure;
 use koebe_conformal::distortion::{spatial_distortion, Outward};
-use koebe_conformal::hyperbolic::{hyperbolic_uniformization, DiskMobius, HyperbolicOptions};
+use koebe_conformal::hyperbolic::{hyperbolic_uniformization, HyperbolicOptions};
 use koebe_conformal::planar_distortion;
 use koebe_conformal::sphere::{
     spherical_conformal_map, SphereCenter, SphereLandmark, SphereOptions, SphereRefine,
 };
 use koebe_conformal::torus::torus_map as library_torus_map;
+use koebe_job::options::{Refine, TorusDomain};
+use koebe_job::reports::{self, ReportHead};
 use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use serde_json::{json, Value};
 
 /// `koebe sphere`: a closed genus-0 surface onto the unit sphere. `landmarks` are rows
 /// `(vertex, x, y, z)`.
@@ -29,13 +30,13 @@ fn sphere_map<'py>(
     landmarks: Option<PyReadonlyArray2<'py, f64>>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let refine_value = choice(
+    let (refine, refine_value) = choice(
         "refine",
         refine,
         &[
-            ("none", SphereRefine::None),
-            ("conformal", SphereRefine::Conformal),
-            ("angles", SphereRefine::Angles),
+            ("none", (Refine::None, SphereRefine::None)),
+            ("conformal", (Refine::Conformal, SphereRefine::Conformal)),
+            ("angles", (Refine::Angles, SphereRefine::Angles)),
         ],
     )?;
     let center_value = choice(
@@ -64,7 +65,6 @@ fn sphere_map<'py>(
                 .collect::<Result<_, _>>()?
         }
     };
-    let method = format!("sphere-{refine}");
     run_map(py, &v, &f, progress, move |mesh, progress| {
         let options = SphereOptions::new()
             .with_refine(refine_value)
@@ -74,18 +74,18 @@ fn sphere_map<'py>(
         progress.report("measure", 0.9)?;
         let distortion =
             spatial_distortion(mesh, &map.positions, Outward::FromCenter([0.0; 3]))?.report;
-        let mut report = head("method", &method, mesh, seconds);
-        report
-            .set("iterations", json!(map.iterations))
-            .set("converged", json!(map.converged))
-            .with_distortion(&distortion, false)
-            .set("centroid_norm", json!(map.centroid_norm))
-            .set("landmark_rms", json!(map.landmark_rms));
+        let report = reports::sphere_report(
+            &ReportHead::new(None, mesh, seconds),
+            refine,
+            &map,
+            &distortion,
+        );
         Ok(MapOutput {
             coordinates: Coordinates::Sphere(map.positions),
             mesh: None,
             original_vertex: None,
-            report: report.value(),
+            report,
+            warnings: Vec::new(),
         })
     })
 }
@@ -101,39 +101,38 @@ fn torus_map<'py>(
     domain: &str,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let parallelogram = choice("domain", domain, &[("cut", false), ("parallelogram", true)])?;
-    let domain = domain.to_string();
+    let domain = choice(
+        "domain",
+        domain,
+        &[
+            ("cut", TorusDomain::Cut),
+            ("parallelogram", TorusDomain::Parallelogram),
+        ],
+    )?;
     run_map(py, &v, &f, progress, move |mesh, progress| {
         let (map, seconds) = timed(|| Ok(library_torus_map(mesh)?))?;
         progress.report("measure", 0.9)?;
         let distortion = planar_distortion(&map.cut.mesh, &map.uv)?.report;
-        let (out_mesh, uv, original) = if parallelogram {
-            let recut = map.parallelogram()?;
-            (recut.mesh, recut.uv, None)
-        } else {
-            (
+        let (out_mesh, uv, original) = match domain {
+            TorusDomain::Parallelogram => {
+                let recut = map.parallelogram()?;
+                (recut.mesh, recut.uv, None)
+            }
+            TorusDomain::Cut => (
                 map.cut.mesh.clone(),
                 map.uv.clone(),
                 Some(map.cut.original_vertex.clone()),
-            )
+            ),
         };
-        let mut report = head("map", "torus", mesh, seconds);
-        report
-            .set("tau", json!(map.tau))
-            .set("tau_unreduced", json!(map.tau_unreduced))
-            .set("cycles", json!(map.cycles))
-            .set("harmonic_residual", json!(map.harmonic_residual))
-            .set("factorizations", json!(map.factorizations))
-            .set("domain", json!(domain))
-            .set("output_vertices", json!(out_mesh.vertex_count()))
-            .set("output_faces", json!(out_mesh.face_count()));
-        Ok(planar_output(
-            report,
+        let output = (out_mesh.vertex_count(), out_mesh.face_count());
+        let report = reports::torus_report(
+            &ReportHead::new(None, mesh, seconds),
+            &map,
+            domain,
+            output,
             &distortion,
-            uv,
-            Some(out_mesh),
-            original,
-        ))
+        );
+        Ok(planar_output(uv, Some(out_mesh), original, report))
     })
 }
 
@@ -156,59 +155,16 @@ fn hyperbolic_map<'py>(
         })?;
         progress.report("measure", 0.9)?;
         let distortion = planar_distortion(&map.cut.mesh, &map.positions)?.report;
-        let mut report = head("map", "hyperbolic", mesh, seconds);
-        report.set("output_vertices", json!(map.cut.mesh.vertex_count()));
-        if let Value::Object(measures) = json(&map.report)? {
-            for (k, v) in measures {
-                report.set(&k, v);
-            }
-        }
-        let matrices = |g: &mut dyn Iterator<Item = &DiskMobius>| -> Vec<Value> {
-            g.map(|m| json!(m.matrix())).collect()
-        };
-        report
-            .set(
-                "generators",
-                json!(matrices(&mut map.generators.iter().map(|g| &g.mobius))),
-            )
-            .set(
-                "generator_words",
-                json(&map.generators.iter().map(|g| &g.word).collect::<Vec<_>>())?,
-            )
-            .set("relation", json(&map.relation)?)
-            .set(
-                "side_generators",
-                json!(matrices(&mut map.side_generators.iter().map(|g| &g.mobius))),
-            )
-            .set(
-                "side_generator_edges",
-                json!(map
-                    .side_generators
-                    .iter()
-                    .map(|g| g.edge)
-                    .collect::<Vec<_>>()),
-            )
-            .set("side_relation", json(&map.side_relation)?)
-            .set("polygon_sides", json!(map.sides.len()));
-        // The layout's own count of flipped faces is kept beside the measured one.
-        let layout_flipped = report.take("flipped_faces");
-        report.with_distortion(&distortion, true);
-        if let Some(flipped) = layout_flipped {
-            report.set("layout_flipped_faces", flipped);
-        }
-        let original = map.cut.original_vertex.clone();
-        Ok(MapOutput {
-            coordinates: Coordinates::Plane(map.positions),
-            mesh: Some(map.cut.mesh),
-            original_vertex: Some(original),
-            report: report.value(),
-        })
+        let report =
+            reports::hyperbolic_report(&ReportHead::new(None, mesh, seconds), &map, &distortion)?;
+        let original = map.cut.original_vertex;
+        Ok(planar_output(
+            map.positions,
+            Some(map.cut.mesh),
+            Some(original),
+            report,
+        ))
     })
-}
-
-/// A library value as JSON.
-fn json<T: serde::Serialize>(value: &T) -> Result<Value, Failure> {
-    serde_json::to_value(value).map_err(|e| Failure::Other(format!("report: {e}")))
 }
 
 /// Adds this module's functions.

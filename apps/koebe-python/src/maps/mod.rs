@@ -1,19 +1,22 @@
 //! One function per map, with the command line's options as keywords and its report as the
 //! result's `report`. Each runs the library exactly as the command does (same options, same
-//! calls), so the coordinates are the same to the bit and the report has the same keys and values
-//! (but `input`, which is `None` for arrays, and `seconds`).
+//! calls), so the coordinates are the same to the bit, and builds the report with the command's
+//! own report builder (`koebe_job::reports`), so it has the same keys and values (but `input`,
+//! which is `None` for arrays, and `seconds`).
 //!
 //! Registration, remeshing and routing functions join here as their crates land: a module beside
 //! `planar` and `closed` whose functions build a [`MapOutput`] and are listed in [`register`].
 
 mod closed;
+mod flow;
 pub mod planar;
 
 use crate::arrays;
 use crate::errors::{guarded, Failure};
 use crate::progress::Progress;
-use crate::reports::{to_python, Report};
-use koebe_conformal::DistortionReport;
+use crate::reports::to_python;
+use koebe_conformal::{planar_distortion, DistortionReport};
+use koebe_job::reports::ReportHead;
 use koebe_mesh::TriMesh;
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
@@ -39,6 +42,8 @@ pub struct MapOutput {
     pub original_vertex: Option<Vec<u32>>,
     /// The command line's report.
     pub report: serde_json::Value,
+    /// What the command line prints as warnings (a call that went through, with a caveat).
+    pub warnings: Vec<String>,
 }
 
 /// Builds the mesh of `v`, `f`, runs `work` on it with the GIL released and panics caught, and
@@ -84,6 +89,7 @@ pub fn output_to_python(py: Python<'_>, output: MapOutput) -> PyResult<Bound<'_,
         )?;
     }
     dict.set_item("report", to_python(py, &output.report)?)?;
+    dict.set_item("warnings", output.warnings)?;
     Ok(dict)
 }
 
@@ -94,27 +100,39 @@ pub fn timed<T>(map: impl FnOnce() -> Result<T, Failure>) -> Result<(T, f64), Fa
     Ok((value, start.elapsed().as_secs_f64()))
 }
 
-/// The report head `{key: name, input, vertices, faces, seconds}` of a map of `mesh`.
-pub fn head(key: &str, name: &str, mesh: &TriMesh, seconds: f64) -> Report {
-    let mut report = Report::new(serde_json::json!({ key: name }));
-    report.with_mesh(mesh.vertex_count(), mesh.face_count(), seconds);
-    report
+/// Runs `map`, timed as the command line times it (the map alone), measures its planar
+/// distortion where `on` says (the coordinates of the map, and the cut mesh they are on where
+/// they are not on `mesh`) and
+/// builds the report with `report` (one of `koebe_job::reports`' builders) from a head naming no
+/// input file.
+pub fn measured<M>(
+    mesh: &TriMesh,
+    progress: &Progress,
+    map: impl FnOnce() -> Result<M, Failure>,
+    on: impl FnOnce(&M) -> (Option<&TriMesh>, &[[f64; 2]]),
+    report: impl FnOnce(&ReportHead<'_>, &M, &DistortionReport) -> serde_json::Value,
+) -> Result<(M, serde_json::Value), Failure> {
+    let (value, seconds) = timed(map)?;
+    progress.report("measure", 0.9)?;
+    let (on_mesh, uv) = on(&value);
+    let distortion = planar_distortion(on_mesh.unwrap_or(mesh), uv)?.report;
+    let report = report(&ReportHead::new(None, mesh, seconds), &value, &distortion);
+    Ok((value, report))
 }
 
-/// A planar map's report finished with its distortion, and the output.
+/// A planar map's output: `uv` on `mesh` (`None`: the input), with its report.
 pub fn planar_output(
-    mut report: Report,
-    distortion: &DistortionReport,
     uv: Vec<[f64; 2]>,
     mesh: Option<TriMesh>,
     original_vertex: Option<Vec<u32>>,
+    report: serde_json::Value,
 ) -> MapOutput {
-    report.with_distortion(distortion, true);
     MapOutput {
         coordinates: Coordinates::Plane(uv),
         mesh,
         original_vertex,
-        report: report.value(),
+        report,
+        warnings: Vec::new(),
     }
 }
 
@@ -146,5 +164,6 @@ pub fn vertex_index(value: i64, vertex_count: usize, role: &str) -> Result<usize
 /// Adds every map function to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     planar::register(m)?;
-    closed::register(m)
+    closed::register(m)?;
+    flow::register(m)
 }

@@ -1,36 +1,45 @@
 //! Maps into the plane of surfaces with boundary: `disk_map`, `annulus_map`, `rectangle_map`,
 //! `circle_domain_map`, `slit_map`, and the measure of any planar map, `distortion`.
 
-use super::{choice, head, planar_output, run_map, timed, vertex_index, MapOutput};
+use super::{choice, measured, planar_output, run_map, vertex_index};
 use crate::arrays;
 use crate::errors::{guarded, Failure};
-use crate::progress::Progress;
-use crate::reports::{to_python, Report};
+use crate::reports::to_python;
 use koebe_conformal::annulus::{annulus_map as library_annulus_map, AnnulusOptions};
 use koebe_conformal::circle_domain::{
     circle_domain_map as library_circle_domain_map, CircleDomainOptions,
 };
 use koebe_conformal::quadrilateral::quadrilateral_map;
 use koebe_conformal::slit::{circular_slit_map, parallel_slit_map, SlitOptions};
-use koebe_conformal::torus::recut_to_parallelogram;
 use koebe_conformal::{
     disk_map as library_disk_map, planar_distortion, DiskBoundary, DiskMethod, DiskOptions,
 };
-use koebe_mesh::TriMesh;
+use koebe_job::options::Method;
+use koebe_job::reports;
 use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde_json::{json, Value};
-use std::f64::consts::TAU;
 
 /// The disk methods by their command-line names.
-pub const DISK_METHODS: &[(&str, DiskMethod)] = &[
-    ("tutte", DiskMethod::Tutte),
-    ("harmonic", DiskMethod::Harmonic),
-    ("lscm", DiskMethod::Lscm),
-    ("scp", DiskMethod::Scp),
-    ("bff", DiskMethod::Bff),
+pub const DISK_METHODS: &[(&str, Method)] = &[
+    ("tutte", Method::Tutte),
+    ("harmonic", Method::Harmonic),
+    ("lscm", Method::Lscm),
+    ("scp", Method::Scp),
+    ("bff", Method::Bff),
 ];
+
+/// The library's disk method of the command line's `method`.
+pub fn disk_method(method: Method) -> DiskMethod {
+    match method {
+        Method::Tutte => DiskMethod::Tutte,
+        Method::Harmonic => DiskMethod::Harmonic,
+        Method::Lscm => DiskMethod::Lscm,
+        Method::Scp => DiskMethod::Scp,
+        Method::Bff => DiskMethod::Bff,
+    }
+}
 
 /// A disk boundary from the keywords: `free`, `disk`, `polygon` (with `corners` and `points`)
 /// or `angles` (with `angles`, rows `vertex degrees`), as `koebe disk --boundary` reads them.
@@ -101,36 +110,24 @@ fn disk_map<'py>(
     angles: Option<PyReadonlyArray2<'py, f64>>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let method_value = choice("method", method, DISK_METHODS)?;
+    let method = choice("method", method, DISK_METHODS)?;
     let n = v.shape()[0];
     let boundary = boundary
         .map(|b| disk_boundary(b, corners, points, angles, n))
         .transpose()?;
-    let name = method.to_string();
     run_map(py, &v, &f, progress, move |mesh, progress| {
-        let mut options = DiskOptions::new(method_value);
+        let mut options = DiskOptions::new(disk_method(method));
         if let Some(boundary) = boundary {
             options = options.with_boundary(boundary);
         }
-        let (map, seconds) = timed(|| Ok(library_disk_map(mesh, &options)?))?;
-        progress.report("measure", 0.9)?;
-        let distortion = planar_distortion(mesh, &map.uv)?.report;
-        let mut report = head("method", &name, mesh, seconds);
-        report.with_distortion(&distortion, true);
-        report
-            .set("solve", json!(map.solve))
-            .set("mollification", json!(map.mollification))
-            .set("mollified_faces", json!(map.mollified_faces))
-            .set("zero_area_faces", json!(distortion.zero_area_source_faces))
-            .set("fold_repair", json!(map.fold_repair))
-            .set("fallback_from", json!(map.fallback_from))
-            .set("map_method", json!(map.method));
-        Ok(MapOutput {
-            coordinates: super::Coordinates::Plane(map.uv),
-            mesh: None,
-            original_vertex: None,
-            report: report.value(),
-        })
+        let (map, report) = measured(
+            mesh,
+            progress,
+            || Ok(library_disk_map(mesh, &options)?),
+            |m| (None, &m.uv),
+            |head, m, d| reports::disk_report(head, method, m, d),
+        )?;
+        Ok(planar_output(map.uv, None, None, report))
     })
 }
 
@@ -146,20 +143,14 @@ fn annulus_map<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     run_map(py, &v, &f, progress, move |mesh, progress| {
         let options = AnnulusOptions { outer_loop };
-        let (map, seconds) = timed(|| Ok(library_annulus_map(mesh, &options)?))?;
-        progress.report("measure", 0.9)?;
-        let distortion = planar_distortion(mesh, &map.uv)?.report;
-        let mut report = head("map", "annulus", mesh, seconds);
-        report
-            .set("modulus", json!(map.modulus))
-            .set("inner_radius", json!(map.inner_radius))
-            .set("conjugate_period", json!(map.conjugate_period))
-            .set("dirichlet_energy", json!(map.dirichlet_energy))
-            .set("harmonic_residual", json!(map.harmonic_residual))
-            .set("inner_loop_vertices", json!(map.inner_loop.len()))
-            .set("outer_loop_vertices", json!(map.outer_loop.len()))
-            .set("factorizations", json!(map.factorizations));
-        Ok(planar_output(report, &distortion, map.uv, None, None))
+        let (map, report) = measured(
+            mesh,
+            progress,
+            || Ok(library_annulus_map(mesh, &options)?),
+            |m| (None, &m.uv),
+            reports::annulus_report,
+        )?;
+        Ok(planar_output(map.uv, None, None, report))
     })
 }
 
@@ -204,67 +195,28 @@ fn rectangle_map<'py>(
     };
     run_map(py, &v, &f, progress, move |mesh, progress| match corners {
         Some(corners) => {
-            let (map, seconds) = timed(|| Ok(quadrilateral_map(mesh, corners)?))?;
-            progress.report("measure", 0.9)?;
-            let distortion = planar_distortion(mesh, &map.uv)?.report;
-            let mut report = head("map", "quadrilateral", mesh, seconds);
-            report
-                .set("module", json!(map.module))
-                .set("module_from_first", json!(map.module_from_first))
-                .set("module_from_second", json!(map.module_from_second))
-                .set("corners", json!(map.corners))
-                .set("factorizations", json!(map.factorizations));
-            Ok(planar_output(report, &distortion, map.uv, None, None))
+            let (map, report) = measured(
+                mesh,
+                progress,
+                || Ok(quadrilateral_map(mesh, corners)?),
+                |m| (None, &m.uv),
+                reports::quadrilateral_report,
+            )?;
+            Ok(planar_output(map.uv, None, None, report))
         }
-        None => tube_rectangle(mesh, progress),
+        None => {
+            // The tube cut along its shortest seam onto [0, 1] x [0, module], as
+            // `koebe rectangle --tube`; measured on the tube cut along the seam.
+            let (tube, report) = measured(
+                mesh,
+                progress,
+                || Ok(reports::tube_rectangle(mesh)?),
+                |m| (Some(&m.annulus.cut.mesh), &m.annulus.log_polar),
+                reports::tube_report,
+            )?;
+            Ok(planar_output(tube.uv, Some(tube.mesh), None, report))
+        }
     })
-}
-
-/// The tube cut along its shortest seam onto `[0, 1] x [0, module]`: the annulus map's
-/// log-polar coordinates, re-cut along a straight line so the image is exactly the rectangle
-/// (as `koebe rectangle --tube`).
-fn tube_rectangle(mesh: &TriMesh, progress: &Progress) -> Result<MapOutput, Failure> {
-    let ((map, recut, width), seconds) = timed(|| {
-        let map = library_annulus_map(mesh, &AnnulusOptions::default())?;
-        let width = -map.inner_radius.ln();
-        let corner = map
-            .outer_loop
-            .first()
-            .and_then(|&v| map.log_polar.get(v as usize))
-            .map_or(0.0, |p| p[1]);
-        let recut = recut_to_parallelogram(
-            &map.cut.mesh,
-            &map.log_polar,
-            [-width, corner],
-            [[width, 0.0], [0.0, TAU]],
-        )?;
-        Ok((map, recut, width))
-    })?;
-    progress.report("measure", 0.9)?;
-    let distortion = planar_distortion(&map.cut.mesh, &map.log_polar)?.report;
-    let uv: Vec<[f64; 2]> = recut
-        .uv
-        .iter()
-        .map(|p| [p[0] / width, p[1] / width])
-        .collect();
-    let mut report = head("map", "tube", mesh, seconds);
-    report
-        .set("module", json!(TAU / width))
-        .set("annulus_modulus", json!(map.modulus))
-        .set(
-            "seam_vertices",
-            json!(map.cut.mesh.vertex_count() - mesh.vertex_count()),
-        )
-        .set("output_vertices", json!(recut.mesh.vertex_count()))
-        .set("output_faces", json!(recut.mesh.face_count()))
-        .set("factorizations", json!(map.factorizations));
-    Ok(planar_output(
-        report,
-        &distortion,
-        uv,
-        Some(recut.mesh),
-        None,
-    ))
 }
 
 /// `koebe circle-domain`: onto the unit disk minus round disks, by Koebe's iteration.
@@ -282,32 +234,14 @@ fn circle_domain_map<'py>(
             outer_loop,
             ..CircleDomainOptions::default()
         };
-        let (map, seconds) = timed(|| Ok(library_circle_domain_map(mesh, &options)?))?;
-        progress.report("measure", 0.9)?;
-        let distortion = planar_distortion(mesh, &map.uv)?.report;
-        let circles: Vec<Value> = map
-            .circles
-            .iter()
-            .map(|c| json!({ "center": c.center, "radius": c.radius }))
-            .collect();
-        let mut report = head("map", "circle_domain", mesh, seconds);
-        report
-            .set("circles", Value::Array(circles))
-            .set("circle_loops", json!(map.circle_loops))
-            .set("iterations", json!(map.iterations))
-            .set("converged", json!(map.converged))
-            .set("max_circularity_error", json!(map.max_circularity_error))
-            .set(
-                "circularity_error_per_step",
-                json!(map.circularity_error_per_step),
-            )
-            .set("numeric_factorizations", json!(map.numeric_factorizations))
-            .set(
-                "symbolic_factorizations",
-                json!(map.symbolic_factorizations),
-            )
-            .set("fill_vertices", json!(map.fill_vertices));
-        Ok(planar_output(report, &distortion, map.uv, None, None))
+        let (map, report) = measured(
+            mesh,
+            progress,
+            || Ok(library_circle_domain_map(mesh, &options)?),
+            |m| (None, &m.uv),
+            reports::circle_domain_report,
+        )?;
+        Ok(planar_output(map.uv, None, None, report))
     })
 }
 
@@ -330,41 +264,28 @@ fn slit_map<'py>(
             inner_loop,
         };
         if circular {
-            let (map, seconds) = timed(|| Ok(circular_slit_map(mesh, &options)?))?;
-            progress.report("measure", 0.9)?;
-            let distortion = planar_distortion(mesh, &map.uv)?.report;
-            let mut report = head("map", "circular_slit", mesh, seconds);
-            report
-                .set("outer_loop", json!(map.outer_loop))
-                .set("inner_loop", json!(map.inner_loop))
-                .set("inner_radius", json!(map.inner_radius))
-                .set("slits", json!(map.slits))
-                .set("conjugate_periods", json!(map.conjugate_periods))
-                .set("loop_values", json!(map.loop_values))
-                .set("harmonic_residual", json!(map.harmonic_residual))
-                .set("factorizations", json!(map.factorizations));
-            Ok(planar_output(report, &distortion, map.uv, None, None))
+            let (map, report) = measured(
+                mesh,
+                progress,
+                || Ok(circular_slit_map(mesh, &options)?),
+                |m| (None, &m.uv),
+                reports::circular_slit_report,
+            )?;
+            Ok(planar_output(map.uv, None, None, report))
         } else {
-            let (map, seconds) = timed(|| Ok(parallel_slit_map(mesh, &options)?))?;
-            progress.report("measure", 0.9)?;
-            let distortion = planar_distortion(&map.cut.mesh, &map.uv)?.report;
-            let mut report = head("map", "parallel_slit", mesh, seconds);
-            report
-                .set("outer_loop", json!(map.outer_loop))
-                .set("inner_loop", json!(map.inner_loop))
-                .set("width", json!(map.width))
-                .set("height", json!(map.height))
-                .set("slits", json!(map.slits))
-                .set("conjugate_periods", json!(map.conjugate_periods))
-                .set("harmonic_residual", json!(map.harmonic_residual))
-                .set("factorizations", json!(map.factorizations));
-            let original = map.cut.original_vertex.clone();
+            let (map, report) = measured(
+                mesh,
+                progress,
+                || Ok(parallel_slit_map(mesh, &options)?),
+                |m| (Some(&m.cut.mesh), &m.uv),
+                reports::parallel_slit_report,
+            )?;
+            let original = map.cut.original_vertex;
             Ok(planar_output(
-                report,
-                &distortion,
                 map.uv,
                 Some(map.cut.mesh),
                 Some(original),
+                report,
             ))
         }
     })
@@ -382,12 +303,10 @@ fn distortion<'py>(
     let mesh = arrays::mesh(&v, &f, true)?;
     let uv: Vec<[f64; 2]> = arrays::rows(&uv, "uv")?;
     let measured = py.detach(|| guarded(|| Ok(planar_distortion(&mesh, &uv)?)))?;
-    let mut report = Report::new(json!({}));
-    report
-        .set("faces", json!(measured.report.faces))
-        .with_distortion(&measured.report, true);
+    let mut report = reports::distortion_fields(&measured.report);
+    report.insert("faces".into(), json!(measured.report.faces));
     let dict = PyDict::new(py);
-    dict.set_item("report", to_python(py, &report.value())?)?;
+    dict.set_item("report", to_python(py, &Value::Object(report))?)?;
     let per_face = &measured.per_face;
     let column = |values: &[f64]| numpy::IntoPyArray::into_pyarray(values.to_vec(), py);
     dict.set_item("qc_distortion", column(&per_face.qc_distortion))?;
