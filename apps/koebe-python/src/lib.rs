@@ -13,6 +13,7 @@ mod maps;
 mod meshio;
 mod progress;
 mod register;
+mod remesh;
 mod reports;
 
 use pyo3::prelude::*;
@@ -28,6 +29,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     meshio::register(m)?;
     maps::register(m)?;
     register::register_functions(m)?;
+    remesh::register(m)?;
     m.add_class::<bff::Bff>()?;
     Ok(())
 }

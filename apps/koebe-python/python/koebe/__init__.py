@@ -22,7 +22,7 @@ import numpy as np
 from . import _arrays
 from . import _native
 from ._native import BadInputError, KoebeError, TopologyError
-from ._results import Distortion, MapResult, Registration, RepairResult
+from ._results import Distortion, MapResult, Registration, RemeshResult, RepairResult
 
 
 class KoebeWarning(UserWarning):
@@ -60,6 +60,9 @@ __all__ = [
     "distortion",
     "register",
     "resample_overlay",
+    "RemeshResult",
+    "remesh",
+    "quality",
 ]
 
 Progress = Optional[Callable[[str, float], Any]]
@@ -373,8 +376,45 @@ def resample_overlay(target_V, target_F, overlay, registration: Registration) ->
                                     _arrays.points(registration.barycentric, 3, "barycentric"))
 
 
-# Remeshing (koebe-remesh) and routing (koebe-route) functions join here, one wrapper each over a
-# native function, as those crates land.
+# ---- remeshing -------------------------------------------------------------------------------
+
+
+def remesh(V, F, target_vertices: Optional[int] = None, edge_length: Optional[float] = None,
+           adaptive: float = 0.0, min_angle: float = 30.0, max_deviation: Optional[float] = None,
+           keep_boundary: bool = False, progress: Progress = None) -> RemeshResult:
+    """``koebe remesh``: the surface remeshed on its conformal parameter domain (a disk whole, a
+    closed genus-0 surface as two hemispheres of its sphere map, other surfaces through their cut
+    graph), by constrained Delaunay refinement with sizes from the conformal factor and the
+    curvature, lifted back onto the input and improved by flips and smoothing.
+
+    Give ``target_vertices`` (about this many output vertices) or ``edge_length`` (in the
+    mesh's units). ``adaptive`` (``C >= 0``): edge length ``h / sqrt(1 + C kappa / mean
+    kappa)``; ``min_angle``: the smallest angle to reach, degrees (at most 30);
+    ``max_deviation``: also split faces farther than this percentage of the bounding-box
+    diagonal from the surface; ``keep_boundary`` keeps every input boundary vertex.
+
+    Returns a ``RemeshResult`` (the new ``V``, ``F``, each new vertex's input face and
+    barycentric weights, its domain ``uv``) whose report has the keys of ``koebe remesh
+    --report``: the quality of the output against the input, ``seconds`` and ``remesh``.
+    """
+    V, F = _mesh(V, F)
+    out = _native.remesh(V, F, target_vertices, edge_length, float(adaptive), float(min_angle),
+                         None if max_deviation is None else float(max_deviation), keep_boundary,
+                         progress)
+    return RemeshResult(**out)
+
+
+def quality(V, F, reference_V=None, reference_F=None) -> Dict[str, Any]:
+    """``koebe quality --json``: the mesh's smallest angle, share of angles below 30 degrees,
+    shape quality ``Q`` (min and mean), share of valence-6 interior vertices, degenerate faces,
+    genus and boundary loops; with a reference mesh of the same surface also the Hausdorff
+    distance (percent of the diagonal), the normal deviation (mean, max) and flipped faces."""
+    V, F = _mesh(V, F)
+    if (reference_V is None) != (reference_F is None):
+        raise BadInputError("give both reference_V and reference_F, or neither")
+    if reference_V is not None:
+        reference_V, reference_F = _mesh(reference_V, reference_F)
+    return _native.quality(V, F, reference_V, reference_F)
 
 
 class Bff:
@@ -392,6 +432,7 @@ class Bff:
 
     @property
     def factorizations(self) -> int:
+        """Sparse Cholesky factorizations made at construction (1 or 2); ``flatten`` adds none."""
         return self._native.factorizations
 
     @property

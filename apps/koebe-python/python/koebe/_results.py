@@ -90,3 +90,22 @@ class Registration:
     baseline_points: np.ndarray
     report: Dict[str, Any]
 
+
+@dataclass(eq=False)
+class RemeshResult:
+    """A remeshed surface (``koebe.remesh``).
+
+    - ``V``, ``F``: the new mesh;
+    - ``faces``, ``barycentric``: ``(n,)`` input face and ``(n, 3)`` weights of its corners
+      holding each new vertex (to carry per-vertex data over: ``(W * data[F_in[faces]]).sum(1)``);
+    - ``uv``: ``(n, 2)`` each new vertex in its chart's parameter domain;
+    - ``report``: the dictionary ``koebe remesh --report`` writes.
+    """
+
+    V: np.ndarray
+    F: np.ndarray
+    faces: np.ndarray
+    barycentric: np.ndarray
+    uv: np.ndarray
+    report: Dict[str, Any]
+
