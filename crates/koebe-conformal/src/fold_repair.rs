@@ -46,6 +46,17 @@ pub struct FoldRepair {
     pub whole_interior: bool,
 }
 
+/// The number of `triangles` whose image in `uv` has signed area `<= 0`.
+pub(crate) fn flipped_count(triangles: &[[u32; 3]], uv: &[[f64; 2]]) -> usize {
+    triangles
+        .iter()
+        .filter(|t| {
+            let [a, b, c] = t.map(|v| uv[v as usize]);
+            (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) <= 0.0
+        })
+        .count()
+}
+
 /// Faces of `uv` that are flipped (signed area `<= 0`) or degenerate (orientation not determined
 /// in double precision, as in [`crate::bijectivity::Certificate::degenerate_faces`]).
 pub fn bad_faces(mesh: &TriMesh, uv: &[[f64; 2]]) -> Vec<usize> {
@@ -134,12 +145,13 @@ pub fn repair_folds(mesh: &TriMesh, uv: &mut [[f64; 2]]) -> Result<FoldRepair, C
         seeds.sort_unstable();
         seeds.dedup();
     }
-    if bad_faces(mesh, uv).len() > best.0 {
+    report.bad_faces_after = bad_faces(mesh, uv).len();
+    if report.bad_faces_after > best.0 {
         uv.copy_from_slice(&best.1);
         moved = best.2;
         (report.rings, report.whole_interior) = (best.3, best.4);
+        report.bad_faces_after = best.0;
     }
-    report.bad_faces_after = bad_faces(mesh, uv).len();
     report.moved_vertices = moved.iter().filter(|&&m| m).count();
     Ok(report)
 }

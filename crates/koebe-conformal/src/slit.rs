@@ -27,7 +27,7 @@
 
 use crate::annulus::from_form_error;
 use crate::error::ConformalError;
-use crate::fold_repair::{repair_folds, FoldRepair};
+use crate::fold_repair::{flipped_count as flipped, repair_folds, FoldRepair};
 use crate::topology_check::{check_geometry, require_topology};
 use koebe_discrete::forms::{
     closed_forms_dual, exterior_derivative, halfedge_value, inner_product, integrate_on_cut,
@@ -492,16 +492,6 @@ impl SlitForm {
 }
 
 /// Faces whose image under `uv` has signed area `<= 0`.
-fn flipped(triangles: &[[u32; 3]], uv: &[[f64; 2]]) -> usize {
-    triangles
-        .iter()
-        .filter(|t| {
-            let [a, b, c] = t.map(|v| uv[v as usize]);
-            (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) <= 0.0
-        })
-        .count()
-}
-
 /// Gaussian elimination with partial pivoting for a small dense system; `None` if singular.
 fn solve_small(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
     let n = b.len();

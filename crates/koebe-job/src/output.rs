@@ -118,6 +118,18 @@ impl<'c> Staging<'c> {
         mesh: &TriMesh,
         options: &WriteOptions<'_>,
     ) -> Result<(), JobError> {
+        self.stage_mesh(target, mesh, options, false)
+    }
+
+    /// [`Staging::mesh`]; `on_input` says that `mesh` is the job's input surface itself, so
+    /// that with unused vertices the input is written, every vertex at its own position.
+    fn stage_mesh(
+        &mut self,
+        target: &Path,
+        mesh: &TriMesh,
+        options: &WriteOptions<'_>,
+        on_input: bool,
+    ) -> Result<(), JobError> {
         let temp = self.temporary(target)?;
         match &self.expansion {
             Some(e) if e.applies_to(mesh.vertex_count()) => {
@@ -126,7 +138,11 @@ impl<'c> Staging<'c> {
                     uv: uv.as_deref(),
                     ..*options
                 };
-                write_mesh(&temp, &e.mesh(mesh), &options)?;
+                if on_input {
+                    write_mesh(&temp, e.input(), &options)?;
+                } else {
+                    write_mesh(&temp, &e.mesh(mesh), &options)?;
+                }
             }
             _ => write_mesh(&temp, mesh, options)?,
         }
@@ -154,7 +170,7 @@ impl<'c> Staging<'c> {
             uv: Some(uv),
             ..WriteOptions::default()
         };
-        self.mesh(target, mesh, &options)
+        self.stage_mesh(target, mesh, &options, true)
     }
 
     /// Stages a per-vertex overlay (GIfTI for `.gii` names, text otherwise).

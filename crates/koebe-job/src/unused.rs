@@ -16,8 +16,8 @@ pub(crate) struct Expansion {
     vertex_count: usize,
     /// Per vertex of the compacted mesh, its id in the input.
     input_vertex: Vec<u32>,
-    /// The input's positions.
-    input_positions: Vec<[f64; 3]>,
+    /// The input itself.
+    input: TriMesh,
 }
 
 impl Expansion {
@@ -37,7 +37,7 @@ impl Expansion {
         let expansion = Expansion {
             vertex_count: mesh.vertex_count(),
             input_vertex,
-            input_positions: mesh.positions().to_vec(),
+            input: mesh.clone(),
         };
         Some((compact, expansion))
     }
@@ -67,20 +67,15 @@ impl Expansion {
         out
     }
 
-    /// `mesh` (on the compacted vertices) with the input's numbering. Unused vertices are at
-    /// NaN when `mesh` has new positions (a map onto the sphere), at their input positions when
-    /// it is the input itself (a planar map written as the surface with texture coordinates).
+    /// The input mesh, every vertex at its input position: what a planar map is written on.
+    pub(crate) fn input(&self) -> &TriMesh {
+        &self.input
+    }
+
+    /// `mesh` (on the compacted vertices, with new positions: a map onto the sphere) with the
+    /// input's numbering, the unused vertices at NaN.
     pub(crate) fn mesh(&self, mesh: &TriMesh) -> TriMesh {
-        let same = mesh
-            .positions()
-            .iter()
-            .zip(&self.input_vertex)
-            .all(|(p, &v)| *p == self.input_positions[v as usize]);
-        let positions = if same {
-            self.input_positions.clone()
-        } else {
-            self.rows(mesh.positions(), [f64::NAN; 3])
-        };
+        let positions = self.rows(mesh.positions(), [f64::NAN; 3]);
         let triangles = mesh
             .triangles()
             .iter()
@@ -109,15 +104,14 @@ mod tests {
         assert_eq!(compact.vertex_count(), 3);
         assert_eq!(e.unused(), 2);
         assert!(e.applies_to(3) && !e.applies_to(5));
-        let back = e.mesh(&compact);
-        assert_eq!(back.triangles(), mesh.triangles());
-        assert_eq!(back.positions(), mesh.positions());
+        assert_eq!(e.input(), &mesh);
         let moved: Vec<[f64; 3]> = compact
             .positions()
             .iter()
             .map(|p| [p[1], p[0], 1.0])
             .collect();
         let mapped = e.mesh(&TriMesh::new(moved.clone(), compact.triangles().to_vec()).unwrap());
+        assert_eq!(mapped.triangles(), mesh.triangles());
         for (k, v) in [1, 2, 4].into_iter().enumerate() {
             assert_eq!(mapped.positions()[v], moved[k]);
         }

@@ -122,17 +122,7 @@ pub(crate) fn inverse_stereo(w: [f64; 2]) -> [f64; 3] {
     [2.0 * w[0] / s, -2.0 * w[1] / s, (r2 - 1.0) / s]
 }
 
-pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
+pub(crate) use koebe_mesh::geometry::{cross, dot};
 
 pub(crate) fn unit(p: [f64; 3]) -> [f64; 3] {
     let n = dot(p, p).sqrt();

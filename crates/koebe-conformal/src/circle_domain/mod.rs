@@ -53,7 +53,7 @@ pub use geometry::Circle;
 
 use crate::annulus::{annulus_map, AnnulusOptions};
 use crate::error::ConformalError;
-use crate::fold_repair::{repair_folds, FoldRepair};
+use crate::fold_repair::{flipped_count, repair_folds, FoldRepair};
 use crate::topology_check::{check_geometry, require_topology};
 use fill::{cotangents, Fill};
 use geometry::{
@@ -226,14 +226,7 @@ pub fn circle_domain_map(
     }
     let mut uv: Vec<[f64; 2]> = z.iter().map(|&p| point(p)).collect();
     let fold_repair = repair_folds(mesh, &mut uv)?;
-    let flipped_faces = mesh
-        .triangles()
-        .iter()
-        .filter(|t| {
-            let [a, b, c] = t.map(|v| uv[v as usize]);
-            (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) <= 0.0
-        })
-        .count();
+    let flipped_faces = flipped_count(mesh.triangles(), &uv);
     Ok(CircleDomainMap {
         uv,
         fold_repair,
