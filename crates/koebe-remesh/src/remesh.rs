@@ -31,7 +31,7 @@ use crate::error::RemeshError;
 use crate::features::{boundary_corners, feature_edges};
 use crate::improve::ImproveReport;
 use crate::seams::{ChainPoint, ChainSamples, LoopPoint, SeamGraph, SeamKey};
-use crate::sizing::curvature_size_factors;
+use crate::sizing::{boundary_spacing_caps, curvature_size_factors};
 use koebe_discrete::delaunay::DelaunayError;
 use koebe_discrete::locate::{interpolate, PointLocation};
 use koebe_mesh::topology::Topology;
@@ -266,6 +266,12 @@ pub fn remesh_surface(mesh: &TriMesh, options: &RemeshOptions) -> Result<Remeshe
                 .collect()
         })
         .collect();
+    let diagonal = crate::quality::bounding_box_diagonal(mesh.positions());
+    // With a largest deviation, the boundary is sampled so that its chords stay that close.
+    let spacing_caps = match options.max_deviation {
+        Some(d) => boundary_spacing_caps(mesh.positions(), &topology.boundary_loops, d * diagonal),
+        None => vec![f64::INFINITY; mesh.vertex_count()],
+    };
     let run = Run {
         mesh,
         domains: &domains,
@@ -281,8 +287,9 @@ pub fn remesh_surface(mesh: &TriMesh, options: &RemeshOptions) -> Result<Remeshe
         ),
         factors: &factors,
         options,
-        diagonal: crate::quality::bounding_box_diagonal(mesh.positions()),
+        diagonal,
         weighted_area: weighted_area(mesh, &factors),
+        spacing_caps,
     };
     let (h, rounds, sized) = run.calibrate()?;
     run.finish(sized, h, rounds, layout)
@@ -299,6 +306,8 @@ struct Run<'a> {
     options: &'a RemeshOptions,
     diagonal: f64,
     weighted_area: f64,
+    /// Per input vertex, the longest boundary sample spacing there ([`boundary_spacing_caps`]).
+    spacing_caps: Vec<f64>,
 }
 
 /// Every chart triangulated for one target length, with its constraint loop.
@@ -331,7 +340,9 @@ impl Run<'_> {
         let keep = self.options.boundary == BoundaryMode::Keep;
         let positions = self.mesh.positions();
         let spacing = |a: u32, b: u32| {
-            BOUNDARY_SPACING * h * 0.5 * (self.factors[a as usize] + self.factors[b as usize])
+            let (a, b) = (a as usize, b as usize);
+            let target = BOUNDARY_SPACING * h * 0.5 * (self.factors[a] + self.factors[b]);
+            target.min(self.spacing_caps[a]).min(self.spacing_caps[b])
         };
         let feature_samples = self.features.sample(positions, spacing, false, 1);
         let feature_chains = self.features.chain_points(&feature_samples);

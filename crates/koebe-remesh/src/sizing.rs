@@ -13,7 +13,7 @@
 
 use koebe_discrete::{cotan_laplacian, lumped_mass};
 use koebe_linalg::mul_vec;
-use koebe_mesh::geometry::angle_defects;
+use koebe_mesh::geometry::{angle_defects, dot, norm, sub};
 use koebe_mesh::TriMesh;
 
 /// Relative target edge length per input vertex (the factor `1 / sqrt(1 + C kappa / kappa_mean)`,
@@ -91,4 +91,118 @@ fn total_curvature(mesh: &TriMesh, is_boundary: &[bool]) -> Vec<f64> {
             }
         })
         .collect()
+}
+
+/// Most input vertices on either side of a boundary vertex that [`boundary_spacing_caps`] looks
+/// at: a chord over more input edges than this is not considered.
+const MAX_CHORD_REACH: usize = 256;
+
+/// Per input vertex, the longest boundary chord centred on it that stays within `deviation` of
+/// the input boundary (infinite off the boundary): with `loops` the input's boundary loops, for
+/// vertex `v_i` the arc length of the longest `v_{i-k} .. v_{i+k}` whose chord passes within
+/// `deviation` of every vertex between its ends (at most [`MAX_CHORD_REACH`] vertices each way).
+/// Boundary samples spaced at most this far apart cut off no more than about `deviation` of a
+/// bent or ragged boundary, which is what a chord costs in Hausdorff distance.
+pub fn boundary_spacing_caps(
+    positions: &[[f64; 3]],
+    loops: &[Vec<u32>],
+    deviation: f64,
+) -> Vec<f64> {
+    let mut caps = vec![f64::INFINITY; positions.len()];
+    for lp in loops {
+        let m = lp.len();
+        if m < 3 {
+            continue;
+        }
+        let at = |i: isize| positions[lp[i.rem_euclid(m as isize) as usize] as usize];
+        let reach = MAX_CHORD_REACH.min((m - 1) / 2) as isize;
+        for i in 0..m as isize {
+            // Arc length of the chord v_{i-k} .. v_{i+k} that last passed.
+            let mut arc = 0.0;
+            let mut cap = f64::INFINITY;
+            for k in 1..=reach {
+                let (a, b) = (at(i - k), at(i + k));
+                let grown = arc + norm(sub(at(i - k + 1), a)) + norm(sub(b, at(i + k - 1)));
+                let within =
+                    (i - k + 1..i + k).all(|j| distance_to_segment(at(j), a, b) <= deviation);
+                if !within {
+                    cap = arc;
+                    break;
+                }
+                arc = grown;
+            }
+            // A boundary that bends at every vertex still allows one input edge.
+            let v = lp[i as usize] as usize;
+            let shortest = norm(sub(at(i + 1), at(i))).min(norm(sub(at(i), at(i - 1))));
+            caps[v] = cap.max(shortest);
+        }
+    }
+    caps
+}
+
+/// Distance from `p` to the segment `a b` in space.
+fn distance_to_segment(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
+    let ab = sub(b, a);
+    let len2 = dot(ab, ab);
+    let t = if len2 > 0.0 {
+        (dot(sub(p, a), ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    norm(sub(
+        p,
+        [a[0] + t * ab[0], a[1] + t * ab[1], a[2] + t * ab[2]],
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A circle of radius 1 sampled at `m` points.
+    fn circle(m: usize) -> (Vec<[f64; 3]>, Vec<Vec<u32>>) {
+        let p = (0..m)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / m as f64;
+                [a.cos(), a.sin(), 0.0]
+            })
+            .collect();
+        (p, vec![(0..m as u32).collect()])
+    }
+
+    #[test]
+    fn chord_caps_on_a_circle_follow_the_sagitta() {
+        // A chord of a unit circle over arc s stands 1 - cos(s / 2) off its middle, about
+        // s^2 / 8: a deviation d allows arcs up to about sqrt(8 d).
+        let (p, loops) = circle(2000);
+        for d in [1e-4, 1e-3, 1e-2] {
+            let caps = boundary_spacing_caps(&p, &loops, d);
+            let exact = 2.0 * (1.0 - d).acos();
+            let step = std::f64::consts::TAU / 2000.0;
+            for c in &caps {
+                assert!(
+                    *c <= exact + 1e-9 && *c > exact - 2.5 * step,
+                    "{c} for {exact}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn chord_caps_see_a_ragged_boundary_and_ignore_the_interior() {
+        // A straight edge, every other vertex pushed out by 0.01: a chord longer than one
+        // input edge misses the pushed vertices by about 0.01 or more.
+        let mut p: Vec<[f64; 3]> = (0..200)
+            .map(|k| [k as f64 * 0.05, if k % 2 == 1 { 0.01 } else { 0.0 }, 0.0])
+            .collect();
+        p.extend([[10.0, -3.0, 0.0], [5.0, -1.0, 0.0], [5.0, -0.5, 0.0]]);
+        let loops = vec![(0..202).collect::<Vec<u32>>()];
+        let tight = boundary_spacing_caps(&p, &loops, 0.002);
+        let loose = boundary_spacing_caps(&p, &loops, 0.02);
+        for v in 20..180 {
+            assert!(tight[v] < 0.11, "vertex {v}: {}", tight[v]);
+            assert!(loose[v] > 1.0, "vertex {v}: {}", loose[v]);
+        }
+        assert_eq!(tight[202], f64::INFINITY);
+    }
 }
