@@ -78,8 +78,9 @@ pub struct RemeshOptions {
     /// centroid (a share of the input's bounding-box diagonal) are split down to a sixteenth of
     /// their target area, so that deep narrow creases (closed eyes, lips) and sharp tips that the
     /// target size would bridge get triangles of their own, and the boundary is sampled densely
-    /// enough that its chords stay this close where it bends; `None` (the default) sizes by the
-    /// target alone.
+    /// enough that its chords stay this close where it bends, its corners that no chord between
+    /// samples could follow being kept ([`crate::sizing::boundary_spacing_caps`]); `None` (the
+    /// default) sizes by the target alone.
     pub max_deviation: Option<f64>,
     /// Feature edges: input edges whose faces' normals differ by more than this many degrees are
     /// kept as output edges ([`crate::features`]); `None` (the default) keeps none.
@@ -267,15 +268,18 @@ pub fn remesh_surface(mesh: &TriMesh, options: &RemeshOptions) -> Result<Remeshe
         })
         .collect();
     let diagonal = crate::quality::bounding_box_diagonal(mesh.positions());
-    // With a largest deviation, the boundary is sampled so that its chords stay that close.
-    let spacing_caps = match options.max_deviation {
+    // With a largest deviation, the boundary is sampled so that its chords stay that close, and
+    // its corners that no chord can cut are kept as seam nodes.
+    let (spacing_caps, corners) = match options.max_deviation {
         Some(d) => boundary_spacing_caps(mesh.positions(), &topology.boundary_loops, d * diagonal),
-        None => vec![f64::INFINITY; mesh.vertex_count()],
+        None => (vec![f64::INFINITY; mesh.vertex_count()], Vec::new()),
     };
+    let mut seam_nodes = feature_vertices.clone();
+    seam_nodes.extend(corners);
     let run = Run {
         mesh,
         domains: &domains,
-        seams: SeamGraph::new(&loops, &feature_vertices),
+        seams: SeamGraph::new(&loops, &seam_nodes),
         features: SeamGraph::new(
             &features.iter().map(|e| e.to_vec()).collect::<Vec<_>>(),
             &loops

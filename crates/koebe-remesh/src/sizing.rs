@@ -100,15 +100,20 @@ const MAX_CHORD_REACH: usize = 256;
 /// Per input vertex, the longest boundary chord centred on it that stays within `deviation` of
 /// the input boundary (infinite off the boundary): with `loops` the input's boundary loops, for
 /// vertex `v_i` the arc length of the longest `v_{i-k} .. v_{i+k}` whose chord passes within
-/// `deviation` of every vertex between its ends (at most [`MAX_CHORD_REACH`] vertices each way).
+/// `deviation` of every vertex between its ends (at most 256 vertices each way).
 /// Boundary samples spaced at most this far apart cut off no more than about `deviation` of a
 /// bent or ragged boundary, which is what a chord costs in Hausdorff distance.
+///
+/// Also returns the corners: the boundary vertices that even the chord between their two
+/// neighbours misses by more than `deviation` (a spike or a sharp bend of a coarse boundary),
+/// which samples between them would cut off however close they were; they are to be kept.
 pub fn boundary_spacing_caps(
     positions: &[[f64; 3]],
     loops: &[Vec<u32>],
     deviation: f64,
-) -> Vec<f64> {
+) -> (Vec<f64>, Vec<u32>) {
     let mut caps = vec![f64::INFINITY; positions.len()];
+    let mut corners = Vec::new();
     for lp in loops {
         let m = lp.len();
         if m < 3 {
@@ -127,6 +132,9 @@ pub fn boundary_spacing_caps(
                     (i - k + 1..i + k).all(|j| distance_to_segment(at(j), a, b) <= deviation);
                 if !within {
                     cap = arc;
+                    if k == 1 {
+                        corners.push(lp[i as usize]);
+                    }
                     break;
                 }
                 arc = grown;
@@ -137,7 +145,7 @@ pub fn boundary_spacing_caps(
             caps[v] = cap.max(shortest);
         }
     }
-    caps
+    (caps, corners)
 }
 
 /// Distance from `p` to the segment `a b` in space.
@@ -176,7 +184,8 @@ mod tests {
         // s^2 / 8: a deviation d allows arcs up to about sqrt(8 d).
         let (p, loops) = circle(2000);
         for d in [1e-4, 1e-3, 1e-2] {
-            let caps = boundary_spacing_caps(&p, &loops, d);
+            let (caps, corners) = boundary_spacing_caps(&p, &loops, d);
+            assert!(corners.is_empty());
             let exact = 2.0 * (1.0 - d).acos();
             let step = std::f64::consts::TAU / 2000.0;
             for c in &caps {
@@ -197,8 +206,16 @@ mod tests {
             .collect();
         p.extend([[10.0, -3.0, 0.0], [5.0, -1.0, 0.0], [5.0, -0.5, 0.0]]);
         let loops = vec![(0..202).collect::<Vec<u32>>()];
-        let tight = boundary_spacing_caps(&p, &loops, 0.002);
-        let loose = boundary_spacing_caps(&p, &loops, 0.02);
+        let (tight, corners) = boundary_spacing_caps(&p, &loops, 0.002);
+        let (loose, none) = boundary_spacing_caps(&p, &loops, 0.02);
+        // Every vertex of the ragged edge stands 0.01 off its neighbours' chord, and the ends of
+        // the edge and the vertices closing the loop far more; at the loose deviation only the
+        // loop's turns are corners.
+        assert_eq!(corners, (0..202).collect::<Vec<u32>>());
+        assert!(
+            !none.is_empty() && none.iter().all(|&v| v == 0 || v >= 198),
+            "{none:?}"
+        );
         for v in 20..180 {
             assert!(tight[v] < 0.11, "vertex {v}: {}", tight[v]);
             assert!(loose[v] > 1.0, "vertex {v}: {}", loose[v]);

@@ -166,10 +166,10 @@ fn bundled_face_is_remeshed_faithfully() {
     assert!(q.min_angle_deg >= 30.0, "min angle {}", q.min_angle_deg);
     let h = q.hausdorff_percent.unwrap();
     assert!(h < 0.3, "Hausdorff {h}% of the diagonal");
-    // Target: no flipped face. Measured: a few faces reaching across a slot of the lips or
-    // eyelids stay turned; the bound holds the result where it is.
+    // Target: no flipped face. Measured: one face reaching across a slot of the lips or
+    // eyelids stays turned; the bound holds the result where it is.
     let flipped = q.flipped_faces.unwrap();
-    assert!(flipped <= 8, "{flipped} flipped faces");
+    assert!(flipped <= 1, "{flipped} flipped faces");
 }
 
 #[test]
@@ -196,15 +196,18 @@ fn adaptive_sizing_beats_uniform_on_hausdorff_at_equal_count() {
 #[ignore = "extended data set: needs KOEBE_DATA"]
 fn camel_head_is_remeshed_faithfully() {
     let input = load(&koebe_testdata::extended("meshes/libigl_camelhead.off"));
+    // Sized by curvature, as the face: the ears and lips bend far more than the neck.
     let q = remesh_scan(
         &input,
-        &RemeshOptions::new(TargetSize::Vertices(5000)).with_max_deviation(0.0015),
+        &RemeshOptions::new(TargetSize::Vertices(5000))
+            .with_adaptive(4.0)
+            .with_max_deviation(0.0015),
         5000,
     );
     assert!(q.min_angle_deg >= 30.0, "min angle {}", q.min_angle_deg);
     assert_eq!(q.flipped_faces, Some(0));
-    // Target: Hausdorff below 0.3% of the diagonal. Measured 0.46%, worst at the resampled
-    // neck boundary, whose chords cut off the scan's ragged edge; the bound holds it there.
+    // The neck boundary is coarse (56 vertices, edges of 1.5% of the diagonal): its chords and
+    // corners are kept within the largest deviation.
     let h = q.hausdorff_percent.unwrap();
-    assert!(h < 0.5, "Hausdorff {h}% of the diagonal");
+    assert!(h < 0.3, "Hausdorff {h}% of the diagonal");
 }
