@@ -89,3 +89,11 @@ fn a_sparse_network_with_coverage_holes_is_embedded() {
     let coords = check_embedding(2000, 1.65, 3, false);
     assert!(coords.reordered_vertices > 0);
 }
+
+#[test]
+fn sparse_networks_whose_hole_fills_turn_over_are_embedded() {
+    // About 7 links per node, seed 1: a step bent a round hole's boundary inward under fill
+    // triangles with three boundary corners; they turned over and the next Laplacian block was
+    // not positive definite.
+    check_embedding(2000, 1.65, 1, false);
+}

@@ -158,3 +158,41 @@ pub(crate) fn cotangents(p: [Complex; 3]) -> [f64; 3] {
     }
     cot
 }
+
+/// The cotangents of the corner angles of the planar triangle `[a, b, c]` as an unoriented
+/// triangle (in `(0, pi)` whichever way it turns): the weights of its Dirichlet energy, a
+/// positive semidefinite form even for a triangle that has turned over.
+pub(crate) fn unsigned_cotangents(p: [Complex; 3]) -> [f64; 3] {
+    let [a, b, c] = p;
+    if signed_area2(&[a, b, c]) < 0.0 {
+        let [x, y, z] = cotangents([a, c, b]);
+        [x, z, y]
+    } else {
+        cotangents(p)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_turned_over_triangle_has_the_cotangents_of_its_shape() {
+        // A right isosceles triangle: cotangents 0 at the right angle, 1 at the others.
+        let ccw = [
+            Complex::new(0.0, 0.0),
+            Complex::new(1.0, 0.0),
+            Complex::new(0.0, 1.0),
+        ];
+        let cw = [ccw[0], ccw[2], ccw[1]];
+        let expected = [0.0, 1.0, 1.0];
+        for (got, want) in unsigned_cotangents(ccw).iter().zip(expected) {
+            assert!((got - want).abs() < 1e-15, "{got} {want}");
+        }
+        for (got, want) in unsigned_cotangents(cw).iter().zip(expected) {
+            assert!((got - want).abs() < 1e-15, "{got} {want}");
+        }
+        // The signed cotangents of the turned-over triangle are negative.
+        assert!(cotangents(cw)[1] < 0.0);
+    }
+}

@@ -58,7 +58,7 @@ use crate::annulus::{annulus_map, AnnulusOptions};
 use crate::error::ConformalError;
 use crate::fold_repair::{flipped_count, repair_folds, FoldRepair};
 use crate::topology_check::{check_geometry, require_topology};
-use fill::{cotangents, Fill};
+use fill::{unsigned_cotangents, Fill};
 use geometry::{
     circle_deviation, circularity_error, complex, concentric_point, disk_automorphism, fit_circle,
     inside_polygon, point, Complex,
@@ -732,14 +732,17 @@ impl KoebeIteration {
 
 impl Configuration {
     /// Writes the fills' current planar cotan weights into the matrix and refactors it
-    /// numerically (the first time symbolically too, then returns `true`).
+    /// numerically (the first time symbolically too, then returns `true`). A fill triangle
+    /// that a step has turned over (a hole's boundary bent inward under a triangle with three
+    /// boundary corners) adds the Dirichlet energy of its unoriented shape, so the block stays
+    /// positive definite; its hole's fill is re-placed when the hole is next open.
     fn refactor(&mut self, z: &[Complex]) -> Result<bool, ConformalError> {
         let mut values = self.base.clone();
         let contributions: Vec<[f64; 9]> = self
             .fill_entries
             .par_iter()
             .map(|(t, _)| {
-                let cot = cotangents(t.map(|v| z[v as usize]));
+                let cot = unsigned_cotangents(t.map(|v| z[v as usize]));
                 let mut local = [0.0; 9];
                 for (c, &cot_c) in cot.iter().enumerate() {
                     let (i, j) = ((c + 1) % 3, (c + 2) % 3);
