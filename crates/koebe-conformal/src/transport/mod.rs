@@ -159,6 +159,9 @@ fn evaluate(
         RegularError::Walk { site } => ConformalError::InvalidArgument(format!(
             "the regular triangulation could not locate site {site}"
         )),
+        RegularError::Inconsistent { site } => ConformalError::InvalidArgument(format!(
+            "the regular triangulation became inconsistent while inserting site {site}"
+        )),
     })?;
     let cells = power_cells(sites, weights, &ghosts(radius), &rt);
     let mut energy = 0.0;

@@ -29,6 +29,9 @@ pub(crate) enum RegularError {
     NonFinite { site: usize },
     /// The walk to a site did not end (a broken triangulation; never seen, but not a hang).
     Walk { site: usize },
+    /// The triangulation's links disagreed with its triangles while `site` was inserted (a
+    /// broken invariant; never seen, but an error rather than a panic).
+    Inconsistent { site: usize },
 }
 
 /// Steps after which a point location walk gives up.
@@ -56,6 +59,8 @@ struct Builder {
     rng: u64,
     /// A live triangle near the last insertion, where the next walk starts.
     last: u32,
+    /// The site being inserted, named by [`RegularError::Inconsistent`].
+    inserting: u32,
 }
 
 impl Builder {
@@ -110,16 +115,23 @@ impl Builder {
     }
 
     /// The triangle across the edge of `t` opposite its vertex `v`.
-    fn across(&self, t: u32, v: u32) -> u32 {
-        let k = self.corner(t, v);
-        self.nbr[t as usize][k]
+    fn across(&self, t: u32, v: u32) -> Result<u32, RegularError> {
+        let k = self.corner(t, v)?;
+        Ok(self.nbr[t as usize][k])
     }
 
-    fn corner(&self, t: u32, v: u32) -> usize {
+    /// The corner of `t` at vertex `v`; an error when `v` is not a vertex of `t`.
+    fn corner(&self, t: u32, v: u32) -> Result<usize, RegularError> {
         self.tri[t as usize]
             .iter()
             .position(|&w| w == v)
-            .expect("vertex of triangle")
+            .ok_or(self.broken())
+    }
+
+    fn broken(&self) -> RegularError {
+        RegularError::Inconsistent {
+            site: self.inserting as usize,
+        }
     }
 
     fn next_random(&mut self) -> u64 {
@@ -162,6 +174,7 @@ impl Builder {
     }
 
     fn insert(&mut self, q: u32) -> Result<(), RegularError> {
+        self.inserting = q;
         let (t, on_edge) = self.locate(q)?;
         let [a, b, c] = self.tri[t as usize];
         for v in [a, b, c] {
@@ -201,17 +214,17 @@ impl Builder {
                 let u = self.tri[t as usize][(k + 1) % 3];
                 let w = self.tri[t as usize][(k + 2) % 3];
                 let s = self.nbr[t as usize][k];
-                let y = self.tri[s as usize][(self.corner(s, u) + 1) % 3];
+                let y = self.tri[s as usize][(self.corner(s, u)? + 1) % 3];
                 // Hidden when the lift of q is not below the lifted edge: it is below the plane of
                 // t exactly when it is below the segment's lift, which either triangle decides.
                 if !self.below(x, u, w, q) {
                     self.hidden[q as usize] = true;
                     return Ok(());
                 }
-                let t_xu = self.across(t, w);
-                let t_wx = self.across(t, u);
-                let s_uy = self.across(s, w);
-                let s_yw = self.across(s, u);
+                let t_xu = self.across(t, w)?;
+                let t_wx = self.across(t, u)?;
+                let s_uy = self.across(s, w)?;
+                let s_yw = self.across(s, u)?;
                 // Slots t and s are kept for the first two new triangles (see above).
                 let (a0, a1) = (t, s);
                 self.tri[a0 as usize] = [q, x, u];
@@ -233,35 +246,34 @@ impl Builder {
                 stack.extend(ring);
             }
         }
-        self.restore(q, stack);
-        Ok(())
+        self.restore(q, stack)
     }
 
     /// Flips until every edge of the star of `q` is locally regular.
-    fn restore(&mut self, q: u32, mut stack: Vec<u32>) {
+    fn restore(&mut self, q: u32, mut stack: Vec<u32>) -> Result<(), RegularError> {
         while let Some(t) = stack.pop() {
             if !self.alive[t as usize] {
                 continue;
             }
             self.last = t;
-            let kq = self.corner(t, q);
+            let kq = self.corner(t, q)?;
             let a = self.tri[t as usize][(kq + 1) % 3];
             let b = self.tri[t as usize][(kq + 2) % 3];
             let u = self.nbr[t as usize][kq];
             if u == NONE {
                 continue;
             }
-            let d = self.tri[u as usize][(self.corner(u, a) + 1) % 3];
+            let d = self.tri[u as usize][(self.corner(u, a)? + 1) % 3];
             if !self.below(q, a, b, d) {
                 continue;
             }
             let convex_a = self.o2(q, a, d) > 0.0;
             let convex_b = self.o2(q, d, b) > 0.0;
             if convex_a && convex_b {
-                let t_qa = self.across(t, b);
-                let t_bq = self.across(t, a);
-                let u_ad = self.across(u, b);
-                let u_db = self.across(u, a);
+                let t_qa = self.across(t, b)?;
+                let t_bq = self.across(t, a)?;
+                let u_ad = self.across(u, b)?;
+                let u_db = self.across(u, a)?;
                 self.tri[t as usize] = [q, a, d];
                 self.tri[u as usize] = [q, d, b];
                 self.nbr[t as usize] = [u_ad, u, t_qa];
@@ -271,33 +283,34 @@ impl Builder {
                 stack.extend([t, u]);
             } else if !convex_a && self.o2(q, a, d) < 0.0 {
                 // Reflex at a: a of degree 3 (triangles qab, bad, adq) is hidden by a 3-1 flip.
-                let w = self.across(t, b);
+                let w = self.across(t, b)?;
                 if w != NONE && self.tri[w as usize].contains(&d) {
-                    self.hide(a, [t, u, w], [q, d, b]);
+                    self.hide(a, [t, u, w], [q, d, b])?;
                     stack.push(t);
                 }
             } else if !convex_b && self.o2(q, d, b) < 0.0 {
-                let w = self.across(t, a);
+                let w = self.across(t, a)?;
                 if w != NONE && self.tri[w as usize].contains(&d) {
-                    self.hide(b, [t, u, w], [q, a, d]);
+                    self.hide(b, [t, u, w], [q, a, d])?;
                     stack.push(t);
                 }
             }
         }
+        Ok(())
     }
 
     /// A 3-1 flip: the three triangles `star` around vertex `v` (of degree 3) become the
     /// counter-clockwise triangle `outer` of its three neighbours, in the slot of `star[0]`; `v`
     /// becomes hidden.
-    fn hide(&mut self, v: u32, star: [u32; 3], outer: [u32; 3]) {
+    fn hide(&mut self, v: u32, star: [u32; 3], outer: [u32; 3]) -> Result<(), RegularError> {
         let mut links = [(NONE, NONE); 3];
         for (k, link) in links.iter_mut().enumerate() {
             let edge = [outer[(k + 1) % 3], outer[(k + 2) % 3]];
             let old = star
                 .into_iter()
                 .find(|&s| edge.iter().all(|e| self.tri[s as usize].contains(e)))
-                .expect("an edge of the outer triangle lies in the star");
-            *link = (self.across(old, v), old);
+                .ok_or(self.broken())?;
+            *link = (self.across(old, v)?, old);
         }
         let t = star[0];
         self.tri[t as usize] = outer;
@@ -308,6 +321,7 @@ impl Builder {
         self.kill(star[1]);
         self.kill(star[2]);
         self.hidden[v as usize] = true;
+        Ok(())
     }
 }
 
@@ -346,6 +360,7 @@ pub(crate) fn regular_triangulation(
         hidden: vec![false; n + 3],
         rng: 0x9e37_79b9_7f4a_7c15,
         last: 0,
+        inserting: 0,
     };
     for &q in &insertion_order(xy) {
         b.insert(q)?;
@@ -516,5 +531,29 @@ mod tests {
         let xy = [[0.0, 0.0], [1.0, 0.0], [0.0, 0.0]];
         let err = regular_triangulation(&xy, &[0.0; 3], 100.0).err().unwrap();
         assert!(matches!(err, RegularError::Duplicate { .. }));
+    }
+
+    #[test]
+    fn broken_links_are_an_error_naming_the_site() {
+        // A triangle whose neighbour pointer leads to a triangle without the shared edge: the
+        // restoring flips must report it rather than panic.
+        let mut b = Builder {
+            xy: vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0], [5.0, 5.0]],
+            lift: vec![0.0, 1.0, 1.0, -10.0, 50.0],
+            tri: vec![[0, 1, 2], [4, 3, 2]],
+            nbr: vec![[1, NONE, NONE], [NONE, NONE, NONE]],
+            alive: vec![true, true],
+            free: Vec::new(),
+            hidden: vec![false; 5],
+            rng: 1,
+            last: 0,
+            inserting: 3,
+        };
+        assert_eq!(
+            b.restore(0, vec![0]),
+            Err(RegularError::Inconsistent { site: 3 })
+        );
+        assert_eq!(b.corner(1, 0), Err(RegularError::Inconsistent { site: 3 }));
+        assert_eq!(b.corner(1, 2), Ok(2));
     }
 }
