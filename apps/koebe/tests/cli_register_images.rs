@@ -231,3 +231,66 @@ fn bad_input_is_refused_naming_the_file_and_line() {
     let e = fail(&["register-images", s(&m), s(&f), "-o", s(&dir.join("w.jpg"))]);
     assert!(e.contains("w.jpg"), "{e}");
 }
+
+#[test]
+fn a_batch_entry_runs_the_registration_of_the_command_line() {
+    let dir = scratch("batch");
+    let (m, f) = images(&dir);
+    let fixed = "30 40\n60 55\n";
+    let moving: String = [[30.0, 40.0], [60.0, 55.0]]
+        .iter()
+        .map(|&p| {
+            let q = known_map(p);
+            format!("{:.17e} {:.17e}\n", q[0], q[1])
+        })
+        .collect();
+    let pair = format!(
+        "{}:{}",
+        s(&write(&dir.join("m.txt"), &moving)),
+        s(&write(&dir.join("f.txt"), fixed))
+    );
+    let entry = serde_json::json!({
+        "command": "register-images",
+        "inputs": [m, f],
+        "options": {"landmarks": pair, "mesh_cells": 48},
+        "outputs": {"map": "warped.png", "field": "field.csv", "report": "report.json"},
+    });
+    let manifest = write(&dir.join("jobs.jsonl"), &format!("{entry}\n"));
+    let out = dir.join("out");
+    succeed(&["batch", s(&manifest), "--out", s(&out)]);
+    let summary = read_json(&out.join("summary.json"));
+    assert_eq!(summary["ok"], 1, "{summary}");
+    let batch = read_json(&out.join("report.json"));
+    assert_eq!(summary["jobs"][0]["report"], batch);
+    // The same registration on the command line gives the same report and field.
+    let (report, csv) = (dir.join("report.json"), dir.join("field.csv"));
+    succeed(&[
+        "register-images",
+        s(&m),
+        s(&f),
+        "--landmarks",
+        &pair,
+        "--mesh-cells",
+        "48",
+        "-o",
+        s(&dir.join("warped.png")),
+        "--field",
+        s(&csv),
+        "--report",
+        s(&report),
+    ]);
+    let direct = read_json(&report);
+    let timeless = |mut r: serde_json::Value| {
+        let fields = r.as_object_mut().unwrap();
+        fields.remove("seconds");
+        fields.remove("level_seconds");
+        r
+    };
+    assert_eq!(timeless(batch.clone()), timeless(direct));
+    assert_eq!(batch["folds"], 0);
+    assert_eq!(batch["landmarks"], 2);
+    assert_eq!(
+        std::fs::read_to_string(out.join("field.csv")).unwrap(),
+        std::fs::read_to_string(&csv).unwrap()
+    );
+}

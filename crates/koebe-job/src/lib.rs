@@ -38,6 +38,7 @@ mod output;
 mod pictures;
 mod planar;
 pub mod register;
+pub mod register_images;
 mod report;
 pub mod reports;
 mod ricci;
@@ -49,6 +50,9 @@ pub use error::JobError;
 pub use job::{Job, MapCommand, COMMANDS};
 pub use output::{ensure_not_input, tagged_path, Outputs};
 pub use register::{register_meshes, RegisterDomain, RegisterInput, RegisterOptions, Registered};
+pub use register_images::{
+    register_image_pair, RegisterImagesInput, RegisterImagesOptions, RegisterImagesOutcome,
+};
 pub use summary::{invariant, summary};
 
 use koebe_mesh::io::ReadLimits;

@@ -10,15 +10,17 @@ use crate::commands::register_images::files::write_image;
 use crate::commands::register_images::picture::registration_picture as image_picture;
 use crate::output::write_json;
 use anyhow::{Context, Result};
-use koebe_job::{register_meshes, RegisterDomain, RegisterInput, RegisterOptions, Registered};
+use koebe_job::{
+    register_image_pair, register_meshes, RegisterDomain, RegisterImagesInput,
+    RegisterImagesOptions, RegisterInput, RegisterOptions, Registered,
+};
 use koebe_mesh::io::{read_mesh_from_bytes, MeshFormat};
 use koebe_mesh::TriMesh;
 use koebe_qc::RegistrationPrior;
-use koebe_qc::{register_images, GreyImage, ImageLandmark, ImageRegistrationOptions};
+use koebe_qc::{GreyImage, ImageLandmark};
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::path::Path;
-use std::time::Instant;
 
 const ICT_FACE: &[u8] = include_bytes!(concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -176,31 +178,30 @@ fn images(dir: &Path, table: &mut String) -> Result<()> {
             }
         })
         .collect();
-    let start = Instant::now();
-    let registration = register_images(
-        &moving,
-        &fixed,
-        &landmarks,
-        &ImageRegistrationOptions::default(),
-    )
-    .context("cannot register the synthetic image pair")?;
-    let seconds = start.elapsed().as_secs_f64();
-    let warped = registration.warp(&moving)?;
+    let input = RegisterImagesInput {
+        moving: &moving,
+        fixed: &fixed,
+        moving_name: Some("ripples (synthetic)"),
+        fixed_name: Some("ripples swirled (synthetic)"),
+        landmarks: &landmarks,
+    };
+    let outcome = register_image_pair(&input, &RegisterImagesOptions::default())
+        .context("cannot register the synthetic image pair")?;
+    let (registration, warped, seconds) = (&outcome.registration, &outcome.warped, outcome.seconds);
     write_image(&dir.join("ripples.moving.png"), &moving, 8)?;
     write_image(&dir.join("ripples.fixed.png"), &fixed, 8)?;
-    write_image(&dir.join("ripples.warped.png"), &warped, 8)?;
+    write_image(&dir.join("ripples.warped.png"), warped, 8)?;
     let pairs: Vec<([f64; 2], [f64; 2])> = landmarks.iter().map(|l| (l.moving, l.fixed)).collect();
     image_picture(
         &dir.join("ripples.register-images.png"),
         &moving,
         &fixed,
-        &warped,
-        &registration,
+        warped,
+        registration,
         &pairs,
     )?;
     let r = &registration.report;
-    let mut report = serde_json::to_value(r)?;
-    report["seconds"] = seconds.into();
+    let mut report = outcome.report.clone();
     report["input"] = "ripples (synthetic)".into();
     write_json(&dir.join("ripples.register-images.json"), &report)?;
     let _ = writeln!(

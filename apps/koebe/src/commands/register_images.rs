@@ -9,9 +9,9 @@ use crate::commands::register::files::split_pair;
 use crate::output::{ensure_not_input, write_json};
 use anyhow::{anyhow, bail, Result};
 use files::{check_output_names, read_image, read_points, write_field, write_image};
-use koebe_qc::{register_images, ImageLandmark, ImageRegistrationOptions, QcError};
+use koebe_job::{register_image_pair, JobError, RegisterImagesInput, RegisterImagesOptions};
+use koebe_qc::{ImageLandmark, QcError};
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -40,22 +40,11 @@ pub struct Args {
     /// with the moving image's grid pulled back over it.
     #[arg(long)]
     png: Option<PathBuf>,
-    /// Mesh cells along the image's longer side at the finest level.
-    #[arg(long, default_value_t = ImageRegistrationOptions::default().mesh_cells)]
-    mesh_cells: usize,
-    /// Most pyramid levels (the full-size image counts as one).
-    #[arg(long, default_value_t = ImageRegistrationOptions::default().levels)]
-    levels: usize,
-    /// Most iterations per level.
-    #[arg(long, default_value_t = ImageRegistrationOptions::default().iterations)]
-    iterations: usize,
-    /// Largest |mu| the map may have (below 1).
-    #[arg(long, default_value_t = ImageRegistrationOptions::default().max_modulus)]
-    max_modulus: f64,
+    #[command(flatten)]
+    options: RegisterImagesOptions,
 }
 
 pub fn run(args: &Args) -> Result<()> {
-    let start = Instant::now();
     let landmark_files = args
         .landmarks
         .as_deref()
@@ -112,22 +101,23 @@ pub fn run(args: &Args) -> Result<()> {
         }
         None => Vec::new(),
     };
-    let options = ImageRegistrationOptions {
-        mesh_cells: args.mesh_cells,
-        levels: args.levels,
-        iterations: args.iterations,
-        max_modulus: args.max_modulus,
-        ..ImageRegistrationOptions::default()
-    };
     let names = (args.moving.display(), args.fixed.display());
-    let registration = register_images(&moving.image, &fixed.image, &landmarks, &options).map_err(
-        |err| match (&err, &landmark_files) {
+    let (moving_name, fixed_name) = (names.0.to_string(), names.1.to_string());
+    let input = RegisterImagesInput {
+        moving: &moving.image,
+        fixed: &fixed.image,
+        moving_name: Some(&moving_name),
+        fixed_name: Some(&fixed_name),
+        landmarks: &landmarks,
+    };
+    let outcome = register_image_pair(&input, &args.options).map_err(|err| {
+        match (&err, &landmark_files) {
             (
-                QcError::InvalidImageLandmark {
+                JobError::Qc(QcError::InvalidImageLandmark {
                     index,
                     image,
                     reason,
-                },
+                }),
                 Some((m, f)),
             ) if *index < lines.len() => {
                 let (path, line) = if *image == "moving" {
@@ -142,10 +132,10 @@ pub fn run(args: &Args) -> Result<()> {
             }
             _ => anyhow::Error::new(err)
                 .context(format!("cannot register {} onto {}", names.0, names.1)),
-        },
-    )?;
-    let warped = registration.warp(&moving.image)?;
-    write_image(&args.output, &warped, moving.bits)?;
+        }
+    })?;
+    let (registration, warped) = (&outcome.registration, &outcome.warped);
+    write_image(&args.output, warped, moving.bits)?;
     if let Some(path) = &args.field {
         write_field(path, w, &registration.displacement_field())?;
     }
@@ -156,22 +146,15 @@ pub fn run(args: &Args) -> Result<()> {
             path,
             &moving.image,
             &fixed.image,
-            &warped,
-            &registration,
+            warped,
+            registration,
             &pairs,
         )?;
     }
     let r = &registration.report;
-    let seconds = start.elapsed().as_secs_f64();
+    let seconds = outcome.seconds;
     if let Some(path) = &args.report {
-        let mut report = serde_json::to_value(r)?;
-        report["moving"] = names.0.to_string().into();
-        report["fixed"] = names.1.to_string().into();
-        report["width"] = w.into();
-        report["height"] = h.into();
-        report["landmarks"] = landmarks.len().into();
-        report["seconds"] = seconds.into();
-        write_json(path, &report)?;
+        write_json(path, &outcome.report)?;
     }
     println!(
         "registered {} onto {} ({w} by {h} pixels, {} landmarks) in {seconds:.3} s",
