@@ -98,6 +98,7 @@ pub fn annulus_map(
         }
     };
     let inner = 1 - outer;
+    crate::progress::report("annulus map", 0.0);
     let laplacian = try_cotan_laplacian(mesh)?;
     let mut fixed = vec![None; mesh.vertex_count()];
     for &v in &loops[inner] {
@@ -107,6 +108,7 @@ pub fn annulus_map(
         fixed[v as usize] = Some(1.0);
     }
     let f = dirichlet_harmonic(&laplacian, &fixed, "annulus map")?;
+    crate::progress::report("annulus map", 0.25);
 
     let he = surface.halfedges();
     let basis = homology_basis_of(mesh, he)?;
@@ -129,10 +131,12 @@ pub fn annulus_map(
     }
     let period = lambda.abs();
     let conjugate: Vec<f64> = omega.form.iter().map(|w| lambda * w).collect();
+    crate::progress::report("annulus map", 0.5);
 
     let cut_edges = shortest_seam(mesh, he, &loops[inner], &loops[outer])?;
     let cut = cut_along(mesh, he, &cut_edges)?;
     let g = integrate_on_cut(&cut, he, &conjugate).map_err(from_form_error)?;
+    crate::progress::report("annulus map", 0.75);
     let scale = 2.0 * PI / period;
     let log_polar: Vec<[f64; 2]> = cut
         .original_vertex
@@ -154,6 +158,7 @@ pub fn annulus_map(
             vertex: v,
         });
     }
+    crate::progress::report("annulus map", 1.0);
     Ok(AnnulusMap {
         uv,
         cut,

@@ -39,6 +39,21 @@ pub fn current() -> Option<Observer> {
     OBSERVER.with(|o| o.borrow().clone())
 }
 
+/// `rayon::join(a, b)` with this thread's observer hearing the reports of both computations (the
+/// pool may run `b`, or `a`, on another thread, which has no observer of its own). An observer
+/// that unwinds in either stops the join: the unwind reaches the caller once both have returned,
+/// as `rayon::join` passes on a panic.
+pub fn join<A, B, RA, RB>(a: A, b: B) -> (RA, RB)
+where
+    A: FnOnce() -> RA + Send,
+    B: FnOnce() -> RB + Send,
+    RA: Send,
+    RB: Send,
+{
+    let (for_a, for_b) = (current(), current());
+    rayon::join(move || observe(for_a, a), move || observe(for_b, b))
+}
+
 /// Tells this thread's observer, if any, that `stage` is `fraction` done (clamped to `[0, 1]`;
 /// NaN is 0).
 pub fn report(stage: &'static str, fraction: f64) {
@@ -107,6 +122,60 @@ mod tests {
         let payload = outcome.unwrap_err();
         assert_eq!(payload.downcast_ref::<&str>(), Some(&"stop"));
         assert!(current().is_none());
+    }
+
+    #[test]
+    fn both_sides_of_a_join_report_to_the_caller_and_an_unwind_stops_it() {
+        let heard = Arc::new(Mutex::new(Vec::new()));
+        let sink = heard.clone();
+        let observer: Observer = Arc::new(move |stage, _| sink.lock().unwrap().push(stage));
+        // A pool of two threads, each side of the join waiting for the other to start, so that
+        // they run on different threads.
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let started = std::sync::Barrier::new(2);
+        let threads = pool.install(|| {
+            observe(Some(observer), || {
+                join(
+                    || {
+                        started.wait();
+                        report("a", 1.0);
+                        std::thread::current().id()
+                    },
+                    || {
+                        started.wait();
+                        report("b", 1.0);
+                        std::thread::current().id()
+                    },
+                )
+            })
+        });
+        assert_ne!(threads.0, threads.1);
+        let mut stages = heard.lock().unwrap().clone();
+        stages.sort_unstable();
+        assert_eq!(stages, vec!["a", "b"]);
+
+        let stop: Observer = Arc::new(|stage, _| {
+            if stage == "b" {
+                std::panic::resume_unwind(Box::new("stop"))
+            }
+        });
+        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            pool.install(|| {
+                observe(Some(stop), || {
+                    join(
+                        || report("a", 1.0),
+                        || {
+                            report("b", 1.0);
+                            unreachable!("the observer stops this side");
+                        },
+                    )
+                })
+            })
+        }));
+        assert_eq!(outcome.unwrap_err().downcast_ref::<&str>(), Some(&"stop"));
     }
 
     #[test]

@@ -154,9 +154,11 @@ pub fn circular_slit_map(
     mesh: &TriMesh,
     options: &SlitOptions,
 ) -> Result<CircularSlitMap, ConformalError> {
-    let form = SlitForm::new(mesh, options, "circular slit map")?;
+    const MAP: &str = "circular slit map";
+    let form = SlitForm::new(mesh, options, MAP)?;
     let cut = cut_along(mesh, &form.he, &cut_graph(&form.he, &form.basis)?)?;
     let g = integrate_on_cut(&cut, &form.he, &form.conjugate).map_err(from_form_error)?;
+    crate::progress::report(MAP, 0.75);
     let nv = mesh.vertex_count();
     let loops = &form.topology.boundary_loops;
     let g0 = g[loops[form.outer][0] as usize];
@@ -205,6 +207,7 @@ pub fn circular_slit_map(
         .collect();
     let fold_repair = repair_folds(mesh, &mut uv)?;
     let flipped_faces = flipped(mesh.triangles(), &uv);
+    crate::progress::report(MAP, 1.0);
     Ok(CircularSlitMap {
         uv,
         fold_repair,
@@ -229,11 +232,13 @@ pub fn parallel_slit_map(
     mesh: &TriMesh,
     options: &SlitOptions,
 ) -> Result<ParallelSlitMap, ConformalError> {
-    let form = SlitForm::new(mesh, options, "parallel slit map")?;
+    const MAP: &str = "parallel slit map";
+    let form = SlitForm::new(mesh, options, MAP)?;
     let loops = &form.topology.boundary_loops;
     let seam = shortest_seam(mesh, &form.he, &loops[form.inner], &loops[form.outer])?;
     let cut = cut_along(mesh, &form.he, &seam)?;
     let g = integrate_on_cut(&cut, &form.he, &form.conjugate).map_err(from_form_error)?;
+    crate::progress::report(MAP, 0.75);
     let g0 = g[loops[form.outer][0] as usize];
     let mut uv: Vec<[f64; 2]> = cut
         .original_vertex
@@ -268,6 +273,7 @@ pub fn parallel_slit_map(
         .collect();
     let fold_repair = repair_folds(&cut.mesh, &mut uv)?;
     let flipped_faces = flipped(cut.mesh.triangles(), &uv);
+    crate::progress::report(MAP, 1.0);
     Ok(ParallelSlitMap {
         uv,
         fold_repair,
@@ -345,6 +351,7 @@ impl SlitForm {
         let others: Vec<usize> = (0..n).filter(|&k| k != outer).collect();
 
         // Harmonic measures of the inner loops: one factorization, n - 1 solves.
+        crate::progress::report(map, 0.0);
         let laplacian = try_cotan_laplacian(mesh)?;
         let nv = mesh.vertex_count();
         let mut on_loop = vec![usize::MAX; nv];
@@ -386,6 +393,7 @@ impl SlitForm {
                     .collect()
             }
         };
+        crate::progress::report(map, 0.25);
         // Fluxes P_jk = sum over loop j of (L f_k).
         let residuals: Vec<Vec<f64>> = measures.iter().map(|f| mul_vec(&laplacian, f)).collect();
         let flux = |j: usize, k: usize| -> f64 {
@@ -431,6 +439,8 @@ impl SlitForm {
                 .max(h.closedness_residual)
                 .max(h.coclosedness_residual);
             omegas.push(h.form);
+            // One projection (a solve of the factored Laplacian) per generator.
+            crate::progress::report(map, 0.25 + 0.25 * omegas.len() as f64 / closed.len() as f64);
         }
         if omegas.len() != m {
             return Err(ConformalError::InvalidArgument(format!(

@@ -437,9 +437,12 @@ pub fn torus_map(input: &impl AsSurface) -> Result<TorusMap, ConformalError> {
     )?;
     let mesh = surface.mesh();
     let he = surface.halfedges();
+    crate::progress::report("torus map", 0.0);
     let basis = homology_basis_of(mesh, he)?;
     let projector = HarmonicProjector::new(mesh, he).map_err(from_form_error)?;
+    crate::progress::report("torus map", 0.25);
     let holo = holomorphic_basis(he, &basis, &projector).map_err(from_form_error)?;
+    crate::progress::report("torus map", 0.5);
     let (re, im) = match (holo.real.first(), holo.imaginary.first()) {
         (Some(r), Some(i)) if basis.generators.len() == 2 => (r, i),
         _ => {
@@ -505,6 +508,7 @@ pub fn torus_map(input: &impl AsSurface) -> Result<TorusMap, ConformalError> {
         .unzip();
     let cut_edges = cut_graph(he, &basis)?;
     let cut = cut_along(mesh, he, &cut_edges)?;
+    crate::progress::report("torus map", 0.75);
     let u = integrate_on_cut(&cut, he, &nre).map_err(from_form_error)?;
     let v = integrate_on_cut(&cut, he, &nim).map_err(from_form_error)?;
     let uv: Vec<[f64; 2]> = u.into_iter().zip(v).map(|(a, b)| [a, b]).collect();
@@ -517,6 +521,7 @@ pub fn torus_map(input: &impl AsSurface) -> Result<TorusMap, ConformalError> {
             vertex: k,
         });
     }
+    crate::progress::report("torus map", 1.0);
     Ok(TorusMap {
         cut,
         uv,

@@ -153,7 +153,8 @@ pub fn register_disk(
     let source_full = source_filled.as_ref().map_or(source, |f| &f.mesh);
     let target_full = target_filled.as_ref().map_or(target, |f| &f.mesh);
     let disk = DiskOptions::new(DiskMethod::Bff).with_boundary(DiskBoundary::Disk);
-    let (source_map, target_map) = rayon::join(
+    // The caller's progress observer hears both maps, wherever the pool runs them.
+    let (source_map, target_map) = koebe_conformal::progress::join(
         || disk_map(source_full, &disk),
         || disk_map(target_full, &disk),
     );

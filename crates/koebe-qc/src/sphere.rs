@@ -207,7 +207,8 @@ pub fn register_sphere_with_features(
         });
     }
     let sphere = SphereOptions::default();
-    let (s, t) = rayon::join(
+    // The caller's progress observer hears both maps, wherever the pool runs them.
+    let (s, t) = koebe_conformal::progress::join(
         || spherical_conformal_map(source, &sphere),
         || spherical_conformal_map(target, &sphere),
     );

@@ -283,12 +283,14 @@ pub fn hyperbolic_uniformization(
         .map(|&[h, _]| triangulation.halfedge_length(h as usize))
         .collect();
     let hyperbolic_area = solution.area;
+    crate::progress::report("hyperbolic layout", 0.0);
     let cut::GreedyCut {
         cut,
         roles,
         root_face,
     } = cut::greedy_cut(&flipped, &fhe, &lengths)?;
     let layout = layout_cut_mesh(&cut, &fhe, &lengths, Some(root_face))?;
+    crate::progress::report("hyperbolic layout", 0.5);
     let z = &layout.positions;
     let sides = polygon_sides(&cut, &fhe)?;
     let side_pairings = fuchsian::side_pairings(&cut, &fhe, z, &sides)?;
@@ -367,6 +369,7 @@ pub fn hyperbolic_uniformization(
         min_abs_trace,
         determinant_error,
     };
+    crate::progress::report("hyperbolic layout", 1.0);
     Ok(HyperbolicMap {
         cut,
         positions: layout.positions,
