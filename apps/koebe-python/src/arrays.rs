@@ -12,22 +12,30 @@ use numpy::prelude::*;
 use numpy::{PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-/// The rows of an `(n, K)` array as `[T; K]`, or a bad-input failure naming `what` and the shape
-/// found.
-pub fn rows<T: numpy::Element + Copy + Default, const K: usize>(
-    array: &PyReadonlyArray2<'_, T>,
+/// The elements of an `(n, K)` C-contiguous array, row after row, or a bad-input failure naming
+/// `what` and the shape found.
+fn flat<'a, T: numpy::Element, const K: usize>(
+    array: &'a PyReadonlyArray2<'_, T>,
     what: &str,
-) -> Result<Vec<[T; K]>, Failure> {
+) -> Result<&'a [T], Failure> {
     let shape = array.shape();
     if shape.len() != 2 || shape[1] != K {
         return Err(Failure::bad_input(format!(
             "{what} must have shape (n, {K}); got {shape:?}"
         )));
     }
-    let flat = array
+    array
         .as_slice()
-        .map_err(|_| Failure::bad_input(format!("{what} must be C-contiguous")))?;
-    Ok(flat
+        .map_err(|_| Failure::bad_input(format!("{what} must be C-contiguous")))
+}
+
+/// The rows of an `(n, K)` array as `[T; K]`, or a bad-input failure naming `what` and the shape
+/// found.
+pub fn rows<T: numpy::Element + Copy + Default, const K: usize>(
+    array: &PyReadonlyArray2<'_, T>,
+    what: &str,
+) -> Result<Vec<[T; K]>, Failure> {
+    Ok(flat::<T, K>(array, what)?
         .chunks_exact(K)
         .map(|c| {
             let mut row = [T::default(); K];
@@ -72,27 +80,30 @@ pub fn finite<const K: usize>(points: &[[f64; K]], what: &str) -> Result<(), Fai
     }
 }
 
-/// Triangles `(m, 3)` of 0-based vertex indices below `vertex_count`.
+/// Triangles `(m, 3)` of 0-based vertex indices below `vertex_count`, checked and narrowed to
+/// the library's `u32` in one pass over the caller's array.
 pub fn triangles(
     f: &PyReadonlyArray2<'_, i64>,
     vertex_count: usize,
 ) -> Result<Vec<[u32; 3]>, Failure> {
-    let rows: Vec<[i64; 3]> = rows(f, "F")?;
-    rows.iter()
-        .enumerate()
-        .map(|(face, t)| {
-            let mut out = [0u32; 3];
-            for (o, &v) in out.iter_mut().zip(t) {
-                if v < 0 || v as u64 >= vertex_count as u64 {
-                    return Err(Failure::bad_input(format!(
-                        "face {face} refers to vertex {v}, but the mesh has only {vertex_count} vertices"
-                    )));
-                }
-                *o = v as u32;
-            }
-            Ok(out)
-        })
-        .collect()
+    let indices = flat::<i64, 3>(f, "F")?;
+    let n = vertex_count as u64;
+    let mut out = Vec::with_capacity(indices.len() / 3);
+    for (face, t) in indices.chunks_exact(3).enumerate() {
+        let [a, b, c] = [t[0], t[1], t[2]];
+        // A negative index is a huge u64: one comparison per corner finds both faults.
+        if (a as u64) >= n || (b as u64) >= n || (c as u64) >= n {
+            let v = [a, b, c]
+                .into_iter()
+                .find(|&v| v < 0 || v as u64 >= n)
+                .unwrap_or(a);
+            return Err(Failure::bad_input(format!(
+                "face {face} refers to vertex {v}, but the mesh has only {vertex_count} vertices"
+            )));
+        }
+        out.push([a as u32, b as u32, c as u32]);
+    }
+    Ok(out)
 }
 
 /// The mesh of `V`, `F` (both checked as above).

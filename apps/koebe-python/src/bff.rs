@@ -5,13 +5,13 @@ use crate::arrays;
 use crate::errors::{guarded, Failure};
 use crate::maps::planar::disk_boundary;
 use crate::maps::{output_to_python, planar_output, timed, MapOutput};
+use crate::mesh::{MeshArg, MeshRef};
 use crate::progress::Progress;
 use koebe_conformal::disk::{BffExtension, BffOptions, SolveInfo};
 use koebe_conformal::fold_repair::FoldRepair;
 use koebe_conformal::{planar_distortion, DiskBoundary, DiskMap, DiskMethod};
 use koebe_job::options::Method;
 use koebe_job::reports::{disk_report, ReportHead};
-use koebe_mesh::TriMesh;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -20,21 +20,18 @@ use pyo3::types::PyDict;
 /// factorizations, built once; every `flatten` reuses them.
 #[pyclass(module = "koebe._native", name = "Bff")]
 pub struct Bff {
-    mesh: TriMesh,
+    mesh: MeshRef,
     bff: koebe_conformal::disk::Bff,
 }
 
 #[pymethods]
 impl Bff {
-    /// Builds the factorizations of the disk `V`, `F`.
+    /// Builds the factorizations of the disk `V`, `F` (or of a built `koebe.Mesh`, with no `F`).
     #[new]
-    fn new(
-        py: Python<'_>,
-        v: PyReadonlyArray2<'_, f64>,
-        f: PyReadonlyArray2<'_, i64>,
-    ) -> PyResult<Self> {
-        let mesh = arrays::mesh(&v, &f, true)?;
-        let bff = py.detach(|| guarded(|| Ok(koebe_conformal::disk::Bff::new(&mesh)?)))?;
+    #[pyo3(signature = (v, f))]
+    fn new(py: Python<'_>, v: MeshArg<'_>, f: Option<PyReadonlyArray2<'_, i64>>) -> PyResult<Self> {
+        let mesh = v.mesh(f.as_ref())?;
+        let bff = py.detach(|| guarded(|| Ok(koebe_conformal::disk::Bff::new(&*mesh)?)))?;
         Ok(Self { mesh, bff })
     }
 
@@ -156,7 +153,7 @@ impl Bff {
             }
         })?;
         progress.report("measure", 0.0)?;
-        let distortion = planar_distortion(&self.mesh, &uv)?.report;
+        let distortion = planar_distortion(&*self.mesh, &uv)?.report;
         // The report of `koebe disk --method bff`: a BFF map with its own lengths, no repair.
         let map = DiskMap {
             uv,

@@ -11,6 +11,7 @@ mod bench;
 mod bff;
 mod errors;
 mod maps;
+mod mesh;
 mod meshio;
 mod progress;
 mod register;
@@ -34,6 +35,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     remesh::register(m)?;
     route::register(m)?;
     m.add_class::<bff::Bff>()?;
+    m.add_class::<mesh::Mesh>()?;
     bench::register(m)?;
     Ok(())
 }

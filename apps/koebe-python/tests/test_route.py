@@ -95,3 +95,64 @@ def test_route_refuses_bad_inputs_by_name(tmp_path):
     edges.write_text("a,x,y\n1,0,0\n2,1,0\n3,0,1\n1,2\n2,4\n")
     with pytest.raises(koebe.BadInputError, match="node '4'"):
         koebe.route_embed(edges)
+
+
+def test_arrays_give_the_study_and_embedding_of_the_same_files(tmp_path):
+    field = tmp_path / "lake.txt"
+    field.write_text(LAKE)
+    outer = [[0, 0], [24, 0], [24, 16], [0, 16]]
+    lake = np.array([[7, 4], [17, 4], [17, 6], [10, 6], [10, 10], [17, 10], [17, 12], [7, 12]],
+                    dtype=np.int32)
+    options = dict(nodes=900, deployment="grid:0.4", seed=3, pairs=60)
+    from_file = koebe.route_simulate(field, **options)
+    from_arrays = koebe.route_simulate(np.asfortranarray(outer, dtype=np.float64), holes=[lake],
+                                       **options)
+    assert "field" not in from_arrays.report
+    assert from_file.report.pop("field") == str(field)
+    assert without_seconds(from_arrays.report) == without_seconds(from_file.report)
+    for name in ("positions", "virtual_positions", "V", "F", "node_of_vertex"):
+        assert np.array_equal(getattr(from_arrays, name), getattr(from_file, name), equal_nan=True)
+
+    network = tmp_path / "grid.csv"
+    names = grid_network(network)
+    rows = [line.split(",") for line in network.read_text().splitlines()[1:]]
+    index = {n: k for k, n in enumerate(names)}
+    positions = np.array([[float(r[1]), float(r[2])] for r in rows if len(r) == 3])
+    links = np.array([[index[r[0]], index[r[1]]] for r in rows if len(r) == 2], dtype=np.uint16)
+    for packing in (False, True):
+        theirs = koebe.route_embed(network, packing=packing)
+        ours = koebe.route_embed(positions, packing=packing, links=links, names=names)
+        assert ours.report["input"] is None
+        theirs.report["input"] = None
+        assert without_seconds(ours.report) == without_seconds(theirs.report)
+        assert ours.names == names
+        assert np.array_equal(ours.node_of_vertex, theirs.node_of_vertex)
+        assert np.array_equal(ours.uv, theirs.uv)
+    unnamed = koebe.route_embed(positions, links=links.tolist())
+    assert unnamed.names == [str(k) for k in range(len(positions))]
+    assert np.array_equal(unnamed.uv, koebe.route_embed(network).uv)
+
+
+def test_bad_routing_arrays_are_named(tmp_path):
+    square = [[0, 0], [10, 0], [10, 10], [0, 10]]
+    with pytest.raises(koebe.BadInputError, match="hole"):
+        koebe.route_simulate(square, holes=[[[5, 5], [15, 5], [15, 6]]], nodes=50)
+    with pytest.raises(koebe.BadInputError, match=r"field must have shape \(k, 2\)"):
+        koebe.route_simulate(np.zeros((4, 3)), nodes=50)
+    field = tmp_path / "lake.txt"
+    field.write_text(LAKE)
+    with pytest.raises(koebe.BadInputError, match="holes go with a polygon"):
+        koebe.route_simulate(field, holes=[square])
+    positions = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+    with pytest.raises(koebe.BadInputError, match="link 1 joins nodes 2 and 3, but there are only 3"):
+        koebe.route_embed(positions, links=[[0, 1], [2, 3]])
+    with pytest.raises(koebe.BadInputError, match="link 0 joins nodes -1 and 1"):
+        koebe.route_embed(positions, links=[[-1, 1]])
+    with pytest.raises(koebe.BadInputError, match="names has 2 names, but there are 3 nodes"):
+        koebe.route_embed(positions, links=[[0, 1]], names=["a", "b"])
+    with pytest.raises(koebe.BadInputError, match="node 'a' is named twice"):
+        koebe.route_embed(positions, links=[[0, 1]], names=["a", "b", "a"])
+    with pytest.raises(koebe.BadInputError, match="positions: .*vertex 1"):
+        koebe.route_embed([[0.0, 0.0], [np.nan, 0.0], [0.0, 1.0]], links=[[0, 1]])
+    with pytest.raises(koebe.BadInputError, match="links is missing"):
+        koebe.route_embed(positions)

@@ -29,6 +29,12 @@ def summary(path: str) -> Dict[str, Any]:
     rectangle = koebe.rectangle_map(V, F, corners="auto")
     measured: koebe.Distortion = koebe.distortion(V, F, uv)
     bff = koebe.Bff(V, F)
+    mesh = koebe.Mesh(V, F)
+    built_V: npt.NDArray[np.float64] = mesh.V
+    assert len(built_V) == len(V)
+    again: koebe.MapResult = koebe.disk_map(mesh, method="lscm")
+    assert koebe.distortion(mesh, uv=again.uv).report == measured.report
+    assert koebe.Bff(mesh).factorizations == bff.factorizations
     loop: npt.NDArray[np.int64] = bff.boundary_loop
     circle = bff.flatten(boundary="disk")
     inside = np.setdiff1d(np.arange(len(V)), loop)[::7][:3]
@@ -50,6 +56,14 @@ def summary(path: str) -> Dict[str, Any]:
         stages=len(seen),
     )
     return facts
+
+
+def routing(positions: npt.NDArray[np.float64], links: List[Tuple[int, int]]) -> koebe.RouteEmbedding:
+    """The array forms of the routing functions."""
+    square = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
+    study: koebe.RouteStudy = koebe.route_simulate(square, nodes=300, holes=[square * 0.2 + 4.0])
+    assert study.report["nodes"] == 300
+    return koebe.route_embed(positions, links=links, names=[f"n{k}" for k in range(len(positions))])
 
 
 def sphere(V: npt.ArrayLike, F: npt.ArrayLike) -> koebe.SphereRegistration:

@@ -44,6 +44,7 @@ __all__ = [
     "Registration",
     "SphereRegistration",
     "Bff",
+    "Mesh",
     "read_mesh",
     "read_overlay",
     "write_mesh",
@@ -148,6 +149,51 @@ def _mesh(V, F) -> Tuple[np.ndarray, np.ndarray]:
     return _arrays.vertices(V), _arrays.faces(F)
 
 
+class Mesh:
+    """A mesh checked and built once, to pass instead of ``V, F`` to many calls:
+    ``mesh = koebe.Mesh(V, F)``, then ``koebe.disk_map(mesh, method="lscm")``,
+    ``koebe.distortion(mesh, uv=uv)``, ``koebe.Bff(mesh)``, ... Every map given the arrays
+    checks and copies them (shapes, index range, finite coordinates) on each call; a ``Mesh`` does
+    it here, once, and its maps start from the built mesh (threads may share one).
+
+    ``V`` and ``F`` are read-only copies of the arrays as the maps take them (``(n, 3)`` float64,
+    ``(m, 3)`` int64), and the results' ``V``, ``F`` where a map does not cut the mesh. Raises
+    ``BadInputError`` as a map would for bad arrays. Pickles as its arrays.
+    """
+
+    __slots__ = ("V", "F", "_native")
+
+    def __init__(self, V, F):
+        V, F = _mesh(V, F)
+        self._native = _native.Mesh(V, F)
+        self.V, self.F = _read_only(V), _read_only(F)
+
+    def __reduce__(self):
+        return (Mesh, (self.V, self.F))
+
+    def __repr__(self) -> str:
+        return f"Mesh({len(self.V)} vertices, {len(self.F)} faces)"
+
+
+def _read_only(array: np.ndarray) -> np.ndarray:
+    copy = array.copy()
+    copy.flags.writeable = False
+    return copy
+
+
+def _map_mesh(V, F):
+    """What the native maps take for ``V, F`` (a ``Mesh``'s native half and ``None``, or the
+    converted arrays), then the arrays for the result."""
+    if isinstance(V, Mesh):
+        if F is not None:
+            raise BadInputError("give a koebe.Mesh alone, or the arrays V and F, not a Mesh and F")
+        return V._native, None, V.V, V.F
+    if F is None:
+        raise BadInputError("F is missing: give the arrays V and F, or a koebe.Mesh")
+    V, F = _mesh(V, F)
+    return V, F, V, F
+
+
 def _boundary_args(boundary, corners, points, angles):
     """The disk boundary keywords as the native module takes them; ``polygon:FILE`` and
     ``angles:FILE`` read the command line's files (rows ``vertex x y`` / ``vertex degrees``)."""
@@ -178,7 +224,7 @@ def _read_rows(path: str, columns: int) -> np.ndarray:
     return rows.reshape(-1, columns)
 
 
-def disk_map(V, F, method: str = "bff", boundary: Optional[str] = None, corners=None,
+def disk_map(V, F=None, method: str = "bff", boundary: Optional[str] = None, corners=None,
              points=None, angles=None, progress: Progress = None) -> MapResult:
     """``koebe disk``: conformal (or harmonic) map of a topological disk into the plane.
 
@@ -193,12 +239,12 @@ def disk_map(V, F, method: str = "bff", boundary: Optional[str] = None, corners=
     Raises ``TopologyError`` unless the mesh is a disk, ``BadInputError`` for bad arrays, a
     boundary the method does not support, or angles that do not sum to 360 degrees.
     """
-    V, F = _mesh(V, F)
+    v, f, V, F = _map_mesh(V, F)
     boundary, corners, points, angles = _boundary_args(boundary, corners, points, angles)
-    return _result(_native.disk_map(V, F, method, boundary, corners, points, angles, progress), V, F)
+    return _result(_native.disk_map(v, f, method, boundary, corners, points, angles, progress), V, F)
 
 
-def sphere_map(V, F, refine: str = "conformal", center: str = "area", landmarks=None,
+def sphere_map(V, F=None, refine: str = "conformal", center: str = "area", landmarks=None,
                progress: Progress = None) -> MapResult:
     """``koebe sphere``: conformal map of a closed genus-0 surface onto the unit sphere.
 
@@ -207,29 +253,29 @@ def sphere_map(V, F, refine: str = "conformal", center: str = "area", landmarks=
     ``landmarks``: ``{vertex: (x, y, z)}``, rows ``(vertex, x, y, z)`` or the CLI's file.
     Returns a ``MapResult`` with ``points`` (``(n, 3)`` unit vectors).
     """
-    V, F = _mesh(V, F)
+    v, f, V, F = _map_mesh(V, F)
     if isinstance(landmarks, (str, os.PathLike)):
         landmarks = _read_rows(os.fspath(landmarks), 4)
     if landmarks is not None:
         landmarks = _arrays.vertex_rows(landmarks, 4, "landmarks")
-    return _result(_native.sphere_map(V, F, refine, center, landmarks, progress), V, F)
+    return _result(_native.sphere_map(v, f, refine, center, landmarks, progress), V, F)
 
 
-def annulus_map(V, F, outer_loop: Optional[int] = None, progress: Progress = None) -> MapResult:
+def annulus_map(V, F=None, outer_loop: Optional[int] = None, progress: Progress = None) -> MapResult:
     """``koebe annulus``: a genus-0 surface with two boundary loops onto ``{r < |z| < 1}``;
     ``outer_loop`` (0 or 1, as ``info`` numbers loops) goes to the unit circle (default: the
     longer). The report gives ``modulus`` ``(1/2 pi) log(1/r)`` and ``inner_radius``."""
-    V, F = _mesh(V, F)
-    return _result(_native.annulus_map(V, F, outer_loop, progress), V, F)
+    v, f, V, F = _map_mesh(V, F)
+    return _result(_native.annulus_map(v, f, outer_loop, progress), V, F)
 
 
-def rectangle_map(V, F, corners=None, tube: bool = False, progress: Progress = None) -> MapResult:
+def rectangle_map(V, F=None, corners=None, tube: bool = False, progress: Progress = None) -> MapResult:
     """``koebe rectangle``: a disk with four boundary ``corners`` ``[a, b, c, d]`` (loop order,
     ``(a, b)`` to the bottom; also ``"a,b,c,d"``, or ``"auto"``: the four boundary vertices nearest
     to equal arc length along the boundary, as ``--corners auto``) onto ``[0, 1] x [0, module]``, or with
     ``tube=True`` a genus-0 surface with two loops cut along its shortest seam and re-cut straight
     (the result's ``V``, ``F`` are the re-cut mesh)."""
-    V, F = _mesh(V, F)
+    v, f, V, F = _map_mesh(V, F)
     auto = isinstance(corners, str) and corners == "auto"
     if auto:
         corners = None
@@ -240,44 +286,47 @@ def rectangle_map(V, F, corners=None, tube: bool = False, progress: Progress = N
             raise BadInputError(f"corners: '{corners}' is not a,b,c,d or auto") from None
     if corners is not None:
         corners = _arrays.index_list(corners, "corners")
-    return _result(_native.rectangle_map(V, F, corners, tube, auto_corners=auto, progress=progress),
+    return _result(_native.rectangle_map(v, f, corners, tube, auto_corners=auto, progress=progress),
                    V, F)
 
 
-def circle_domain_map(V, F, outer_loop: Optional[int] = None, progress: Progress = None) -> MapResult:
+def circle_domain_map(V, F=None, outer_loop: Optional[int] = None, progress: Progress = None) -> MapResult:
     """``koebe circle-domain``: a genus-0 surface with several boundary loops onto the unit disk
     minus round disks (Koebe's iteration); the report lists ``circles`` and the circularity
     error per step."""
-    V, F = _mesh(V, F)
-    return _result(_native.circle_domain_map(V, F, outer_loop, progress), V, F)
+    v, f, V, F = _map_mesh(V, F)
+    return _result(_native.circle_domain_map(v, f, outer_loop, progress), V, F)
 
 
-def slit_map(V, F, kind: str, outer_loop: Optional[int] = None, inner_loop: Optional[int] = None,
+def slit_map(V, F=None, kind: Optional[str] = None, outer_loop: Optional[int] = None, inner_loop: Optional[int] = None,
              progress: Progress = None) -> MapResult:
     """``koebe slit``: ``kind="circular"`` (an annulus minus concentric circular slits) or
     ``"parallel"`` (a rectangle minus vertical slits, on the surface cut along a seam: the
-    result's ``V``, ``F`` and ``original_vertex`` are the cut mesh)."""
-    V, F = _mesh(V, F)
-    return _result(_native.slit_map(V, F, kind, outer_loop, inner_loop, progress), V, F)
+    result's ``V``, ``F`` and ``original_vertex`` are the cut mesh). ``kind`` must be given, as
+    ``--kind`` must."""
+    if kind is None:
+        raise BadInputError("kind is missing: 'circular' or 'parallel'")
+    v, f, V, F = _map_mesh(V, F)
+    return _result(_native.slit_map(v, f, kind, outer_loop, inner_loop, progress), V, F)
 
 
-def torus_map(V, F, domain: str = "cut", progress: Progress = None) -> MapResult:
+def torus_map(V, F=None, domain: str = "cut", progress: Progress = None) -> MapResult:
     """``koebe torus``: a closed genus-1 surface onto its flat torus ``C / (Z + tau Z)``; ``uv``
     on the cut mesh (``domain="cut"``, with ``original_vertex``) or on the mesh re-cut to the
     parallelogram of 1 and tau (``"parallelogram"``). The report gives ``tau``."""
-    V, F = _mesh(V, F)
-    return _result(_native.torus_map(V, F, domain, progress), V, F)
+    v, f, V, F = _map_mesh(V, F)
+    return _result(_native.torus_map(v, f, domain, progress), V, F)
 
 
-def hyperbolic_map(V, F, progress: Progress = None) -> MapResult:
+def hyperbolic_map(V, F=None, progress: Progress = None) -> MapResult:
     """``koebe hyperbolic``: a closed surface of genus >= 2 onto its fundamental polygon in the
     Poincare disk (``uv`` on the cut mesh); the report gives the Fuchsian generators (SU(1,1)
     matrices), the hyperbolic area ``4 pi (g - 1)`` and the relation error."""
-    V, F = _mesh(V, F)
-    return _result(_native.hyperbolic_map(V, F, progress), V, F)
+    v, f, V, F = _map_mesh(V, F)
+    return _result(_native.hyperbolic_map(v, f, progress), V, F)
 
 
-def flatten(V, F, cones="none", quarter_turns: bool = False, progress: Progress = None) -> MapResult:
+def flatten(V, F=None, cones="none", quarter_turns: bool = False, progress: Progress = None) -> MapResult:
     """``koebe flatten``: a flat metric with few cone singularities by CETM (Springborn,
     Schroder and Pinkall 2008), cut through the cones and laid out on the input faces.
 
@@ -294,16 +343,16 @@ def flatten(V, F, cones="none", quarter_turns: bool = False, progress: Progress 
     Raises ``TopologyError`` for a surface that is no disk, sphere or torus, ``BadInputError``
     for bad cones (a sphere without cones, curvatures that break Gauss-Bonnet).
     """
-    V, F = _mesh(V, F)
+    v, f, V, F = _map_mesh(V, F)
     rows = None
     if isinstance(cones, os.PathLike):
         cones = os.fspath(cones)
     if not isinstance(cones, str):
         rows, cones = _arrays.vertex_rows(cones, 2, "cones"), None
-    return _result(_native.flatten(V, F, cones, rows, quarter_turns, progress), V, F)
+    return _result(_native.flatten(v, f, cones, rows, quarter_turns, progress), V, F)
 
 
-def ricci_flow(V, F, target="flat", flow: str = "yamabe", scheme: str = "tangency",
+def ricci_flow(V, F=None, target="flat", flow: str = "yamabe", scheme: str = "tangency",
                progress: Progress = None) -> MapResult:
     """``koebe ricci``: a discrete curvature flow to a prescribed curvature, laid out.
 
@@ -322,22 +371,25 @@ def ricci_flow(V, F, target="flat", flow: str = "yamabe", scheme: str = "tangenc
     surface when the target does not fit it, ``KoebeError`` when a packing flow does not
     converge.
     """
-    V, F = _mesh(V, F)
+    v, f, V, F = _map_mesh(V, F)
     curvatures = None
     if isinstance(target, os.PathLike):
         target = os.fspath(target)
     if not isinstance(target, str):
         values = np.asarray(target).reshape(-1, 1)
         curvatures, target = np.ascontiguousarray(_arrays.points(values, 1, "curvatures")[:, 0]), None
-    return _result(_native.ricci_flow(V, F, target, curvatures, flow, scheme, progress), V, F)
+    return _result(_native.ricci_flow(v, f, target, curvatures, flow, scheme, progress), V, F)
 
 
-def distortion(V, F, uv) -> Distortion:
-    """Distortion of any planar map ``uv`` (``(n, 2)``, e.g. from libigl) of the mesh: the
-    summary of the map reports (``report``) and per-face ``qc_distortion``, ``beltrami_abs``,
-    ``log_area_ratio``, ``flipped`` and per-corner ``angle_error_deg``."""
-    V, F = _mesh(V, F)
-    return Distortion(**_native.distortion(V, F, _arrays.points(uv, 2, "uv")))
+def distortion(V, F=None, uv=None) -> Distortion:
+    """Distortion of any planar map ``uv`` (``(n, 2)``, e.g. from libigl) of the mesh ``V``, ``F``
+    (or of a ``Mesh``: ``distortion(mesh, uv=uv)``): the summary of the map reports (``report``)
+    and per-face ``qc_distortion``, ``beltrami_abs``, ``log_area_ratio``, ``flipped`` and
+    per-corner ``angle_error_deg``."""
+    if uv is None:
+        raise BadInputError("uv is missing: give the planar map, one (u, v) row per vertex")
+    v, f, _, _ = _map_mesh(V, F)
+    return Distortion(**_native.distortion(v, f, _arrays.points(uv, 2, "uv")))
 
 
 # ---- registration ----------------------------------------------------------------------------
@@ -449,35 +501,61 @@ def quality(V, F, reference_V=None, reference_F=None) -> Dict[str, Any]:
 # ---- routing --------------------------------------------------------------------------------
 
 
-def route_simulate(field: PathLike, nodes: int = 1000, radius: float = 1.0, model: str = "udg",
+def route_simulate(field, nodes: int = 1000, radius: float = 1.0, model: str = "udg",
                    deployment: str = "uniform", seed: int = 1, pairs: int = 1000,
-                   reflections: int = 1, progress: Progress = None) -> RouteStudy:
-    """``koebe route simulate``: a sensor-network routing study in the field of the file
-    ``field`` (GeoJSON, or the text format: ``outer`` then ``X Y`` lines, each ``hole`` then its
-    lines). Deploys ``nodes`` nodes (``deployment``: ``uniform`` or ``grid:JITTER``, seeded by
-    ``seed``), links them by the radio ``model`` (``udg``, or ``quasi:ALPHA:P``) of range
-    ``radius``, triangulates the network, computes virtual coordinates (the circle-domain map of
-    the surface; Sarkar, Yin, Gao, Luo and Gu 2009) and routes ``pairs`` packets by greedy on true
-    positions, GPSR, greedy on virtual coordinates and greedy through ``reflections`` levels of
-    reflections in the hole circles.
+                   reflections: int = 1, progress: Progress = None, *, holes=()) -> RouteStudy:
+    """``koebe route simulate``: a sensor-network routing study in a field: the file ``field``
+    (GeoJSON, or the text format: ``outer`` then ``X Y`` lines, each ``hole`` then its lines), or
+    the polygon ``field`` itself (``(k, 2)`` corners, any orientation, the first not repeated)
+    minus the polygons ``holes``. Deploys ``nodes`` nodes (``deployment``: ``uniform`` or
+    ``grid:JITTER``, seeded by ``seed``), links them by the radio ``model`` (``udg``, or
+    ``quasi:ALPHA:P``) of range ``radius``, triangulates the network, computes virtual coordinates
+    (the circle-domain map of the surface; Sarkar, Yin, Gao, Luo and Gu 2009) and routes ``pairs``
+    packets by greedy on true positions, GPSR, greedy on virtual coordinates and greedy through
+    ``reflections`` levels of reflections in the hole circles.
 
     Returns a ``RouteStudy``; its report is the one ``koebe route simulate --report`` writes
-    (``field`` is the path as given).
+    (``field`` is the path as given; a polygon field has none). Raises ``BadInputError`` naming the
+    polygon that crosses itself or another, or a hole outside the field.
     """
-    out = _native.route_simulate(os.fspath(field), int(nodes), float(radius), model, deployment,
+    if isinstance(field, (str, os.PathLike)):
+        if len(holes):
+            raise BadInputError("holes go with a polygon field; a field file lists its own holes")
+        path, outer, rings = os.fspath(field), None, []
+    else:
+        path = None
+        outer = _arrays.points(field, 2, "field")
+        rings = [_arrays.points(h, 2, f"holes[{k}]") for k, h in enumerate(holes)]
+    out = _native.route_simulate(path, outer, rings, int(nodes), float(radius), model, deployment,
                                  int(seed), int(pairs), int(reflections), progress)
     return RouteStudy(**out)
 
 
-def route_embed(network: PathLike, packing: bool = False, progress: Progress = None) -> RouteEmbedding:
-    """``koebe route embed``: virtual coordinates of the network of the CSV file ``network``
-    (``NAME,X,Y`` node records and ``A,B`` link records): the circle-domain map of its
-    triangulated surface, or with ``packing`` its maximal circle packing in the unit disk.
+def route_embed(network, packing: bool = False, progress: Progress = None, *, links=None,
+                names: Optional[Sequence[str]] = None) -> RouteEmbedding:
+    """``koebe route embed``: virtual coordinates of a network: the CSV file ``network``
+    (``NAME,X,Y`` node records and ``A,B`` link records), or the nodes at the positions
+    ``network`` (``(n, 2)``) joined by ``links`` (``(m, 2)`` node indices, e.g. a networkx
+    graph's ``list(G.edges)``), named ``names`` (default ``"0"``, ``"1"``, ...). The embedding is
+    the circle-domain map of the network's triangulated surface, or with ``packing`` its maximal
+    circle packing in the unit disk.
 
     Returns a ``RouteEmbedding``; its report is the one ``koebe route embed --report`` writes
-    (``input`` is the path as given).
+    (``input`` is the path as given, ``None`` for arrays). Raises ``BadInputError`` for a link
+    to a node that does not exist, a non-finite position or a name given twice.
     """
-    return RouteEmbedding(**_native.route_embed(os.fspath(network), bool(packing), progress))
+    if isinstance(network, (str, os.PathLike)):
+        if links is not None or names is not None:
+            raise BadInputError("links and names go with node positions; a CSV file has its own")
+        return RouteEmbedding(**_native.route_embed(os.fspath(network), None, None, None,
+                                                    bool(packing), progress))
+    if links is None:
+        raise BadInputError("links is missing: give the (m, 2) node index pairs of the links")
+    positions = _arrays.points(network, 2, "positions")
+    edges = _arrays.faces(links, "links", columns=2)
+    labels = None if names is None else [str(name) for name in names]
+    return RouteEmbedding(**_native.route_embed(None, positions, edges, labels, bool(packing),
+                                                progress))
 
 
 class Bff:
@@ -488,10 +566,9 @@ class Bff:
     it does not grow with ``flatten``, and each report's ``solve.factorizations`` says so.
     """
 
-    def __init__(self, V, F):
-        V, F = _mesh(V, F)
-        self._native = _native.Bff(V, F)
-        self._V, self._F = V, F
+    def __init__(self, V, F=None):
+        v, f, self._V, self._F = _map_mesh(V, F)
+        self._native = _native.Bff(v, f)
 
     @property
     def factorizations(self) -> int:

@@ -23,7 +23,7 @@ from ._results import SphereRegistration as SphereRegistration
 __version__: str
 __all__ = [
     "KoebeError", "BadInputError", "TopologyError", "KoebeWarning", "MapResult", "Distortion",
-    "RepairResult", "Registration", "SphereRegistration", "Bff", "read_mesh", "read_overlay",
+    "RepairResult", "Registration", "SphereRegistration", "Bff", "Mesh", "read_mesh", "read_overlay",
     "write_mesh", "info", "repair", "disk_map", "sphere_map", "annulus_map", "rectangle_map",
     "circle_domain_map", "slit_map", "torus_map", "hyperbolic_map", "flatten", "ricci_flow",
     "distortion", "register", "resample_overlay", "RemeshResult", "remesh", "quality",
@@ -34,6 +34,8 @@ _F64 = npt.NDArray[np.float64]
 _I64 = npt.NDArray[np.int64]
 Progress = Optional[Callable[[str, float], Any]]
 PathLike = Union[str, os.PathLike[str]]
+# A map's mesh: the arrays V (with F), or a built Mesh (with no F).
+_MeshLike = Union[npt.ArrayLike, Mesh]
 # Rows (vertex, values...) given as an array or as {vertex: value(s)}.
 _VertexRows = Union[npt.ArrayLike, Mapping[int, Union[float, Sequence[float]]]]
 
@@ -57,41 +59,43 @@ def repair(V: npt.ArrayLike, F: npt.ArrayLike, weld: bool = True,
            weld_tolerance: Optional[float] = None,
            largest_component: bool = False) -> RepairResult:
     """``koebe repair``."""
-def disk_map(V: npt.ArrayLike, F: npt.ArrayLike, method: str = "bff",
+def disk_map(V: _MeshLike, F: Optional[npt.ArrayLike] = None, method: str = "bff",
              boundary: Optional[str] = None, corners: Optional[npt.ArrayLike] = None,
              points: Optional[npt.ArrayLike] = None, angles: Optional[_VertexRows] = None,
              progress: Progress = None) -> MapResult:
     """``koebe disk``."""
-def sphere_map(V: npt.ArrayLike, F: npt.ArrayLike, refine: str = "conformal",
+def sphere_map(V: _MeshLike, F: Optional[npt.ArrayLike] = None, refine: str = "conformal",
                center: str = "area", landmarks: Union[None, PathLike, _VertexRows] = None,
                progress: Progress = None) -> MapResult:
     """``koebe sphere``."""
-def annulus_map(V: npt.ArrayLike, F: npt.ArrayLike, outer_loop: Optional[int] = None,
+def annulus_map(V: _MeshLike, F: Optional[npt.ArrayLike] = None, outer_loop: Optional[int] = None,
                 progress: Progress = None) -> MapResult:
     """``koebe annulus``."""
-def rectangle_map(V: npt.ArrayLike, F: npt.ArrayLike,
+def rectangle_map(V: _MeshLike, F: Optional[npt.ArrayLike] = None,
                   corners: Union[None, str, npt.ArrayLike] = None, tube: bool = False,
                   progress: Progress = None) -> MapResult:
     """``koebe rectangle``."""
-def circle_domain_map(V: npt.ArrayLike, F: npt.ArrayLike, outer_loop: Optional[int] = None,
+def circle_domain_map(V: _MeshLike, F: Optional[npt.ArrayLike] = None, outer_loop: Optional[int] = None,
                       progress: Progress = None) -> MapResult:
     """``koebe circle-domain``."""
-def slit_map(V: npt.ArrayLike, F: npt.ArrayLike, kind: str, outer_loop: Optional[int] = None,
+def slit_map(V: _MeshLike, F: Optional[npt.ArrayLike] = None, kind: Optional[str] = None,
+             outer_loop: Optional[int] = None,
              inner_loop: Optional[int] = None, progress: Progress = None) -> MapResult:
     """``koebe slit``."""
-def torus_map(V: npt.ArrayLike, F: npt.ArrayLike, domain: str = "cut",
+def torus_map(V: _MeshLike, F: Optional[npt.ArrayLike] = None, domain: str = "cut",
               progress: Progress = None) -> MapResult:
     """``koebe torus``."""
-def hyperbolic_map(V: npt.ArrayLike, F: npt.ArrayLike, progress: Progress = None) -> MapResult:
+def hyperbolic_map(V: _MeshLike, F: Optional[npt.ArrayLike] = None, progress: Progress = None) -> MapResult:
     """``koebe hyperbolic``."""
-def flatten(V: npt.ArrayLike, F: npt.ArrayLike, cones: Union[PathLike, _VertexRows] = "none",
+def flatten(V: _MeshLike, F: Optional[npt.ArrayLike] = None, cones: Union[PathLike, _VertexRows] = "none",
             quarter_turns: bool = False, progress: Progress = None) -> MapResult:
     """``koebe flatten``."""
-def ricci_flow(V: npt.ArrayLike, F: npt.ArrayLike, target: Union[PathLike, npt.ArrayLike] = "flat",
+def ricci_flow(V: _MeshLike, F: Optional[npt.ArrayLike] = None, target: Union[PathLike, npt.ArrayLike] = "flat",
                flow: str = "yamabe", scheme: str = "tangency",
                progress: Progress = None) -> MapResult:
     """``koebe ricci``."""
-def distortion(V: npt.ArrayLike, F: npt.ArrayLike, uv: npt.ArrayLike) -> Distortion:
+def distortion(V: _MeshLike, F: Optional[npt.ArrayLike] = None,
+               uv: Optional[npt.ArrayLike] = None) -> Distortion:
     """Distortion measures of a planar map."""
 @overload
 def register(V: npt.ArrayLike, F: npt.ArrayLike, target_V: npt.ArrayLike,
@@ -121,17 +125,25 @@ def quality(V: npt.ArrayLike, F: npt.ArrayLike, reference_V: Optional[npt.ArrayL
             reference_F: Optional[npt.ArrayLike] = None) -> Dict[str, Any]:
     """``koebe quality --json``."""
 
-def route_simulate(field: PathLike, nodes: int = 1000, radius: float = 1.0, model: str = "udg",
-                   deployment: str = "uniform", seed: int = 1, pairs: int = 1000,
-                   reflections: int = 1, progress: Progress = None) -> RouteStudy:
-    """``koebe route simulate``."""
-def route_embed(network: PathLike, packing: bool = False,
-                progress: Progress = None) -> RouteEmbedding:
-    """``koebe route embed``."""
+def route_simulate(field: Union[PathLike, npt.ArrayLike], nodes: int = 1000, radius: float = 1.0,
+                   model: str = "udg", deployment: str = "uniform", seed: int = 1,
+                   pairs: int = 1000, reflections: int = 1, progress: Progress = None, *,
+                   holes: Sequence[npt.ArrayLike] = ()) -> RouteStudy:
+    """``koebe route simulate`` in a field file or polygon."""
+def route_embed(network: Union[PathLike, npt.ArrayLike], packing: bool = False,
+                progress: Progress = None, *, links: Optional[npt.ArrayLike] = None,
+                names: Optional[Sequence[str]] = None) -> RouteEmbedding:
+    """``koebe route embed`` of a CSV file, or of node positions and links."""
+
+class Mesh:
+    """A mesh checked and built once, passed instead of ``V, F`` to many calls."""
+    V: _F64
+    F: _I64
+    def __init__(self, V: npt.ArrayLike, F: npt.ArrayLike) -> None: ...
 
 class Bff:
     """Boundary first flattening of one disk, its factorizations kept across flattenings."""
-    def __init__(self, V: npt.ArrayLike, F: npt.ArrayLike) -> None: ...
+    def __init__(self, V: _MeshLike, F: Optional[npt.ArrayLike] = None) -> None: ...
     @property
     def factorizations(self) -> int:
         """Sparse Cholesky factorizations made at construction."""

@@ -4,6 +4,7 @@
 use super::{choice, planar_output, run_map, timed, vertex_index, Coordinates, MapOutput};
 use crate::arrays;
 use crate::errors::Failure;
+use crate::mesh::MeshArg;
 use koebe_conformal::distortion::{spatial_distortion, Outward};
 use koebe_conformal::hyperbolic::{hyperbolic_uniformization, HyperbolicOptions};
 use koebe_conformal::planar_distortion;
@@ -13,7 +14,7 @@ use koebe_conformal::sphere::{
 use koebe_conformal::torus::torus_map as library_torus_map;
 use koebe_job::options::{Refine, TorusDomain};
 use koebe_job::reports::{self, ReportHead};
-use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -23,8 +24,8 @@ use pyo3::types::PyDict;
 #[pyo3(signature = (v, f, refine = "conformal", center = "area", landmarks = None, progress = None))]
 fn sphere_map<'py>(
     py: Python<'py>,
-    v: PyReadonlyArray2<'py, f64>,
-    f: PyReadonlyArray2<'py, i64>,
+    v: MeshArg<'py>,
+    f: Option<PyReadonlyArray2<'py, i64>>,
     refine: &str,
     center: &str,
     landmarks: Option<PyReadonlyArray2<'py, f64>>,
@@ -44,7 +45,7 @@ fn sphere_map<'py>(
         center,
         &[("area", SphereCenter::Area), ("none", SphereCenter::None)],
     )?;
-    let n = v.shape()[0];
+    let n = v.vertex_count();
     let landmarks = match landmarks {
         None => Vec::new(),
         Some(rows) => {
@@ -65,7 +66,7 @@ fn sphere_map<'py>(
                 .collect::<Result<_, _>>()?
         }
     };
-    run_map(py, &v, &f, progress, move |mesh, progress| {
+    run_map(py, &v, f.as_ref(), progress, move |mesh, progress| {
         let options = SphereOptions::new()
             .with_refine(refine_value)
             .with_center(center_value)
@@ -96,8 +97,8 @@ fn sphere_map<'py>(
 #[pyo3(signature = (v, f, domain = "cut", progress = None))]
 fn torus_map<'py>(
     py: Python<'py>,
-    v: PyReadonlyArray2<'py, f64>,
-    f: PyReadonlyArray2<'py, i64>,
+    v: MeshArg<'py>,
+    f: Option<PyReadonlyArray2<'py, i64>>,
     domain: &str,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -109,7 +110,7 @@ fn torus_map<'py>(
             ("parallelogram", TorusDomain::Parallelogram),
         ],
     )?;
-    run_map(py, &v, &f, progress, move |mesh, progress| {
+    run_map(py, &v, f.as_ref(), progress, move |mesh, progress| {
         let (map, seconds) = timed(|| Ok(library_torus_map(mesh)?))?;
         progress.report("measure", 0.0)?;
         let distortion = planar_distortion(&map.cut.mesh, &map.uv)?.report;
@@ -142,11 +143,11 @@ fn torus_map<'py>(
 #[pyo3(signature = (v, f, progress = None))]
 fn hyperbolic_map<'py>(
     py: Python<'py>,
-    v: PyReadonlyArray2<'py, f64>,
-    f: PyReadonlyArray2<'py, i64>,
+    v: MeshArg<'py>,
+    f: Option<PyReadonlyArray2<'py, i64>>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    run_map(py, &v, &f, progress, move |mesh, progress| {
+    run_map(py, &v, f.as_ref(), progress, move |mesh, progress| {
         let (map, seconds) = timed(|| {
             Ok(hyperbolic_uniformization(
                 mesh,

@@ -4,11 +4,12 @@
 use super::{choice, run_map, vertex_index, Coordinates, MapOutput};
 use crate::arrays;
 use crate::errors::Failure;
+use crate::mesh::MeshArg;
 use koebe_job::options::{Flow, Scheme};
 use koebe_job::reports::{self, Cones, Domain, FlowRun, Target};
 use koebe_job::JobError;
 use koebe_mesh::TriMesh;
-use numpy::{PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -21,14 +22,14 @@ const LABEL: &str = "the mesh";
 #[pyo3(signature = (v, f, cones = None, cone_rows = None, quarter_turns = false, progress = None))]
 fn flatten<'py>(
     py: Python<'py>,
-    v: PyReadonlyArray2<'py, f64>,
-    f: PyReadonlyArray2<'py, i64>,
+    v: MeshArg<'py>,
+    f: Option<PyReadonlyArray2<'py, i64>>,
     cones: Option<&str>,
     cone_rows: Option<PyReadonlyArray2<'py, f64>>,
     quarter_turns: bool,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let n = v.shape()[0];
+    let n = v.vertex_count();
     let given = match cone_rows {
         Some(rows) => {
             let rows: Vec<[f64; 2]> = arrays::rows(&rows, "cones")?;
@@ -48,7 +49,7 @@ fn flatten<'py>(
         None => None,
     };
     let spec = cones.map(str::to_string);
-    run_map(py, &v, &f, progress, move |mesh, _| {
+    run_map(py, &v, f.as_ref(), progress, move |mesh, _| {
         let n = mesh.vertex_count();
         let cones = given_or_parsed(given, spec, Some("none"), "the cones", |s| {
             Cones::parse(s, n)
@@ -65,8 +66,8 @@ fn flatten<'py>(
 #[allow(clippy::too_many_arguments)]
 fn ricci_flow<'py>(
     py: Python<'py>,
-    v: PyReadonlyArray2<'py, f64>,
-    f: PyReadonlyArray2<'py, i64>,
+    v: MeshArg<'py>,
+    f: Option<PyReadonlyArray2<'py, i64>>,
     target: Option<&str>,
     curvatures: Option<PyReadonlyArray1<'py, f64>>,
     flow: &str,
@@ -87,7 +88,7 @@ fn ricci_flow<'py>(
             ("inversive", Scheme::Inversive),
         ],
     )?;
-    let n = v.shape()[0];
+    let n = v.vertex_count();
     let given = match curvatures {
         Some(k) => {
             let k = arrays::values(&k, "curvatures")?.to_vec();
@@ -106,7 +107,7 @@ fn ricci_flow<'py>(
         None => None,
     };
     let spec = target.map(str::to_string);
-    run_map(py, &v, &f, progress, move |mesh, _| {
+    run_map(py, &v, f.as_ref(), progress, move |mesh, _| {
         let n = mesh.vertex_count();
         let target = given_or_parsed(given, spec, None, "the target", |s| Target::parse(s, n))?;
         let flow = reports::ricci_flow(mesh, LABEL, &target, flow, scheme)?;

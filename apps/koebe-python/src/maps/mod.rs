@@ -13,6 +13,7 @@ pub mod planar;
 
 use crate::arrays;
 use crate::errors::Failure;
+use crate::mesh::MeshArg;
 use crate::progress::Progress;
 use crate::reports::to_python;
 use koebe_conformal::{planar_distortion, DistortionReport};
@@ -46,17 +47,17 @@ pub struct MapOutput {
     pub warnings: Vec<String>,
 }
 
-/// Builds the mesh of `v`, `f`, runs `work` on it with the GIL released and panics caught, and
-/// returns the output as a dictionary with `uv` or `points`, `V` and `F` of a cut mesh,
-/// `original_vertex` and `report`.
+/// Takes the mesh of `v` (a built `koebe.Mesh`, or the arrays `V`, `F`), runs `work` on it with
+/// the GIL released and panics caught, and returns the output as a dictionary with `uv` or
+/// `points`, `V` and `F` of a cut mesh, `original_vertex` and `report`.
 pub fn run_map<'py>(
     py: Python<'py>,
-    v: &PyReadonlyArray2<'_, f64>,
-    f: &PyReadonlyArray2<'_, i64>,
+    v: &MeshArg<'_>,
+    f: Option<&PyReadonlyArray2<'_, i64>>,
     progress: Option<Py<PyAny>>,
     work: impl FnOnce(&TriMesh, &Progress) -> Result<MapOutput, Failure> + Send,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mesh = arrays::mesh(v, f, true)?;
+    let mesh = v.mesh(f)?;
     let progress = Progress::new(progress);
     let output = py.detach(|| progress.run("map", || work(&mesh, &progress)))?;
     output_to_python(py, output)

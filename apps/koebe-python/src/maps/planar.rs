@@ -4,6 +4,7 @@
 use super::{choice, measured, planar_on_input, planar_output, run_map, vertex_index};
 use crate::arrays;
 use crate::errors::{guarded, Failure};
+use crate::mesh::MeshArg;
 use crate::reports::to_python;
 use koebe_conformal::annulus::{annulus_map as library_annulus_map, AnnulusOptions};
 use koebe_conformal::circle_domain::{
@@ -16,7 +17,7 @@ use koebe_conformal::{
 };
 use koebe_job::options::Method;
 use koebe_job::reports;
-use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde_json::{json, Value};
@@ -102,8 +103,8 @@ pub fn disk_boundary(
 #[allow(clippy::too_many_arguments)]
 fn disk_map<'py>(
     py: Python<'py>,
-    v: PyReadonlyArray2<'py, f64>,
-    f: PyReadonlyArray2<'py, i64>,
+    v: MeshArg<'py>,
+    f: Option<PyReadonlyArray2<'py, i64>>,
     method: &str,
     boundary: Option<&str>,
     corners: Option<Vec<i64>>,
@@ -112,11 +113,11 @@ fn disk_map<'py>(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let method = choice("method", method, DISK_METHODS)?;
-    let n = v.shape()[0];
+    let n = v.vertex_count();
     let boundary = boundary
         .map(|b| disk_boundary(b, corners, points, angles, n))
         .transpose()?;
-    run_map(py, &v, &f, progress, move |mesh, progress| {
+    run_map(py, &v, f.as_ref(), progress, move |mesh, progress| {
         let mut options = DiskOptions::new(disk_method(method));
         if let Some(boundary) = boundary {
             options = options.with_boundary(boundary);
@@ -135,12 +136,12 @@ fn disk_map<'py>(
 #[pyo3(signature = (v, f, outer_loop = None, progress = None))]
 fn annulus_map<'py>(
     py: Python<'py>,
-    v: PyReadonlyArray2<'py, f64>,
-    f: PyReadonlyArray2<'py, i64>,
+    v: MeshArg<'py>,
+    f: Option<PyReadonlyArray2<'py, i64>>,
     outer_loop: Option<usize>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    run_map(py, &v, &f, progress, move |mesh, progress| {
+    run_map(py, &v, f.as_ref(), progress, move |mesh, progress| {
         let options = AnnulusOptions { outer_loop };
         planar_on_input(
             mesh,
@@ -158,14 +159,14 @@ fn annulus_map<'py>(
 #[pyo3(signature = (v, f, corners = None, tube = false, auto_corners = false, progress = None))]
 fn rectangle_map<'py>(
     py: Python<'py>,
-    v: PyReadonlyArray2<'py, f64>,
-    f: PyReadonlyArray2<'py, i64>,
+    v: MeshArg<'py>,
+    f: Option<PyReadonlyArray2<'py, i64>>,
     corners: Option<Vec<i64>>,
     tube: bool,
     auto_corners: bool,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let n = v.shape()[0];
+    let n = v.vertex_count();
     let corners = match (corners, tube, auto_corners) {
         (Some(_), true, _) | (None, true, true) => {
             return Err(Failure::bad_input("give corners or tube=True, not both").into())
@@ -196,32 +197,38 @@ fn rectangle_map<'py>(
             Some(Corners::Given(out))
         }
     };
-    run_map(py, &v, &f, progress, move |mesh, progress| match corners {
-        Some(corners) => {
-            let corners = match corners {
-                Corners::Given(c) => c,
-                Corners::Auto => equal_arc_corners(mesh)?,
-            };
-            planar_on_input(
-                mesh,
-                progress,
-                || Ok(quadrilateral_map(mesh, corners)?),
-                reports::quadrilateral_report,
-            )
-        }
-        None => {
-            // The tube cut along its shortest seam onto [0, 1] x [0, module], as
-            // `koebe rectangle --tube`; measured on the tube cut along the seam.
-            let (tube, report) = measured(
-                mesh,
-                progress,
-                || Ok(reports::tube_rectangle(mesh)?),
-                |m| (Some(&m.annulus.cut.mesh), &m.annulus.log_polar),
-                reports::tube_report,
-            )?;
-            Ok(planar_output(tube.uv, Some(tube.mesh), None, report))
-        }
-    })
+    run_map(
+        py,
+        &v,
+        f.as_ref(),
+        progress,
+        move |mesh, progress| match corners {
+            Some(corners) => {
+                let corners = match corners {
+                    Corners::Given(c) => c,
+                    Corners::Auto => equal_arc_corners(mesh)?,
+                };
+                planar_on_input(
+                    mesh,
+                    progress,
+                    || Ok(quadrilateral_map(mesh, corners)?),
+                    reports::quadrilateral_report,
+                )
+            }
+            None => {
+                // The tube cut along its shortest seam onto [0, 1] x [0, module], as
+                // `koebe rectangle --tube`; measured on the tube cut along the seam.
+                let (tube, report) = measured(
+                    mesh,
+                    progress,
+                    || Ok(reports::tube_rectangle(mesh)?),
+                    |m| (Some(&m.annulus.cut.mesh), &m.annulus.log_polar),
+                    reports::tube_report,
+                )?;
+                Ok(planar_output(tube.uv, Some(tube.mesh), None, report))
+            }
+        },
+    )
 }
 
 /// The corners of a rectangle map: given, or picked as `koebe rectangle --corners auto` picks them.
@@ -235,12 +242,12 @@ enum Corners {
 #[pyo3(signature = (v, f, outer_loop = None, progress = None))]
 fn circle_domain_map<'py>(
     py: Python<'py>,
-    v: PyReadonlyArray2<'py, f64>,
-    f: PyReadonlyArray2<'py, i64>,
+    v: MeshArg<'py>,
+    f: Option<PyReadonlyArray2<'py, i64>>,
     outer_loop: Option<usize>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    run_map(py, &v, &f, progress, move |mesh, progress| {
+    run_map(py, &v, f.as_ref(), progress, move |mesh, progress| {
         let options = CircleDomainOptions {
             outer_loop,
             ..CircleDomainOptions::default()
@@ -259,15 +266,15 @@ fn circle_domain_map<'py>(
 #[pyo3(signature = (v, f, kind, outer_loop = None, inner_loop = None, progress = None))]
 fn slit_map<'py>(
     py: Python<'py>,
-    v: PyReadonlyArray2<'py, f64>,
-    f: PyReadonlyArray2<'py, i64>,
+    v: MeshArg<'py>,
+    f: Option<PyReadonlyArray2<'py, i64>>,
     kind: &str,
     outer_loop: Option<usize>,
     inner_loop: Option<usize>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let circular = choice("kind", kind, &[("circular", true), ("parallel", false)])?;
-    run_map(py, &v, &f, progress, move |mesh, progress| {
+    run_map(py, &v, f.as_ref(), progress, move |mesh, progress| {
         let options = SlitOptions {
             outer_loop,
             inner_loop,
@@ -303,11 +310,11 @@ fn slit_map<'py>(
 #[pyfunction]
 fn distortion<'py>(
     py: Python<'py>,
-    v: PyReadonlyArray2<'py, f64>,
-    f: PyReadonlyArray2<'py, i64>,
+    v: MeshArg<'py>,
+    f: Option<PyReadonlyArray2<'py, i64>>,
     uv: PyReadonlyArray2<'py, f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mesh = arrays::mesh(&v, &f, true)?;
+    let mesh = v.mesh(f.as_ref())?;
     let uv: Vec<[f64; 2]> = arrays::rows(&uv, "uv")?;
     let measured = py.detach(|| guarded(|| Ok(planar_distortion(&mesh, &uv)?)))?;
     let mut report = reports::distortion_fields(&measured.report);
