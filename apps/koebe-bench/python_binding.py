@@ -11,12 +11,15 @@ koebe-bench); without it the Rust call is the same library calls compiled into t
 package (pip install ./apps/koebe-python), libigl, potpourri3d and scipy.
 
 Each round times, moments apart on the same file: the Rust call (`disk_map` and its distortion
-measures, timed in Rust), the Python call `koebe.disk_map(V, F, method=...)` (the arrays
-already in memory, as a script has them), and the peers doing the same job: libigl's `igl.lscm` /
-`igl.harmonic`, and for the harmonic map potpourri3d's cotan Laplacian solved by scipy with the
-same boundary on the circle (potpourri3d has no parameterization of its own). The binding's
-overhead is the Python call over the Rust call, minus one, per round; the table gives medians
-over rounds. Prints a Markdown table.
+measures, timed in Rust, on a mesh read before its clock starts), the Python call
+`koebe.disk_map(V, F, method=...)` (the arrays already in memory, as a script has them: the call
+checks them and builds the mesh), the Python call on a `koebe.Mesh` built before (as the Rust call
+has its mesh), and the peers doing the same job: libigl's `igl.lscm` / `igl.harmonic`, and for the
+harmonic map potpourri3d's cotan Laplacian solved by scipy with the same boundary on the circle
+(potpourri3d has no parameterization of its own). The three koebe calls run in turn, in the
+opposite order every other round, so that a drift of the machine's load falls on each alike. The
+binding's overhead is a Python call over the Rust call of the same round, minus one; the table
+gives medians over rounds. Prints a Markdown table.
 """
 import argparse
 import json
@@ -66,13 +69,15 @@ def main():
 
     out = pathlib.Path(args.dir)
     out.mkdir(exist_ok=True)
-    print("| faces | method | Rust call | Python call | overhead | libigl | potpourri3d + scipy |")
-    print("|---:|---|---:|---:|---:|---:|---:|")
+    print("| faces | method | Rust call | Python call | overhead | Python, Mesh | overhead | libigl | "
+          "potpourri3d + scipy |")
+    print("|---:|---|---:|---:|---:|---:|---:|---:|---:|")
     for size in [int(s) for s in args.sizes.split(",")]:
         V, F = wavy_grid(size)
         path = out / f"binding_grid_{len(F)}.ply"
         koebe.write_mesh(path, V, F)
         V, F = koebe.read_mesh(path)  # what the Rust program reads, bit for bit
+        mesh = koebe.Mesh(V, F)
         b = igl.boundary_loop(F.astype(np.int64))
         pins = np.array([b[0], b[len(b) // 2]])
         pin_uv = np.array([[0.0, 0.0], [1.0, 0.0]])
@@ -97,25 +102,36 @@ def main():
                          "potpourri3d": potpourri_harmonic},
         }
         for method in ["lscm", "harmonic", "bff"]:
-            rust, python, ratio = [], [], []
+            times = {"rust": [], "python": [], "mesh": []}
+            ratio = {"python": [], "mesh": []}
             peer = {name: [] for name in peers.get(method, {})}
-            for _ in range(args.rounds):
+
+            def rust_call():
                 if args.reference:
-                    run = subprocess.run([args.reference, str(path), method, "1"], capture_output=True,
-                                         text=True, check=True)
-                    r = json.loads(run.stdout)["map_and_distortion"]
-                else:
-                    r = koebe._native._reference_disk_map(str(path), method)
-                p = seconds(lambda: koebe.disk_map(V, F, method=method))
-                rust.append(r)
-                python.append(p)
-                ratio.append(p / r - 1)
+                    run = subprocess.run([args.reference, str(path), method, "1"],
+                                         capture_output=True, text=True, check=True)
+                    return json.loads(run.stdout)["map_and_distortion"]
+                return koebe._native._reference_disk_map(str(path), method)
+
+            calls = {
+                "rust": rust_call,
+                "python": lambda: seconds(lambda: koebe.disk_map(V, F, method=method)),
+                "mesh": lambda: seconds(lambda: koebe.disk_map(mesh, method=method)),
+            }
+            for k in range(args.rounds):
+                order = ["rust", "python", "mesh"]
+                this_round = {name: calls[name]() for name in (order if k % 2 == 0 else order[::-1])}
+                for name, t in this_round.items():
+                    times[name].append(t)
+                for name in ratio:
+                    ratio[name].append(this_round[name] / this_round["rust"] - 1)
                 for name, call in peers.get(method, {}).items():
                     peer[name].append(seconds(call))
             med = statistics.median
             cells = [f"{med(peer[n]):.3f} s" if n in peer else "-" for n in ("libigl", "potpourri3d")]
-            print(f"| {len(F)} | {method} | {med(rust):.3f} s | {med(python):.3f} s | "
-                  f"{100 * med(ratio):+.1f}% | {cells[0]} | {cells[1]} |", flush=True)
+            print(f"| {len(F)} | {method} | {med(times['rust']):.3f} s | {med(times['python']):.3f} s | "
+                  f"{100 * med(ratio['python']):+.1f}% | {med(times['mesh']):.3f} s | "
+                  f"{100 * med(ratio['mesh']):+.1f}% | {cells[0]} | {cells[1]} |", flush=True)
 
 
 if __name__ == "__main__":
