@@ -153,7 +153,7 @@ impl Bff {
             }
         })?;
         progress.report("measure", 0.0)?;
-        let distortion = planar_distortion(&*self.mesh, &uv)?.report;
+        let distortion = planar_distortion(&self.mesh, &uv)?.report;
         // The report of `koebe disk --method bff`: a BFF map with its own lengths, no repair.
         let map = DiskMap {
             uv,
