@@ -7,6 +7,7 @@ import json
 import os
 import shutil
 import subprocess
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +17,21 @@ import koebe
 
 REPO = Path(__file__).resolve().parents[3]
 DATA = REPO / "data"
+
+
+def in_threads(call, count: int = 4) -> list:
+    """`call()` run by `count` threads at once; their results, in thread order."""
+    results = [None] * count
+
+    def run(k):
+        results[k] = call()
+
+    threads = [threading.Thread(target=run, args=(k,)) for k in range(count)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    return results
 
 
 def bundled(relative: str) -> Path:

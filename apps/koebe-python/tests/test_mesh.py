@@ -4,13 +4,12 @@ the arrays."""
 from __future__ import annotations
 
 import pickle
-import threading
 
 import numpy as np
 import pytest
 
 import koebe
-from conftest import bundled
+from conftest import bundled, in_threads
 
 CAT = "meshes/gc_cat_head.obj"
 BUNNY = "meshes/potpourri3d_bunny_small.ply"
@@ -109,15 +108,5 @@ def test_threads_share_one_mesh():
     V, F = koebe.read_mesh(bundled(CAT))
     mesh = koebe.Mesh(V, F)
     reference = koebe.disk_map(V, F, method="harmonic").uv
-    results = [None] * 4
-
-    def run(k):
-        results[k] = koebe.disk_map(mesh, method="harmonic").uv
-
-    threads = [threading.Thread(target=run, args=(k,)) for k in range(4)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    for r in results:
+    for r in in_threads(lambda: koebe.disk_map(mesh, method="harmonic").uv):
         assert np.array_equal(r, reference)

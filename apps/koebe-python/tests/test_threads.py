@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import koebe
-from conftest import bundled
+from conftest import bundled, in_threads
 
 
 def grid_disk(n: int):
@@ -55,17 +55,7 @@ def test_a_python_thread_runs_during_a_map():
 def test_maps_run_in_parallel_threads_with_the_same_answer():
     V, F = grid_disk(60)
     reference = koebe.disk_map(V, F).uv
-    results = [None] * 4
-
-    def run(k):
-        results[k] = koebe.disk_map(V, F).uv
-
-    threads = [threading.Thread(target=run, args=(k,)) for k in range(4)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    for r in results:
+    for r in in_threads(lambda: koebe.disk_map(V, F).uv):
         assert np.array_equal(r, reference)
 
 
