@@ -21,14 +21,13 @@ fn doubled_disk_with_holes(genus: usize, h: f64) -> TriMesh {
     TriMesh::new(p, t).unwrap()
 }
 
-/// Genus 8 at 16k vertices. Evaluating the relators and the canonical generators' words in
-/// double-double arithmetic took the canonical generators' determinant error from 5e-10 to 4e-12
-/// and the relation error from 4e-6 to 7e-8 here. The issue's 1e-9 for the relation is not met
-/// at genus 8 and 12: what remains is the metric's own rounding (the curvature at every vertex
-/// is 4e-15, but summed over the vertices a loop encloses it reaches 1e-12, amplified by the
-/// conjugators of the canonical basis), see the `measure` test.
+/// Genus 8 at 16k vertices. The side pairings are the holonomy of the metric (not fitted to
+/// laid-out points near the rim); the generators are moved onto their relation (a relative
+/// change near 1e-13, what the vertex curvatures of 4e-15 amount to around the polygon) and
+/// rounded onto it. Fitted to laid-out points and only evaluated in double-double, the relation
+/// error here was 7e-8 and the side relation error 8e-7.
 #[test]
-fn genus_eight_generators_are_unimodular_and_nearly_satisfy_the_relation() {
+fn genus_eight_generators_are_unimodular_and_satisfy_the_relation() {
     let mesh = doubled_disk_with_holes(8, 0.04);
     let map = hyperbolic_uniformization(&mesh, &HyperbolicOptions::default()).unwrap();
     let r = &map.report;
@@ -36,18 +35,30 @@ fn genus_eight_generators_are_unimodular_and_nearly_satisfy_the_relation() {
     assert_eq!(map.generators.len(), 16);
     assert!(r.canonical_relation);
     assert!(r.determinant_error < 1e-10, "{}", r.determinant_error);
-    assert!(r.relation_error < 1e-6, "{}", r.relation_error);
-    assert!(r.side_relation_error < 1e-5, "{}", r.side_relation_error);
+    assert!(r.relation_error < 1e-9, "{}", r.relation_error);
+    assert!(r.side_relation_error < 1e-9, "{}", r.side_relation_error);
     assert!(r.vertex_cycle_error < 1e-8, "{}", r.vertex_cycle_error);
+    // The holonomy itself misses its relation by the metric's curvature, and the correction
+    // that removes it is a relative change at rounding level.
+    assert!(r.holonomy_relation_error > r.side_relation_error);
+    assert!(r.group_correction < 1e-11, "{}", r.group_correction);
 }
 
 /// Genus 2 to 12 at 15k to 31k vertices: each converges to a flat-curvature metric with a
-/// canonical, unimodular basis of 2 g hyperbolic generators; the relation errors are printed
-/// (the figures of the note: 1e-11 at genus 2, 7e-8 at genus 8, 1e-3 to 1e-2 at genus 12).
+/// canonical, unimodular basis of 2 g hyperbolic generators whose relation holds to 1e-9
+/// (measured: 3e-14 at genus 2, 3e-13 at genus 4, 7e-11 at genus 8, 2e-10 to 6e-10 at genus 12;
+/// fitted to laid-out points, genus 12 gave 1e-3 to 1e-2).
 #[test]
-#[ignore = "extended: genus 2 to 12 at 15k to 31k vertices (about 30 s)"]
+#[ignore = "extended: genus 2 to 12 at 15k to 31k vertices (about 40 s)"]
 fn genus_two_to_twelve() {
-    for (g, h) in [(2, 0.04), (4, 0.04), (8, 0.04), (12, 0.04), (12, 0.028)] {
+    for (g, h) in [
+        (2, 0.04),
+        (4, 0.04),
+        (8, 0.04),
+        (12, 0.04),
+        (12, 0.034),
+        (12, 0.028),
+    ] {
         let mesh = doubled_disk_with_holes(g, h);
         let map = hyperbolic_uniformization(&mesh, &HyperbolicOptions::default()).unwrap();
         let r = &map.report;
@@ -56,9 +67,16 @@ fn genus_two_to_twelve() {
         assert!(r.canonical_relation);
         assert!(r.determinant_error < 1e-9, "{}", r.determinant_error);
         assert!(r.min_abs_trace > 2.0, "{}", r.min_abs_trace);
+        assert!(r.relation_error <= 1e-9, "genus {g}: {}", r.relation_error);
+        assert!(
+            r.side_relation_error <= 1e-9,
+            "genus {g}: {}",
+            r.side_relation_error
+        );
         println!(
             "genus {g}, {} vertices: curvature {:.1e}, relation {:.2e}, side relation {:.2e}, \
-             vertex cycles {:.2e}, determinant {:.2e}, largest |a| {:.1}",
+             vertex cycles {:.2e}, determinant {:.2e}, largest |a| {:.1}, holonomy relation {:.2e}, \
+             correction {:.1e}",
             mesh.vertex_count(),
             r.curvature_residual,
             r.relation_error,
@@ -69,6 +87,8 @@ fn genus_two_to_twelve() {
                 .iter()
                 .map(|g| g.mobius.a[0].hypot(g.mobius.a[1]))
                 .fold(0.0, f64::max),
+            r.holonomy_relation_error,
+            r.group_correction,
         );
     }
 }

@@ -16,6 +16,7 @@
 
 pub use koebe_linalg::Complex64;
 use serde::Serialize;
+use twofloat::TwoFloat;
 
 /// The complex number `x + i y` of the point `[x, y]`.
 pub fn complex(p: [f64; 2]) -> Complex64 {
@@ -244,25 +245,103 @@ impl DiskMobius {
 /// the correctly rounded product of the given factors to within a few units in the last place
 /// of its entries, so what remains measures the factors, not the evaluation.
 pub fn extended_product(factors: impl IntoIterator<Item = DiskMobius>) -> DiskMobius {
-    use twofloat::TwoFloat;
-    type C = (TwoFloat, TwoFloat);
-    let lift = |z: [f64; 2]| -> C { (TwoFloat::from(z[0]), TwoFloat::from(z[1])) };
-    let mul = |x: C, y: C| -> C { (x.0 * y.0 - x.1 * y.1, x.0 * y.1 + x.1 * y.0) };
-    let add = |x: C, y: C| -> C { (x.0 + y.0, x.1 + y.1) };
-    let conj = |x: C| -> C { (x.0, -x.1) };
-    let (mut a, mut b): (C, C) = (lift([1.0, 0.0]), lift([0.0, 0.0]));
-    for g in factors {
-        let (a2, b2) = (lift(g.a), lift(g.b));
-        // [[a, b], [conj b, conj a]] times [[a2, b2], [conj b2, conj a2]].
-        (a, b) = (
-            add(mul(a, a2), mul(b, conj(b2))),
-            add(mul(a, b2), mul(b, conj(a2))),
-        );
+    factors
+        .into_iter()
+        .fold(ExtendedMobius::IDENTITY, |m, g| {
+            m.compose(&ExtendedMobius::from(g))
+        })
+        .round()
+}
+
+/// A complex number in double-double arithmetic, `(re, im)`.
+type ExtendedComplex = (TwoFloat, TwoFloat);
+
+fn ext_mul(x: ExtendedComplex, y: ExtendedComplex) -> ExtendedComplex {
+    (x.0 * y.0 - x.1 * y.1, x.0 * y.1 + x.1 * y.0)
+}
+
+fn ext_add(x: ExtendedComplex, y: ExtendedComplex) -> ExtendedComplex {
+    (x.0 + y.0, x.1 + y.1)
+}
+
+fn ext_conj(x: ExtendedComplex) -> ExtendedComplex {
+    (x.0, -x.1)
+}
+
+/// A [`DiskMobius`] with double-double entries (about 32 significant digits, `twofloat`): long
+/// chains of isometries (the holonomy of a hyperbolic metric along a path of many faces, whose
+/// entries grow like `cosh(d / 2)` with the distance `d` travelled) are composed without the
+/// rounding of each `f64` step, and rounded to `f64` once with [`ExtendedMobius::round`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExtendedMobius {
+    a: ExtendedComplex,
+    b: ExtendedComplex,
+}
+
+impl From<DiskMobius> for ExtendedMobius {
+    fn from(g: DiskMobius) -> Self {
+        let lift = |z: [f64; 2]| (TwoFloat::from(z[0]), TwoFloat::from(z[1]));
+        Self {
+            a: lift(g.a),
+            b: lift(g.b),
+        }
     }
-    let round = |x: C| [f64::from(x.0), f64::from(x.1)];
-    DiskMobius {
-        a: round(a),
-        b: round(b),
+}
+
+impl ExtendedMobius {
+    /// The identity.
+    pub const IDENTITY: Self = Self {
+        a: (TwoFloat::from_f64(1.0), TwoFloat::from_f64(0.0)),
+        b: (TwoFloat::from_f64(0.0), TwoFloat::from_f64(0.0)),
+    };
+
+    /// The composition `self o first` (apply `first`, then `self`), as
+    /// [`DiskMobius::compose`].
+    pub fn compose(&self, first: &ExtendedMobius) -> ExtendedMobius {
+        // [[a, b], [conj b, conj a]] times [[a2, b2], [conj b2, conj a2]].
+        Self {
+            a: ext_add(ext_mul(self.a, first.a), ext_mul(self.b, ext_conj(first.b))),
+            b: ext_add(ext_mul(self.a, first.b), ext_mul(self.b, ext_conj(first.a))),
+        }
+    }
+
+    /// The inverse `[[conj a, -b], [-conj b, a]]`.
+    pub fn inverse(&self) -> ExtendedMobius {
+        Self {
+            a: ext_conj(self.a),
+            b: (-self.b.0, -self.b.1),
+        }
+    }
+
+    /// `|a|` rounded to `f64`: `cosh(d / 2)` for an isometry that moves the origin by `d`.
+    pub fn size(&self) -> f64 {
+        f64::from(self.a.0).hypot(f64::from(self.a.1))
+    }
+
+    /// `s M - I` for the sign `s` of `Re a` that makes it small (PSU(1, 1) identifies `M` and
+    /// `-M`), as the real and imaginary parts of its entries `(a - 1, b)`, computed before
+    /// rounding, so that the offsets of a product near `+-I` keep their own relative precision.
+    pub fn offset_from_identity(&self) -> [f64; 4] {
+        let s = if f64::from(self.a.0) >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        };
+        [
+            f64::from(self.a.0 * s - 1.0),
+            f64::from(self.a.1 * s),
+            f64::from(self.b.0 * s),
+            f64::from(self.b.1 * s),
+        ]
+    }
+
+    /// The entries rounded to `f64`.
+    pub fn round(&self) -> DiskMobius {
+        let round = |x: ExtendedComplex| [f64::from(x.0), f64::from(x.1)];
+        DiskMobius {
+            a: round(self.a),
+            b: round(self.b),
+        }
     }
 }
 

@@ -5,7 +5,7 @@
 //! the isometry `T_h` that carries the layout of `g`'s endpoints onto `p` and `q`. It moves the
 //! laid-out face `f'` next to `f` across `h`: a deck transformation of the universal cover.
 //! Every cut edge on one polygon side has the same pairing, so it is computed once per side,
-//! from the side's two end points (well apart, unlike the ends of one short edge).
+//! from the holonomy of the metric (the `holonomy` module), not from the laid-out points.
 //!
 //! Generators: the cut graph of a closed surface is the pruned primal tree of the tree-cotree
 //! decomposition plus `2 g` edges that are in neither the tree nor the dual tree. Removing a
@@ -23,7 +23,7 @@ use super::mobius::DiskMobius;
 use super::polygon::PolygonSide;
 use crate::error::ConformalError;
 use koebe_discrete::homology::{CutMesh, EdgeRole};
-use koebe_discrete::mobius::extended_product;
+use koebe_discrete::mobius::{extended_product, ExtendedMobius};
 use koebe_mesh::connectivity::{Halfedge, HalfedgeMesh};
 use serde::Serialize;
 
@@ -46,45 +46,12 @@ pub struct FuchsianGenerator {
     pub edge: u32,
 }
 
-/// The pairing of every polygon side: the isometry that carries the partner side's end points
-/// onto this side's (from the tail of its first halfedge to the head of its last). The ends of a
-/// side are as far apart as its vertices get, so the rotation part is fixed far better than by a
-/// single short edge (whose direction carries the layout's rounding divided by its length).
-pub(crate) fn side_pairings(
-    cut: &CutMesh,
-    he: &HalfedgeMesh,
-    z: &[[f64; 2]],
-    sides: &[PolygonSide],
-) -> Result<Vec<DiskMobius>, ConformalError> {
-    let tri = cut.mesh.triangles();
-    let tail = |h: Halfedge| z[tri[h.face()][(h.corner() + 1) % 3] as usize];
-    let head = |h: Halfedge| z[tri[h.face()][(h.corner() + 2) % 3] as usize];
-    sides
-        .iter()
-        .enumerate()
-        .map(|(s, side)| {
-            let ends = side.halfedges.first().zip(side.halfedges.last());
-            let twins =
-                ends.and_then(|(&a, &b)| Some((he.twin(Halfedge(a))?, he.twin(Halfedge(b))?)));
-            let (Some((&a, &b)), Some((ta, tb))) = (ends, twins) else {
-                return Err(ConformalError::InvalidArgument(format!(
-                    "side {s} of the fundamental polygon has no glued edge"
-                )));
-            };
-            let (p, q) = (tail(Halfedge(a)), head(Halfedge(b)));
-            // The twin of the first halfedge ends where the side starts, and so on.
-            let (p2, q2) = (head(ta), tail(tb));
-            Ok(DiskMobius::segment_to_segment(p2, q2, p, q))
-        })
-        .collect()
-}
-
 /// Per halfedge, the pairing of the polygon side it lies on (`None` off the cut).
-pub(crate) fn halfedge_pairings(
+pub(crate) fn halfedge_pairings<T: Copy>(
     halfedge_count: usize,
     sides: &[PolygonSide],
-    pairings: &[DiskMobius],
-) -> Vec<Option<DiskMobius>> {
+    pairings: &[T],
+) -> Vec<Option<T>> {
     let mut out = vec![None; halfedge_count];
     for (side, t) in sides.iter().zip(pairings) {
         for &h in &side.halfedges {
@@ -248,7 +215,8 @@ pub fn is_product_of_commutators(word: &[Letter]) -> bool {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CanonicalGenerator {
     /// The isometry: the product, in order, of the side generators' matrices (or inverses)
-    /// along `word`.
+    /// along `word` (in [`HyperbolicMap`](super::HyperbolicMap), then moved onto the canonical
+    /// relation by a relative change of about the rounding).
     pub mobius: DiskMobius,
     /// The word in the side generators (indices into `HyperbolicMap::side_generators`), freely
     /// reduced.
@@ -288,14 +256,19 @@ pub fn commutator_product(generators: &[DiskMobius]) -> DiskMobius {
 
 /// The product, in order, of `matrices[k]` (or its inverse) along `word`, in extended precision.
 pub(crate) fn word_product(word: &[Letter], matrices: &[DiskMobius]) -> DiskMobius {
-    extended_product(word.iter().map(|l| {
+    let lifted: Vec<ExtendedMobius> = matrices.iter().map(|&g| g.into()).collect();
+    extended_word_product(word, &lifted).round()
+}
+
+/// [`word_product`] of double-double matrices, without rounding.
+pub(crate) fn extended_word_product(
+    word: &[Letter],
+    matrices: &[ExtendedMobius],
+) -> ExtendedMobius {
+    word.iter().fold(ExtendedMobius::IDENTITY, |m, l| {
         let g = matrices[l.generator as usize];
-        if l.inverse {
-            g.inverse()
-        } else {
-            g
-        }
-    }))
+        m.compose(&if l.inverse { g.inverse() } else { g })
+    })
 }
 
 /// A canonical basis of the group presented by one relator: the relator `relation` (a cyclic
@@ -317,8 +290,9 @@ pub(crate) fn word_product(word: &[Letter], matrices: &[DiskMobius]) -> DiskMobi
 /// by `T [a, b] = [T a T^-1, T b T^-1] T`, which leaves `N'`, four letters shorter, in front of
 /// the finished part. Every sequence of such steps ends in a canonical basis; they differ in
 /// the size of the matrices, so a beam search keeps the states whose generators move the origin
-/// least (sum of `log |a|`), and the finished basis whose product of commutators is closest to
-/// the identity is returned. Every step is checked: the new relator, with each generator
+/// least (sum of `log |a|`), and of the finished bases the one whose product of commutators is
+/// closest to the identity, or whose relation's partial products amplify one unit of rounding
+/// least (squared size times the machine epsilon), whichever is larger, is returned. Every step is checked: the new relator, with each generator
 /// replaced by its word, freely reduces to a cyclic conjugate of `relation`.
 ///
 /// Fails with [`ConformalError::InvalidArgument`] if `relation` does not use each of the
@@ -329,6 +303,18 @@ pub fn canonical_basis(
     relation: &[Letter],
     matrices: &[DiskMobius],
 ) -> Result<Vec<CanonicalGenerator>, ConformalError> {
+    let lifted: Vec<ExtendedMobius> = matrices.iter().map(|&g| g.into()).collect();
+    extended_canonical_basis(relation, &lifted)
+}
+
+/// [`canonical_basis`] of double-double generators: the search runs on their rounding, the
+/// returned generators' matrices are their words' products in double-double, rounded once.
+pub(crate) fn extended_canonical_basis(
+    relation: &[Letter],
+    extended: &[ExtendedMobius],
+) -> Result<Vec<CanonicalGenerator>, ConformalError> {
+    let matrices: Vec<DiskMobius> = extended.iter().map(ExtendedMobius::round).collect();
+    let matrices = &matrices[..];
     let n = matrices.len();
     let invalid =
         |what: String| ConformalError::InvalidArgument(format!("canonical basis: {what}"));
@@ -414,14 +400,26 @@ pub fn canonical_basis(
                 // word's product evaluated once in extended precision.
                 let word = state.words[g as usize].clone();
                 CanonicalGenerator {
-                    mobius: word_product(&word, matrices),
+                    mobius: extended_word_product(&word, extended).round(),
                     word,
                 }
             })
             .collect()
     };
+    // A basis whose relation passes through large partial products amplifies the rounding of
+    // its generators by their squared size; the error to compare is the relation's distance
+    // to the identity or that amplification of one unit of rounding, whichever is larger.
     let error = |b: &[CanonicalGenerator]| {
-        commutator_product(&b.iter().map(|g| g.mobius).collect::<Vec<_>>()).distance_to_identity()
+        let m: Vec<DiskMobius> = b.iter().map(|g| g.mobius).collect();
+        let word = canonical_word(m.len() / 2);
+        let mut prefix = ExtendedMobius::IDENTITY;
+        let mut floor: f64 = 0.0;
+        for l in &word {
+            let g = ExtendedMobius::from(m[l.generator as usize]);
+            prefix = prefix.compose(&if l.inverse { g.inverse() } else { g });
+            floor = floor.max(prefix.size().powi(2) * f64::EPSILON);
+        }
+        commutator_product(&m).distance_to_identity().max(floor)
     };
     beam.iter()
         .map(basis)

@@ -15,7 +15,10 @@
 //!    final metric for a compact polygon (greedy shortest dual loops from a central root face,
 //!    after Erickson and Whittlesey 2005; `koebe_discrete::homology::{cut_graph, cut_along}`),
 //!    and laid out in the Poincare disk face by face from that root face.
-//! 3. [`fuchsian`]: the side pairings as SU(1, 1) matrices, the `2 g` side generators
+//! 3. The side pairings as SU(1, 1) matrices from the holonomy of the metric along dual paths
+//!    (`holonomy`: frames of the faces composed in double-double arithmetic, not fitted to
+//!    laid-out points near the rim), the generators moved the least onto their relation and
+//!    rounded onto it; [`fuchsian`]: the `2 g` side generators
 //!    (pairings of the cut edges off the primal tree) and their relation (the walk around the
 //!    primal tree); then the relation brought to the canonical form
 //!    `a1 b1 a1^-1 b1^-1 ... ag bg ag^-1 bg^-1` by the cut-and-paste normal form of surface
@@ -24,6 +27,7 @@
 
 mod cut;
 pub mod fuchsian;
+mod holonomy;
 pub mod mobius;
 pub mod polygon;
 pub mod yamabe;
@@ -44,6 +48,7 @@ use crate::topology_check::check_geometry;
 use fuchsian::canonical_word;
 use koebe_discrete::homology::{edge_lengths, CutMesh};
 use koebe_discrete::intrinsic::IntrinsicTriangulation;
+use koebe_discrete::mobius::ExtendedMobius;
 use koebe_mesh::connectivity::Halfedge;
 use koebe_mesh::connectivity::HalfedgeMesh;
 use koebe_mesh::geometry::face_areas;
@@ -139,6 +144,14 @@ pub struct HyperbolicReport {
     /// [`HyperbolicMap::side_relation`] (the relation of the polygon with the primal tree
     /// contracted, before the normal form).
     pub side_relation_error: f64,
+    /// [`HyperbolicReport::side_relation_error`] of the side pairings as the holonomy of the
+    /// metric gives them, before they are moved onto the relation: what the vertex curvatures
+    /// left by Newton (near 1e-15 each) amount to, carried around the polygon.
+    pub holonomy_relation_error: f64,
+    /// The largest relative change `|X|` (Frobenius norm, `G -> G (I + X)`) of a generator when
+    /// the holonomy's side generators, then the canonical generators, are moved the least onto
+    /// their relation (Gauss-Newton, minimum-norm).
+    pub group_correction: f64,
     /// The largest distance to `+-I` of the product of the side pairings around a vertex of the
     /// cut graph (Poincare's vertex cycles of the uncontracted polygon).
     pub vertex_cycle_error: f64,
@@ -179,12 +192,16 @@ pub struct HyperbolicMap {
     /// Delaunay when flips are on. Its faces, on the input's vertices, are the faces of `cut`.
     pub triangulation: IntrinsicTriangulation,
     /// The `2 g` generators of a canonical basis of the Fuchsian group, in the order
-    /// `a_1, b_1, ..., a_g, b_g`, each with its word in `side_generators`.
+    /// `a_1, b_1, ..., a_g, b_g`, each with its word in `side_generators`: the word's product
+    /// (in double-double), moved onto the canonical relation by at most
+    /// [`HyperbolicReport::group_correction`] and rounded onto it (`holonomy` module).
     pub generators: Vec<CanonicalGenerator>,
     /// The canonical relation `a1 b1 a1^-1 b1^-1 ... ag bg ag^-1 bg^-1` in `generators`: the
     /// product in this order is `+-I`.
     pub relation: Vec<Letter>,
-    /// The `2 g` side generators: the pairings of the cut edges off the primal tree.
+    /// The `2 g` side generators: the pairings of the cut edges off the primal tree, from the
+    /// holonomy of the metric, moved onto [`HyperbolicMap::side_relation`] by at most
+    /// [`HyperbolicReport::group_correction`] and rounded onto it.
     pub side_generators: Vec<FuchsianGenerator>,
     /// The relation of the side generators (the walk around the primal tree): their product in
     /// this order is `+-I`.
@@ -293,9 +310,12 @@ pub fn hyperbolic_uniformization(
     crate::progress::report("hyperbolic layout", 0.5);
     let z = &layout.positions;
     let sides = polygon_sides(&cut, &fhe)?;
-    let side_pairings = fuchsian::side_pairings(&cut, &fhe, z, &sides)?;
+    let extended_pairings =
+        holonomy::side_pairings(&cut, &fhe, &lengths, z, layout.root_face, &sides)?;
+    let side_pairings: Vec<DiskMobius> = extended_pairings.iter().map(|g| g.round()).collect();
     let pairings = fuchsian::halfedge_pairings(fhe.halfedge_count(), &sides, &side_pairings);
-    let side_generators = fuchsian::generators(&cut, &fhe, &roles, &pairings);
+    let extended = fuchsian::halfedge_pairings(fhe.halfedge_count(), &sides, &extended_pairings);
+    let mut side_generators = fuchsian::generators(&cut, &fhe, &roles, &pairings);
     if side_generators.len() != 2 * genus {
         return Err(ConformalError::InvalidArgument(format!(
             "the cut graph has {} edges off the primal tree; genus {genus} needs {}",
@@ -303,16 +323,39 @@ pub fn hyperbolic_uniformization(
             2 * genus
         )));
     }
-    let (side_relation, side_product) = fuchsian::tree_relation(&fhe, &roles, &side_generators)?;
+    let (side_relation, _) = fuchsian::tree_relation(&fhe, &roles, &side_generators)?;
+    // The holonomy's generators, unrounded, moved onto their relation, then rounded.
+    let eh = fhe.edge_halfedge_array();
+    let mut side_extended: Vec<ExtendedMobius> = side_generators
+        .iter()
+        .map(|g| extended[eh[g.edge as usize][0] as usize].unwrap_or(g.mobius.into()))
+        .collect();
+    let holonomy_product = fuchsian::extended_word_product(&side_relation, &side_extended).round();
+    let side_correction = holonomy::project_onto_relation(&side_relation, &mut side_extended);
+    let side_matrices = holonomy::round_onto_relation(&side_relation, &side_extended);
+    for (g, m) in side_generators.iter_mut().zip(&side_matrices) {
+        g.mobius = *m;
+    }
+    let side_product = fuchsian::word_product(&side_relation, &side_matrices);
     let vertex_cycle_error = fuchsian::vertex_cycle_error(&cut, &fhe, &pairings);
     let boundary_word = fuchsian::boundary_word(
         &fhe,
         &side_generators,
         sides.iter().flat_map(|s| s.halfedges.iter().copied()),
     );
-    let side_matrices: Vec<DiskMobius> = side_generators.iter().map(|g| g.mobius).collect();
-    let canonical = canonical_basis(&side_relation, &side_matrices)?;
+    let mut canonical = fuchsian::extended_canonical_basis(&side_relation, &side_extended)?;
     let relation = canonical_word(genus);
+    // The canonical generators' words in the (projected, unrounded) side generators, moved
+    // onto the canonical relation, then rounded onto it.
+    let mut canonical_extended: Vec<ExtendedMobius> = canonical
+        .iter()
+        .map(|g| fuchsian::extended_word_product(&g.word, &side_extended))
+        .collect();
+    let canonical_correction = holonomy::project_onto_relation(&relation, &mut canonical_extended);
+    let rounded = holonomy::round_onto_relation(&relation, &canonical_extended);
+    for (g, m) in canonical.iter_mut().zip(rounded) {
+        g.mobius = m;
+    }
     let product = commutator_product(&canonical.iter().map(|g| g.mobius).collect::<Vec<_>>());
     let he = fhe;
     let tri = cut.mesh.triangles();
@@ -361,6 +404,8 @@ pub fn hyperbolic_uniformization(
         length_scale: scale,
         relation_error: product.distance_to_identity(),
         side_relation_error: side_product.distance_to_identity(),
+        holonomy_relation_error: holonomy_product.distance_to_identity(),
+        group_correction: side_correction.max(canonical_correction),
         vertex_cycle_error,
         isometry_error,
         layout_length_error: layout.length_error,
