@@ -14,6 +14,7 @@
 //! | [`network_embedding`] | a given network embedded in one call (`koebe route embed`) |
 //! | [`planar`] | Delaunay triangulation of the nodes, Gabriel and relative neighbourhood graphs |
 //! | [`surface`] | the network's triangulated surface: a manifold disk with holes, its cycles |
+//! | [`links`] | the surface's edges that are not radio links, carried by relay paths |
 //! | [`embed`] | virtual coordinates: the conformal map onto a circle domain |
 //! | [`packing`] | connectivity-only embedding: a circle packing of the network's surface |
 //! | [`routing`] | greedy and GPSR routing, shortest paths, stretch and load |
@@ -25,6 +26,7 @@ pub mod deploy;
 pub mod embed;
 pub mod error;
 pub mod field;
+pub mod links;
 pub mod network;
 pub mod network_embedding;
 pub mod packing;
@@ -40,6 +42,7 @@ pub use deploy::{deploy, Deployment};
 pub use embed::{virtual_coordinates, Circle, VirtualCoordinates, VirtualOptions};
 pub use error::RouteError;
 pub use field::Field;
+pub use links::SurfaceLinks;
 pub use network::Network;
 pub use network_embedding::{embed_network, EmbedMethod, NetworkEmbedding};
 pub use packing::{circle_packing, packing_embedding, PackingEmbedding};

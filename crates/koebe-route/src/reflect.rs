@@ -10,6 +10,7 @@
 //! no local minimum but the target in the glued domain either.
 
 use crate::embed::Circle;
+use crate::links::SurfaceLinks;
 use crate::radio::Graph;
 use crate::routing::{distance, Packet, Route};
 
@@ -24,6 +25,8 @@ pub struct Covering {
     hole_of: Vec<u16>,
     levels: usize,
     words: Vec<Word>,
+    /// The surface's edges that are not radio links, crossed by their relay paths.
+    links: SurfaceLinks,
 }
 
 impl Covering {
@@ -52,7 +55,15 @@ impl Covering {
             hole_of,
             levels,
             words,
+            links: SurfaceLinks::default(),
         }
+    }
+
+    /// This covering with the linked surface neighbours of `links` as candidates too, as
+    /// [`crate::GreedyRouter::with_links`].
+    pub fn with_links(mut self, links: SurfaceLinks) -> Self {
+        self.links = links;
+        self
     }
 
     /// Number of copies (words of at most `levels` letters).
@@ -70,7 +81,8 @@ impl Covering {
     /// Greedy routing of `packet` on `graph` in the covering over the virtual coordinates
     /// `coords` (#N; nodes with `usable[v]` false are never used): to the image of the target
     /// nearest to the source's position, a step into a neighbouring copy allowed at nodes on a
-    /// hole. Delivered on reaching the target node in any copy; stuck when no neighbour in the
+    /// hole; linked surface neighbours ([`Covering::with_links`]) are reached through their
+    /// relays. Delivered on reaching the target node in any copy; stuck when no neighbour in the
     /// current or the neighbouring copy is strictly closer to the chosen image.
     pub fn route(
         &self,
@@ -112,24 +124,25 @@ impl Covering {
                     other = Some(w);
                 }
             }
-            let mut choice: Option<(f64, usize, bool)> = None;
-            for &y in graph.neighbors(v) {
+            let mut choice: Option<(f64, usize, bool, &[u32])> = None;
+            let direct = graph.neighbors(v).iter().map(|&y| (y, &[][..]));
+            for (y, relays) in direct.chain(self.links.of(v)) {
                 let y = y as usize;
                 if !usable[y] {
                     continue;
                 }
                 let d = distance(self.image(&word, coords[y]), goal);
                 if d < here && choice.is_none_or(|c| d < c.0) {
-                    choice = Some((d, y, false));
+                    choice = Some((d, y, false, relays));
                 }
                 if let Some(w) = &other {
                     let d = distance(self.image(w, coords[y]), goal);
                     if d < here && choice.is_none_or(|c| d < c.0) {
-                        choice = Some((d, y, true));
+                        choice = Some((d, y, true, relays));
                     }
                 }
             }
-            let Some((d, y, switch)) = choice else {
+            let Some((d, y, switch, relays)) = choice else {
                 return Route {
                     delivered: false,
                     path,
@@ -140,6 +153,7 @@ impl Covering {
                     word = w;
                 }
             }
+            path.extend_from_slice(relays);
             here = d;
             v = y;
             path.push(y as u32);

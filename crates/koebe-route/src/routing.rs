@@ -2,6 +2,7 @@
 //! coordinates), GPSR face routing on a planar subgraph, and the per-method statistics (delivery,
 //! hop stretch against breadth-first shortest paths, per-node load).
 
+use crate::links::SurfaceLinks;
 use crate::radio::Graph;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -89,18 +90,26 @@ pub fn greedy_route(
                 .neighbors(v)
                 .iter()
                 .filter(move |&&w| usable.is_none_or(|u| u[w as usize]))
-                .map(|&w| (w, coords[w as usize]))
+                .map(|&w| (w, coords[w as usize], DIRECT))
         },
+        |_| &[],
     )
 }
 
+/// The relay tag of a direct radio link in [`GreedyRouter`].
+const DIRECT: u32 = u32::MAX;
+
 /// Greedy forwarding ([`greedy_route`]) on fixed coordinates, with each node's usable
 /// neighbours and their coordinates side by side in one array (compressed rows), so that a hop
-/// reads one contiguous run of memory.
+/// reads one contiguous run of memory. With [`GreedyRouter::with_links`] the surface's edges
+/// that are not radio links are neighbours too, crossed by their relay paths.
 #[derive(Clone, Debug)]
 pub struct GreedyRouter {
     offsets: Vec<u32>,
-    neighbors: Vec<(u32, [f64; 2])>,
+    /// `(neighbour, its point, DIRECT or the index of its relay run in relay_runs)`.
+    neighbors: Vec<(u32, [f64; 2], u32)>,
+    relay_runs: Vec<(u32, u32)>,
+    relays: Vec<u32>,
     coords: Vec<[f64; 2]>,
 }
 
@@ -108,23 +117,60 @@ impl GreedyRouter {
     /// The router of `graph` at `coords` (#N), keeping the neighbours with `usable[w]` (all
     /// when `None`).
     pub fn new(graph: &Graph, coords: &[[f64; 2]], usable: Option<&[bool]>) -> Self {
+        Self::build(graph, coords, usable, None)
+    }
+
+    /// [`GreedyRouter::new`] with the linked surface neighbours of `links` as candidates too
+    /// (among the usable ones): a packet handed to one goes through its relays, which count as
+    /// hops.
+    pub fn with_links(
+        graph: &Graph,
+        coords: &[[f64; 2]],
+        usable: Option<&[bool]>,
+        links: &SurfaceLinks,
+    ) -> Self {
+        Self::build(graph, coords, usable, Some(links))
+    }
+
+    fn build(
+        graph: &Graph,
+        coords: &[[f64; 2]],
+        usable: Option<&[bool]>,
+        links: Option<&SurfaceLinks>,
+    ) -> Self {
         let n = graph.node_count();
+        let ok = |w: u32| usable.is_none_or(|u| u[w as usize]);
         let mut offsets = Vec::with_capacity(n + 1);
         let mut neighbors = Vec::with_capacity(2 * graph.edge_count());
+        let mut relay_runs = Vec::new();
+        let mut relays = Vec::new();
         offsets.push(0);
         for v in 0..n {
+            let start = neighbors.len();
             neighbors.extend(
                 graph
                     .neighbors(v)
                     .iter()
-                    .filter(|&&w| usable.is_none_or(|u| u[w as usize]))
-                    .map(|&w| (w, coords[w as usize])),
+                    .filter(|&&w| ok(w))
+                    .map(|&w| (w, coords[w as usize], DIRECT)),
             );
+            if let Some(links) = links {
+                for (w, path) in links.of(v).filter(|&(w, _)| ok(w)) {
+                    let first = relays.len() as u32;
+                    relays.extend_from_slice(path);
+                    relay_runs.push((first, relays.len() as u32));
+                    neighbors.push((w, coords[w as usize], relay_runs.len() as u32 - 1));
+                }
+                // By increasing index, so that ties go to the lower one as in greedy_route.
+                neighbors[start..].sort_by_key(|e| e.0);
+            }
             offsets.push(neighbors.len() as u32);
         }
         Self {
             offsets,
             neighbors,
+            relay_runs,
+            relays,
             coords: coords.to_vec(),
         }
     }
@@ -132,41 +178,55 @@ impl GreedyRouter {
     /// The greedy walk of `packet`, as [`greedy_route`].
     pub fn route(&self, packet: Packet) -> Route {
         let goal = self.coords[packet.target as usize];
-        greedy_walk(packet, self.coords[packet.source as usize], goal, |v| {
-            self.neighbors[self.offsets[v] as usize..self.offsets[v + 1] as usize]
-                .iter()
-                .copied()
-        })
+        greedy_walk(
+            packet,
+            self.coords[packet.source as usize],
+            goal,
+            |v| {
+                self.neighbors[self.offsets[v] as usize..self.offsets[v + 1] as usize]
+                    .iter()
+                    .copied()
+            },
+            |run| {
+                let (a, b) = self.relay_runs[run as usize];
+                &self.relays[a as usize..b as usize]
+            },
+        )
     }
 }
 
 /// The greedy walk of `packet` from its source at `start` toward `goal`, the target's point,
-/// with `candidates(v)` the neighbours of `v` and their points, by increasing index: squared
-/// distances compared, the first of equally close neighbours taken.
-fn greedy_walk<I: Iterator<Item = (u32, [f64; 2])>>(
+/// with `candidates(v)` the neighbours of `v`, their points and relay tags, by increasing
+/// index: squared distances compared, the first of equally close neighbours taken; a tag other
+/// than `DIRECT` names the relay nodes `relays(tag)` walked through on the way.
+fn greedy_walk<'r, I: Iterator<Item = (u32, [f64; 2], u32)>>(
     packet: Packet,
     start: [f64; 2],
     goal: [f64; 2],
     candidates: impl Fn(usize) -> I,
+    relays: impl Fn(u32) -> &'r [u32],
 ) -> Route {
     let squared = |p: [f64; 2]| (p[0] - goal[0]).powi(2) + (p[1] - goal[1]).powi(2);
     let mut v = packet.source as usize;
     let mut path = vec![packet.source];
     let mut here = squared(start);
     while v != packet.target as usize {
-        let mut best: Option<(f64, u32)> = None;
-        for (w, p) in candidates(v) {
+        let mut best: Option<(f64, u32, u32)> = None;
+        for (w, p, tag) in candidates(v) {
             let d = squared(p);
-            if d < here && best.is_none_or(|(bd, _)| d < bd) {
-                best = Some((d, w));
+            if d < here && best.is_none_or(|(bd, _, _)| d < bd) {
+                best = Some((d, w, tag));
             }
         }
-        let Some((d, w)) = best else {
+        let Some((d, w, tag)) = best else {
             return Route {
                 delivered: false,
                 path,
             };
         };
+        if tag != DIRECT {
+            path.extend_from_slice(relays(tag));
+        }
         here = d;
         v = w as usize;
         path.push(w);

@@ -7,6 +7,7 @@ use crate::deploy::{deploy, Deployment};
 use crate::embed::{virtual_coordinates, VirtualCoordinates, VirtualOptions};
 use crate::error::RouteError;
 use crate::field::Field;
+use crate::links::SurfaceLinks;
 use crate::planar::{delaunay_triangles, planar_subgraph, Planarization};
 use crate::radio::{radio_graph, Graph, RadioModel};
 use crate::reflect::Covering;
@@ -118,6 +119,9 @@ pub struct Study {
     pub ricci_delivery_rate: f64,
     /// Virtual position of every node, #N (NaN off the surface).
     pub virtual_positions: Vec<[f64; 2]>,
+    /// The edges of the virtual layout's Delaunay triangulation that are not radio links, with
+    /// their relay paths ([`SurfaceLinks`]), candidates of greedy on the virtual coordinates.
+    pub links: SurfaceLinks,
     /// The packets routed.
     pub packets: Vec<Packet>,
     /// Breadth-first hop count of each packet.
@@ -184,12 +188,15 @@ pub fn study_network(
 
     let router = PlanarRouter::new(&planar, &positions);
     let greedy_true = GreedyRouter::new(&graph, &positions, None);
-    let greedy_virtual = GreedyRouter::new(&graph, &virtual_positions, Some(&usable));
+    let links = SurfaceLinks::new(&surface, &graph, &coordinates.uv);
+    let greedy_virtual =
+        GreedyRouter::with_links(&graph, &virtual_positions, Some(&usable), &links);
     let covering = Covering::new(
         coordinates.hole_circles.clone(),
         hole_of,
         options.reflections,
-    );
+    )
+    .with_links(links.clone());
     let t = Instant::now();
     let mut methods = Vec::with_capacity(METHODS.len());
     for name in METHODS {
@@ -216,7 +223,8 @@ pub fn study_network(
     seconds.routing = t.elapsed().as_secs_f64();
     let ricci_delivery_rate = ricci.as_ref().map_or(0.0, |r| {
         let (points, usable) = surface.per_node(&r.uv);
-        let router = GreedyRouter::new(&graph, &points, Some(&usable));
+        let own = SurfaceLinks::new(&surface, &graph, &r.uv);
+        let router = GreedyRouter::with_links(&graph, &points, Some(&usable), &own);
         let delivered = packets
             .par_iter()
             .filter(|&&p| router.route(p).delivered)
@@ -232,6 +240,7 @@ pub fn study_network(
         ricci,
         ricci_delivery_rate,
         virtual_positions,
+        links,
         packets,
         shortest,
         methods,
@@ -284,6 +293,9 @@ pub struct StudyReport {
     pub reordered_vertices: usize,
     /// Coverage holes triangulated over.
     pub filled_holes: usize,
+    /// Edges of the virtual layout's Delaunay triangulation that are not radio links, crossed
+    /// by relay paths ([`SurfaceLinks`]).
+    pub relay_links: usize,
     /// The cross-check by the paper's Ricci flow ([`crate::ricci`]): `converged`,
     /// `curvature_residual`, `iterations`, `closing_error`, `circularity_max`, `flipped_faces`
     /// and the `delivery_rate` of greedy forwarding on its layout; or the `error`.
@@ -325,6 +337,7 @@ impl Study {
             flipped_faces: self.coordinates.flipped_faces,
             reordered_vertices: self.coordinates.reordered_vertices,
             filled_holes: self.surface.filled_holes,
+            relay_links: self.links.count(),
             ricci_flow: match &self.ricci {
                 Ok(r) => serde_json::json!({
                     "converged": r.converged,

@@ -17,9 +17,12 @@ pub const OFF_SURFACE: u32 = u32::MAX;
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SurfaceOptions {
     /// Coverage holes (a gap among the nodes, not a hole of the field) whose boundary cycle has
-    /// at most this many nodes are triangulated over by ear clipping of their cycle, so that
-    /// the surface keeps only the holes that matter for routing (default 12; 0 keeps every
-    /// hole). A cycle around a vertex of a field hole is never filled.
+    /// at most this many nodes are filled with the Delaunay triangles of the nodes inside the
+    /// cycle (nodes the surface had left out in the gap join it), so that the surface keeps
+    /// only the holes that matter for routing and stays a subset of one Delaunay
+    /// triangulation, whose cotan weights are never negative inside (default 12; 0 keeps every
+    /// hole). A cycle around a vertex of a field hole is never filled, nor one whose fill would
+    /// leave the field.
     pub fill_cycles_up_to: usize,
     /// Where triangles meet at a node in two or more separate fans (a boundary cycle that
     /// touches itself), keep the largest fan and drop the others' triangles, repeatedly
@@ -55,7 +58,8 @@ pub struct NetworkSurface {
     pub dropped_triangles: usize,
     /// Coverage holes triangulated over ([`SurfaceOptions::fill_cycles_up_to`]).
     pub filled_holes: usize,
-    /// Triangles added by those fills (their sides need not be radio links).
+    /// Triangles added by those fills (their sides need not be radio links:
+    /// [`crate::links::SurfaceLinks`] routes along them).
     pub fill_triangles: usize,
 }
 
@@ -85,8 +89,10 @@ impl NetworkSurface {
         }
         graph.require_connected()?;
         let delaunay = delaunay_triangles(positions)?;
+        let edges = DelaunayEdges::new(&delaunay);
         let mut triangles: Vec<[u32; 3]> = delaunay
-            .into_iter()
+            .iter()
+            .copied()
             .filter(|t| {
                 let linked = (0..3).all(|c| graph.has_edge(t[c] as usize, t[(c + 1) % 3] as usize));
                 linked
@@ -107,7 +113,8 @@ impl NetworkSurface {
         }
         // Each round drops at least one triangle, so this ends.
         loop {
-            let mut surface = Self::assemble(n, triangles.clone(), positions, field, options)?;
+            let mut surface =
+                Self::assemble(n, triangles.clone(), positions, field, &edges, options)?;
             let chords = surface.hole_chord_regions();
             if chords.is_empty() {
                 surface.dropped_triangles =
@@ -137,12 +144,13 @@ impl NetworkSurface {
 
     /// [`NetworkSurface::build`] on the given triangles (node indices), without the removal of
     /// hole chords: made a manifold, the largest component kept, cycles found, small coverage
-    /// holes filled.
+    /// holes filled with the Delaunay triangles of the nodes inside them (`delaunay`).
     fn assemble(
         n: usize,
         mut triangles: Vec<[u32; 3]>,
         positions: &[[f64; 2]],
         field: Option<&Field>,
+        delaunay: &DelaunayEdges,
         options: &SurfaceOptions,
     ) -> Result<Self, RouteError> {
         let before = triangles.len();
@@ -165,98 +173,64 @@ impl NetworkSurface {
                 .map(|(_, t)| t)
                 .collect();
         }
-        let triangles = largest_component(n, triangles);
+        let mut triangles = largest_component(triangles);
         if triangles.is_empty() {
             return Err(RouteError::Surface(
                 "no triangle is left after the repair".into(),
             ));
         }
         let dropped_triangles = before - triangles.len();
-
-        let mut vertex_of_node = vec![OFF_SURFACE; n];
-        let mut node_of_vertex = Vec::new();
-        for t in &triangles {
-            for &v in t {
-                if vertex_of_node[v as usize] == OFF_SURFACE {
-                    vertex_of_node[v as usize] = node_of_vertex.len() as u32;
-                    node_of_vertex.push(v);
-                }
-            }
-        }
-        let points: Vec<[f64; 2]> = node_of_vertex
-            .iter()
-            .map(|&v| positions[v as usize])
-            .collect();
-        let local: Vec<[u32; 3]> = triangles
-            .iter()
-            .map(|t| t.map(|v| vertex_of_node[v as usize]))
-            .collect();
-        let mesh = TriMesh::from_planar(&points, local)?;
-        let topology = Topology::new(&mesh)?;
-        let disk_with_holes = topology.manifold
-            && topology.consistently_oriented
-            && topology.components == 1
-            && topology.genus == Some(0)
-            && !topology.boundary_loops.is_empty();
-        if !disk_with_holes {
-            return Err(RouteError::Surface(format!(
-                "not a disk with holes: {}",
-                topology.describe()
-            )));
-        }
-        let area = |cycle: &[u32]| {
-            let mut a = 0.0;
-            for k in 0..cycle.len() {
-                let p = points[cycle[k] as usize];
-                let q = points[cycle[(k + 1) % cycle.len()] as usize];
-                a += p[0] * q[1] - p[1] * q[0];
-            }
-            0.5 * a
-        };
-        let mut loops = topology.boundary_loops;
-        let outer_index = (0..loops.len())
-            .max_by(|&a, &b| area(&loops[a]).total_cmp(&area(&loops[b])))
-            .unwrap_or(0);
-        let outer = loops.remove(outer_index);
-        let mut holes = Vec::new();
+        let mut surface = Disk::new(n, &triangles, positions)?;
         let mut fills: Vec<[u32; 3]> = Vec::new();
         let mut filled_holes = 0;
-        for cycle in loops {
-            let polygon: Vec<[f64; 2]> = cycle.iter().map(|&v| points[v as usize]).collect();
+        for cycle in &surface.holes {
+            let nodes: Vec<u32> = cycle
+                .iter()
+                .map(|&v| surface.node_of_vertex[v as usize])
+                .collect();
+            let polygon: Vec<[f64; 2]> = nodes.iter().map(|&v| positions[v as usize]).collect();
             let around_field_hole = field.is_some_and(|f| {
                 f.holes()
                     .iter()
                     .flatten()
                     .any(|&p| inside_polygon(&polygon, p))
             });
-            let small = cycle.len() <= options.fill_cycles_up_to;
-            // The hole's interior runs counter-clockwise against its cycle.
-            let reversed: Vec<u32> = cycle.iter().rev().copied().collect();
-            match (small && !around_field_hole)
-                .then(|| ear_clipping(&reversed, &points))
-                .flatten()
-            {
-                Some(t) => {
-                    fills.extend(t);
-                    filled_holes += 1;
-                }
-                None => holes.push(cycle),
+            if around_field_hole || cycle.len() > options.fill_cycles_up_to {
+                continue;
+            }
+            // Room for a few nodes the surface left out inside the gap.
+            let limit = 4 * cycle.len() + 32;
+            let Some(inside) = delaunay.inside(&nodes, limit) else {
+                continue;
+            };
+            let cycle_nodes: std::collections::HashSet<u32> = nodes.iter().copied().collect();
+            let fits = inside.iter().all(|t| {
+                let p = t.map(|v| positions[v as usize]);
+                t.iter().all(|&v| {
+                    cycle_nodes.contains(&v) || surface.vertex_of_node[v as usize] == OFF_SURFACE
+                }) && field.is_none_or(|f| {
+                    f.contains([
+                        (p[0][0] + p[1][0] + p[2][0]) / 3.0,
+                        (p[0][1] + p[1][1] + p[2][1]) / 3.0,
+                    ])
+                })
+            });
+            if fits {
+                fills.extend(inside);
+                filled_holes += 1;
             }
         }
         let fill_triangles = fills.len();
-        let mesh = if fills.is_empty() {
-            mesh
-        } else {
-            let mut all = mesh.triangles().to_vec();
-            all.extend(fills);
-            TriMesh::from_planar(&points, all)?
-        };
+        if !fills.is_empty() {
+            triangles.extend(fills);
+            surface = Disk::new(n, &triangles, positions)?;
+        }
         Ok(Self {
-            mesh,
-            node_of_vertex,
-            vertex_of_node,
-            outer,
-            holes,
+            mesh: surface.mesh,
+            node_of_vertex: surface.node_of_vertex,
+            vertex_of_node: surface.vertex_of_node,
+            outer: surface.outer,
+            holes: surface.holes,
             dropped_triangles,
             filled_holes,
             fill_triangles,
@@ -385,43 +359,6 @@ fn inside_polygon(ring: &[[f64; 2]], p: [f64; 2]) -> bool {
     inside
 }
 
-/// Twice the signed area of the triangle `abc`.
-fn orientation(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
-    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-}
-
-/// Ear clipping of the simple counter-clockwise polygon `cycle` (vertex indices into
-/// `points`): counter-clockwise triangles, or `None` if no ear is found (a polygon that is not
-/// simple or counter-clockwise).
-fn ear_clipping(cycle: &[u32], points: &[[f64; 2]]) -> Option<Vec<[u32; 3]>> {
-    let mut ring: Vec<u32> = cycle.to_vec();
-    let mut out = Vec::with_capacity(ring.len().saturating_sub(2));
-    while ring.len() > 3 {
-        let m = ring.len();
-        let ear = (0..m).find(|&k| {
-            let (a, b, c) = (ring[(k + m - 1) % m], ring[k], ring[(k + 1) % m]);
-            let (pa, pb, pc) = (points[a as usize], points[b as usize], points[c as usize]);
-            orientation(pa, pb, pc) > 0.0
-                && ring.iter().all(|&w| {
-                    let q = points[w as usize];
-                    w == a
-                        || w == b
-                        || w == c
-                        || !(orientation(pa, pb, q) >= 0.0
-                            && orientation(pb, pc, q) >= 0.0
-                            && orientation(pc, pa, q) >= 0.0)
-                })
-        })?;
-        out.push([ring[(ear + m - 1) % m], ring[ear], ring[(ear + 1) % m]]);
-        ring.remove(ear);
-    }
-    let [a, b, c] = [ring[0], ring[1], ring[2]];
-    (orientation(points[a as usize], points[b as usize], points[c as usize]) > 0.0).then(|| {
-        out.push([a, b, c]);
-        out
-    })
-}
-
 /// For every node whose triangles form two or more fans, the triangles of all its fans but the
 /// largest, as `(node, triangle)`, by node.
 fn pinched_fans(n: usize, triangles: &[[u32; 3]]) -> Vec<(usize, usize)> {
@@ -492,7 +429,7 @@ fn fans_of(v: u32, star: &[usize], triangles: &[[u32; 3]]) -> Vec<Vec<usize>> {
 }
 
 /// The triangles of the largest component, two triangles connected when they share an edge.
-fn largest_component(n: usize, triangles: Vec<[u32; 3]>) -> Vec<[u32; 3]> {
+fn largest_component(triangles: Vec<[u32; 3]>) -> Vec<[u32; 3]> {
     let mut by_edge: HashMap<[u32; 2], Vec<usize>> = HashMap::with_capacity(3 * triangles.len());
     for (f, t) in triangles.iter().enumerate() {
         for c in 0..3 {
@@ -500,7 +437,6 @@ fn largest_component(n: usize, triangles: Vec<[u32; 3]>) -> Vec<[u32; 3]> {
             by_edge.entry([a.min(b), a.max(b)]).or_default().push(f);
         }
     }
-    let _ = n;
     let mut label = vec![usize::MAX; triangles.len()];
     let mut sizes = Vec::new();
     for root in 0..triangles.len() {
@@ -535,4 +471,134 @@ fn largest_component(n: usize, triangles: Vec<[u32; 3]>) -> Vec<[u32; 3]> {
         .filter(|&(_, l)| l == best)
         .map(|(t, _)| t)
         .collect()
+}
+
+/// A surface checked to be a disk with holes, its vertices numbered, its cycles found.
+struct Disk {
+    mesh: TriMesh,
+    node_of_vertex: Vec<u32>,
+    vertex_of_node: Vec<u32>,
+    outer: Vec<u32>,
+    holes: Vec<Vec<u32>>,
+}
+
+impl Disk {
+    /// The surface of `triangles` (node indices, counter-clockwise) with vertices at the nodes'
+    /// `positions`; the outer cycle is the one of largest signed area. Fails with
+    /// [`RouteError::Surface`] unless it is a connected oriented manifold disk with holes.
+    fn new(n: usize, triangles: &[[u32; 3]], positions: &[[f64; 2]]) -> Result<Self, RouteError> {
+        let mut vertex_of_node = vec![OFF_SURFACE; n];
+        let mut node_of_vertex = Vec::new();
+        for t in triangles {
+            for &v in t {
+                if vertex_of_node[v as usize] == OFF_SURFACE {
+                    vertex_of_node[v as usize] = node_of_vertex.len() as u32;
+                    node_of_vertex.push(v);
+                }
+            }
+        }
+        let points: Vec<[f64; 2]> = node_of_vertex
+            .iter()
+            .map(|&v| positions[v as usize])
+            .collect();
+        let local: Vec<[u32; 3]> = triangles
+            .iter()
+            .map(|t| t.map(|v| vertex_of_node[v as usize]))
+            .collect();
+        let mesh = TriMesh::from_planar(&points, local)?;
+        let topology = Topology::new(&mesh)?;
+        let disk_with_holes = topology.manifold
+            && topology.consistently_oriented
+            && topology.components == 1
+            && topology.genus == Some(0)
+            && !topology.boundary_loops.is_empty();
+        if !disk_with_holes {
+            return Err(RouteError::Surface(format!(
+                "not a disk with holes: {}",
+                topology.describe()
+            )));
+        }
+        let area = |cycle: &[u32]| {
+            let mut a = 0.0;
+            for k in 0..cycle.len() {
+                let p = points[cycle[k] as usize];
+                let q = points[cycle[(k + 1) % cycle.len()] as usize];
+                a += p[0] * q[1] - p[1] * q[0];
+            }
+            0.5 * a
+        };
+        let mut holes = topology.boundary_loops;
+        let outer_index = (0..holes.len())
+            .max_by(|&a, &b| area(&holes[a]).total_cmp(&area(&holes[b])))
+            .unwrap_or(0);
+        let outer = holes.remove(outer_index);
+        Ok(Self {
+            mesh,
+            node_of_vertex,
+            vertex_of_node,
+            outer,
+            holes,
+        })
+    }
+}
+
+/// The counter-clockwise Delaunay triangles of the nodes, found by their directed edges.
+pub(crate) struct DelaunayEdges<'a> {
+    triangles: &'a [[u32; 3]],
+    /// `(a, b)` to the triangle with the directed edge from `a` to `b`.
+    by_edge: HashMap<(u32, u32), u32>,
+}
+
+impl<'a> DelaunayEdges<'a> {
+    /// Indexes `triangles` (counter-clockwise, node indices).
+    pub(crate) fn new(triangles: &'a [[u32; 3]]) -> Self {
+        let mut by_edge = HashMap::with_capacity(3 * triangles.len());
+        for (f, t) in triangles.iter().enumerate() {
+            for c in 0..3 {
+                by_edge.insert((t[c], t[(c + 1) % 3]), f as u32);
+            }
+        }
+        Self { triangles, by_edge }
+    }
+
+    /// The triangles inside the closed cycle `cycle` of Delaunay edges (nodes, the region on
+    /// its right): those reached from the cycle's edges without crossing it. `None` if more
+    /// than `limit` are reached or the region is not bounded by the cycle (it reaches the
+    /// convex hull).
+    pub(crate) fn inside(&self, cycle: &[u32], limit: usize) -> Option<Vec<[u32; 3]>> {
+        let m = cycle.len();
+        let sides: std::collections::HashSet<(u32, u32)> = (0..m)
+            .map(|k| {
+                let (a, b) = (cycle[k], cycle[(k + 1) % m]);
+                (a.min(b), a.max(b))
+            })
+            .collect();
+        let mut found: Vec<u32> = Vec::new();
+        let mut seen = std::collections::HashSet::new();
+        for k in 0..m {
+            let f = *self.by_edge.get(&(cycle[(k + 1) % m], cycle[k]))?;
+            if seen.insert(f) {
+                found.push(f);
+            }
+        }
+        let mut next = 0;
+        while next < found.len() {
+            if found.len() > limit {
+                return None;
+            }
+            let t = self.triangles[found[next] as usize];
+            next += 1;
+            for c in 0..3 {
+                let (a, b) = (t[c], t[(c + 1) % 3]);
+                if sides.contains(&(a.min(b), a.max(b))) {
+                    continue;
+                }
+                let g = *self.by_edge.get(&(b, a))?;
+                if seen.insert(g) {
+                    found.push(g);
+                }
+            }
+        }
+        Some(found.iter().map(|&f| self.triangles[f as usize]).collect())
+    }
 }

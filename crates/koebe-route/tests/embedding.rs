@@ -16,7 +16,8 @@ fn network(n: usize, range: f64, seed: u64) -> (Field, Vec<[f64; 2]>, Graph) {
 }
 
 /// Every cycle of the surface goes around its circle in order and every triangle is positive;
-/// with `deliver`, greedy on the virtual coordinates delivers all of 4000 packets.
+/// with `deliver`, greedy on the virtual coordinates (with the relay links of the layout's
+/// Delaunay edges) delivers all of 4000 packets, each hop a radio link.
 fn check_embedding(n: usize, range: f64, seed: u64, deliver: bool) -> VirtualCoordinates {
     let (field, positions, graph) = network(n, range, seed);
     let surface =
@@ -51,8 +52,13 @@ fn check_embedding(n: usize, range: f64, seed: u64, deliver: bool) -> VirtualCoo
     }
     let (virt, usable) = surface.per_node(&coords.uv);
     let eligible = surface.surface_nodes();
+    let links = SurfaceLinks::new(&surface, &graph, &coords.uv);
+    let router = GreedyRouter::with_links(&graph, &virt, Some(&usable), &links);
     for p in sample_packets(&eligible, 4000, 7) {
-        let r = greedy_route(&graph, &virt, Some(&usable), p);
+        let r = router.route(p);
+        for w in r.path.windows(2) {
+            assert!(graph.has_edge(w[0] as usize, w[1] as usize));
+        }
         assert!(
             r.delivered,
             "{p:?} stuck at node {}",
@@ -80,20 +86,22 @@ fn the_benchmark_networks_are_embedded_and_greedy_delivers() {
 }
 
 #[test]
-fn a_sparse_network_with_coverage_holes_is_embedded() {
+fn a_sparse_network_with_coverage_holes_is_embedded_and_greedy_delivers() {
     // About 7 links per node: four holes (the lake, the building and two coverage holes) and
     // 91 small coverage holes filled. The Koebe iteration put a hole node past its neighbour
     // during a step, the fill re-placed in that hole folded and the next Laplacian block was
-    // not positive definite. (Greedy delivery is not checked: packets can stop on the cycle of
-    // a filled coverage hole, whose fill triangles' sides are not radio links.)
-    let coords = check_embedding(2000, 1.65, 3, false);
+    // not positive definite. Greedy used to strand 20 of the 4000 packets on the cycles of
+    // filled coverage holes, whose fill triangles' sides are not radio links.
+    let coords = check_embedding(2000, 1.65, 3, true);
     assert!(coords.reordered_vertices > 0);
 }
 
 #[test]
-fn sparse_networks_whose_hole_fills_turn_over_are_embedded() {
+fn sparse_networks_whose_hole_fills_turn_over_are_embedded_and_greedy_delivers() {
     // About 7 links per node, seed 1: a step bent a round hole's boundary inward under fill
     // triangles with three boundary corners; they turned over and the next Laplacian block was
-    // not positive definite.
-    check_embedding(2000, 1.65, 1, false);
+    // not positive definite. Once embedded, greedy on the surface's own edges stranded 15 of
+    // the 4000 packets where the map compresses a corridor: a thin triangle hid the target
+    // from a node a few thousandths away (the layout's Delaunay edges join them).
+    check_embedding(2000, 1.65, 1, true);
 }

@@ -3,7 +3,8 @@
 //! Per size `N`: `N` nodes on a perturbed grid (jitter 0.4) in a square field with a concave
 //! lake and a rectangular building, unit-disk links of a range that gives about 20 neighbours;
 //! then the network's triangulated surface (Delaunay triangles with three links, made a manifold
-//! disk with holes), the virtual coordinates (the circle-domain map) and the routing of
+//! disk with holes), the virtual coordinates (the circle-domain map), the relay links of the
+//! layout's Delaunay edges that are not radio links, and the routing of
 //! `--pairs` packets by greedy forwarding on them; separately, the circle packing of the same
 //! surface (holes closed by cones). Prints one CSV row per size (or JSON with `--json`), best of
 //! `--repeat` runs per stage.
@@ -13,7 +14,7 @@ use clap::Parser;
 use koebe_route::routing::sample_packets;
 use koebe_route::{
     deploy, packing_embedding, radio_graph, virtual_coordinates, Deployment, Field, GreedyRouter,
-    NetworkSurface, RadioModel, SurfaceOptions, VirtualOptions,
+    NetworkSurface, RadioModel, SurfaceLinks, SurfaceOptions, VirtualOptions,
 };
 use rayon::prelude::*;
 use std::time::Instant;
@@ -53,7 +54,7 @@ fn main() -> Result<()> {
     let args = Args::parse();
     let mut rows = Vec::new();
     if !args.json {
-        println!("nodes,links,surface_nodes,triangles,holes,triangulation_s,flow_s,embed_s,route_s,delivery,packing_s,packing_tangency");
+        println!("nodes,links,surface_nodes,triangles,holes,triangulation_s,flow_s,links_s,embed_s,route_s,delivery,packing_s,packing_tangency");
     }
     for &n in &args.sizes {
         // About one node per unit area and a range of 2.5: about 20 neighbours.
@@ -72,10 +73,13 @@ fn main() -> Result<()> {
         let (coords, flow) = best(args.repeat, || {
             Ok(virtual_coordinates(&surface, &VirtualOptions::default())?)
         })?;
+        let (links, links_s) = best(args.repeat, || {
+            Ok(SurfaceLinks::new(&surface, &graph, &coords.uv))
+        })?;
         let (virt, usable) = surface.per_node(&coords.uv);
         let eligible = surface.surface_nodes();
         let packets = sample_packets(&eligible, args.pairs, 7);
-        let router = GreedyRouter::new(&graph, &virt, Some(&usable));
+        let router = GreedyRouter::with_links(&graph, &virt, Some(&usable), &links);
         let (delivered, route) = best(args.repeat, || {
             Ok(packets
                 .par_iter()
@@ -92,7 +96,9 @@ fn main() -> Result<()> {
             "holes": surface.holes.len(),
             "triangulation_s": triangulation,
             "flow_s": flow,
-            "embed_s": triangulation + flow,
+            "links_s": links_s,
+            "relay_links": links.count(),
+            "embed_s": triangulation + flow + links_s,
             "route_s": route,
             "packets": packets.len(),
             "delivery": delivery,
@@ -104,12 +110,12 @@ fn main() -> Result<()> {
             rows.push(row);
         } else {
             println!(
-                "{n},{},{},{},{},{triangulation:.4},{flow:.4},{:.4},{route:.4},{delivery},{packing_s:.4},{:.2e}",
+                "{n},{},{},{},{},{triangulation:.4},{flow:.4},{links_s:.4},{:.4},{route:.4},{delivery},{packing_s:.4},{:.2e}",
                 graph.edge_count(),
                 surface.vertex_count(),
                 surface.mesh.face_count(),
                 surface.holes.len(),
-                triangulation + flow,
+                triangulation + flow + links_s,
                 packing.tangency_residual
             );
         }
