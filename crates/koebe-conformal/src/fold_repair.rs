@@ -23,23 +23,25 @@ use crate::error::ConformalError;
 use koebe_linalg::{Cholesky, TripletBuilder};
 use koebe_mesh::topology::Topology;
 use koebe_mesh::TriMesh;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// How many times the region may grow (rings 1, 2, 4, ..., 2^(MAX_ROUNDS - 1)) before the
 /// whole interior is laid out.
 const MAX_ROUNDS: usize = 10;
 
 /// What a fold repair did.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct FoldRepair {
     /// Flipped or degenerate faces before the repair.
     pub bad_faces_before: usize,
     /// Flipped or degenerate faces after it (0 when the repair succeeded).
     pub bad_faces_after: usize,
-    /// Vertices laid out again.
+    /// Vertices the repair moved (laid out again at a new position).
     pub moved_vertices: usize,
-    /// Rings of faces around the bad faces in the last region laid out (0: no repair was
-    /// needed).
+    /// Their ids, increasing (`moved_vertices` of them).
+    pub moved_vertex_ids: Vec<u32>,
+    /// Rings of faces around the bad faces in the last region laid out (0: no region was laid
+    /// out, because nothing was bad or the kernel step alone repaired it).
     pub rings: usize,
     /// Whether the last region was the whole interior (Tutte's embedding with the map's
     /// boundary).
@@ -86,6 +88,21 @@ pub fn repair_folds(mesh: &TriMesh, uv: &mut [[f64; 2]]) -> Result<FoldRepair, C
             found: uv.len(),
         });
     }
+    if bad_faces(mesh, uv).is_empty() {
+        return Ok(FoldRepair::default());
+    }
+    let fixed = Topology::new(mesh)?.is_boundary_vertex();
+    repair_with_fixed(mesh, uv, &fixed)
+}
+
+/// [`repair_folds`] with the vertices flagged in `fixed` held (the boundary, and for a patch cut
+/// from a larger mesh every vertex of a face outside it). Every vertex not fixed must have its
+/// whole star in `mesh`; `uv` has one entry per vertex.
+pub(crate) fn repair_with_fixed(
+    mesh: &TriMesh,
+    uv: &mut [[f64; 2]],
+    fixed: &[bool],
+) -> Result<FoldRepair, ConformalError> {
     let bad = bad_faces(mesh, uv);
     let mut report = FoldRepair {
         bad_faces_before: bad.len(),
@@ -94,7 +111,6 @@ pub fn repair_folds(mesh: &TriMesh, uv: &mut [[f64; 2]]) -> Result<FoldRepair, C
     if bad.is_empty() {
         return Ok(report);
     }
-    let fixed = Topology::new(mesh)?.is_boundary_vertex();
     let n = mesh.vertex_count();
     let mut vertex_faces: Vec<Vec<u32>> = vec![Vec::new(); n];
     for (f, t) in mesh.triangles().iter().enumerate() {
@@ -102,10 +118,14 @@ pub fn repair_folds(mesh: &TriMesh, uv: &mut [[f64; 2]]) -> Result<FoldRepair, C
             vertex_faces[v as usize].push(f as u32);
         }
     }
-    let mut moved = vec![false; n];
-    let mut seeds = untangle(mesh, &vertex_faces, &fixed, uv, &mut moved);
-    // The state with the fewest bad faces: their count, the map, the moved vertices, the rings.
-    let mut best = (seeds.len(), uv.to_vec(), moved.clone(), 0, false);
+    let original = uv.to_vec();
+    let mut seeds = untangle(mesh, &vertex_faces, fixed, uv);
+    // The state with the fewest bad faces: their count, the map, the rings, whether the whole
+    // interior was laid out. The input is the first candidate, so the repair never adds any.
+    let mut best = (bad.len(), original.clone(), 0, false);
+    if seeds.len() < best.0 {
+        best = (seeds.len(), uv.to_vec(), 0, false);
+    }
     for round in 0..=MAX_ROUNDS {
         crate::progress::report("fold repair", round as f64 / (MAX_ROUNDS + 1) as f64);
         if seeds.is_empty() {
@@ -116,27 +136,19 @@ pub fn repair_folds(mesh: &TriMesh, uv: &mut [[f64; 2]]) -> Result<FoldRepair, C
         } else {
             1 << round
         };
-        let free = grow_region(mesh, &vertex_faces, &fixed, &seeds, rings);
+        let free = grow_region(mesh, &vertex_faces, fixed, &seeds, rings);
         if free.iter().all(|&f| !f) {
             break;
         }
         convex_combination(mesh, &vertex_faces, &free, uv)?;
-        for v in 0..n {
-            moved[v] |= free[v];
-        }
-        if round == MAX_ROUNDS {
-            report.whole_interior = true;
-        } else {
-            report.rings = rings;
-        }
+        let whole = round == MAX_ROUNDS;
         let now = bad_faces(mesh, uv);
         if now.len() < best.0 {
             best = (
                 now.len(),
                 uv.to_vec(),
-                moved.clone(),
-                report.rings,
-                report.whole_interior,
+                rings.min(1 << (MAX_ROUNDS - 1)),
+                whole,
             );
         }
         if now.is_empty() {
@@ -146,14 +158,13 @@ pub fn repair_folds(mesh: &TriMesh, uv: &mut [[f64; 2]]) -> Result<FoldRepair, C
         seeds.sort_unstable();
         seeds.dedup();
     }
-    report.bad_faces_after = bad_faces(mesh, uv).len();
-    if report.bad_faces_after > best.0 {
-        uv.copy_from_slice(&best.1);
-        moved = best.2;
-        (report.rings, report.whole_interior) = (best.3, best.4);
-        report.bad_faces_after = best.0;
-    }
-    report.moved_vertices = moved.iter().filter(|&&m| m).count();
+    uv.copy_from_slice(&best.1);
+    report.bad_faces_after = best.0;
+    (report.rings, report.whole_interior) = (best.2, best.3);
+    report.moved_vertex_ids = (0..n as u32)
+        .filter(|&v| uv[v as usize] != original[v as usize])
+        .collect();
+    report.moved_vertices = report.moved_vertex_ids.len();
     Ok(report)
 }
 
@@ -161,14 +172,13 @@ pub fn repair_folds(mesh: &TriMesh, uv: &mut [[f64; 2]]) -> Result<FoldRepair, C
 const UNTANGLE_PASSES: usize = 8;
 
 /// The kernel step of the module documentation, repeated while it helps: every free vertex of a
-/// bad face goes to the centroid of its star's kernel (when the kernel has interior). Marks the
-/// vertices it moves and returns the faces still bad.
+/// bad face goes to the centroid of its star's kernel (when the kernel has interior). Returns
+/// the faces still bad.
 fn untangle(
     mesh: &TriMesh,
     vertex_faces: &[Vec<u32>],
     fixed: &[bool],
     uv: &mut [[f64; 2]],
-    moved: &mut [bool],
 ) -> Vec<usize> {
     let tri = mesh.triangles();
     let mut bad = bad_faces(mesh, uv);
@@ -190,7 +200,6 @@ fn untangle(
                     .collect();
                 if let Some(p) = kernel_centroid(&link) {
                     uv[v] = p;
-                    moved[v] = true;
                     changed = true;
                 }
             }

@@ -153,8 +153,8 @@ fn parallel_slits_on_a_disk_with_three_holes() {
         let extent = circular.slits[k].angle_end - circular.slits[k].angle_start;
         assert!(((s.top - s.bottom) - extent).abs() < 1e-9);
     }
-    // Exponentiating gives back the circular slit map up to a rotation, except at the vertices
-    // the fold repair of either map moved (near the slit tips).
+    // Exponentiating gives back the circular slit map up to a rotation at every vertex that
+    // neither fold repair moved (the moved ones sit near the slit tips).
     let z: Vec<(f64, f64)> = map
         .uv
         .iter()
@@ -162,17 +162,28 @@ fn parallel_slits_on_a_disk_with_three_holes() {
         .collect();
     let c0 = circular.uv[0];
     let rot = c0[1].atan2(c0[0]) - z[0].1.atan2(z[0].0);
-    let mut differ = 0;
+    let moved_circular = &circular.fold_repair.moved_vertex_ids;
+    let moved_parallel = &map.fold_repair.moved_vertex_ids;
+    assert!(!moved_circular.contains(&0) && !moved_parallel.contains(&0));
+    let mut compared = 0;
     for (c, &v) in map.cut.original_vertex.iter().enumerate() {
+        if moved_circular.contains(&v) || moved_parallel.contains(&(c as u32)) {
+            continue;
+        }
         let (x, y) = z[c];
         let r = (x * rot.cos() - y * rot.sin(), x * rot.sin() + y * rot.cos());
         let q = circular.uv[v as usize];
-        if (r.0 - q[0]).hypot(r.1 - q[1]) >= 1e-9 {
-            differ += 1;
-        }
+        assert!(
+            (r.0 - q[0]).hypot(r.1 - q[1]) < 1e-9,
+            "vertex {v} (cut copy {c}) differs and was not moved"
+        );
+        compared += 1;
     }
-    let moved = circular.fold_repair.moved_vertices + map.fold_repair.moved_vertices;
-    assert!(differ <= moved, "{differ} vertices differ, {moved} moved");
+    // The repairs are local: nearly every vertex is compared.
+    assert!(
+        compared * 10 > map.cut.original_vertex.len() * 9,
+        "{compared} compared"
+    );
 }
 
 #[test]

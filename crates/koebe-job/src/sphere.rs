@@ -123,6 +123,7 @@ pub fn sphere_report(
                 "log_area_ratio": d.log_area_ratio,
                 "centroid_norm": map.centroid_norm,
                 "landmark_rms": map.landmark_rms,
+                "fold_repair": map.fold_repair,
             }),
         ),
         d,

@@ -24,12 +24,14 @@
 // `!(x > 0.0)` is meant: a NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod fold_repair;
 mod linear;
 pub mod mobius;
 mod refine;
 mod refine_angles;
 mod refine_conformal;
 
+pub use fold_repair::{bad_sphere_faces, repair_sphere_folds};
 pub use linear::{linear_sphere_map, LinearSphereMap};
 pub use mobius::{
     center_by_area, fit_mobius_to_landmarks, CenteringReport, LandmarkFit, SphereMobius,
@@ -176,12 +178,16 @@ pub struct SphereMap {
     pub landmark_rms: Option<f64>,
     /// The two faces the linear map punctured (first solve, second solve).
     pub punctures: [usize; 2],
+    /// What the fold repair did: the faces still inward or degenerate at the end, laid out again
+    /// with the rest held ([`repair_sphere_folds`]); all zero when nothing was bad.
+    pub fold_repair: crate::fold_repair::FoldRepair,
 }
 
 /// Conformal map of a closed genus-0 triangle mesh onto the unit sphere: the linear map
 /// ([`linear_sphere_map`]), then area centering ([`center_by_area`]), the refinement chosen in
 /// `options` ([`refine_conformal`] or [`refine_angles`], both keep the centroid), and landmark
-/// alignment ([`fit_mobius_to_landmarks`]) when landmarks are given.
+/// alignment ([`fit_mobius_to_landmarks`]) when landmarks are given; faces still inward or
+/// degenerate at the end are repaired ([`repair_sphere_folds`]).
 ///
 /// `mesh`: #V positions, #F counter-clockwise triangles forming one closed, consistently oriented,
 /// genus-0 manifold surface with no degenerate faces and every vertex used.
@@ -240,7 +246,9 @@ pub fn spherical_conformal_map(
             (0, true, e, e)
         }
     };
+    let fold_repair = repair_sphere_folds(mesh, &mut positions)?;
     Ok(SphereMap {
+        fold_repair,
         flipped_faces: flipped_faces(mesh.triangles(), &positions),
         centroid_norm: norm(weighted_centroid(&positions, &weights)),
         positions,
