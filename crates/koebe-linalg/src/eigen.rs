@@ -415,11 +415,14 @@ fn axpy(y: &mut [f64], alpha: f64, x: &[f64]) {
     y.iter_mut().zip(x).for_each(|(p, q)| *p += alpha * q);
 }
 
-/// SplitMix64: a tiny deterministic generator for starting vectors.
-struct SplitMix(u64);
+/// SplitMix64 (Steele, Lea and Flood 2014): a tiny deterministic generator, seeded by its state;
+/// the starting vectors here, and seeded tests elsewhere.
+#[derive(Clone, Debug)]
+pub struct SplitMix(pub u64);
 
 impl SplitMix {
-    fn next_f64(&mut self) -> f64 {
+    /// The next number, uniform in `[0, 1)` (53 random bits).
+    pub fn next_f64(&mut self) -> f64 {
         self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);

@@ -38,7 +38,9 @@ pub use cholesky::{Cholesky, CholeskyOrdering, SymbolicCholesky};
 pub use cholesky_complex::{
     complex_from_parts, complex_mul_vec, ComplexSparseMatrix, HermitianCholesky,
 };
-pub use eigen::{smallest_eigenpairs, smallest_generalized_eigenpairs, EigenOptions, EigenResult};
+pub use eigen::{
+    smallest_eigenpairs, smallest_generalized_eigenpairs, EigenOptions, EigenResult, SplitMix,
+};
 pub use fixed_quadratic::FixedValueQuadratic;
 pub use lu::Lu;
 pub use ops::{
