@@ -6,20 +6,27 @@
 use koebe_route::routing::sample_packets;
 use koebe_route::*;
 
-/// The benchmark's network of `n` nodes (perturbed grid, unit disk of range `range`: 2.5 gives
-/// about 20 links per node, 1.65 about 7) with `seed`.
-fn network(n: usize, range: f64, seed: u64) -> (Field, Vec<[f64; 2]>, Graph) {
+/// The benchmark's network of `n` nodes (perturbed grid, radio `model` of range `range`: unit
+/// disks of 2.5 give about 20 links per node, of 1.65 about 7) with `seed`.
+fn network(n: usize, range: f64, model: &str, seed: u64) -> (Field, Vec<[f64; 2]>, Graph) {
     let field = Field::lake_and_building((n as f64 / 1.1 / 0.85).sqrt()).unwrap();
     let positions = deploy(&field, n, Deployment::PerturbedGrid { jitter: 0.4 }, seed).unwrap();
-    let graph = radio_graph(&positions, range, RadioModel::UnitDisk, seed).unwrap();
+    let model = RadioModel::parse(model).unwrap();
+    let graph = radio_graph(&positions, range, model, seed).unwrap();
     (field, positions, graph)
 }
 
 /// Every cycle of the surface goes around its circle in order and every triangle is positive;
 /// with `deliver`, greedy on the virtual coordinates (with the relay links of the layout's
 /// Delaunay edges) delivers all of 4000 packets, each hop a radio link.
-fn check_embedding(n: usize, range: f64, seed: u64, deliver: bool) -> VirtualCoordinates {
-    let (field, positions, graph) = network(n, range, seed);
+fn check_embedding(
+    n: usize,
+    range: f64,
+    model: &str,
+    seed: u64,
+    deliver: bool,
+) -> VirtualCoordinates {
+    let (field, positions, graph) = network(n, range, model, seed);
     let surface =
         NetworkSurface::build(&graph, &positions, Some(&field), &SurfaceOptions::default())
             .unwrap();
@@ -72,7 +79,7 @@ fn check_embedding(n: usize, range: f64, seed: u64, deliver: bool) -> VirtualCoo
 fn a_hole_node_put_past_its_neighbour_is_put_back_and_greedy_delivers() {
     // Without the reordering a lake node overtook its cycle neighbour on the circle and 1.4%
     // of the packets were stuck.
-    let coords = check_embedding(4000, 2.5, 3, true);
+    let coords = check_embedding(4000, 2.5, "udg", 3, true);
     assert!(coords.reordered_vertices > 0);
 }
 
@@ -81,8 +88,8 @@ fn a_hole_node_put_past_its_neighbour_is_put_back_and_greedy_delivers() {
 fn the_benchmark_networks_are_embedded_and_greedy_delivers() {
     // 8000 nodes, seed 1: an ear on the lake's cycle folded; 30000 nodes, seed 1: greedy on
     // the virtual coordinates delivered 99.44% of the benchmark's packets.
-    check_embedding(8000, 2.5, 1, true);
-    check_embedding(30000, 2.5, 1, true);
+    check_embedding(8000, 2.5, "udg", 1, true);
+    check_embedding(30000, 2.5, "udg", 1, true);
 }
 
 #[test]
@@ -92,7 +99,7 @@ fn a_sparse_network_with_coverage_holes_is_embedded_and_greedy_delivers() {
     // during a step, the fill re-placed in that hole folded and the next Laplacian block was
     // not positive definite. Greedy used to strand 20 of the 4000 packets on the cycles of
     // filled coverage holes, whose fill triangles' sides are not radio links.
-    let coords = check_embedding(2000, 1.65, 3, true);
+    let coords = check_embedding(2000, 1.65, "udg", 3, true);
     assert!(coords.reordered_vertices > 0);
 }
 
@@ -103,5 +110,13 @@ fn sparse_networks_whose_hole_fills_turn_over_are_embedded_and_greedy_delivers()
     // not positive definite. Once embedded, greedy on the surface's own edges stranded 15 of
     // the 4000 packets where the map compresses a corridor: a thin triangle hid the target
     // from a node a few thousandths away (the layout's Delaunay edges join them).
-    check_embedding(2000, 1.65, 1, true);
+    check_embedding(2000, 1.65, "udg", 1, true);
+}
+
+#[test]
+fn a_quasi_unit_disk_network_whose_first_layout_put_a_hole_node_back_is_embedded() {
+    // Links up to 0.7 of the range always, beyond it half of them: the first layout (the
+    // annulus map with the other hole closed) put a node of the open hole past its neighbour,
+    // and the hole's fill could not be laid out ("intersects itself").
+    check_embedding(2000, 2.5, "quasi:0.7:0.5", 1, true);
 }

@@ -5,7 +5,8 @@
 //!
 //! 1. First layout: every hole but the first inner loop is closed by a fan in 3D, and the
 //!    resulting annulus is mapped onto `{r < |z| < 1}` ([`crate::annulus::annulus_map`]). The
-//!    outer loop is now the unit circle, the open hole a concentric circle.
+//!    outer loop is now the unit circle, the open hole a concentric circle, both put back in
+//!    cycle order ([`order_on_circle`]) as after every step.
 //! 2. Fills: each hole's planar image is triangulated once (constrained Delaunay, refined to a
 //!    25 degree angle bound with `spade`, boundary edges kept); from then on the layout is the
 //!    input mesh plus these fills, with fixed connectivity.
@@ -353,16 +354,6 @@ impl KoebeIteration {
             }
         }
         let hole_loops: Vec<Vec<u32>> = holes.iter().map(|&h| loops[h].clone()).collect();
-        let mut fills = Vec::new();
-        if holes.len() > 1 {
-            for (k, lp) in hole_loops.iter().enumerate() {
-                let (fill, interior) = Fill::new(&z, lp, z.len(), holes[k])?;
-                z.extend(interior);
-                fills.push(fill);
-            }
-            check_layout(mesh, &fills, z.len())?;
-        }
-        let fill_factorizations: usize = fills.iter().map(Fill::factorizations).sum();
         let lengths = |lp: &[u32]| -> Vec<f64> {
             (0..lp.len())
                 .map(|i| {
@@ -375,12 +366,28 @@ impl KoebeIteration {
                 })
                 .collect()
         };
+        let outer_lengths = lengths(&loops[outer]);
+        let hole_lengths: Vec<Vec<f64>> = hole_loops.iter().map(|lp| lengths(lp)).collect();
+        // The annulus map's two circles put back in cycle order before the fills are laid out
+        // in its image, as after every step.
+        let reordered = order_loop(&mut z, &loops[outer], &outer_lengths)
+            + order_loop(&mut z, &hole_loops[0], &hole_lengths[0]);
+        let mut fills = Vec::new();
+        if holes.len() > 1 {
+            for (k, lp) in hole_loops.iter().enumerate() {
+                let (fill, interior) = Fill::new(&z, lp, z.len(), holes[k])?;
+                z.extend(interior);
+                fills.push(fill);
+            }
+            check_layout(mesh, &fills, z.len())?;
+        }
+        let fill_factorizations: usize = fills.iter().map(Fill::factorizations).sum();
         Ok(Self {
             laplacian: try_cotan_laplacian(mesh)?,
             z,
-            outer_lengths: lengths(&loops[outer]),
-            hole_lengths: hole_loops.iter().map(|lp| lengths(lp)).collect(),
-            reordered: 0,
+            outer_lengths,
+            hole_lengths,
+            reordered,
             outer_loop: loops[outer].clone(),
             hole_loops,
             configs: (0..holes.len()).map(|_| None).collect(),
@@ -547,23 +554,8 @@ impl KoebeIteration {
     /// centred at 0) put back in cycle order on their circles ([`order_on_circle`]). A loop
     /// that does not wind once is left as it is (the fill and the circularity report it).
     fn order_loops(&mut self, k: usize) {
-        for (lp, lengths) in [
-            (&self.outer_loop, &self.outer_lengths),
-            (&self.hole_loops[k], &self.hole_lengths[k]),
-        ] {
-            let mut points: Vec<[f64; 2]> = lp.iter().map(|&v| point(self.z[v as usize])).collect();
-            let radius = points.iter().map(|p| p[0].hypot(p[1])).sum::<f64>() / points.len() as f64;
-            let circle = Circle {
-                center: [0.0, 0.0],
-                radius,
-            };
-            if let Some(moved) = order_on_circle(&mut points, lengths, &circle).filter(|&m| m > 0) {
-                for (&v, &p) in lp.iter().zip(&points) {
-                    self.z[v as usize] = complex(p);
-                }
-                self.reordered += moved;
-            }
-        }
+        self.reordered += order_loop(&mut self.z, &self.outer_loop, &self.outer_lengths)
+            + order_loop(&mut self.z, &self.hole_loops[k], &self.hole_lengths[k]);
     }
 
     /// The point the step for hole `k` moves to 0: the symmetric point of the hole's
@@ -771,6 +763,28 @@ impl Configuration {
                 Ok(true)
             }
         }
+    }
+}
+
+/// Puts the vertices of the loop `lp` (at `z`, on a circle about 0) back in cycle order on the
+/// circle about 0 of their mean radius ([`order_on_circle`], spread by the input's edge
+/// `lengths`) and returns how many it moved; a loop that does not wind once is left as it is
+/// (the fill and the circularity report it).
+fn order_loop(z: &mut [Complex], lp: &[u32], lengths: &[f64]) -> usize {
+    let mut points: Vec<[f64; 2]> = lp.iter().map(|&v| point(z[v as usize])).collect();
+    let radius = points.iter().map(|p| p[0].hypot(p[1])).sum::<f64>() / points.len() as f64;
+    let circle = Circle {
+        center: [0.0, 0.0],
+        radius,
+    };
+    match order_on_circle(&mut points, lengths, &circle) {
+        Some(moved) if moved > 0 => {
+            for (&v, &p) in lp.iter().zip(&points) {
+                z[v as usize] = complex(p);
+            }
+            moved
+        }
+        _ => 0,
     }
 }
 
