@@ -14,6 +14,7 @@ use koebe_conformal::flow::{
     cetm, cone_flatten, CetmOptions, CetmResult, CetmTarget, ConeFlattening, ConeOptions,
     ConePlacement, FlowError,
 };
+use koebe_conformal::fold_repair::repair_folds;
 use koebe_conformal::{planar_distortion, DistortionReport, Summary};
 use koebe_discrete::intrinsic::{CutTriangulation, IntrinsicTriangulation};
 use koebe_mesh::io::{read_cone_file, WriteOptions};
@@ -455,8 +456,15 @@ pub fn flatten_surface(
                     flat.cones.len()
                 ));
             }
-            let layout = FlowLayout::from_cut(mesh, &flat.cut, flat.uv.clone(), flat.seam_gap)?;
+            let mut layout =
+                FlowLayout::from_cut(mesh, &flat.cut, flat.uv.clone(), flat.seam_gap)?;
+            // Faces the layout flips are laid out again with the cut's two sides held, so the
+            // seam stays as the flow left it (koebe_conformal::fold_repair).
+            let fold_repair = repair_folds(&layout.mesh, &mut layout.uv)
+                .context(|| format!("fold repair of the cone flattening of {label}"))?;
             let mut flow = cetm_run(method, start, &flat.flow, flat.cones.clone(), layout);
+            flow.extra
+                .insert("fold_repair".into(), json!(fold_repair));
             flow.extra.insert(
                 "conformal_factor_area".into(),
                 json!({
