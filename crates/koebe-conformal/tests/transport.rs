@@ -5,6 +5,7 @@
 use koebe_conformal::planar_distortion;
 use koebe_conformal::transport::{
     area_preserving_map, disk_transport, transport_energy, AreaPreservingOptions, TransportOptions,
+    TransportSites, VERTEX_SITES_MAX,
 };
 use koebe_mesh::io::read_mesh;
 use koebe_mesh::TriMesh;
@@ -208,6 +209,14 @@ fn the_area_preserving_map_of_the_face_scans_is_flip_free_and_area_preserving() 
             map.sites,
         );
         assert_eq!(d.flipped_faces, 0, "{name}");
+        // The small scan's own vertices make a fold-free map; the larger one goes to the
+        // lattice with a single solve.
+        let (sites, solves) = if mesh.vertex_count() > VERTEX_SITES_MAX {
+            (TransportSites::Lattice(mesh.vertex_count()), 1)
+        } else {
+            (TransportSites::MeshVertices, 1)
+        };
+        assert_eq!((map.sites, map.solves), (sites, solves), "{name}");
         assert!(
             d.log_area_ratio.mean < 0.5 * conformal.log_area_ratio.mean,
             "{name}"

@@ -18,7 +18,12 @@
 //!   factor spans many orders of magnitude over few vertices (the small face scan, conformal
 //!   log area ratios up to 27) the lattice is too coarse there and the vertices do better.
 //!
-//! By default the vertices are tried first and the lattice only when their map folds.
+//! By default a mesh of at most [`VERTEX_SITES_MAX`] vertices tries its vertices first and the
+//! lattice only when their map folds; a larger mesh goes to the lattice at once, with one
+//! transport solve. Measured: on every scan above a few thousand vertices the vertices' map folds
+//! (the bundled face, 17k vertices: 90 faces, against 34 on the lattice; the camel head
+//! subdivided once, 45k: 772 against 12), and their solve is the slower one (on the bundled face
+//! 6.2 s against 3.5 s, dev build), so trying them first only doubles the time.
 //!
 //! The density of `mu` at a vertex is its area (a third of its faces', in space) over its area in
 //! the conformal map, `e^{2 lambda_i}`; the curvature term is `|K_i|` (the angle defect at interior
@@ -52,9 +57,10 @@ pub struct AreaPreservingOptions {
     /// The weight `c` of the absolute Gaussian curvature measure against the area measure (both
     /// normalized to total 1); 0 gives the area-preserving map.
     pub curvature: f64,
-    /// The sites; `None` takes the mesh's vertices when their centroid map flips no face, and
-    /// otherwise whichever of them and a lattice of as many points as the mesh has vertices
-    /// (clamped to `[1000, 20000]`) flips fewer.
+    /// The sites; `None`, for a mesh of at most [`VERTEX_SITES_MAX`] vertices, takes the mesh's
+    /// vertices when their centroid map flips no face, and otherwise whichever of them and a
+    /// lattice of as many points as the mesh has vertices (clamped to `[1000, 20000]`) flips
+    /// fewer; for a larger mesh, that lattice (module documentation).
     pub sites: Option<TransportSites>,
     /// The transport solve.
     pub transport: TransportOptions,
@@ -88,7 +94,14 @@ pub struct AreaPreservingMap {
     pub transport: DiskTransport,
     /// The repair of any face the map still flips ([`crate::fold_repair`]).
     pub fold_repair: FoldRepair,
+    /// Transport problems solved: 2 when the mesh's vertices were tried and their map folded.
+    #[serde(skip)]
+    pub solves: usize,
 }
+
+/// Meshes of more vertices than this go straight to the lattice when the sites are not given
+/// (module documentation).
+pub const VERTEX_SITES_MAX: usize = 5000;
 
 /// Per vertex: the area density `e^{2 lambda}` and the curvature density `|K|`, both per unit
 /// area of the conformal map `uv`, and the vertex's area in that map.
@@ -268,7 +281,14 @@ pub fn area_preserving_map(
             options,
         )
     };
-    let (sites, mut uv, transport) = match options.sites {
+    let lattice = TransportSites::Lattice(mesh.vertex_count().clamp(1000, 20000));
+    let chosen = match options.sites {
+        Some(sites) => Some(sites),
+        None if mesh.vertex_count() > VERTEX_SITES_MAX => Some(lattice),
+        None => None,
+    };
+    let mut solves = 1;
+    let (sites, mut uv, transport) = match chosen {
         Some(sites) => {
             let (uv, transport) = solve(sites)?;
             (sites, uv, transport)
@@ -276,10 +296,10 @@ pub fn area_preserving_map(
         None => {
             let (uv, transport) = solve(TransportSites::MeshVertices)?;
             let folded = bad_faces(mesh, &uv).len();
-            let lattice = TransportSites::Lattice(mesh.vertex_count().clamp(1000, 20000));
             match folded {
                 0 => (TransportSites::MeshVertices, uv, transport),
                 _ => {
+                    solves = 2;
                     let (uv2, transport2) = solve(lattice)?;
                     if bad_faces(mesh, &uv2).len() < folded {
                         (lattice, uv2, transport2)
@@ -298,6 +318,7 @@ pub fn area_preserving_map(
         sites,
         transport,
         fold_repair,
+        solves,
     })
 }
 

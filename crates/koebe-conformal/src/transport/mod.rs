@@ -30,7 +30,9 @@ pub mod area;
 mod cells;
 mod regular;
 
-pub use area::{area_preserving_map, AreaPreservingMap, AreaPreservingOptions, TransportSites};
+pub use area::{
+    area_preserving_map, AreaPreservingMap, AreaPreservingOptions, TransportSites, VERTEX_SITES_MAX,
+};
 
 use crate::error::ConformalError;
 use cells::{power_cells, Cell};
