@@ -17,6 +17,8 @@
 //! - [`image_registration`]: landmark and intensity registration of two grey images on a
 //!   triangulated image grid, coarse to fine, a demons step turned into a chopped, smoothed `mu`
 //!   and solved with the landmarks fixed (QCIR).
+//! - [`synthetic`]: deformations with a known correspondence (a face's jaw opening and smile),
+//!   to measure registrations against the truth.
 
 pub mod beltrami;
 pub mod error;
@@ -27,6 +29,7 @@ pub mod lbs;
 pub mod register;
 pub mod sphere;
 mod spherical;
+pub mod synthetic;
 pub mod teichmuller;
 pub mod tps;
 

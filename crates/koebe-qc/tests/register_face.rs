@@ -4,6 +4,7 @@
 use koebe_mesh::io::read_mesh;
 use koebe_mesh::topology::Topology;
 use koebe_mesh::TriMesh;
+use koebe_qc::synthetic::jaw_opening_and_smile;
 use koebe_qc::{register_disk, resample_overlay, RegistrationOptions};
 
 /// Bounding box (min, max) of the positions.
@@ -17,30 +18,6 @@ fn bounds(mesh: &TriMesh) -> ([f64; 3], [f64; 3]) {
         }
     }
     (lo, hi)
-}
-
-/// The face with its lower part pulled down (the jaw opening, ramping in smoothly below the
-/// middle) and the mouth region's sides lifted (a smile): a smooth displacement of up to about
-/// 6% of the face's height. The face looks along z with y up.
-fn deformed(mesh: &TriMesh) -> TriMesh {
-    let (lo, hi) = bounds(mesh);
-    let h = hi[1] - lo[1];
-    let w = hi[0] - lo[0];
-    let cx = 0.5 * (lo[0] + hi[0]);
-    let mouth = lo[1] + 0.3 * h;
-    let moved = mesh
-        .positions()
-        .iter()
-        .map(|p| {
-            let below = ((mouth + 0.15 * h - p[1]) / (0.4 * h)).clamp(0.0, 1.0);
-            let jaw = -0.06 * h * below * below * (3.0 - 2.0 * below);
-            let s = (p[0] - cx) / (0.3 * w);
-            let near_mouth = (-((p[1] - mouth) / (0.12 * h)).powi(2)).exp();
-            let smile = 0.03 * h * s * s * (-s * s).exp() * near_mouth;
-            [p[0], p[1] + jaw + smile, p[2] - 0.02 * h * near_mouth]
-        })
-        .collect();
-    mesh.with_positions(moved).unwrap()
 }
 
 /// `count` interior vertices spread over the face by farthest point sampling (deterministic).
@@ -91,7 +68,7 @@ fn spread_landmarks(mesh: &TriMesh, count: usize) -> Vec<u32> {
 fn face_registered_onto_its_jaw_opening_and_smile() {
     let path = koebe_testdata::bundled("face/cfwen_face.off");
     let source = read_mesh(&path).unwrap().mesh;
-    let target = deformed(&source);
+    let target = jaw_opening_and_smile(&source).unwrap();
     let landmarks: Vec<(u32, u32)> = spread_landmarks(&source, 16)
         .into_iter()
         .map(|v| (v, v))
@@ -155,7 +132,7 @@ fn ict_landmarks() -> Vec<u32> {
 fn ict_face_with_open_eyes_and_mouth_registered_with_its_68_landmarks() {
     let path = koebe_testdata::bundled("face/face_area_generic_neutral_mesh.obj.gz");
     let source = read_mesh(&path).unwrap().mesh;
-    let target = deformed(&source);
+    let target = jaw_opening_and_smile(&source).unwrap();
     let landmarks: Vec<(u32, u32)> = ict_landmarks().into_iter().map(|v| (v, v)).collect();
     assert_eq!(landmarks.len(), 68);
     let options = RegistrationOptions {

@@ -15,7 +15,7 @@ use koebe_job::{
     RegisterImagesOptions, RegisterInput, RegisterOptions, Registered,
 };
 use koebe_mesh::io::{read_mesh_from_bytes, MeshFormat};
-use koebe_mesh::TriMesh;
+use koebe_qc::synthetic::jaw_opening_and_smile;
 use koebe_qc::RegistrationPrior;
 use koebe_qc::{GreyImage, ImageLandmark};
 use std::f64::consts::PI;
@@ -59,7 +59,7 @@ fn face(dir: &Path, table: &mut String) -> Result<()> {
     let source = read_mesh_from_bytes(ICT_FACE, MeshFormat::Obj)
         .context("bundled ICT face")?
         .mesh;
-    let target = deformed(&source)?;
+    let target = jaw_opening_and_smile(&source)?;
     let landmarks: Vec<(u32, u32)> = ICT_LANDMARKS
         .lines()
         .filter_map(|l| {
@@ -109,33 +109,6 @@ fn face(dir: &Path, table: &mut String) -> Result<()> {
         outcome.seconds
     );
     Ok(())
-}
-
-/// The face with its lower part pulled down and the mouth's sides lifted: a smooth displacement
-/// of up to about 6% of its height (the face looks along z, y up).
-fn deformed(mesh: &TriMesh) -> Result<TriMesh> {
-    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-    for p in mesh.positions() {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    let (h, w, cx) = (hi[1] - lo[1], hi[0] - lo[0], 0.5 * (lo[0] + hi[0]));
-    let mouth = lo[1] + 0.3 * h;
-    let moved = mesh
-        .positions()
-        .iter()
-        .map(|p| {
-            let below = ((mouth + 0.15 * h - p[1]) / (0.4 * h)).clamp(0.0, 1.0);
-            let jaw = -0.06 * h * below * below * (3.0 - 2.0 * below);
-            let s = (p[0] - cx) / (0.3 * w);
-            let near_mouth = (-((p[1] - mouth) / (0.12 * h)).powi(2)).exp();
-            let smile = 0.03 * h * s * s * (-s * s).exp() * near_mouth;
-            [p[0], p[1] + jaw + smile, p[2] - 0.02 * h * near_mouth]
-        })
-        .collect();
-    Ok(mesh.with_positions(moved)?)
 }
 
 /// Concentric ripples around two centres over a soft gradient, in `[0, 1]`, at relative
