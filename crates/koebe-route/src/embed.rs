@@ -22,6 +22,11 @@ use koebe_conformal::{disk_map, DiskMethod, DiskOptions};
 use koebe_mesh::topology::Topology;
 use serde::Serialize;
 
+/// The roundness of the holes (relative deviation from their circles) below which a Koebe
+/// iteration that stopped at its step limit is still taken as virtual coordinates (if no
+/// triangle is turned over).
+pub const ROUND_ENOUGH: f64 = 1e-6;
+
 /// Options of [`virtual_coordinates`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct VirtualOptions {
@@ -133,13 +138,17 @@ pub struct VirtualCoordinates {
 /// documentation); a surface without holes goes to the unit disk by the harmonic (Tutte) map.
 ///
 /// Fails with [`RouteError::Conformal`] if the map fails and with [`RouteError::Surface`] if a
-/// hole's image is degenerate.
+/// hole's image is degenerate or the Koebe iteration stops at its step limit with holes round
+/// only to more than [`ROUND_ENOUGH`] or with triangles turned over.
 pub fn virtual_coordinates(
     surface: &NetworkSurface,
     options: &VirtualOptions,
 ) -> Result<VirtualCoordinates, RouteError> {
     let mesh = &surface.mesh;
-    let (mut uv, iterations, factorizations, reordered_in_map) = if surface.holes.is_empty() {
+    let (mut uv, iterations, factorizations, reordered_in_map, converged) = if surface
+        .holes
+        .is_empty()
+    {
         let map = disk_map(
             mesh,
             &DiskOptions {
@@ -147,7 +156,7 @@ pub fn virtual_coordinates(
                 ..DiskOptions::default()
             },
         )?;
-        (map.uv, 1, 1, 0)
+        (map.uv, 1, 1, 0, true)
     } else {
         let loops = Topology::new(mesh)?.boundary_loops;
         let outer = loops
@@ -168,6 +177,7 @@ pub fn virtual_coordinates(
             map.iterations,
             map.numeric_factorizations,
             map.reordered_vertices,
+            map.converged,
         )
     };
     normalize(&mut uv, &surface.outer);
@@ -205,9 +215,18 @@ pub fn virtual_coordinates(
     }
     reordered_vertices += reordered_in_map;
     let flipped_faces = bad_faces(mesh, &uv).len();
+    let max_circularity = circularity.iter().copied().fold(0.0, f64::max);
+    if !converged && (max_circularity > ROUND_ENOUGH || flipped_faces > 0) {
+        return Err(RouteError::Surface(format!(
+            "the circle-domain map did not converge: after {iterations} Koebe steps the holes \
+             are round only to {max_circularity:.1e} and {flipped_faces} triangles are turned \
+             over (the network's surface has corridors too thin for the map; filling larger \
+             coverage holes or a longer range helps)"
+        )));
+    }
     Ok(VirtualCoordinates {
         uv,
-        max_circularity: circularity.iter().copied().fold(0.0, f64::max),
+        max_circularity,
         hole_circles,
         circularity,
         iterations,

@@ -51,5 +51,7 @@ pub use radio::{radio_graph, Graph, RadioModel};
 pub use reflect::Covering;
 pub use ricci::{ricci_coordinates, RicciCoordinates};
 pub use routing::{gpsr_route, greedy_route, GreedyRouter, Packet, PlanarRouter, Route};
-pub use simulate::{simulate, study_network, Study, StudyOptions, StudyReport, METHODS};
+pub use simulate::{
+    simulate, study_network, Study, StudyOptions, StudyReport, METHODS, STUDY_FILL_CYCLES,
+};
 pub use surface::{NetworkSurface, SurfaceOptions};

@@ -21,6 +21,14 @@ use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
 
+/// Coverage holes a study fills by default ([`SurfaceOptions::fill_cycles_up_to`]): those of
+/// up to 30 nodes. In a deployment the field's own holes are kept whatever their size, and
+/// the gaps that random placement leaves are artifacts; kept as holes they give the surface
+/// corridors one triangle wide, on which the Koebe iteration of sparse networks (about 7
+/// links per node, or quasi-unit-disk links) did not converge. A network given without a
+/// field keeps [`SurfaceOptions::default`]'s 12, its larger gaps being its holes.
+pub const STUDY_FILL_CYCLES: usize = 30;
+
 /// Options of [`simulate`] and [`study_network`]. Defaults in brackets.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StudyOptions {
@@ -40,7 +48,7 @@ pub struct StudyOptions {
     pub reflections: usize,
     /// Planar subgraph for GPSR [Gabriel].
     pub planarization: Planarization,
-    /// Surface construction.
+    /// Surface construction [coverage holes of up to [`STUDY_FILL_CYCLES`] nodes filled].
     pub surface: SurfaceOptions,
     /// Virtual coordinates.
     pub embedding: VirtualOptions,
@@ -57,7 +65,10 @@ impl Default for StudyOptions {
             pairs: 1000,
             reflections: 1,
             planarization: Planarization::Gabriel,
-            surface: SurfaceOptions::default(),
+            surface: SurfaceOptions {
+                fill_cycles_up_to: STUDY_FILL_CYCLES,
+                ..SurfaceOptions::default()
+            },
             embedding: VirtualOptions::default(),
         }
     }

@@ -16,7 +16,18 @@ fn network(n: usize, range: f64, model: &str, seed: u64) -> (Field, Vec<[f64; 2]
     (field, positions, graph)
 }
 
-/// Every cycle of the surface goes around its circle in order and every triangle is positive;
+/// The network's surface with a study's options.
+fn study_surface(field: &Field, positions: &[[f64; 2]], graph: &Graph) -> NetworkSurface {
+    NetworkSurface::build(
+        graph,
+        positions,
+        Some(field),
+        &StudyOptions::default().surface,
+    )
+    .unwrap()
+}
+
+/// With a study's surface options: every cycle of the surface goes around its circle in order and every triangle is positive;
 /// with `deliver`, greedy on the virtual coordinates (with the relay links of the layout's
 /// Delaunay edges) delivers all of 4000 packets, each hop a radio link.
 fn check_embedding(
@@ -27,9 +38,7 @@ fn check_embedding(
     deliver: bool,
 ) -> VirtualCoordinates {
     let (field, positions, graph) = network(n, range, model, seed);
-    let surface =
-        NetworkSurface::build(&graph, &positions, Some(&field), &SurfaceOptions::default())
-            .unwrap();
+    let surface = study_surface(&field, &positions, &graph);
     assert!(surface.holes.len() >= 2, "the lake and the building");
     let coords = virtual_coordinates(&surface, &VirtualOptions::default()).unwrap();
     assert!(
@@ -119,4 +128,30 @@ fn a_quasi_unit_disk_network_whose_first_layout_put_a_hole_node_back_is_embedded
     // annulus map with the other hole closed) put a node of the open hole past its neighbour,
     // and the hole's fill could not be laid out ("intersects itself").
     check_embedding(2000, 2.5, "quasi:0.7:0.5", 1, true);
+}
+
+#[test]
+fn sparse_and_quasi_unit_disk_networks_with_many_coverage_holes_are_embedded() {
+    // With coverage holes of up to 12 nodes filled, these kept 11 and 8 holes with corridors
+    // one triangle wide: the layout of seed 2 (about 7 links per node) did not wind once
+    // around a hole, and the quasi-unit-disk network (ALPHA 0.6) stopped at the step limit
+    // with holes round to 0.3 and 376 triangles turned over. Filled up to 30 nodes, the lake
+    // and the building are left and greedy delivers.
+    check_embedding(2000, 1.65, "udg", 2, true);
+    check_embedding(2000, 2.5, "quasi:0.6:0.5", 1, true);
+}
+
+#[test]
+fn a_network_too_sparse_for_the_map_is_refused_not_laid_out_folded() {
+    // About 6 links per node: the Koebe iteration stops at its step limit with triangles
+    // turned over; greedy on such a layout strands most packets.
+    let (field, positions, graph) = network(1000, 1.5, "udg", 1);
+    let surface = study_surface(&field, &positions, &graph);
+    let e = virtual_coordinates(&surface, &VirtualOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("did not converge") && e.contains("turned over"),
+        "{e}"
+    );
 }

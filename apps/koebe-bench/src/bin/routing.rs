@@ -14,7 +14,7 @@ use clap::Parser;
 use koebe_route::routing::sample_packets;
 use koebe_route::{
     deploy, packing_embedding, radio_graph, virtual_coordinates, Deployment, Field, GreedyRouter,
-    NetworkSurface, RadioModel, SurfaceLinks, SurfaceOptions, VirtualOptions,
+    NetworkSurface, RadioModel, StudyOptions, SurfaceLinks, VirtualOptions,
 };
 use rayon::prelude::*;
 use std::time::Instant;
@@ -67,7 +67,7 @@ fn main() -> Result<()> {
                 &graph,
                 &positions,
                 Some(&field),
-                &SurfaceOptions::default(),
+                &StudyOptions::default().surface,
             )?)
         })?;
         let (coords, flow) = best(args.repeat, || {

@@ -7,6 +7,7 @@ use crate::output::{create_parent, ensure_not_input, write_json};
 use anyhow::{bail, Context, Result};
 use koebe_route::{
     embed_network, simulate, Deployment, EmbedMethod, Field, Network, RadioModel, StudyOptions,
+    SurfaceOptions, STUDY_FILL_CYCLES,
 };
 use std::path::{Path, PathBuf};
 
@@ -55,6 +56,11 @@ pub struct SimulateArgs {
     /// Reflection levels of the covering space used by `greedy_reflected`.
     #[arg(long, default_value_t = 1)]
     reflections: usize,
+    /// Coverage holes (gaps among the nodes, not holes of the field) whose boundary cycle has
+    /// at most this many nodes are filled with the Delaunay triangles inside them; greedy
+    /// crosses them by relay paths. 0 keeps every hole; the field's own holes are always kept.
+    #[arg(long, default_value_t = STUDY_FILL_CYCLES)]
+    fill_cycles: usize,
     /// JSON report: `nodes`, `edges`, `holes`, `seconds` per stage, and per method
     /// (`greedy_true`, `gpsr`, `greedy_virtual`, `greedy_reflected`) `delivery_rate`,
     /// `stretch_mean`, `stretch_max`, `load_max`, `load_mean`.
@@ -112,6 +118,10 @@ fn run_simulate(args: &SimulateArgs) -> Result<()> {
         seed: args.seed,
         pairs: args.pairs,
         reflections: args.reflections,
+        surface: SurfaceOptions {
+            fill_cycles_up_to: args.fill_cycles,
+            ..SurfaceOptions::default()
+        },
         ..StudyOptions::default()
     };
     let study = simulate(&field, &options).with_context(|| format!("routing study in {label}"))?;
