@@ -100,3 +100,24 @@ pub fn write_planar_map(path: &Path, mesh: &koebe_mesh::TriMesh, uv: &[[f64; 2]]
     koebe_mesh::io::write_mesh(path, mesh, &options)
         .with_context(|| format!("cannot write {}", path.display()))
 }
+
+/// Writes `mesh` to `path` (format by extension), creating parent directories.
+pub fn write_mesh_file(
+    path: &Path,
+    mesh: &koebe_mesh::TriMesh,
+    options: &koebe_mesh::io::WriteOptions<'_>,
+) -> Result<()> {
+    create_parent(path)?;
+    koebe_mesh::io::write_mesh(path, mesh, options)
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Prints `wrote PATH (V vertices, F faces)`.
+pub fn print_wrote(path: &Path, mesh: &koebe_mesh::TriMesh) {
+    println!(
+        "wrote {} ({} vertices, {} faces)",
+        path.display(),
+        mesh.vertex_count(),
+        mesh.face_count()
+    );
+}

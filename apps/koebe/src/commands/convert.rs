@@ -1,8 +1,8 @@
 //! `koebe convert IN OUT`: format conversion by extension.
 
-use crate::output::{create_parent, ensure_not_input, load};
-use anyhow::{Context, Result};
-use koebe_mesh::io::{write_mesh, WriteOptions};
+use crate::output::{ensure_not_input, load, print_wrote, write_mesh_file};
+use anyhow::Result;
+use koebe_mesh::io::WriteOptions;
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -19,19 +19,12 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<()> {
     ensure_not_input(&args.output, &[&args.input])?;
     let loaded = load(&args.input)?;
-    create_parent(&args.output)?;
     let options = WriteOptions {
         uv: loaded.uv.as_deref(),
         ply_ascii: args.ascii,
         ..Default::default()
     };
-    write_mesh(&args.output, &loaded.mesh, &options)
-        .with_context(|| format!("cannot write {}", args.output.display()))?;
-    println!(
-        "wrote {} ({} vertices, {} faces)",
-        args.output.display(),
-        loaded.mesh.vertex_count(),
-        loaded.mesh.face_count()
-    );
+    write_mesh_file(&args.output, &loaded.mesh, &options)?;
+    print_wrote(&args.output, &loaded.mesh);
     Ok(())
 }

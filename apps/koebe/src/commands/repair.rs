@@ -1,8 +1,8 @@
 //! `koebe repair IN OUT`: opt-in mesh repair that says what it changed.
 
-use crate::output::{create_parent, ensure_not_input, load};
+use crate::output::{ensure_not_input, load, print_wrote, write_mesh_file};
 use anyhow::{Context, Result};
-use koebe_mesh::io::{write_mesh, WriteOptions};
+use koebe_mesh::io::WriteOptions;
 use koebe_mesh::repair::{repair, RepairOptions, Weld};
 use std::path::PathBuf;
 
@@ -39,9 +39,7 @@ pub fn run(args: &Args) -> Result<()> {
         .with_weld(weld)
         .with_keep_largest_component(args.largest_component);
     let repaired = repair(&loaded.mesh, &options)?;
-    create_parent(&args.output)?;
-    write_mesh(&args.output, &repaired.mesh, &WriteOptions::default())
-        .with_context(|| format!("cannot write {}", args.output.display()))?;
+    write_mesh_file(&args.output, &repaired.mesh, &WriteOptions::default())?;
     if repaired.report.lines.is_empty() {
         println!("nothing to repair");
     } else {
@@ -61,11 +59,6 @@ pub fn run(args: &Args) -> Result<()> {
             .collect();
         std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))?;
     }
-    println!(
-        "wrote {} ({} vertices, {} faces)",
-        args.output.display(),
-        repaired.mesh.vertex_count(),
-        repaired.mesh.face_count()
-    );
+    print_wrote(&args.output, &repaired.mesh);
     Ok(())
 }
