@@ -18,13 +18,7 @@ fn every_disk_method_maps_the_bundled_face_without_flips() {
         (topology.genus, topology.boundary_loop_count()),
         (Some(0), 1)
     );
-    for method in [
-        DiskMethod::Tutte,
-        DiskMethod::Harmonic,
-        DiskMethod::Lscm,
-        DiskMethod::Scp,
-        DiskMethod::Bff,
-    ] {
+    for method in DiskMethod::ALL {
         let map = disk_map(mesh, &DiskOptions::new(method)).unwrap();
         let d = planar_distortion(mesh, &map.uv).unwrap().report;
         assert_eq!(d.flipped_faces, 0, "{method:?}");

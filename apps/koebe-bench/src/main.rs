@@ -294,20 +294,7 @@ pub fn wavy_grid(target_faces: usize) -> TriMesh {
             positions.push([x, y, z]);
         }
     }
-    let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
-    let mut triangles = Vec::with_capacity(2 * n * n);
-    for j in 0..n {
-        for i in 0..n {
-            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
-            if (i + j) % 2 == 0 {
-                triangles.push([a, b, c]);
-                triangles.push([a, c, d]);
-            } else {
-                triangles.push([a, b, d]);
-                triangles.push([b, c, d]);
-            }
-        }
-    }
+    let triangles = koebe_testdata::grid_triangles(n, n, koebe_testdata::Diagonals::Alternating);
     TriMesh::new(positions, triangles).expect("grid indices are in range")
 }
 

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{fail, read_json, scratch, succeed, write_planar_obj};
+use common::{fail, run_map, scratch, write_planar_obj, MapRun};
 
 use koebe_testdata::bundled;
 use std::path::{Path, PathBuf};
@@ -43,23 +43,9 @@ fn assert_distortion_keys(report: &serde_json::Value) {
 fn circle_domain_of_a_disk_with_two_holes() {
     let dir = scratch("circle-domain");
     let mesh = disk_with_two_holes(&dir);
-    let (out, png, rep) = (
-        dir.join("map.obj"),
-        dir.join("map.png"),
-        dir.join("map.json"),
-    );
-    succeed(&[
-        "circle-domain",
-        path_str(&mesh),
-        "-o",
-        path_str(&out),
-        "--png",
-        path_str(&png),
-        "--report",
-        path_str(&rep),
-    ]);
+    let MapRun { out, png, report } =
+        run_map(&dir, "map", &["circle-domain", path_str(&mesh)], true);
     assert!(out.exists() && png.exists());
-    let report = read_json(&rep);
     assert_distortion_keys(&report);
     let circles = report["circles"].as_array().unwrap();
     assert_eq!(circles.len(), 3, "{report}");
@@ -105,37 +91,13 @@ fn circle_domain_refuses_a_disk() {
 fn slit_maps_of_a_disk_with_two_holes_agree() {
     let dir = scratch("slit");
     let mesh = disk_with_two_holes(&dir);
-    let (circ, circ_rep) = (dir.join("circular.obj"), dir.join("circular.json"));
-    let (par, par_rep, par_png) = (
-        dir.join("parallel.obj"),
-        dir.join("parallel.json"),
-        dir.join("parallel.png"),
-    );
-    succeed(&[
-        "slit",
-        path_str(&mesh),
-        "--kind",
-        "circular",
-        "-o",
-        path_str(&circ),
-        "--report",
-        path_str(&circ_rep),
-    ]);
-    succeed(&[
-        "slit",
-        path_str(&mesh),
-        "--kind",
-        "parallel",
-        "-o",
-        path_str(&par),
-        "--png",
-        path_str(&par_png),
-        "--report",
-        path_str(&par_rep),
-    ]);
+    let slit = |kind: &str, png: bool| {
+        run_map(&dir, kind, &["slit", path_str(&mesh), "--kind", kind], png)
+    };
+    let (circular, parallel) = (slit("circular", false), slit("parallel", true));
+    let (circ, par, par_png) = (&circular.out, &parallel.out, &parallel.png);
     assert!(circ.exists() && par.exists() && par_png.exists());
-    let c = read_json(&circ_rep);
-    let p = read_json(&par_rep);
+    let (c, p) = (circular.report, parallel.report);
     assert_distortion_keys(&c);
     assert_distortion_keys(&p);
     let r = c["inner_radius"].as_f64().unwrap();
@@ -174,23 +136,10 @@ fn slit_refuses_a_disk() {
 #[test]
 fn hyperbolic_uniformization_of_the_double_torus() {
     let dir = scratch("hyperbolic");
-    let (out, png, rep) = (
-        dir.join("eight.obj"),
-        dir.join("eight.png"),
-        dir.join("eight.json"),
-    );
-    succeed(&[
-        "hyperbolic",
-        path_str(&bundled("meshes/cfwen_eight.off")),
-        "-o",
-        path_str(&out),
-        "--png",
-        path_str(&png),
-        "--report",
-        path_str(&rep),
-    ]);
+    let eight = bundled("meshes/cfwen_eight.off");
+    let MapRun { out, png, report } =
+        run_map(&dir, "eight", &["hyperbolic", path_str(&eight)], true);
     assert!(out.exists() && png.exists());
-    let report = read_json(&rep);
     assert_distortion_keys(&report);
     assert_eq!(report["genus"], 2, "{report}");
     // Gauss-Bonnet: area 4 pi (g - 1) for curvature -1.

@@ -435,11 +435,13 @@ fn sphere_registration_of_a_sphere_onto_an_ellipsoid() {
     assert_eq!(read_csv(&csv).len(), count);
     // A curve line with a vertex outside the mesh is named by file and line.
     let bad = dir.join("bad.txt");
-    write_lines(&bad, &["20 21".into(), "3 999999".into()]);
-    let pair = format!("{}:{}", path_str(&bad), path_str(&curves));
-    let mut args = base.clone();
-    args.extend(["--curves", &pair]);
-    let err = fail(&args);
+    let err = fails_with_pair(
+        &base,
+        "--curves",
+        &bad,
+        &["20 21".into(), "3 999999".into()],
+        &curves,
+    );
     assert!(
         err.contains(&format!("{}:2", bad.display())) && err.contains("out of range"),
         "{err}"
@@ -494,13 +496,31 @@ fn sphere_registration_matches_a_feature_between_beltrami_projections() {
     );
     // An overlay of the wrong length is refused, naming the file.
     let short = dir.join("short.txt");
-    write_lines(&short, &["1.0".into(), "2.0".into()]);
-    let pair = format!("{}:{}", path_str(&short), path_str(&overlay));
-    let mut args = base.clone();
-    args.extend(["--feature", &pair]);
-    let err = fail(&args);
+    let err = fails_with_pair(
+        &base,
+        "--feature",
+        &short,
+        &["1.0".into(), "2.0".into()],
+        &overlay,
+    );
     assert!(
         err.contains("short.txt") && err.contains("one value per vertex"),
         "{err}"
     );
+}
+
+/// Writes `lines` to `first` and runs `base` with `flag FIRST:SECOND`, which must fail; returns
+/// the error.
+fn fails_with_pair(
+    base: &[&str],
+    flag: &str,
+    first: &Path,
+    lines: &[String],
+    second: &Path,
+) -> String {
+    write_lines(first, lines);
+    let pair = format!("{}:{}", path_str(first), path_str(second));
+    let mut args = base.to_vec();
+    args.extend([flag, &pair]);
+    fail(&args)
 }

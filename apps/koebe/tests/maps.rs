@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{fail, koebe, read_json, scratch, succeed, texture_coordinates, write_planar_obj};
+use common::{fail, koebe, run_map, scratch, texture_coordinates, write_planar_obj, MapRun};
 
 use koebe_testdata::bundled;
 use std::f64::consts::TAU;
@@ -47,20 +47,11 @@ fn planar_annulus_file(dir: &Path, inner: f64) -> PathBuf {
 fn annulus_between_two_circles_has_the_analytic_modulus() {
     let dir = scratch("annulus");
     let input = planar_annulus_file(&dir, 0.4);
-    let out = dir.join("map.obj");
-    let report = dir.join("report.json");
-    let png = dir.join("annulus.png");
-    succeed(&[
-        "annulus",
-        input.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-        "--report",
-        report.to_str().unwrap(),
-        "--png",
-        png.to_str().unwrap(),
-    ]);
-    let r = read_json(&report);
+    let MapRun {
+        out,
+        png,
+        report: r,
+    } = run_map(&dir, "annulus", &["annulus", input.to_str().unwrap()], true);
     assert_distortion_keys(&r);
     let exact = (1.0f64 / 0.4).ln() / TAU;
     let modulus = r["modulus"].as_f64().unwrap();
@@ -87,18 +78,13 @@ fn annulus_between_two_circles_has_the_analytic_modulus() {
 fn tube_rectangle_is_the_annulus_unrolled() {
     let dir = scratch("tube");
     let input = planar_annulus_file(&dir, 0.4);
-    let out = dir.join("rect.obj");
-    let report = dir.join("report.json");
-    succeed(&[
-        "rectangle",
-        input.to_str().unwrap(),
-        "--tube",
-        "-o",
-        out.to_str().unwrap(),
-        "--report",
-        report.to_str().unwrap(),
-    ]);
-    let r = read_json(&report);
+    let run = run_map(
+        &dir,
+        "rect",
+        &["rectangle", input.to_str().unwrap(), "--tube"],
+        false,
+    );
+    let (out, r) = (run.out, run.report);
     assert_distortion_keys(&r);
     let module = r["module"].as_f64().unwrap();
     let modulus = r["annulus_modulus"].as_f64().unwrap();
@@ -132,22 +118,13 @@ fn two_by_one_rectangle_has_module_one_half() {
     // Corners (0, 0), (2, 0), (2, 1), (0, 1): counter-clockwise, the bottom side has length 2.
     let corner = |i: usize, j: usize| (j * 13 + i).to_string();
     let corners = [corner(0, 0), corner(12, 0), corner(12, 12), corner(0, 12)].join(",");
-    let out = dir.join("map.obj");
-    let report = dir.join("report.json");
-    let png = dir.join("rect.png");
-    succeed(&[
-        "rectangle",
-        input.to_str().unwrap(),
-        "--corners",
-        &corners,
-        "-o",
-        out.to_str().unwrap(),
-        "--report",
-        report.to_str().unwrap(),
-        "--png",
-        png.to_str().unwrap(),
-    ]);
-    let r = read_json(&report);
+    let run = run_map(
+        &dir,
+        "rect",
+        &["rectangle", input.to_str().unwrap(), "--corners", &corners],
+        true,
+    );
+    let (out, r) = (run.out, run.report);
     assert_distortion_keys(&r);
     let module = r["module"].as_f64().unwrap();
     assert!((module - 0.5).abs() < 1e-9, "{module}");
@@ -162,17 +139,8 @@ fn two_by_one_rectangle_has_module_one_half() {
     let (square, triangles) = koebe_testdata::unit_square_grid(8);
     let input = dir.join("square.obj");
     write_planar_obj(&input, &square, &triangles);
-    succeed(&[
-        "rectangle",
-        input.to_str().unwrap(),
-        "--corners",
-        "auto",
-        "-o",
-        out.to_str().unwrap(),
-        "--report",
-        report.to_str().unwrap(),
-    ]);
-    let r = read_json(&report);
+    let args = ["rectangle", input.to_str().unwrap(), "--corners", "auto"];
+    let r = run_map(&dir, "square", &args, false).report;
     let module = r["module"].as_f64().unwrap();
     assert!((module - 1.0).abs() < 1e-9, "{module}");
 }
@@ -181,22 +149,14 @@ fn two_by_one_rectangle_has_module_one_half() {
 fn torus_report_and_parallelogram_output() {
     let dir = scratch("torus");
     let torus = bundled("meshes/odedstein_torus.obj");
-    let out = dir.join("flat.obj");
-    let report = dir.join("report.json");
-    let png = dir.join("tiling.png");
-    succeed(&[
+    let args = [
         "torus",
         torus.to_str().unwrap(),
         "--domain",
         "parallelogram",
-        "-o",
-        out.to_str().unwrap(),
-        "--report",
-        report.to_str().unwrap(),
-        "--png",
-        png.to_str().unwrap(),
-    ]);
-    let r = read_json(&report);
+    ];
+    let run = run_map(&dir, "flat", &args, true);
+    let (out, r) = (run.out, run.report);
     assert_distortion_keys(&r);
     let tau = [r["tau"][0].as_f64().unwrap(), r["tau"][1].as_f64().unwrap()];
     assert!(tau[1] > 0.0 && tau[0].abs() <= 0.5 + 1e-9 && tau[0].hypot(tau[1]) >= 1.0 - 1e-9);
@@ -221,15 +181,7 @@ fn torus_report_and_parallelogram_output() {
         );
     }
     // The cut domain keeps the input's vertices first: at least as many vertices as the input.
-    succeed(&[
-        "torus",
-        torus.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-        "--report",
-        report.to_str().unwrap(),
-    ]);
-    let r = read_json(&report);
+    let r = run_map(&dir, "cut", &["torus", torus.to_str().unwrap()], false).report;
     assert_eq!(r["domain"], "cut");
     assert!(r["output_vertices"].as_u64().unwrap() > r["vertices"].as_u64().unwrap());
     let again = [r["tau"][0].as_f64().unwrap(), r["tau"][1].as_f64().unwrap()];

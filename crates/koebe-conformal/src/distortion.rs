@@ -49,6 +49,16 @@ pub struct FaceDistortion {
     pub flipped: Vec<bool>,
 }
 
+impl FaceDistortion {
+    /// The plain mean of [`FaceDistortion::angle_error_deg`] over all corners, degrees (every
+    /// corner weighs the same, unlike the area-weighted [`DistortionReport::angle_error_deg`]
+    /// mean); 0 for a mesh without faces.
+    pub fn corner_mean_angle_error_deg(&self) -> f64 {
+        let corners = 3 * self.angle_error_deg.len();
+        self.angle_error_deg.iter().flatten().sum::<f64>() / corners.max(1) as f64
+    }
+}
+
 /// Summary of a map's distortion: the figures every map reports.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct DistortionReport {

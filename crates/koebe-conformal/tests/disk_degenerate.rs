@@ -42,13 +42,7 @@ fn a_disk_with_coincident_vertices_maps_without_flips_by_every_method() {
     let (mesh, zero) = collapsed_grid(16, &[(4, 5), (9, 9), (11, 3), (7, 0)]);
     assert_eq!(zero, 7);
     let mean_edge = 1.0 / 16.0;
-    for method in [
-        DiskMethod::Tutte,
-        DiskMethod::Harmonic,
-        DiskMethod::Lscm,
-        DiskMethod::Scp,
-        DiskMethod::Bff,
-    ] {
+    for method in DiskMethod::ALL {
         for opts in options(method) {
             let map = disk_map(&mesh, &opts).unwrap_or_else(|e| panic!("{method:?}: {e}"));
             // The collapsed edges (length 0) are the shortest margins: delta = epsilon, about

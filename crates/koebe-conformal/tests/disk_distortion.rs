@@ -100,24 +100,7 @@ fn reflected_triangle_is_flipped() {
     let flipped: Vec<usize> = (0..t.len()).filter(|&f| d.per_face.flipped[f]).collect();
     assert!(flipped.iter().all(|&f| t[f].contains(&(v as u32))));
     // In space: the unit sphere's octahedron with one face turned inside out.
-    let octa = vec![
-        [1.0, 0.0, 0.0],
-        [0.0, 1.0, 0.0],
-        [-1.0, 0.0, 0.0],
-        [0.0, -1.0, 0.0],
-        [0.0, 0.0, 1.0],
-        [0.0, 0.0, -1.0],
-    ];
-    let faces = vec![
-        [0, 1, 4],
-        [1, 2, 4],
-        [2, 3, 4],
-        [3, 0, 4],
-        [1, 0, 5],
-        [2, 1, 5],
-        [3, 2, 5],
-        [0, 3, 5],
-    ];
+    let (octa, faces) = koebe_testdata::octahedron();
     let mesh = TriMesh::new(octa.clone(), faces).unwrap();
     let d = spatial_distortion(&mesh, &octa, Outward::FromCenter([0.0; 3])).unwrap();
     assert_eq!(d.report.flipped_faces, 0);

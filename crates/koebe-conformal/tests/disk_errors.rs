@@ -8,38 +8,13 @@ use koebe_conformal::{disk_map, ConformalError, DiskBoundary, DiskMethod, DiskOp
 use koebe_mesh::TriMesh;
 use std::f64::consts::FRAC_PI_2;
 
-const METHODS: [DiskMethod; 5] = [
-    DiskMethod::Tutte,
-    DiskMethod::Harmonic,
-    DiskMethod::Lscm,
-    DiskMethod::Scp,
-    DiskMethod::Bff,
-];
+const METHODS: [DiskMethod; 5] = DiskMethod::ALL;
 
 #[test]
 fn wrong_topology_says_what_is_needed_and_found() {
     // A closed octahedron and an annulus (the ring disk without its center fan).
-    let octahedron = TriMesh::new(
-        vec![
-            [1.0, 0.0, 0.0],
-            [0.0, 1.0, 0.0],
-            [-1.0, 0.0, 0.0],
-            [0.0, -1.0, 0.0],
-            [0.0, 0.0, 1.0],
-            [0.0, 0.0, -1.0],
-        ],
-        vec![
-            [0, 1, 4],
-            [1, 2, 4],
-            [2, 3, 4],
-            [3, 0, 4],
-            [1, 0, 5],
-            [2, 1, 5],
-            [3, 2, 5],
-            [0, 3, 5],
-        ],
-    )
-    .unwrap();
+    let (p, t) = koebe_testdata::octahedron();
+    let octahedron = TriMesh::new(p, t).unwrap();
     let (p, t) = ring_disk(3, |_, _| 0.0);
     let ring: Vec<[u32; 3]> = t.into_iter().filter(|f| !f.contains(&0)).collect();
     // Vertex 0 is then isolated; drop it by shifting the indices.

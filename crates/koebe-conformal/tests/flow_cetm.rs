@@ -2,7 +2,7 @@
 //! to a curvature residual below 1e-10, Gauss-Bonnet refusals, slivers that need flips, the flat
 //! torus modulus against the holomorphic-form torus map, finite-difference derivatives.
 
-use koebe_conformal::flow::{cetm, CetmOptions, CetmProblem, CetmTarget, FlowError};
+use koebe_conformal::flow::{cetm, CetmOptions, CetmProblem, CetmResult, CetmTarget, FlowError};
 use koebe_conformal::torus::torus_map;
 use koebe_discrete::intrinsic::{Geometry, IntrinsicTriangulation};
 use koebe_linalg::mul_vec;
@@ -194,13 +194,7 @@ fn flat_torus_modulus_matches_the_torus_map() {
     let mesh = read_mesh(&koebe_testdata::bundled("meshes/odedstein_torus.obj"))
         .unwrap()
         .mesh;
-    let tri = IntrinsicTriangulation::from_mesh(&mesh).unwrap();
-    let r = cetm(
-        &tri,
-        &CetmTarget::flat_closed(&tri),
-        &CetmOptions::default(),
-    )
-    .unwrap();
+    let r = flat_closed_cetm(&mesh);
     let layout = r.flat_layout().unwrap();
     let tau = layout.tau.unwrap();
     let reference = torus_map(&mesh).unwrap().tau;
@@ -231,13 +225,7 @@ fn torus_of_revolution_modulus_converges_to_the_analytic_one() {
         let m = ((n as f64) * small / big).round().max(6.0) as usize;
         let (p, f) = koebe_testdata::torus_of_revolution(n, m, big, small);
         let mesh = TriMesh::new(p, f).unwrap();
-        let tri = IntrinsicTriangulation::from_mesh(&mesh).unwrap();
-        let r = cetm(
-            &tri,
-            &CetmTarget::flat_closed(&tri),
-            &CetmOptions::default(),
-        )
-        .unwrap();
+        let r = flat_closed_cetm(&mesh);
         assert!(r.converged && r.curvature_residual < 1e-10);
         let tau = r.flat_layout().unwrap().tau.unwrap();
         let reference = torus_map(&mesh).unwrap().tau;
@@ -427,4 +415,15 @@ fn free_boundary_flattening_of_the_face_scans_keeps_every_triangle() {
         let mesh = read_mesh(&koebe_testdata::extended(name)).unwrap().mesh;
         check_free_boundary(name, &mesh);
     }
+}
+
+/// CETM with default options to the flat metric of a closed mesh.
+fn flat_closed_cetm(mesh: &TriMesh) -> CetmResult {
+    let tri = IntrinsicTriangulation::from_mesh(mesh).unwrap();
+    cetm(
+        &tri,
+        &CetmTarget::flat_closed(&tri),
+        &CetmOptions::default(),
+    )
+    .unwrap()
 }

@@ -19,14 +19,7 @@ fn pial() -> TriMesh {
 /// area-weighted 95th percentile and the largest error.
 fn angle_error(mesh: &TriMesh, x: &[[f64; 3]]) -> (f64, f64, usize) {
     let d = spatial_distortion(mesh, x, Outward::FromCenter([0.0; 3])).unwrap();
-    let corners: Vec<f64> = d
-        .per_face
-        .angle_error_deg
-        .iter()
-        .flatten()
-        .copied()
-        .collect();
-    let mean = corners.iter().sum::<f64>() / corners.len() as f64;
+    let mean = d.per_face.corner_mean_angle_error_deg();
     eprintln!(
         "  angle error p95 {:.3} deg, max {:.2} deg",
         d.report.angle_error_deg.p95, d.report.angle_error_deg.max

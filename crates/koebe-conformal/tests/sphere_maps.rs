@@ -50,14 +50,7 @@ fn bumpy(level: usize) -> TriMesh {
 /// Mean corner angle error in degrees: plain mean over corners, area-weighted mean.
 fn angle_errors(mesh: &TriMesh, x: &[[f64; 3]]) -> (f64, f64, usize) {
     let d = spatial_distortion(mesh, x, Outward::FromCenter([0.0; 3])).unwrap();
-    let corners: Vec<f64> = d
-        .per_face
-        .angle_error_deg
-        .iter()
-        .flatten()
-        .copied()
-        .collect();
-    let mean = corners.iter().sum::<f64>() / corners.len() as f64;
+    let mean = d.per_face.corner_mean_angle_error_deg();
     (mean, d.report.angle_error_deg.mean, d.report.flipped_faces)
 }
 

@@ -52,24 +52,7 @@ pub fn face_gradients(mesh: &TriMesh, u: &[f64]) -> Result<Vec<[f64; 3]>, Discre
 ///
 /// Fails as [`gradient_basis`].
 pub fn gradient_operator(mesh: &TriMesh) -> Result<SparseMatrix, DiscreteError> {
-    let basis = gradient_basis(mesh)?;
-    let triangles = mesh.triangles();
-    Ok(assemble_par(
-        3 * mesh.face_count(),
-        mesh.vertex_count(),
-        mesh.face_count(),
-        |f| {
-            let t = triangles[f];
-            let g = basis[f];
-            let mut out = [(0, 0, 0.0); 9];
-            for c in 0..3 {
-                for d in 0..3 {
-                    out[3 * c + d] = (3 * f + d, t[c] as usize, g[c][d]);
-                }
-            }
-            out
-        },
-    )?)
+    gradient_entries(mesh, false, |_| 1.0)
 }
 
 /// Integrated divergence of a per-face vector field `field` (#F by 3), #V:
@@ -96,25 +79,43 @@ pub fn divergence(mesh: &TriMesh, field: &[[f64; 3]]) -> Result<Vec<f64>, Discre
 ///
 /// Fails as [`gradient_basis`].
 pub fn divergence_operator(mesh: &TriMesh) -> Result<SparseMatrix, DiscreteError> {
-    let basis = gradient_basis(mesh)?;
     let areas = face_areas(mesh);
+    gradient_entries(mesh, true, |f| -areas[f])
+}
+
+/// The entries `weight(f) grad(phi_c)|_f` of [`gradient_operator`] (3#F by #V), or of its
+/// transpose (#V by 3#F) when `transpose` is set.
+fn gradient_entries(
+    mesh: &TriMesh,
+    transpose: bool,
+    weight: impl Fn(usize) -> f64 + Sync,
+) -> Result<SparseMatrix, DiscreteError> {
+    let basis = gradient_basis(mesh)?;
     let triangles = mesh.triangles();
-    Ok(assemble_par(
-        mesh.vertex_count(),
-        3 * mesh.face_count(),
-        mesh.face_count(),
-        |f| {
-            let t = triangles[f];
-            let g = basis[f];
-            let mut out = [(0, 0, 0.0); 9];
-            for c in 0..3 {
-                for d in 0..3 {
-                    out[3 * c + d] = (t[c] as usize, 3 * f + d, -areas[f] * g[c][d]);
-                }
+    let (rows, cols) = (3 * mesh.face_count(), mesh.vertex_count());
+    let (rows, cols) = if transpose {
+        (cols, rows)
+    } else {
+        (rows, cols)
+    };
+    Ok(assemble_par(rows, cols, mesh.face_count(), |f| {
+        let t = triangles[f];
+        let g = basis[f];
+        let w = weight(f);
+        let mut out = [(0, 0, 0.0); 9];
+        for c in 0..3 {
+            for d in 0..3 {
+                let (row, col) = (3 * f + d, t[c] as usize);
+                let value = w * g[c][d];
+                out[3 * c + d] = if transpose {
+                    (col, row, value)
+                } else {
+                    (row, col, value)
+                };
             }
-            out
-        },
-    )?)
+        }
+        out
+    })?)
 }
 
 /// Corner gradients of one triangle given by its positions.

@@ -394,42 +394,14 @@ pub fn shortest_seam(
         )));
     }
     let lengths = edge_lengths(mesh, he);
-    let adjacency = vertex_edges(he);
     let ev = he.edge_vertices();
     let mut target = vec![false; nv];
     for &v in to {
         target[v as usize] = true;
     }
-    let mut dist = vec![f64::INFINITY; nv];
-    let mut parent = vec![NONE; nv];
-    let mut done = vec![false; nv];
-    let mut heap = BinaryHeap::new();
-    for &v in from {
-        dist[v as usize] = 0.0;
-        heap.push(DijkstraEntry(0.0, v));
-    }
-    let mut reached = None;
-    while let Some(DijkstraEntry(d, v)) = heap.pop() {
-        let v = v as usize;
-        if done[v] {
-            continue;
-        }
-        done[v] = true;
-        if target[v] {
-            reached = Some(v);
-            break;
-        }
-        for &e in &adjacency[v] {
-            let w = other_end(ev, e, v);
-            let l = lengths[e as usize];
-            let nd = d + if l.is_finite() { l } else { f64::MAX };
-            if !done[w] && nd < dist[w] {
-                dist[w] = nd;
-                parent[w] = e;
-                heap.push(DijkstraEntry(nd, w as u32));
-            }
-        }
-    }
+    let tree = dijkstra(he, &lengths, from, |v| target[v]);
+    let parent = tree.parent;
+    let reached = tree.stopped_at;
     let Some(mut v) = reached else {
         return Err(MeshError::Topology(
             "no edge path joins the two vertex sets of the seam".into(),
@@ -460,25 +432,54 @@ pub fn is_forward(he: &HalfedgeMesh, h: Halfedge) -> bool {
 /// Dijkstra from `root` over the edges; returns the parent edge of each vertex and which were
 /// reached. Ties break by vertex index, so the tree is deterministic.
 fn shortest_path_tree(he: &HalfedgeMesh, lengths: &[f64], root: usize) -> (Vec<u32>, Vec<bool>) {
+    let tree = dijkstra(he, lengths, &[root as u32], |_| false);
+    (tree.parent, tree.done)
+}
+
+/// What [`dijkstra`] found.
+struct PathTree {
+    /// The edge to each vertex's parent, `NONE` at the sources and where not reached.
+    parent: Vec<u32>,
+    /// Whether each vertex was settled.
+    done: Vec<bool>,
+    /// The first settled vertex for which `stop` held.
+    stopped_at: Option<usize>,
+}
+
+/// Dijkstra over the edges with `lengths` from all of `sources` at once, until every vertex is
+/// settled or `stop` holds at a settled vertex. A non-finite length counts as `f64::MAX`, which
+/// makes the edge unusable rather than poisoning the tree; ties break by vertex index, so the
+/// tree is deterministic.
+fn dijkstra(
+    he: &HalfedgeMesh,
+    lengths: &[f64],
+    sources: &[u32],
+    stop: impl Fn(usize) -> bool,
+) -> PathTree {
     let nv = he.vertex_count();
     let adjacency = vertex_edges(he);
+    let ev = he.edge_vertices();
     let mut dist = vec![f64::INFINITY; nv];
     let mut parent = vec![NONE; nv];
     let mut done = vec![false; nv];
     let mut heap = BinaryHeap::new();
-    dist[root] = 0.0;
-    heap.push(DijkstraEntry(0.0, root as u32));
-    let ev = he.edge_vertices();
+    for &v in sources {
+        dist[v as usize] = 0.0;
+        heap.push(DijkstraEntry(0.0, v));
+    }
+    let mut stopped_at = None;
     while let Some(DijkstraEntry(d, v)) = heap.pop() {
         let v = v as usize;
         if done[v] {
             continue;
         }
         done[v] = true;
+        if stop(v) {
+            stopped_at = Some(v);
+            break;
+        }
         for &e in &adjacency[v] {
-            let [a, b] = ev[e as usize];
-            let w = if a as usize == v { b } else { a } as usize;
-            // A NaN length makes the edge unusable rather than poisoning the tree.
+            let w = other_end(ev, e, v);
             let l = lengths[e as usize];
             let nd = d + if l.is_finite() { l } else { f64::MAX };
             if !done[w] && nd < dist[w] {
@@ -488,7 +489,11 @@ fn shortest_path_tree(he: &HalfedgeMesh, lengths: &[f64], root: usize) -> (Vec<u
             }
         }
     }
-    (parent, done)
+    PathTree {
+        parent,
+        done,
+        stopped_at,
+    }
 }
 
 /// Edges at each vertex, in edge order.

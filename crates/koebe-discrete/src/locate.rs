@@ -471,20 +471,7 @@ mod tests {
                 points.push([x as f64, y as f64]);
             }
         }
-        let id = |x: usize, y: usize| (y * (n + 1) + x) as u32;
-        let mut tris = Vec::new();
-        for y in 0..n {
-            for x in 0..n {
-                let (a, b, c, d) = (id(x, y), id(x + 1, y), id(x + 1, y + 1), id(x, y + 1));
-                if (x + y) % 2 == 0 {
-                    tris.push([a, b, c]);
-                    tris.push([a, c, d]);
-                } else {
-                    tris.push([a, b, d]);
-                    tris.push([b, c, d]);
-                }
-            }
-        }
+        let tris = koebe_testdata::grid_triangles(n, n, koebe_testdata::Diagonals::Alternating);
         (points, tris)
     }
 

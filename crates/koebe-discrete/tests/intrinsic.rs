@@ -114,13 +114,7 @@ fn ptolemy_flip_of_an_inscribed_quad_is_the_euclidean_flip() {
     let p = |t: f64| [t.cos(), t.sin()];
     let d = |a: [f64; 2], b: [f64; 2]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
     let (k, i, l, j) = (p(0.3), p(1.9), p(3.4), p(5.0));
-    let quad = Diamond {
-        ij: d(i, j),
-        jk: d(j, k),
-        ki: d(k, i),
-        il: d(i, l),
-        lj: d(l, j),
-    };
+    let quad = diamond(d, k, i, l, j);
     let exact = d(k, l);
     for kind in [FlipKind::Euclidean, FlipKind::Ptolemy] {
         let got = flipped_length(quad, kind).unwrap();
@@ -135,13 +129,7 @@ fn hyperbolic_ptolemy_and_delaunay_on_a_hyperbolic_circle() {
     let p = |t: f64| [0.1 + 0.6 * t.cos(), -0.2 + 0.6 * t.sin()];
     let (k, i, l, j) = (p(0.2), p(2.0), p(3.1), p(4.9));
     let d = poincare_distance;
-    let quad = Diamond {
-        ij: d(i, j),
-        jk: d(j, k),
-        ki: d(k, i),
-        il: d(i, l),
-        lj: d(l, j),
-    };
+    let quad = diamond(d, k, i, l, j);
     let got = flipped_length(quad, FlipKind::HyperbolicPtolemy).unwrap();
     let exact = d(k, l);
     println!("hyperbolic Ptolemy: {got} vs {exact}");
@@ -328,4 +316,21 @@ fn torus_layout_seams_are_translations() {
     }
     assert!(motions.iter().any(|m| m.motion.m[1].re.abs() > 0.5));
     assert!(motions.iter().any(|m| m.motion.m[1].im.abs() > 0.5));
+}
+
+/// The diamond `ijk`, `jil` of four points, its sides measured by `d`.
+fn diamond(
+    d: impl Fn([f64; 2], [f64; 2]) -> f64,
+    k: [f64; 2],
+    i: [f64; 2],
+    l: [f64; 2],
+    j: [f64; 2],
+) -> Diamond {
+    Diamond {
+        ij: d(i, j),
+        jk: d(j, k),
+        ki: d(k, i),
+        il: d(i, l),
+        lj: d(l, j),
+    }
 }

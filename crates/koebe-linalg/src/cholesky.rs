@@ -231,20 +231,9 @@ impl Cholesky {
     ///
     /// Panics if `b.len() != self.dim()`.
     pub fn solve_complex(&self, b: &[Complex64]) -> Vec<Complex64> {
-        let n = self.dim();
-        assert_eq!(
-            b.len(),
-            n,
-            "Cholesky::solve_complex: right-hand side of length {} for dimension {n}",
-            b.len()
-        );
-        let mut x: Vec<f64> = b
-            .iter()
-            .map(|z| z.re)
-            .chain(b.iter().map(|z| z.im))
-            .collect();
-        self.solve_in_place(&mut x, 2);
-        (0..n).map(|i| Complex64::new(x[i], x[n + i])).collect()
+        crate::ops::solve_complex_as_two_columns("Cholesky", self.dim(), b, |x| {
+            self.solve_in_place(x, 2)
+        })
     }
 
     /// Solves `A X = B` for several right-hand sides at once (one column each).

@@ -60,20 +60,7 @@ impl Lu {
     ///
     /// Panics if `b.len() != self.dim()`.
     pub fn solve_complex(&self, b: &[Complex64]) -> Vec<Complex64> {
-        let n = self.n;
-        assert_eq!(
-            b.len(),
-            n,
-            "Lu::solve_complex: right-hand side of length {} for dimension {n}",
-            b.len()
-        );
-        let mut x: Vec<f64> = b
-            .iter()
-            .map(|z| z.re)
-            .chain(b.iter().map(|z| z.im))
-            .collect();
-        self.solve_in_place(&mut x, 2);
-        (0..n).map(|i| Complex64::new(x[i], x[n + i])).collect()
+        crate::ops::solve_complex_as_two_columns("Lu", self.n, b, |x| self.solve_in_place(x, 2))
     }
 
     /// Solves in place for `ncols` right-hand sides stored column-major in `x`.

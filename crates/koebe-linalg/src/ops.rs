@@ -218,3 +218,28 @@ pub(crate) fn column(a: &SparseMatrix, j: usize) -> (&[usize], &[f64]) {
     let range = a.symbolic().col_range(j);
     (&a.symbolic().row_idx()[range.clone()], &a.val()[range])
 }
+
+/// Solves `A x = b` for a complex `b` with a real solver of `A` (`solve` works in place on two
+/// right-hand sides stored column-major: the real parts, then the imaginary parts).
+///
+/// Panics, naming `solver`, if `b.len() != n`.
+pub(crate) fn solve_complex_as_two_columns(
+    solver: &str,
+    n: usize,
+    b: &[Complex64],
+    solve: impl FnOnce(&mut [f64]),
+) -> Vec<Complex64> {
+    assert_eq!(
+        b.len(),
+        n,
+        "{solver}::solve_complex: right-hand side of length {} for dimension {n}",
+        b.len()
+    );
+    let mut x: Vec<f64> = b
+        .iter()
+        .map(|z| z.re)
+        .chain(b.iter().map(|z| z.im))
+        .collect();
+    solve(&mut x);
+    (0..n).map(|i| Complex64::new(x[i], x[n + i])).collect()
+}

@@ -62,11 +62,7 @@ fn hermitian_solve_equals_the_real_block_form() {
             assert!(err < 1e-12, "n = {n}, {ordering:?}: relative error {err:e}");
             // The residual in complex arithmetic, too.
             let r = complex_mul_vec(&h, &z);
-            let res = r
-                .iter()
-                .zip(&b)
-                .map(|(p, q)| (p - q).norm())
-                .fold(0.0, f64::max);
+            let res = max_complex_diff(&r, &b);
             assert!(res < 1e-12, "n = {n}: residual {res:e}");
         }
     }
@@ -97,11 +93,7 @@ fn real_symbolic_factorization_serves_the_complex_one() {
     let fresh = HermitianCholesky::new(&h).unwrap();
     let b: Vec<Complex64> = (0..n).map(|i| Complex64::new(i as f64, 1.0)).collect();
     let (x, y) = (shared.solve(&b), fresh.solve(&b));
-    let diff = x
-        .iter()
-        .zip(&y)
-        .map(|(p, q)| (p - q).norm())
-        .fold(0.0, f64::max);
+    let diff = max_complex_diff(&x, &y);
     assert!(diff < 1e-10, "shared vs fresh symbolic: {diff:e}");
     // Refactoring with scaled values gives the scaled-down solution.
     let mut refactored = shared.clone();

@@ -19,15 +19,7 @@ fn roof(n: usize, s: f64) -> TriMesh {
             positions.push([x, y, s * (1.0 - x.abs())]);
         }
     }
-    let mut triangles = Vec::new();
-    for j in 0..m - 1 {
-        for i in 0..m - 1 {
-            let v = (j * m + i) as u32;
-            let (a, b, c, d) = (v, v + 1, v + m as u32 + 1, v + m as u32);
-            triangles.push([a, b, c]);
-            triangles.push([a, c, d]);
-        }
-    }
+    let triangles = koebe_testdata::grid_triangles(m - 1, m - 1, koebe_testdata::Diagonals::Same);
     TriMesh::new(positions, triangles).unwrap()
 }
 

@@ -249,22 +249,69 @@ pub fn planar_annulus(n: usize, radii: &[f64]) -> (Vec<[f64; 2]>, Vec<[u32; 3]>)
     (points, triangles)
 }
 
-/// Regular grid on `[0, 1]^2` with `n` cells a side, each cell split along alternating diagonals
-/// (no preferred direction). Vertex `(i, j)` (column `i`, row `j`) has index `j (n + 1) + i`;
-/// faces counter-clockwise. Returns (points, triangles).
-pub fn unit_square_grid(n: usize) -> (Vec<[f64; 2]>, Vec<[u32; 3]>) {
-    let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
-    let mut points = Vec::with_capacity((n + 1) * (n + 1));
-    for j in 0..=n {
-        for i in 0..=n {
-            points.push([i as f64 / n as f64, j as f64 / n as f64]);
-        }
+/// The regular octahedron inscribed in the unit sphere: vertices `+-e_x, +-e_y` (0 to 3, counter-
+/// clockwise around the z axis), then `+e_z` (4) and `-e_z` (5); eight faces, outward. Returns
+/// (positions, triangles).
+pub fn octahedron() -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+    let positions = vec![
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        [0.0, -1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [0.0, 0.0, -1.0],
+    ];
+    let mut triangles = Vec::with_capacity(8);
+    for k in 0..4u32 {
+        triangles.push([k, (k + 1) % 4, 4]);
     }
-    let mut triangles = Vec::with_capacity(2 * n * n);
-    for j in 0..n {
-        for i in 0..n {
+    for k in 0..4u32 {
+        triangles.push([(k + 1) % 4, k, 5]);
+    }
+    (positions, triangles)
+}
+
+/// Deterministic uniform numbers in `[0, 1)` from a seed (xorshift64*, Marsaglia 2003 with
+/// Vigna's multiplier): the same sequence on every run and machine.
+#[derive(Clone, Debug)]
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// The next number in `[0, 1)` (53 random bits).
+    #[allow(clippy::should_implement_trait)]
+    pub fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// `n` numbers in `[-1/2, 1/2)`.
+    pub fn vec(&mut self, n: usize) -> Vec<f64> {
+        (0..n).map(|_| self.next() - 0.5).collect()
+    }
+}
+
+/// How [`grid_triangles`] cuts each cell of a grid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Diagonals {
+    /// Every cell along the diagonal from its corner `(i, j)` to `(i + 1, j + 1)`.
+    Same,
+    /// Cells with `i + j` even along that diagonal, the others along the other one (no
+    /// preferred direction).
+    Alternating,
+}
+
+/// The triangles of a grid of `nx` by `ny` cells whose vertex `(i, j)` (column `i`, row `j`)
+/// has index `j (nx + 1) + i`, each cell cut into two counter-clockwise triangles as `diagonals`
+/// says (`2 nx ny` triangles, cell by cell, row by row).
+pub fn grid_triangles(nx: usize, ny: usize, diagonals: Diagonals) -> Vec<[u32; 3]> {
+    let id = |i: usize, j: usize| (j * (nx + 1) + i) as u32;
+    let mut triangles = Vec::with_capacity(2 * nx * ny);
+    for j in 0..ny {
+        for i in 0..nx {
             let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
-            if (i + j) % 2 == 0 {
+            if diagonals == Diagonals::Same || (i + j) % 2 == 0 {
                 triangles.push([a, b, c]);
                 triangles.push([a, c, d]);
             } else {
@@ -273,7 +320,20 @@ pub fn unit_square_grid(n: usize) -> (Vec<[f64; 2]>, Vec<[u32; 3]>) {
             }
         }
     }
-    (points, triangles)
+    triangles
+}
+
+/// Regular grid on `[0, 1]^2` with `n` cells a side, each cell split along alternating diagonals
+/// (no preferred direction). Vertex `(i, j)` (column `i`, row `j`) has index `j (n + 1) + i`;
+/// faces counter-clockwise. Returns (points, triangles).
+pub fn unit_square_grid(n: usize) -> (Vec<[f64; 2]>, Vec<[u32; 3]>) {
+    let mut points = Vec::with_capacity((n + 1) * (n + 1));
+    for j in 0..=n {
+        for i in 0..=n {
+            points.push([i as f64 / n as f64, j as f64 / n as f64]);
+        }
+    }
+    (points, grid_triangles(n, n, Diagonals::Alternating))
 }
 
 /// The boundary vertices of [`unit_square_grid`]`(n)`, in increasing index order.
@@ -669,7 +729,6 @@ pub fn midpoint_subdivide(
 pub fn sheared_grid(n: usize, shear: f64) -> (Vec<[f64; 2]>, Vec<[u32; 3]>) {
     let n = n.max(1);
     let h = 1.0 / n as f64;
-    let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
     let mut points = Vec::with_capacity((n + 1) * (n + 1));
     for j in 0..=n {
         let shift = if j % 2 == 1 { shear * h } else { 0.0 };
@@ -677,15 +736,7 @@ pub fn sheared_grid(n: usize, shear: f64) -> (Vec<[f64; 2]>, Vec<[u32; 3]>) {
             points.push([i as f64 * h + shift, j as f64 * h]);
         }
     }
-    let mut triangles = Vec::with_capacity(2 * n * n);
-    for j in 0..n {
-        for i in 0..n {
-            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
-            triangles.push([a, b, c]);
-            triangles.push([a, c, d]);
-        }
-    }
-    (points, triangles)
+    (points, grid_triangles(n, n, Diagonals::Same))
 }
 
 /// Regular triangular lattice of unit equilateral triangles in the plane z = 0: `ny + 1` rows of

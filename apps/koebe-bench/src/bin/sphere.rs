@@ -92,14 +92,7 @@ fn main() -> Result<()> {
             })?;
             let map = map.context("no run")?;
             let d = spatial_distortion(mesh, &map.positions, Outward::FromCenter([0.0; 3]))?;
-            let corners: Vec<f64> = d
-                .per_face
-                .angle_error_deg
-                .iter()
-                .flatten()
-                .copied()
-                .collect();
-            let mean = corners.iter().sum::<f64>() / corners.len().max(1) as f64;
+            let mean = d.per_face.corner_mean_angle_error_deg();
             let a = d.report.angle_error_deg;
             errors = format!(
                 "{mean:.3} / {:.3} / {:.2} ({}, {} flipped)",

@@ -53,6 +53,17 @@ pub enum DiskMethod {
     Bff,
 }
 
+impl DiskMethod {
+    /// Every method, in the order of the enum.
+    pub const ALL: [DiskMethod; 5] = [
+        DiskMethod::Tutte,
+        DiskMethod::Harmonic,
+        DiskMethod::Lscm,
+        DiskMethod::Scp,
+        DiskMethod::Bff,
+    ];
+}
+
 /// What the boundary of a disk map should be (see the module table for which methods accept
 /// which).
 #[derive(Clone, Debug, PartialEq)]

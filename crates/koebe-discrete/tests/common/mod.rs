@@ -3,20 +3,7 @@
 
 use koebe_mesh::TriMesh;
 
-/// Deterministic uniform numbers in [0, 1) (xorshift64*).
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn vec(&mut self, n: usize) -> Vec<f64> {
-        (0..n).map(|_| self.next() - 0.5).collect()
-    }
-}
+pub use koebe_testdata::Rng;
 
 /// The unit square cut into `n x n` cells, each split into two counter-clockwise triangles
 /// (alternating diagonals), interior vertices moved by up to `jitter` cell widths.
@@ -36,19 +23,7 @@ pub fn jittered_grid(n: usize, jitter: f64, seed: u64) -> (TriMesh, Vec<u32>) {
             points.push([x, y]);
         }
     }
-    let mut triangles = Vec::with_capacity(2 * n * n);
-    for j in 0..n {
-        for i in 0..n {
-            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
-            if (i + j) % 2 == 0 {
-                triangles.push([a, b, c]);
-                triangles.push([a, c, d]);
-            } else {
-                triangles.push([a, b, d]);
-                triangles.push([b, c, d]);
-            }
-        }
-    }
+    let triangles = koebe_testdata::grid_triangles(n, n, koebe_testdata::Diagonals::Alternating);
     let mut boundary = Vec::with_capacity(4 * n);
     boundary.extend((0..n).map(|i| id(i, 0)));
     boundary.extend((0..n).map(|j| id(n, j)));

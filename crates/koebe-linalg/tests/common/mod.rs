@@ -3,21 +3,7 @@
 
 use koebe_linalg::{SparseMatrix, TripletBuilder};
 
-/// Deterministic uniform numbers in [0, 1).
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn next(&mut self) -> f64 {
-        // xorshift64*
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn vec(&mut self, n: usize) -> Vec<f64> {
-        (0..n).map(|_| self.next() - 0.5).collect()
-    }
-}
+pub use koebe_testdata::Rng;
 
 pub type Dense = Vec<Vec<f64>>;
 
@@ -106,6 +92,15 @@ pub fn max_abs_diff(x: &[f64], y: &[f64]) -> f64 {
     x.iter()
         .zip(y)
         .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max)
+}
+
+/// `max_i |x_i - y_i|` of two complex vectors of the same length.
+pub fn max_complex_diff(x: &[koebe_linalg::Complex64], y: &[koebe_linalg::Complex64]) -> f64 {
+    assert_eq!(x.len(), y.len());
+    x.iter()
+        .zip(y)
+        .map(|(p, q)| (p - q).norm())
         .fold(0.0, f64::max)
 }
 

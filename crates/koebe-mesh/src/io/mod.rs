@@ -662,6 +662,16 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, x: f64) {
     let _ = write!(out, "{x}");
 }
 
+/// Writes `values` with [`push_f64`], separated by single spaces (no line end).
+pub(crate) fn push_f64s(out: &mut Vec<u8>, values: &[f64]) {
+    for (k, &x) in values.iter().enumerate() {
+        if k > 0 {
+            out.push(b' ');
+        }
+        push_f64(out, x);
+    }
+}
+
 /// The lines of a text file with their 1-based numbers, `#` comments and surrounding whitespace
 /// removed, blank lines skipped. Fails on content that is not UTF-8, naming the line.
 pub(crate) fn content_lines(

@@ -8,7 +8,7 @@
 //! numbers (which `tobj` does not report) for error messages and validation; `tobj` is handed only
 //! the coordinate lines, so it does not parse the faces a second time.
 
-use super::{content_lines, fan, parse_f64, push_f64, ParseError, RawMesh};
+use super::{content_lines, fan, parse_f64, push_f64s, ParseError, RawMesh};
 use crate::trimesh::TriMesh;
 use std::io::Write;
 
@@ -310,19 +310,13 @@ pub(crate) fn write(mesh: &TriMesh, uv: Option<&[[f64; 2]]>) -> Vec<u8> {
     let mut out = Vec::with_capacity(mesh.vertex_count() * 40 + mesh.face_count() * 24);
     for p in mesh.positions() {
         out.extend_from_slice(b"v ");
-        push_f64(&mut out, p[0]);
-        out.push(b' ');
-        push_f64(&mut out, p[1]);
-        out.push(b' ');
-        push_f64(&mut out, p[2]);
+        push_f64s(&mut out, p);
         out.push(b'\n');
     }
     if let Some(uv) = uv {
         for t in uv {
             out.extend_from_slice(b"vt ");
-            push_f64(&mut out, t[0]);
-            out.push(b' ');
-            push_f64(&mut out, t[1]);
+            push_f64s(&mut out, t);
             out.push(b'\n');
         }
     }

@@ -3,7 +3,7 @@
 //! columns ignored), `#` comments. Polygons are fan-triangulated.
 
 use super::{
-    capped_capacity, content_lines, fan, parse_f64, push_f64, Location, ParseError, RawMesh,
+    capped_capacity, content_lines, fan, parse_f64, push_f64s, Location, ParseError, RawMesh,
     ReadLimits,
 };
 use crate::trimesh::TriMesh;
@@ -143,11 +143,7 @@ pub(crate) fn write(mesh: &TriMesh) -> Vec<u8> {
     let mut out = Vec::with_capacity(mesh.vertex_count() * 40 + mesh.face_count() * 24);
     let _ = writeln!(out, "OFF\n{} {} 0", mesh.vertex_count(), mesh.face_count());
     for p in mesh.positions() {
-        push_f64(&mut out, p[0]);
-        out.push(b' ');
-        push_f64(&mut out, p[1]);
-        out.push(b' ');
-        push_f64(&mut out, p[2]);
+        push_f64s(&mut out, p);
         out.push(b'\n');
     }
     for t in mesh.triangles() {

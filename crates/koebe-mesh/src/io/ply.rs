@@ -5,7 +5,7 @@
 //! integer types, fan-triangulated. Every other element and property, lists included, is skipped.
 //! Binary data is read straight from the byte buffer, one row at a time, without per-row allocation.
 
-use super::{capped_capacity, fan, push_f64, Location, ParseError, RawMesh, ReadLimits};
+use super::{capped_capacity, fan, push_f64s, Location, ParseError, RawMesh, ReadLimits};
 use crate::trimesh::TriMesh;
 use std::io::Write;
 
@@ -722,16 +722,10 @@ pub(crate) fn write(mesh: &TriMesh, uv: Option<&[[f64; 2]]>, ascii: bool) -> Vec
     for (i, p) in mesh.positions().iter().enumerate() {
         let t = uv.and_then(|uv| uv.get(i));
         if ascii {
-            push_f64(&mut out, p[0]);
-            out.push(b' ');
-            push_f64(&mut out, p[1]);
-            out.push(b' ');
-            push_f64(&mut out, p[2]);
+            push_f64s(&mut out, p);
             if let Some(t) = t {
                 out.push(b' ');
-                push_f64(&mut out, t[0]);
-                out.push(b' ');
-                push_f64(&mut out, t[1]);
+                push_f64s(&mut out, t);
             }
             out.push(b'\n');
         } else {

@@ -1,6 +1,7 @@
 //! Test meshes generated in code: planar grids and disks, spheres, a torus and a bumpy sheet.
 #![allow(dead_code)]
 
+use koebe_testdata::Diagonals;
 use std::f64::consts::{PI, TAU};
 
 /// A planar mesh: coordinates and counter-clockwise triangles.
@@ -24,15 +25,7 @@ pub fn square_grid(n: u32) -> Planar {
             coords.push([f64::from(i) / f64::from(n), f64::from(j) / f64::from(n)]);
         }
     }
-    let idx = |i: u32, j: u32| j * (n + 1) + i;
-    let mut triangles = Vec::new();
-    for j in 0..n {
-        for i in 0..n {
-            let (a, b, c, d) = (idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1));
-            triangles.push([a, b, c]);
-            triangles.push([a, c, d]);
-        }
-    }
+    let triangles = koebe_testdata::grid_triangles(n as usize, n as usize, Diagonals::Same);
     Planar { coords, triangles }
 }
 
@@ -103,15 +96,7 @@ fn parametric(
             uv.push(g(s, t));
         }
     }
-    let idx = |i: u32, j: u32| j * (ns + 1) + i;
-    let mut triangles = Vec::new();
-    for j in 0..nt {
-        for i in 0..ns {
-            let (a, b, c, d) = (idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1));
-            triangles.push([a, b, c]);
-            triangles.push([a, c, d]);
-        }
-    }
+    let mut triangles = koebe_testdata::grid_triangles(ns as usize, nt as usize, Diagonals::Same);
     let [a, b, c] = triangles[0].map(|v| positions[v as usize]);
     let n = cross(sub(b, a), sub(c, a));
     let centroid = [
