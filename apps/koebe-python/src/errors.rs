@@ -118,6 +118,8 @@ impl From<ConformalError> for Failure {
             | ConformalError::CountMismatch { .. }
             | ConformalError::InvalidVertex { .. }
             | ConformalError::InvalidArgument(_)
+            | ConformalError::Form(_)
+            | ConformalError::Intrinsic(_)
             | ConformalError::GaussBonnet { .. }
             | ConformalError::GaussBonnetTarget { .. } => Self::BadInput(message),
             ConformalError::NonFiniteResult { .. }

@@ -18,7 +18,7 @@ use crate::error::ConformalError;
 use crate::topology_check::gate;
 use koebe_discrete::forms::{
     closed_forms_dual, exterior_derivative, inner_product, integrate_on_cut, wedge_integral,
-    FormError, HarmonicProjector,
+    HarmonicProjector,
 };
 use koebe_discrete::homology::{cut_along, homology_basis_of, shortest_seam, CutMesh};
 use koebe_discrete::try_cotan_laplacian;
@@ -112,14 +112,14 @@ pub fn annulus_map(
 
     let he = surface.halfedges();
     let basis = homology_basis_of(mesh, he)?;
-    let closed = closed_forms_dual(he, &basis).map_err(from_form_error)?;
+    let closed = closed_forms_dual(he, &basis)?;
     let Some(generator) = closed.first() else {
         return Err(ConformalError::InvalidArgument(
             "the annulus has no homology generator".into(),
         ));
     };
-    let projector = HarmonicProjector::new(mesh, he).map_err(from_form_error)?;
-    let omega = projector.project(generator).map_err(from_form_error)?;
+    let projector = HarmonicProjector::new(mesh, he)?;
+    let omega = projector.project(generator)?;
     let df = exterior_derivative(he, &f);
     let energy = inner_product(projector.weights(), &df, &df);
     let pairing = wedge_integral(he, &df, &omega.form);
@@ -135,7 +135,7 @@ pub fn annulus_map(
 
     let cut_edges = shortest_seam(mesh, he, &loops[inner], &loops[outer])?;
     let cut = cut_along(mesh, he, &cut_edges)?;
-    let g = integrate_on_cut(&cut, he, &conjugate).map_err(from_form_error)?;
+    let g = integrate_on_cut(&cut, he, &conjugate)?;
     crate::progress::report("annulus map", 0.75);
     let scale = 2.0 * PI / period;
     let log_polar: Vec<[f64; 2]> = cut
@@ -212,23 +212,4 @@ pub(crate) fn dirichlet_harmonic(
         });
     }
     Ok(x)
-}
-
-/// The conformal-map error for a failure of the 1-form machinery.
-pub(crate) fn from_form_error(e: FormError) -> ConformalError {
-    match e {
-        FormError::Mesh(m) => ConformalError::Mesh(m),
-        FormError::Discrete(d) => ConformalError::Discrete(d),
-        FormError::Linalg(l) => ConformalError::Linalg(l),
-        FormError::CountMismatch {
-            what,
-            expected,
-            found,
-        } => ConformalError::CountMismatch {
-            what,
-            expected,
-            found,
-        },
-        other => ConformalError::InvalidArgument(other.to_string()),
-    }
 }

@@ -1,5 +1,7 @@
 //! Errors of the conformal maps, naming the element at fault.
 
+use koebe_discrete::forms::FormError;
+use koebe_discrete::intrinsic::IntrinsicError;
 use koebe_discrete::DiscreteError;
 use koebe_linalg::LinalgError;
 use koebe_mesh::topology::Topology;
@@ -93,6 +95,14 @@ pub enum ConformalError {
         /// The first vertex with a NaN or infinite coordinate.
         vertex: usize,
     },
+    /// A failure of the harmonic 1-form machinery of `koebe-discrete` other than a mesh,
+    /// operator, linear algebra or count failure (which keep their own variants): a singular
+    /// wedge-product system, a non-finite form value.
+    #[error("harmonic forms: {0}")]
+    Form(FormError),
+    /// An intrinsic triangulation failure (a flip, a layout, an invalid triangle).
+    #[error("intrinsic triangulation: {0}")]
+    Intrinsic(#[from] IntrinsicError),
     /// A linear algebra failure (factorization of a matrix that is not positive definite, ...).
     #[error("linear algebra: {0}")]
     Linalg(#[from] LinalgError),
@@ -102,6 +112,28 @@ pub enum ConformalError {
     /// A mesh failure reported by `koebe-mesh`.
     #[error("mesh: {0}")]
     Mesh(#[from] MeshError),
+}
+
+impl From<FormError> for ConformalError {
+    /// The mesh, operator, linear algebra and count failures of the forms as this enum's own
+    /// variants (matchable as from any other map), the others as [`ConformalError::Form`].
+    fn from(e: FormError) -> Self {
+        match e {
+            FormError::Mesh(m) => Self::Mesh(m),
+            FormError::Discrete(d) => Self::Discrete(d),
+            FormError::Linalg(l) => Self::Linalg(l),
+            FormError::CountMismatch {
+                what,
+                expected,
+                found,
+            } => Self::CountMismatch {
+                what,
+                expected,
+                found,
+            },
+            other => Self::Form(other),
+        }
+    }
 }
 
 /// ": it is a closed genus-0 surface, try `koebe sphere`" for a known kind, nothing otherwise.
@@ -131,5 +163,36 @@ impl ConformalError {
             found,
             kind: None,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use koebe_discrete::intrinsic::IntrinsicTriangulation;
+
+    #[test]
+    fn form_and_intrinsic_failures_keep_their_type() {
+        let singular = FormError::SingularWedge {
+            count: 2,
+            pivot: 0.0,
+        };
+        let e = ConformalError::from(singular.clone());
+        assert_eq!(e, ConformalError::Form(singular));
+        assert!(e.to_string().starts_with("harmonic forms: "), "{e}");
+        // The failures the other maps report through their own variants keep them.
+        let count = FormError::CountMismatch {
+            what: "edge values",
+            expected: 3,
+            found: 2,
+        };
+        assert!(matches!(
+            ConformalError::from(count),
+            ConformalError::CountMismatch { expected: 3, .. }
+        ));
+        let bad = IntrinsicTriangulation::from_face_lengths(3, &[[0, 1, 2]], &[[-1.0, 1.0, 1.0]])
+            .unwrap_err();
+        let e: ConformalError = bad.clone().into();
+        assert_eq!(e, ConformalError::Intrinsic(bad));
     }
 }

@@ -25,7 +25,6 @@
 //!   its bottom and top, glued by `w -> w + 2 pi i`), `gamma_0` its right side, `gamma_1` its left
 //!   side, and every other loop a vertical slit `Re w = a_j` (parallel to the sides).
 
-use crate::annulus::from_form_error;
 use crate::error::ConformalError;
 use crate::fold_repair::{flipped_count as flipped, repair_folds, FoldRepair};
 use crate::topology_check::{check_geometry, require_topology};
@@ -157,7 +156,7 @@ pub fn circular_slit_map(
     const MAP: &str = "circular slit map";
     let form = SlitForm::new(mesh, options, MAP)?;
     let cut = cut_along(mesh, &form.he, &cut_graph(&form.he, &form.basis)?)?;
-    let g = integrate_on_cut(&cut, &form.he, &form.conjugate).map_err(from_form_error)?;
+    let g = integrate_on_cut(&cut, &form.he, &form.conjugate)?;
     crate::progress::report(MAP, 0.75);
     let nv = mesh.vertex_count();
     let loops = &form.topology.boundary_loops;
@@ -237,7 +236,7 @@ pub fn parallel_slit_map(
     let loops = &form.topology.boundary_loops;
     let seam = shortest_seam(mesh, &form.he, &loops[form.inner], &loops[form.outer])?;
     let cut = cut_along(mesh, &form.he, &seam)?;
-    let g = integrate_on_cut(&cut, &form.he, &form.conjugate).map_err(from_form_error)?;
+    let g = integrate_on_cut(&cut, &form.he, &form.conjugate)?;
     crate::progress::report(MAP, 0.75);
     let g0 = g[loops[form.outer][0] as usize];
     let mut uv: Vec<[f64; 2]> = cut
@@ -429,12 +428,12 @@ impl SlitForm {
         // The conjugate: sum_j c_j omega_j with int df_m ^ *du = <df_m, du>.
         let he = HalfedgeMesh::new(mesh)?;
         let basis = homology_basis_of(mesh, &he)?;
-        let closed = closed_forms_dual(&he, &basis).map_err(from_form_error)?;
-        let projector = HarmonicProjector::new(mesh, &he).map_err(from_form_error)?;
+        let closed = closed_forms_dual(&he, &basis)?;
+        let projector = HarmonicProjector::new(mesh, &he)?;
         let mut omegas = Vec::with_capacity(closed.len());
         let mut residual = 0.0f64;
         for w in &closed {
-            let h = projector.project(w).map_err(from_form_error)?;
+            let h = projector.project(w)?;
             residual = residual
                 .max(h.closedness_residual)
                 .max(h.coclosedness_residual);

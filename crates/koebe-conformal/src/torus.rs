@@ -16,7 +16,6 @@
 //!    `tau`: every face of the fundamental domain is translated by the deck group and clipped to
 //!    the parallelogram ([`recut_to_parallelogram`]).
 
-use crate::annulus::from_form_error;
 use crate::error::ConformalError;
 use crate::topology_check::gate;
 use koebe_discrete::forms::integrate_on_cut;
@@ -439,9 +438,9 @@ pub fn torus_map(input: &impl AsSurface) -> Result<TorusMap, ConformalError> {
     let he = surface.halfedges();
     crate::progress::report("torus map", 0.0);
     let basis = homology_basis_of(mesh, he)?;
-    let projector = HarmonicProjector::new(mesh, he).map_err(from_form_error)?;
+    let projector = HarmonicProjector::new(mesh, he)?;
     crate::progress::report("torus map", 0.25);
-    let holo = holomorphic_basis(he, &basis, &projector).map_err(from_form_error)?;
+    let holo = holomorphic_basis(he, &basis, &projector)?;
     crate::progress::report("torus map", 0.5);
     let (re, im) = match (holo.real.first(), holo.imaginary.first()) {
         (Some(r), Some(i)) if basis.generators.len() == 2 => (r, i),
@@ -509,8 +508,8 @@ pub fn torus_map(input: &impl AsSurface) -> Result<TorusMap, ConformalError> {
     let cut_edges = cut_graph(he, &basis)?;
     let cut = cut_along(mesh, he, &cut_edges)?;
     crate::progress::report("torus map", 0.75);
-    let u = integrate_on_cut(&cut, he, &nre).map_err(from_form_error)?;
-    let v = integrate_on_cut(&cut, he, &nim).map_err(from_form_error)?;
+    let u = integrate_on_cut(&cut, he, &nre)?;
+    let v = integrate_on_cut(&cut, he, &nim)?;
     let uv: Vec<[f64; 2]> = u.into_iter().zip(v).map(|(a, b)| [a, b]).collect();
     if let Some(k) = uv
         .iter()

@@ -14,9 +14,7 @@
 use super::mobius::DiskMobius;
 use crate::error::ConformalError;
 use koebe_discrete::homology::CutMesh;
-use koebe_discrete::intrinsic::{
-    layout_hyperbolic, poincare_distance, IntrinsicError, IntrinsicTriangulation,
-};
+use koebe_discrete::intrinsic::{layout_hyperbolic, poincare_distance, IntrinsicTriangulation};
 use koebe_mesh::connectivity::{Halfedge, HalfedgeMesh};
 use std::collections::VecDeque;
 
@@ -90,12 +88,10 @@ pub fn layout_cut_mesh(
             f
         }
     };
-    let intrinsic = |e: IntrinsicError| ConformalError::InvalidArgument(format!("layout: {e}"));
     let triangles: Vec<[u32; 3]> = (0..nf).map(|f| he.triangles()[old_face(f)]).collect();
     let sides: Vec<[f64; 3]> = (0..nf).map(|f| face_lengths(old_face(f))).collect();
     let triangulation =
-        IntrinsicTriangulation::from_face_lengths(he.vertex_count(), &triangles, &sides)
-            .map_err(intrinsic)?;
+        IntrinsicTriangulation::from_face_lengths(he.vertex_count(), &triangles, &sides)?;
     let mut is_cut = vec![false; triangulation.edge_count()];
     for f in 0..nf {
         for c in 0..3 {
@@ -103,7 +99,7 @@ pub fn layout_cut_mesh(
             is_cut[triangulation.edge(3 * f + c)] = cut.is_cut_edge[old];
         }
     }
-    let developed = layout_hyperbolic(&triangulation, Some(&is_cut)).map_err(intrinsic)?;
+    let developed = layout_hyperbolic(&triangulation, Some(&is_cut))?;
     let mut positions: Vec<Option<[f64; 2]>> = vec![None; cut.mesh.vertex_count()];
     for (f, corners) in developed.corners.iter().enumerate() {
         let t = tri[old_face(f)];
