@@ -12,6 +12,7 @@ pub mod error;
 pub mod flow;
 pub mod fold_repair;
 pub mod hyperbolic;
+pub mod newton;
 pub mod normalize;
 pub mod progress;
 pub mod quadrilateral;

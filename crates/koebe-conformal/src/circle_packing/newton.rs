@@ -6,6 +6,7 @@ use super::layout::{planar_layout, PackingLayout};
 use super::pattern::{check_count, CirclePattern, FaceState};
 use super::Background;
 use crate::error::ConformalError;
+use crate::newton::{newton, Direction, Factorizations, NewtonOptions, NewtonProblem, NewtonStop};
 use koebe_linalg::{Cholesky, SparseMatrix, SymbolicCholesky, TripletBuilder};
 use serde::Serialize;
 use std::f64::consts::{PI, TAU};
@@ -207,18 +208,8 @@ pub fn circle_packing_flow(
             .for_each(|t| *t -= defect / n as f64);
     }
     let free: Vec<bool> = (0..n).map(|v| has_target[v] && Some(v) != pin).collect();
-    let mut system = NewtonSystem::new(pattern, &free)?;
-    let floor = |curvature: &[f64]| {
-        let one_vertex = 8.0 * f64::EPSILON * TAU;
-        if pin.is_some() {
-            let total = compensated_sum((0..n).map(|v| curvature[v] - solve_target[v]));
-            total.abs() + one_vertex
-        } else {
-            one_vertex
-        }
-    };
-
-    let mut u = initial_u.to_vec();
+    let system = NewtonSystem::new(pattern, &free)?;
+    let u = initial_u.to_vec();
     if let Some(v) = u.iter().position(|x| !x.is_finite()) {
         return Err(ConformalError::InvalidVertex {
             vertex: v,
@@ -226,111 +217,67 @@ pub fn circle_packing_flow(
             reason: format!("its conformal variable {} is not finite", u[v]),
         });
     }
-    let mut radii = pattern.radii(&u);
-    let mut state = pattern
+    let mut flow = PackingNewton {
+        pattern,
+        target: &target,
+        has_target: &has_target,
+        solve_target: &solve_target,
+        pinned: pin.is_some(),
+        tolerance: options.tolerance,
+        max_step: options.max_step,
+        system,
+    };
+    let radii = pattern.radii(&u);
+    let face = pattern
         .face_state(&radii)
         .map_err(|face| ConformalError::DegenerateFace { face })?;
-    let mut curvature = pattern.curvatures_of(&state);
-    let mut residual = residual_norms(&curvature, &target, &has_target);
-    let mut report = CirclePackingReport {
-        converged: false,
-        termination: Termination::IterationLimit,
-        roundoff_floor: 0.0,
-        worst_vertex: None,
-        iterations: 0,
-        curvature_residual: residual.max,
-        residual_history: vec![residual.max],
-        step_lengths: Vec::new(),
-        symbolic_factorizations: 0,
-        numeric_factorizations: 0,
-        seconds: 0.0,
+    let start_state = flow.state(radii, face);
+    let mut newton_options = NewtonOptions::new(
+        options.tolerance,
+        options.max_iterations,
+        options.max_halvings,
+    );
+    newton_options.min_step = MIN_STEP;
+    let free_vertices = flow.system.free_vertices.clone();
+    let run = newton(&mut flow, u, start_state, &free_vertices, &newton_options)?;
+    let (u, newton_report) = (run.x, run.report);
+    let PackState {
+        radii,
+        face: state,
+        curvature,
+        norms: residual,
+    } = run.state;
+    // No decrease along the Newton direction, or only by a negligible step: the target is out
+    // of reach (radii running off to zero or infinity) or rounding dominates. At the round-off
+    // floor no step can decrease the residual reliably: a stall there, not a failure of the
+    // direction.
+    let at_floor = residual.max < 100.0 * flow.floor(&curvature);
+    let termination = match newton_report.stop {
+        Some(NewtonStop::Converged) => Termination::Converged,
+        Some(NewtonStop::Stalled) => Termination::Stalled,
+        Some(NewtonStop::NoDecrease | NewtonStop::ShortStep) if at_floor => Termination::Stalled,
+        Some(NewtonStop::NoDecrease) => Termination::NoDecrease,
+        Some(NewtonStop::ShortStep) => Termination::ShortStep,
+        Some(NewtonStop::IterationLimit) | None => Termination::IterationLimit,
     };
-    loop {
-        if residual.max < options.tolerance {
-            report.termination = Termination::Converged;
-            break;
-        }
-        if report.iterations >= options.max_iterations {
-            report.termination = Termination::IterationLimit;
-            break;
-        }
-        // Stalled: no halving over the last steps, at a residual within a hundred times the
-        // round-off the data show.
-        let h = &report.residual_history;
-        if h.len() > STALL_STEPS
-            && h[h.len() - 1] > 0.5 * h[h.len() - 1 - STALL_STEPS]
-            && residual.max < 100.0 * floor(&curvature)
-        {
-            report.termination = Termination::Stalled;
-            break;
-        }
-        let rhs: Vec<f64> = system
-            .free_vertices
-            .iter()
-            .map(|&v| solve_target[v] - curvature[v])
-            .collect();
-        let delta = system.solve(pattern, &radii, &state, &rhs, &mut report)?;
-        let longest = delta.iter().fold(0.0f64, |m, d| m.max(d.abs()));
-        let mut t = if longest > options.max_step {
-            options.max_step / longest
-        } else {
-            1.0
-        };
-        let mut accepted = None;
-        for _ in 0..=options.max_halvings {
-            let mut trial = u.clone();
-            for (&v, d) in system.free_vertices.iter().zip(&delta) {
-                trial[v] += t * d;
-            }
-            let trial_radii = pattern.radii(&trial);
-            if let Ok(trial_state) = pattern.face_state(&trial_radii) {
-                let k = pattern.curvatures_of(&trial_state);
-                let norms = residual_norms(&k, &target, &has_target);
-                if norms.max < options.tolerance || norms.l2 <= (1.0 - 1e-4 * t) * residual.l2 {
-                    accepted = Some((trial, trial_radii, trial_state, k, norms));
-                    break;
-                }
-            }
-            t *= 0.5;
-        }
-        // No decrease along the Newton direction, or only by a negligible step: the target is
-        // out of reach (radii running off to zero or infinity) or rounding dominates.
-        // At the round-off floor no step can decrease the residual reliably: a stall there,
-        // not a failure of the direction.
-        let at_floor = residual.max < 100.0 * floor(&curvature);
-        let Some((next_u, next_radii, next_state, k, norms)) = accepted else {
-            report.termination = if at_floor {
-                Termination::Stalled
-            } else {
-                Termination::NoDecrease
-            };
-            break;
-        };
-        if t < MIN_STEP && norms.max >= options.tolerance {
-            report.termination = if at_floor {
-                Termination::Stalled
-            } else {
-                Termination::ShortStep
-            };
-            break;
-        }
-        u = next_u;
-        radii = next_radii;
-        state = next_state;
-        curvature = k;
-        residual = norms;
-        report.iterations += 1;
-        report.step_lengths.push(t);
-        report.residual_history.push(residual.max);
-    }
-    report.curvature_residual = residual.max;
-    report.converged = residual.max < options.tolerance;
-    report.worst_vertex = (0..n).filter(|&v| has_target[v]).max_by(|&a, &b| {
+    let worst_vertex = (0..n).filter(|&v| has_target[v]).max_by(|&a, &b| {
         (curvature[a] - target[a])
             .abs()
             .total_cmp(&(curvature[b] - target[b]).abs())
     });
-    report.roundoff_floor = floor(&curvature);
+    let mut report = CirclePackingReport {
+        converged: residual.max < options.tolerance,
+        termination,
+        roundoff_floor: flow.floor(&curvature),
+        worst_vertex,
+        iterations: newton_report.iterations,
+        curvature_residual: residual.max,
+        residual_history: newton_report.residual_history,
+        step_lengths: newton_report.step_lengths,
+        symbolic_factorizations: newton_report.factorizations.symbolic,
+        numeric_factorizations: newton_report.factorizations.numeric,
+        seconds: 0.0,
+    };
     let edge_lengths = pattern.lengths_of_radii(&radii);
     let target_curvature = (0..n)
         .map(|v| {
@@ -488,6 +435,118 @@ fn residual_norms(curvature: &[f64], target: &[f64], has_target: &[bool]) -> Res
     r
 }
 
+/// One evaluation of a packing: radii, face state, curvatures and the residual norms.
+struct PackState {
+    radii: Vec<f64>,
+    face: FaceState,
+    curvature: Vec<f64>,
+    norms: Residual,
+}
+
+/// [`circle_packing_flow`]'s Newton iteration: the residual's L2 norm decreasing by the Armijo
+/// factor `1 - 1e-4 t` (or the tolerance reached), the step capped at
+/// [`CirclePackingOptions::max_step`], stalled when the residual stops halving near the
+/// round-off floor.
+struct PackingNewton<'a> {
+    pattern: &'a CirclePattern,
+    /// The targets as given (for the residual).
+    target: &'a [f64],
+    has_target: &'a [bool],
+    /// The targets the reduced system solves for (Gauss-Bonnet defect spread).
+    solve_target: &'a [f64],
+    /// Whether a radius is pinned.
+    pinned: bool,
+    tolerance: f64,
+    max_step: f64,
+    system: NewtonSystem,
+}
+
+impl PackingNewton<'_> {
+    fn state(&self, radii: Vec<f64>, face: FaceState) -> PackState {
+        let curvature = self.pattern.curvatures_of(&face);
+        let norms = residual_norms(&curvature, self.target, self.has_target);
+        PackState {
+            radii,
+            face,
+            curvature,
+            norms,
+        }
+    }
+
+    /// [`CirclePackingReport::roundoff_floor`] at `curvature`.
+    fn floor(&self, curvature: &[f64]) -> f64 {
+        let one_vertex = 8.0 * f64::EPSILON * TAU;
+        if self.pinned {
+            let n = self.solve_target.len();
+            let total = compensated_sum((0..n).map(|v| curvature[v] - self.solve_target[v]));
+            total.abs() + one_vertex
+        } else {
+            one_vertex
+        }
+    }
+}
+
+impl NewtonProblem for PackingNewton<'_> {
+    type State = PackState;
+    type Error = ConformalError;
+
+    fn evaluate(&mut self, u: &[f64]) -> Result<Option<PackState>, ConformalError> {
+        let radii = self.pattern.radii(u);
+        Ok(self
+            .pattern
+            .face_state(&radii)
+            .ok()
+            .map(|face| self.state(radii, face)))
+    }
+
+    fn residual(&self, state: &PackState) -> f64 {
+        state.norms.max
+    }
+
+    fn direction(
+        &mut self,
+        _u: &[f64],
+        state: &PackState,
+        factorizations: &mut Factorizations,
+    ) -> Result<Direction, ConformalError> {
+        let rhs: Vec<f64> = self
+            .system
+            .free_vertices
+            .iter()
+            .map(|&v| self.solve_target[v] - state.curvature[v])
+            .collect();
+        let step = self.system.solve(
+            self.pattern,
+            &state.radii,
+            &state.face,
+            &rhs,
+            factorizations,
+        )?;
+        Ok(Direction { step, slope: 0.0 })
+    }
+
+    fn sufficient_decrease(&self, current: &PackState, trial: &PackState, t: f64, _: f64) -> bool {
+        trial.norms.max < self.tolerance || trial.norms.l2 <= (1.0 - 1e-4 * t) * current.norms.l2
+    }
+
+    fn first_step(&self, step: &[f64]) -> f64 {
+        let longest = step.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+        if longest > self.max_step {
+            self.max_step / longest
+        } else {
+            1.0
+        }
+    }
+
+    /// No halving of the residual over the last [`STALL_STEPS`] steps, at a residual within a
+    /// hundred times the round-off the data show.
+    fn stalled(&self, state: &PackState, h: &[f64]) -> bool {
+        h.len() > STALL_STEPS
+            && h[h.len() - 1] > 0.5 * h[h.len() - 1 - STALL_STEPS]
+            && state.norms.max < 100.0 * self.floor(&state.curvature)
+    }
+}
+
 /// The reduced Newton matrix on the free vertices: its pattern, where each face's 3 by 3 block
 /// lands in the value array, and the Cholesky factorization kept across steps.
 struct NewtonSystem {
@@ -560,7 +619,7 @@ impl NewtonSystem {
         radii: &[f64],
         state: &FaceState,
         rhs: &[f64],
-        report: &mut CirclePackingReport,
+        factorizations: &mut Factorizations,
     ) -> Result<Vec<f64>, ConformalError> {
         if self.free_vertices.is_empty() {
             return Ok(Vec::new());
@@ -582,14 +641,14 @@ impl NewtonSystem {
             }
             None => {
                 let symbolic = SymbolicCholesky::new(&self.matrix)?;
-                report.symbolic_factorizations += 1;
+                factorizations.symbolic += 1;
                 let factor = Cholesky::with_symbolic(&symbolic, &self.matrix)?;
                 let x = factor.solve(rhs);
                 self.factor = Some(factor);
                 x
             }
         };
-        report.numeric_factorizations += 1;
+        factorizations.numeric += 1;
         Ok(x)
     }
 }

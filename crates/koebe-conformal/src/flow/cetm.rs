@@ -33,13 +33,17 @@
 use super::lobachevsky::lobachevsky;
 use super::FlowError;
 use crate::circle_packing::angle_sums::{angle_defects, close_triangle};
+use crate::newton::{
+    armijo, newton, Direction, Factorizations, KeptCholesky, NewtonOptions, NewtonProblem,
+    NewtonStop,
+};
 use koebe_discrete::cotan_laplacian_from_lengths;
 use koebe_discrete::intrinsic::triangle::euclidean_angles_extended;
 use koebe_discrete::intrinsic::{
     cut_triangulation, layout_flat, CutTriangulation, FlipKind, Geometry, IntrinsicTriangulation,
     SeamMotion,
 };
-use koebe_linalg::{try_submatrix, Cholesky, SparseMatrix};
+use koebe_linalg::{try_submatrix, SparseMatrix};
 use koebe_mesh::TriMesh;
 use rayon::prelude::*;
 use std::f64::consts::PI;
@@ -177,6 +181,17 @@ impl Default for CetmOptions {
 }
 
 impl CetmOptions {
+    /// The driver's options for these, on the unknowns `free` (no iteration without one),
+    /// reporting progress as `stage`.
+    pub(crate) fn newton(&self, free: &[usize], stage: &'static str) -> NewtonOptions {
+        let max_iterations = if free.is_empty() {
+            0
+        } else {
+            self.max_iterations
+        };
+        NewtonOptions::new(self.tolerance, max_iterations, self.max_backtracks).reporting(stage)
+    }
+
     /// These options with flips on or off.
     pub fn with_flips(mut self, flips: bool) -> Self {
         self.flips = flips;
@@ -252,67 +267,29 @@ pub fn cetm(
     }
     let mut problem = CetmProblem::new(tri, target, options.flips)?;
     let free = problem.free.clone();
-    let mut u = problem.initial_u();
-    let mut ev = problem.evaluate(&u)?;
-    let mut energy_history = vec![ev.energy];
-    let mut residual_history = vec![problem.residual(&ev)];
-    let mut chol: Option<Cholesky> = None;
-    let (mut symbolic, mut numeric, mut iterations) = (0, 0, 0);
-    let mut converged = residual_history[0] < options.tolerance;
-    while !converged && iterations < options.max_iterations && !free.is_empty() {
-        let hessian = problem.hessian_of(&ev)?;
-        let h = try_submatrix(&hessian, &free, &free)?;
-        match chol.as_mut() {
-            Some(c) if c.symbolic().matches_pattern(&h) => c.refactor(&h)?,
-            _ => {
-                chol = Some(Cholesky::new(&h)?);
-                symbolic += 1;
-            }
-        }
-        numeric += 1;
-        let Some(c) = chol.as_ref() else {
-            break;
-        };
-        let rhs: Vec<f64> = free.iter().map(|&v| -ev.gradient[v]).collect();
-        let d = c.solve(&rhs);
-        let slope: f64 = free
-            .iter()
-            .zip(&d)
-            .map(|(&v, di)| ev.gradient[v] * di)
-            .sum();
-        let mut t = 1.0;
-        let mut accepted = None;
-        for _ in 0..=options.max_backtracks {
-            let mut trial = u.clone();
-            for (&v, di) in free.iter().zip(&d) {
-                trial[v] += t * di;
-            }
-            let ev_t = problem.evaluate(&trial)?;
-            let slack = ev.roundoff.max(ev_t.roundoff);
-            if ev_t.energy <= ev.energy + options.armijo * t * slope + slack {
-                accepted = Some((trial, ev_t));
-                break;
-            }
-            t *= 0.5;
-        }
-        let Some((trial, ev_t)) = accepted else {
-            return Err(FlowError::LineSearch {
-                iteration: iterations,
-                residual: problem.residual(&ev),
-            });
-        };
-        u = trial;
-        ev = ev_t;
-        iterations += 1;
-        energy_history.push(ev.energy);
-        let r = problem.residual(&ev);
-        residual_history.push(r);
-        converged = r < options.tolerance;
-        crate::progress::report(
-            "cetm newton",
-            crate::progress::convergence(residual_history[0], r, options.tolerance),
-        );
+    let u = problem.initial_u();
+    let ev = problem.evaluate(&u)?;
+    let newton_options = options.newton(&free, "cetm newton");
+    let mut flow = CetmNewton {
+        problem: &mut problem,
+        free: &free,
+        armijo: options.armijo,
+        cholesky: KeptCholesky::new(),
+    };
+    let run = newton(&mut flow, u, ev, &free, &newton_options)?;
+    let (u, ev, report) = (run.x, run.state, run.report);
+    if report.stop == Some(NewtonStop::NoDecrease) {
+        return Err(FlowError::LineSearch {
+            iteration: report.iterations,
+            residual: problem.residual(&ev),
+        });
     }
+    let iterations = report.iterations;
+    let (energy_history, residual_history) = (report.energy_history, report.residual_history);
+    let (symbolic, numeric) = (
+        report.factorizations.symbolic,
+        report.factorizations.numeric,
+    );
     let residual = problem.residual(&ev);
     let mut triangulation = problem.tri.clone();
     let scaled = triangulation.scaled_lengths(&u, Geometry::Euclidean)?;
@@ -352,6 +329,56 @@ pub fn cetm_mesh(
 ) -> Result<CetmResult, FlowError> {
     let tri = IntrinsicTriangulation::from_mesh(mesh)?;
     cetm(&tri, target, options)
+}
+
+/// [`cetm`]'s Newton iteration: Armijo on the convex energy, with the round-off of both
+/// energies as slack, and the Hessian's factorization kept across steps.
+struct CetmNewton<'a> {
+    problem: &'a mut CetmProblem,
+    free: &'a [usize],
+    armijo: f64,
+    cholesky: KeptCholesky,
+}
+
+impl NewtonProblem for CetmNewton<'_> {
+    type State = Evaluation;
+    type Error = FlowError;
+
+    fn evaluate(&mut self, u: &[f64]) -> Result<Option<Evaluation>, FlowError> {
+        self.problem.evaluate(u).map(Some)
+    }
+
+    fn residual(&self, ev: &Evaluation) -> f64 {
+        self.problem.residual(ev)
+    }
+
+    fn energy(&self, ev: &Evaluation) -> Option<f64> {
+        Some(ev.energy)
+    }
+
+    fn direction(
+        &mut self,
+        _u: &[f64],
+        ev: &Evaluation,
+        factorizations: &mut Factorizations,
+    ) -> Result<Direction, FlowError> {
+        let hessian = self.problem.hessian_of(ev)?;
+        let h = try_submatrix(&hessian, self.free, self.free)?;
+        let rhs: Vec<f64> = self.free.iter().map(|&v| -ev.gradient[v]).collect();
+        let step = self.cholesky.solve(&h, &rhs, factorizations)?;
+        let slope = self
+            .free
+            .iter()
+            .zip(&step)
+            .map(|(&v, di)| ev.gradient[v] * di)
+            .sum();
+        Ok(Direction { step, slope })
+    }
+
+    fn sufficient_decrease(&self, ev: &Evaluation, trial: &Evaluation, t: f64, slope: f64) -> bool {
+        let roundoff = ev.roundoff.max(trial.roundoff);
+        armijo(ev.energy, trial.energy, roundoff, self.armijo, t, slope)
+    }
 }
 
 /// The CETM energy, its gradient and Hessian on a triangulation that is flipped along (the

@@ -55,6 +55,7 @@
 
 use super::cetm::{cetm, CetmOptions, CetmTarget};
 use super::FlowError;
+use crate::newton::{max_abs, newton, Direction, Factorizations, NewtonProblem, NewtonStop};
 use crate::sphere::{center_by_area, check_sphere_topology, flipped_faces, vertex_areas};
 use koebe_discrete::assemble_face_blocks;
 use koebe_discrete::intrinsic::triangle::corner_angles;
@@ -630,7 +631,7 @@ fn spherical_newton(
     }
     let free: Vec<usize> = (0..n).filter(|v| !pinned.contains(v)).collect();
     let mut flips = 0;
-    let mut u = u0;
+    let u = u0;
     if options.flips {
         flips += tri.flip_to_delaunay_conformal(FlipKind::Ptolemy, &u)?;
     }
@@ -641,58 +642,83 @@ fn spherical_newton(
                 .into(),
         )
     };
-    let mut state = evaluate(tri, &u).ok_or_else(invalid)?;
-    let mut residual = max_abs(&state.curvature);
-    let mut history = vec![residual];
-    let mut iterations = 0;
-    while residual >= options.tolerance && iterations < options.max_iterations && !free.is_empty() {
-        let h = spherical_hessian(tri, &state)?;
-        let hf = try_submatrix(&h, &free, &free)?;
-        let lu = Lu::new(&hf)?;
-        let rhs: Vec<f64> = free.iter().map(|&v| -state.curvature[v]).collect();
-        let step = lu.solve(&rhs);
-        let merit0 = free_norm(&state.curvature, &free);
-        let mut t = 1.0;
-        let mut accepted = None;
-        for _ in 0..=options.max_backtracks {
-            let mut trial = u.clone();
-            for (&v, d) in free.iter().zip(&step) {
-                trial[v] += t * d;
-            }
-            if options.flips {
-                flips += tri.flip_to_delaunay_conformal(FlipKind::Ptolemy, &trial)?;
-            }
-            if let Some(s) = evaluate(tri, &trial) {
-                if free_norm(&s.curvature, &free) <= (1.0 - options.armijo * t) * merit0 {
-                    accepted = Some((trial, s));
-                    break;
-                }
-            }
-            t *= 0.5;
-        }
-        iterations += 1;
-        let Some((un, sn)) = accepted else {
-            // Round-off floor, or a step the line search cannot make: stop with what we have.
-            if options.flips {
-                flips += tri.flip_to_delaunay_conformal(FlipKind::Ptolemy, &u)?;
-            }
-            break;
-        };
-        u = un;
-        state = sn;
-        residual = max_abs(&state.curvature);
-        history.push(residual);
-        crate::progress::report(
-            "spherical newton",
-            crate::progress::convergence(history[0], residual, options.tolerance),
-        );
+    let state = evaluate(tri, &u).ok_or_else(invalid)?;
+    let newton_options = options.newton(&free, "spherical newton");
+    let mut polish = SphericalNewton {
+        tri,
+        free: &free,
+        flips: options.flips,
+        flip_count: 0,
+        armijo: options.armijo,
+    };
+    let run = newton(&mut polish, u, state, &free, &newton_options)?;
+    flips += polish.flip_count;
+    if run.report.stop == Some(NewtonStop::NoDecrease) && options.flips {
+        // Round-off floor, or a step the line search cannot make: stop with what we have, on
+        // the triangulation of that point (a rejected trial may have flipped it).
+        flips += tri.flip_to_delaunay_conformal(FlipKind::Ptolemy, &run.x)?;
     }
     Ok(Polish {
-        u,
-        iterations,
+        u: run.x,
+        iterations: run.report.directions(),
         flips,
-        history,
+        history: run.report.residual_history,
     })
+}
+
+/// [`spherical_newton`]'s iteration: the non-convex problem `K(u) = 0` solved with LU, the
+/// line search on the norm of the free curvatures, flips before every evaluation.
+struct SphericalNewton<'a> {
+    tri: &'a mut IntrinsicTriangulation,
+    free: &'a [usize],
+    flips: bool,
+    flip_count: usize,
+    armijo: f64,
+}
+
+impl NewtonProblem for SphericalNewton<'_> {
+    type State = SphereState;
+    type Error = FlowError;
+
+    fn evaluate(&mut self, u: &[f64]) -> Result<Option<SphereState>, FlowError> {
+        if self.flips {
+            self.flip_count += self.tri.flip_to_delaunay_conformal(FlipKind::Ptolemy, u)?;
+        }
+        Ok(evaluate(self.tri, u))
+    }
+
+    fn residual(&self, state: &SphereState) -> f64 {
+        max_abs(&state.curvature)
+    }
+
+    fn direction(
+        &mut self,
+        _u: &[f64],
+        state: &SphereState,
+        factorizations: &mut Factorizations,
+    ) -> Result<Direction, FlowError> {
+        let h = spherical_hessian(self.tri, state)?;
+        let hf = try_submatrix(&h, self.free, self.free)?;
+        let lu = Lu::new(&hf)?;
+        factorizations.symbolic += 1;
+        factorizations.numeric += 1;
+        let rhs: Vec<f64> = self.free.iter().map(|&v| -state.curvature[v]).collect();
+        Ok(Direction {
+            step: lu.solve(&rhs),
+            slope: 0.0,
+        })
+    }
+
+    fn sufficient_decrease(
+        &self,
+        state: &SphereState,
+        trial: &SphereState,
+        t: f64,
+        _: f64,
+    ) -> bool {
+        let merit = free_norm(&state.curvature, self.free);
+        free_norm(&trial.curvature, self.free) <= (1.0 - self.armijo * t) * merit
+    }
 }
 
 /// `dK/du` of the spherical metric, #V by #V: per face the block `-d theta_c / d u_d` with
@@ -744,19 +770,6 @@ fn spherical_angle_derivatives(l: [f64; 3], angles: [f64; 3]) -> [[f64; 3]; 3] {
 
 fn free_norm(k: &[f64], free: &[usize]) -> f64 {
     free.iter().map(|&v| k[v] * k[v]).sum::<f64>().sqrt()
-}
-
-fn max_abs(x: &[f64]) -> f64 {
-    x.iter().fold(
-        0.0,
-        |m: f64, &v| {
-            if v.is_nan() {
-                f64::NAN
-            } else {
-                m.max(v.abs())
-            }
-        },
-    )
 }
 
 #[cfg(test)]

@@ -52,10 +52,13 @@
 
 use crate::error::ConformalError;
 use crate::flow::lobachevsky;
+use crate::newton::{
+    armijo, max_abs, newton, Direction, Factorizations, KeptCholesky, NewtonOptions, NewtonProblem,
+};
 use koebe_discrete::assemble_face_blocks;
 use koebe_discrete::intrinsic::triangle::{corner_angles, triangle_area};
-use koebe_discrete::intrinsic::{FlipKind, Geometry, IntrinsicError, IntrinsicTriangulation};
-use koebe_linalg::{Cholesky, SparseMatrix};
+use koebe_discrete::intrinsic::{FlipKind, Geometry, IntrinsicTriangulation};
+use koebe_linalg::SparseMatrix;
 use koebe_mesh::connectivity::HalfedgeMesh;
 use rayon::prelude::*;
 use std::f64::consts::PI;
@@ -258,8 +261,7 @@ impl HyperbolicYamabe {
                 initial_lengths[e]
             )));
         }
-        let tri = IntrinsicTriangulation::from_edge_lengths(he, &initial_lengths)
-            .map_err(intrinsic_error)?;
+        let tri = IntrinsicTriangulation::from_edge_lengths(he, &initial_lengths)?;
         Ok(Self {
             target: vec![0.0; he.vertex_count()],
             tri,
@@ -353,79 +355,29 @@ impl HyperbolicYamabe {
                 found: u0.len(),
             });
         }
-        let mut tri = self.tri.clone();
-        let mut flips = 0;
-        let mut evaluate_at = |tri: &mut IntrinsicTriangulation, u: &[f64]| {
-            if options.flips {
-                flips += tri
-                    .flip_to_delaunay_conformal(FlipKind::HyperbolicPtolemy, u)
-                    .map_err(intrinsic_error)?;
-            }
-            Ok::<_, ConformalError>(evaluate(tri, u, &self.target))
+        let mut flow = YamabeNewton {
+            tri: self.tri.clone(),
+            target: &self.target,
+            flips: options.flips,
+            flip_count: 0,
+            cholesky: KeptCholesky::new(),
         };
-        let mut u = u0.to_vec();
-        let mut ev = evaluate_at(&mut tri, &u)?;
-        let mut residual = max_abs(&ev.gradient);
-        let mut history = vec![residual];
-        let mut energy_history = vec![ev.energy];
-        let mut cholesky: Option<Cholesky> = None;
-        let (mut factorizations, mut symbolic, mut iterations) = (0, 0, 0);
-        // One step past the tolerance: quadratic convergence takes the residual to the rounding
-        // level, which the layout's closing error and the generators' accuracy follow.
-        let mut polished = false;
-        while (residual >= options.tolerance || !polished) && iterations < options.max_iterations {
-            if residual < options.tolerance {
-                polished = true;
-            }
-            let h = hessian_of(&tri, &ev)?;
-            match cholesky.as_mut() {
-                Some(c) if c.symbolic().matches_pattern(&h) => c.refactor(&h)?,
-                _ => {
-                    cholesky = Some(Cholesky::new(&h)?);
-                    symbolic += 1;
-                }
-            }
-            factorizations += 1;
-            let Some(chol) = cholesky.as_ref() else {
-                break;
-            };
-            let rhs: Vec<f64> = ev.gradient.iter().map(|&x| -x).collect();
-            let d = chol.solve(&rhs);
-            let slope: f64 = ev.gradient.iter().zip(&d).map(|(g, x)| g * x).sum();
-            let mut t = 1.0;
-            let mut accepted = None;
-            // The step past the tolerance is taken whole, and only if it lowers the residual.
-            let shortest = if polished { 1.0 } else { 1e-10 };
-            while t >= shortest {
-                let trial: Vec<f64> = u.iter().zip(&d).map(|(&a, &b)| a + t * b).collect();
-                let et = evaluate_at(&mut tri, &trial)?;
-                let ok = if polished {
-                    max_abs(&et.gradient) < residual
-                } else {
-                    let slack = ev.roundoff.max(et.roundoff);
-                    et.energy <= ev.energy + 1e-4 * t * slope + slack
-                };
-                if ok {
-                    accepted = Some((trial, et));
-                    break;
-                }
-                t *= 0.5;
-            }
-            iterations += 1;
-            let Some((un, en)) = accepted else {
-                // Rounding floor: no step reduces the energy (or the residual) any more.
-                break;
-            };
-            u = un;
-            ev = en;
-            residual = max_abs(&ev.gradient);
-            history.push(residual);
-            energy_history.push(ev.energy);
-            crate::progress::report(
-                "hyperbolic newton",
-                crate::progress::convergence(history[0], residual, options.tolerance),
-            );
-        }
+        let ev = flow.flip_and_evaluate(u0)?;
+        // The line search halves from 1 while the step is at least 1e-10 (34 trials); one step
+        // past the tolerance takes the residual to the rounding level, which the layout's
+        // closing error and the generators' accuracy follow.
+        let mut newton_options = NewtonOptions::new(options.tolerance, options.max_iterations, 33)
+            .reporting("hyperbolic newton");
+        newton_options.polish = true;
+        let all: Vec<usize> = (0..n).collect();
+        let run = newton(&mut flow, u0.to_vec(), ev, &all, &newton_options)?;
+        let (u, report) = (run.x, run.report);
+        let iterations = report.directions();
+        let (history, energy_history) = (report.residual_history, report.energy_history);
+        let (factorizations, symbolic) = (
+            report.factorizations.numeric,
+            report.factorizations.symbolic,
+        );
         if let Some(v) = u.iter().position(|x| !x.is_finite()) {
             return Err(ConformalError::NonFiniteResult {
                 method: "hyperbolic Yamabe flow",
@@ -433,12 +385,11 @@ impl HyperbolicYamabe {
             });
         }
         // A rejected trial may have left the triangulation flipped for another point.
-        let ev = evaluate_at(&mut tri, &u)?;
+        let ev = flow.flip_and_evaluate(&u)?;
+        let (mut tri, flips) = (flow.tri, flow.flip_count);
         let residual = max_abs(&ev.gradient);
-        let scaled = tri
-            .scaled_lengths(&u, Geometry::Hyperbolic)
-            .map_err(intrinsic_error)?;
-        tri.set_edge_lengths(&scaled).map_err(intrinsic_error)?;
+        let scaled = tri.scaled_lengths(&u, Geometry::Hyperbolic)?;
+        tri.set_edge_lengths(&scaled)?;
         let delaunay = tri
             .is_delaunay(Geometry::Hyperbolic, 1e-10)
             .unwrap_or(false);
@@ -461,8 +412,63 @@ impl HyperbolicYamabe {
     }
 }
 
-fn intrinsic_error(e: IntrinsicError) -> ConformalError {
-    ConformalError::InvalidArgument(format!("hyperbolic Yamabe flow: {e}"))
+/// [`HyperbolicYamabe::solve`]'s Newton iteration: Armijo on the convex energy (constant
+/// `1e-4`, the round-off of both energies as slack), flips before every evaluation, the
+/// Hessian's factorization kept across steps.
+struct YamabeNewton<'a> {
+    tri: IntrinsicTriangulation,
+    target: &'a [f64],
+    flips: bool,
+    flip_count: usize,
+    cholesky: KeptCholesky,
+}
+
+impl YamabeNewton<'_> {
+    /// Flips to Delaunay for `u` when flips are on, then evaluates `u` (every point has an
+    /// energy: a triangle that breaks the triangle inequality gets degenerate angles).
+    fn flip_and_evaluate(&mut self, u: &[f64]) -> Result<Evaluation, ConformalError> {
+        if self.flips {
+            self.flip_count += self
+                .tri
+                .flip_to_delaunay_conformal(FlipKind::HyperbolicPtolemy, u)?;
+        }
+        Ok(evaluate(&self.tri, u, self.target))
+    }
+}
+
+impl NewtonProblem for YamabeNewton<'_> {
+    type State = Evaluation;
+    type Error = ConformalError;
+
+    fn evaluate(&mut self, u: &[f64]) -> Result<Option<Evaluation>, ConformalError> {
+        self.flip_and_evaluate(u).map(Some)
+    }
+
+    fn residual(&self, ev: &Evaluation) -> f64 {
+        max_abs(&ev.gradient)
+    }
+
+    fn energy(&self, ev: &Evaluation) -> Option<f64> {
+        Some(ev.energy)
+    }
+
+    fn direction(
+        &mut self,
+        _u: &[f64],
+        ev: &Evaluation,
+        factorizations: &mut Factorizations,
+    ) -> Result<Direction, ConformalError> {
+        let h = hessian_of(&self.tri, ev)?;
+        let rhs: Vec<f64> = ev.gradient.iter().map(|&x| -x).collect();
+        let step = self.cholesky.solve(&h, &rhs, factorizations)?;
+        let slope = ev.gradient.iter().zip(&step).map(|(g, x)| g * x).sum();
+        Ok(Direction { step, slope })
+    }
+
+    fn sufficient_decrease(&self, ev: &Evaluation, trial: &Evaluation, t: f64, slope: f64) -> bool {
+        let roundoff = ev.roundoff.max(trial.roundoff);
+        armijo(ev.energy, trial.energy, roundoff, 1e-4, t, slope)
+    }
 }
 
 /// Per face: scaled lengths, angles, energy term, the magnitude of its terms, degenerate.
@@ -562,16 +568,6 @@ fn area_of(face_lengths: &[[f64; 3]]) -> f64 {
         .iter()
         .map(|&l| hyperbolic_triangle_area(l))
         .sum()
-}
-
-fn max_abs(x: &[f64]) -> f64 {
-    x.iter().fold(0.0, |m, &v| {
-        if v.abs() > m || v.is_nan() {
-            v.abs()
-        } else {
-            m
-        }
-    })
 }
 
 #[cfg(test)]
