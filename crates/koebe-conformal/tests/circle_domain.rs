@@ -92,6 +92,29 @@ fn planar(spacing: f64, holes: &[([f64; 2], f64)]) -> TriMesh {
     TriMesh::from_planar(&p, t).unwrap()
 }
 
+/// `max |m(p_i) - uv_i|`: how far a map is from the Mobius image `m` of its input points.
+fn image_error(m: &Mobius, points: &[[f64; 2]], uv: &[[f64; 2]]) -> f64 {
+    points
+        .iter()
+        .zip(uv)
+        .map(|(p, q)| abs(sub(m.apply((p[0], p[1])), (q[0], q[1]))))
+        .fold(0.0, f64::max)
+}
+
+/// The worst error of the centres and radii of the hole circles `circles[1..]` against the
+/// images under `m` of the input holes.
+fn hole_error(m: &Mobius, input: &[(C, f64)], circles: &[Circle]) -> f64 {
+    let mut error = 0.0f64;
+    for (k, &(c, r)) in input.iter().enumerate() {
+        let (ec, er) = m.circle(c, r);
+        let got = circles[k + 1];
+        error = error
+            .max(abs(sub(ec, (got.center[0], got.center[1]))))
+            .max((er - got.radius).abs());
+    }
+    error
+}
+
 /// Max distance of the map from the expected Mobius image of the input, and the worst error of
 /// the circles' centres and radii.
 fn mobius_errors(spacing: f64, holes: &[([f64; 2], f64)]) -> (f64, f64, Vec<f64>) {
@@ -101,23 +124,12 @@ fn mobius_errors(spacing: f64, holes: &[([f64; 2], f64)]) -> (f64, f64, Vec<f64>
     assert_eq!(map.flipped_faces, 0);
     let input: Vec<(C, f64)> = holes.iter().map(|&(c, r)| ((c[0], c[1]), r)).collect();
     let m = expected_normalization(&input, 0, 1);
-    let uv_error = mesh
-        .positions()
-        .iter()
-        .zip(&map.uv)
-        .map(|(p, q)| abs(sub(m.apply((p[0], p[1])), (q[0], q[1]))))
-        .fold(0.0, f64::max);
-    let mut circle_error = 0.0f64;
+    let points: Vec<[f64; 2]> = mesh.positions().iter().map(|p| [p[0], p[1]]).collect();
+    let uv_error = image_error(&m, &points, &map.uv);
     assert_eq!(map.circles.len(), holes.len() + 1);
     let Circle { center, radius } = map.circles[0];
-    circle_error = circle_error.max(abs((center[0], center[1])).max((radius - 1.0).abs()));
-    for (k, &(c, r)) in input.iter().enumerate() {
-        let (ec, er) = m.circle(c, r);
-        let got = map.circles[k + 1];
-        circle_error = circle_error
-            .max(abs(sub(ec, (got.center[0], got.center[1]))))
-            .max((er - got.radius).abs());
-    }
+    let outer_error = abs((center[0], center[1])).max((radius - 1.0).abs());
+    let circle_error = hole_error(&m, &input, &map.circles).max(outer_error);
     (uv_error, circle_error, map.circularity_error_per_step)
 }
 
@@ -152,19 +164,8 @@ fn stereographic_image_of_a_circle_domain_maps_to_the_same_circles() {
     let map = circle_domain_map(&mesh, &CircleDomainOptions::default()).unwrap();
     let input: Vec<(C, f64)> = HOLES.iter().map(|&(c, r)| ((c[0], c[1]), r)).collect();
     let m = expected_normalization(&input, 0, 1);
-    let uv_error = p
-        .iter()
-        .zip(&map.uv)
-        .map(|(a, q)| abs(sub(m.apply((a[0], a[1])), (q[0], q[1]))))
-        .fold(0.0, f64::max);
-    let mut circle_error = 0.0f64;
-    for (k, &(c, r)) in input.iter().enumerate() {
-        let (ec, er) = m.circle(c, r);
-        let got = map.circles[k + 1];
-        circle_error = circle_error
-            .max(abs(sub(ec, (got.center[0], got.center[1]))))
-            .max((er - got.radius).abs());
-    }
+    let uv_error = image_error(&m, &p, &map.uv);
+    let circle_error = hole_error(&m, &input, &map.circles);
     println!(
         "sphere cap: max |uv - T(p)| {uv_error:e}, circles {circle_error:e}, steps {:?}",
         map.circularity_error_per_step

@@ -10,7 +10,7 @@ use koebe_conformal::disk::{
 };
 use koebe_conformal::distortion::planar_distortion;
 use koebe_conformal::normalize::{normalize_disk, signed_area, Alignment, Anchor};
-use koebe_conformal::{disk_map, DiskBoundary, DiskMethod, DiskOptions};
+use koebe_conformal::{disk_map, DiskBoundary, DiskMap, DiskMethod, DiskOptions};
 use koebe_mesh::TriMesh;
 use std::f64::consts::FRAC_PI_2;
 
@@ -46,35 +46,35 @@ fn assert_rate(name: &str, errors: &[f64], rate: f64) {
     }
 }
 
-#[test]
-fn harmonic_map_of_the_disk_is_the_identity_to_second_order() {
+/// How far `map` of the wobbly ring disks at [`RESOLUTIONS`] is from the identity, after the
+/// disk automorphism that puts the centre vertex and the first boundary vertex back.
+fn disk_to_disk_errors(map: impl Fn(&TriMesh) -> DiskMap) -> Vec<f64> {
     let mut errors = Vec::new();
     for n in RESOLUTIONS {
         let (p, t) = ring_disk(n, wobble);
-        let mesh = planar(&p, &t);
-        let map = harmonic_map(&mesh).unwrap();
+        let map = map(&planar(&p, &t));
         let b0 = map.boundary_loop[0] as usize;
         let angle = p[b0][1].atan2(p[b0][0]);
         let uv = normalized(&map.uv, &t, b0, angle);
         errors.push(max_distance(&uv, &p));
     }
+    errors
+}
+
+#[test]
+fn harmonic_map_of_the_disk_is_the_identity_to_second_order() {
+    let errors = disk_to_disk_errors(|mesh| harmonic_map(mesh).unwrap());
     assert_rate("harmonic, disk to disk", &errors, 1.8);
     assert!(errors[2] < 1e-3, "{errors:?}");
 }
 
 #[test]
 fn bff_to_disk_of_the_disk_is_the_identity_to_second_order() {
-    let mut errors = Vec::new();
-    for n in RESOLUTIONS {
-        let (p, t) = ring_disk(n, wobble);
-        let mesh = planar(&p, &t);
-        let map = bff_map(&mesh, &BffTarget::Disk, &BffOptions::default()).unwrap();
+    let errors = disk_to_disk_errors(|mesh| {
+        let map = bff_map(mesh, &BffTarget::Disk, &BffOptions::default()).unwrap();
         assert!(map.solve.converged, "{:?}", map.solve);
-        let b0 = map.boundary_loop[0] as usize;
-        let angle = p[b0][1].atan2(p[b0][0]);
-        let uv = normalized(&map.uv, &t, b0, angle);
-        errors.push(max_distance(&uv, &p));
-    }
+        map
+    });
     assert_rate("bff, disk to disk", &errors, 1.8);
     assert!(errors[2] < 1e-3, "{errors:?}");
 }
