@@ -384,3 +384,88 @@ fn ulp(x: f64) -> f64 {
     }
     f64::from_bits(x.to_bits() + 1) - x
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The translation by `length` along the diameter at angle `angle` (radians).
+    fn translation(angle: f64, length: f64) -> DiskMobius {
+        let r = DiskMobius::rotation(angle);
+        let t = DiskMobius::to_origin([-(0.5 * length).tanh(), 0.0]);
+        r.compose(&t).compose(&r.inverse())
+    }
+
+    fn letter(generator: u32, inverse: bool) -> Letter {
+        Letter { generator, inverse }
+    }
+
+    /// `[x1, y1] [x2, y2]` with each pair translating along one axis: the identity exactly.
+    fn commuting_pairs(lengths: [f64; 4]) -> (Vec<Letter>, Vec<DiskMobius>) {
+        let word = vec![
+            letter(0, false),
+            letter(1, false),
+            letter(0, true),
+            letter(1, true),
+            letter(2, false),
+            letter(3, false),
+            letter(2, true),
+            letter(3, true),
+        ];
+        let m = vec![
+            translation(0.3, lengths[0]),
+            translation(0.3, lengths[1]),
+            translation(2.0, lengths[2]),
+            translation(2.0, lengths[3]),
+        ];
+        (word, m)
+    }
+
+    /// Generators moved off their relation by a relative 1e-9 come back onto it to rounding,
+    /// by a correction of about the size of the move.
+    #[test]
+    fn projection_puts_perturbed_generators_back_on_the_relation() {
+        let (word, m) = commuting_pairs([0.7, 1.1, 0.9, 1.3]);
+        let nudge = DiskMobius {
+            a: [1.0, 1e-9],
+            b: [-2e-9, 1e-9],
+        };
+        let mut g: Vec<ExtendedMobius> = m.iter().map(|&x| x.into()).collect();
+        g[1] = g[1].compose(&nudge.into());
+        let before = norm(extended_word_product(&word, &g).offset_from_identity());
+        assert!(before > 1e-9, "{before}");
+        let correction = project_onto_relation(&word, &mut g);
+        let after = norm(extended_word_product(&word, &g).offset_from_identity());
+        // The nudge itself is unimodular only to 1e-18, which the relation keeps.
+        assert!(after < 1e-15, "{before} -> {after}");
+        assert!(correction > 1e-10 && correction < 1e-8, "{correction}");
+    }
+
+    /// Exact generators with entries near 50 miss their relation after plain rounding; the
+    /// rounding tuned by units in the last place misses it by less than half as much, and keeps
+    /// them unimodular.
+    #[test]
+    fn tuned_rounding_keeps_the_relation_of_large_generators() {
+        let (word, m) = commuting_pairs([7.9, 8.3, 8.1, 7.7]);
+        // Exact in double-double, not representable in f64: square roots of the products.
+        let g: Vec<ExtendedMobius> = m
+            .iter()
+            .map(|&x| {
+                let e = ExtendedMobius::from(x);
+                e.compose(&ExtendedMobius::from(translation(0.3, 1e-3)))
+                    .compose(&ExtendedMobius::from(translation(0.3, -1e-3)))
+            })
+            .collect();
+        let plain: Vec<DiskMobius> = g.iter().map(ExtendedMobius::round).collect();
+        let tuned = round_onto_relation(&word, &g);
+        let error = |m: &[DiskMobius]| {
+            super::super::fuchsian::word_product(&word, m).distance_to_identity()
+        };
+        let (before, after) = (error(&plain), error(&tuned));
+        // Measured: 3.5e-10 after plain rounding, 9.3e-11 tuned.
+        assert!(after < 0.5 * before, "{after} against {before}");
+        for t in &tuned {
+            assert!((t.determinant() - 1.0).abs() < 1e-11, "{}", t.determinant());
+        }
+    }
+}
