@@ -47,7 +47,7 @@ impl PackingLayout {
 /// surface; elsewhere the corners of a vertex disagree and the result depends on the tree. Fails
 /// with [`ConformalError::CountMismatch`] if `face_lengths` is not #F long or `radii` not #V long,
 /// and with [`ConformalError::DegenerateFace`] for a face whose lengths violate the triangle
-/// inequality (or [`ConformalError::InvalidArgument`] with the layout's reason).
+/// inequality (or [`ConformalError::Intrinsic`] with the layout's failure).
 pub fn planar_layout(
     pattern: &CirclePattern,
     face_lengths: &[[f64; 3]],
@@ -62,7 +62,7 @@ pub fn planar_layout(
     check_count("radii (one per vertex)", n, radii.len())?;
     let intrinsic = |e: IntrinsicError| match e {
         IntrinsicError::TriangleInequality { face, .. } => ConformalError::DegenerateFace { face },
-        other => ConformalError::InvalidArgument(format!("layout of the packing: {other}")),
+        other => ConformalError::Intrinsic(other),
     };
     let tri = IntrinsicTriangulation::from_face_lengths(n, &pattern.triangles, face_lengths)
         .map_err(intrinsic)?;
