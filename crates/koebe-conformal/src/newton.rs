@@ -272,6 +272,24 @@ pub fn newton<P: NewtonProblem>(
     Ok(NewtonRun { x, state, report })
 }
 
+/// The Newton direction `H d = -g` of an energy with gradient `gradient` (all unknowns) and
+/// Hessian `hessian` on the unknowns `free` (`hessian` is the free block, in that order), with
+/// its slope `g . d`; the factorization is kept in `kept`.
+///
+/// Fails with the [`LinalgError`] of a Hessian that is not positive definite.
+pub fn energy_direction(
+    hessian: &SparseMatrix,
+    gradient: &[f64],
+    free: &[usize],
+    kept: &mut KeptCholesky,
+    factorizations: &mut Factorizations,
+) -> Result<Direction, LinalgError> {
+    let rhs: Vec<f64> = free.iter().map(|&v| -gradient[v]).collect();
+    let step = kept.solve(hessian, &rhs, factorizations)?;
+    let slope = free.iter().zip(&step).map(|(&v, d)| gradient[v] * d).sum();
+    Ok(Direction { step, slope })
+}
+
 /// Armijo's sufficient decrease of an energy evaluated with round-off `roundoff` (the larger of
 /// the two evaluations' bounds): `E(x + t d) <= E(x) + c t (g . d) + roundoff`, so that a step
 /// is not refused for a rise the evaluation cannot resolve.

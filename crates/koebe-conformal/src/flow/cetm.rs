@@ -34,8 +34,8 @@ use super::lobachevsky::lobachevsky;
 use super::FlowError;
 use crate::circle_packing::angle_sums::{angle_defects, close_triangle};
 use crate::newton::{
-    armijo, newton, Direction, Factorizations, KeptCholesky, NewtonOptions, NewtonProblem,
-    NewtonStop,
+    armijo, energy_direction, newton, Direction, Factorizations, KeptCholesky, NewtonOptions,
+    NewtonProblem, NewtonStop,
 };
 use koebe_discrete::cotan_laplacian_from_lengths;
 use koebe_discrete::intrinsic::triangle::euclidean_angles_extended;
@@ -364,15 +364,14 @@ impl NewtonProblem for CetmNewton<'_> {
     ) -> Result<Direction, FlowError> {
         let hessian = self.problem.hessian_of(ev)?;
         let h = try_submatrix(&hessian, self.free, self.free)?;
-        let rhs: Vec<f64> = self.free.iter().map(|&v| -ev.gradient[v]).collect();
-        let step = self.cholesky.solve(&h, &rhs, factorizations)?;
-        let slope = self
-            .free
-            .iter()
-            .zip(&step)
-            .map(|(&v, di)| ev.gradient[v] * di)
-            .sum();
-        Ok(Direction { step, slope })
+        let cholesky = &mut self.cholesky;
+        Ok(energy_direction(
+            &h,
+            &ev.gradient,
+            self.free,
+            cholesky,
+            factorizations,
+        )?)
     }
 
     fn sufficient_decrease(&self, ev: &Evaluation, trial: &Evaluation, t: f64, slope: f64) -> bool {

@@ -53,7 +53,8 @@
 use crate::error::ConformalError;
 use crate::flow::lobachevsky;
 use crate::newton::{
-    armijo, max_abs, newton, Direction, Factorizations, KeptCholesky, NewtonOptions, NewtonProblem,
+    armijo, energy_direction, max_abs, newton, Direction, Factorizations, KeptCholesky,
+    NewtonOptions, NewtonProblem,
 };
 use koebe_discrete::assemble_face_blocks;
 use koebe_discrete::intrinsic::triangle::{corner_angles, triangle_area};
@@ -358,6 +359,7 @@ impl HyperbolicYamabe {
         let mut flow = YamabeNewton {
             tri: self.tri.clone(),
             target: &self.target,
+            all: (0..n).collect(),
             flips: options.flips,
             flip_count: 0,
             cholesky: KeptCholesky::new(),
@@ -369,7 +371,7 @@ impl HyperbolicYamabe {
         let mut newton_options = NewtonOptions::new(options.tolerance, options.max_iterations, 33)
             .reporting("hyperbolic newton");
         newton_options.polish = true;
-        let all: Vec<usize> = (0..n).collect();
+        let all = flow.all.clone();
         let run = newton(&mut flow, u0.to_vec(), ev, &all, &newton_options)?;
         let (u, report) = (run.x, run.report);
         let iterations = report.directions();
@@ -418,6 +420,8 @@ impl HyperbolicYamabe {
 struct YamabeNewton<'a> {
     tri: IntrinsicTriangulation,
     target: &'a [f64],
+    /// Every vertex: all conformal factors are unknowns.
+    all: Vec<usize>,
     flips: bool,
     flip_count: usize,
     cholesky: KeptCholesky,
@@ -459,10 +463,14 @@ impl NewtonProblem for YamabeNewton<'_> {
         factorizations: &mut Factorizations,
     ) -> Result<Direction, ConformalError> {
         let h = hessian_of(&self.tri, ev)?;
-        let rhs: Vec<f64> = ev.gradient.iter().map(|&x| -x).collect();
-        let step = self.cholesky.solve(&h, &rhs, factorizations)?;
-        let slope = ev.gradient.iter().zip(&step).map(|(g, x)| g * x).sum();
-        Ok(Direction { step, slope })
+        let cholesky = &mut self.cholesky;
+        Ok(energy_direction(
+            &h,
+            &ev.gradient,
+            &self.all,
+            cholesky,
+            factorizations,
+        )?)
     }
 
     fn sufficient_decrease(&self, ev: &Evaluation, trial: &Evaluation, t: f64, slope: f64) -> bool {
