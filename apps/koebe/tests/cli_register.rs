@@ -435,13 +435,7 @@ fn sphere_registration_of_a_sphere_onto_an_ellipsoid() {
     assert_eq!(read_csv(&csv).len(), count);
     // A curve line with a vertex outside the mesh is named by file and line.
     let bad = dir.join("bad.txt");
-    let err = fails_with_pair(
-        &base,
-        "--curves",
-        &bad,
-        &["20 21".into(), "3 999999".into()],
-        &curves,
-    );
+    let err = fails_with_pair(&base, "--curves", &bad, &["20 21", "3 999999"], &curves);
     assert!(
         err.contains(&format!("{}:2", bad.display())) && err.contains("out of range"),
         "{err}"
@@ -496,13 +490,7 @@ fn sphere_registration_matches_a_feature_between_beltrami_projections() {
     );
     // An overlay of the wrong length is refused, naming the file.
     let short = dir.join("short.txt");
-    let err = fails_with_pair(
-        &base,
-        "--feature",
-        &short,
-        &["1.0".into(), "2.0".into()],
-        &overlay,
-    );
+    let err = fails_with_pair(&base, "--feature", &short, &["1.0", "2.0"], &overlay);
     assert!(
         err.contains("short.txt") && err.contains("one value per vertex"),
         "{err}"
@@ -515,10 +503,13 @@ fn fails_with_pair(
     base: &[&str],
     flag: &str,
     first: &Path,
-    lines: &[String],
+    lines: &[&str],
     second: &Path,
 ) -> String {
-    write_lines(first, lines);
+    write_lines(
+        first,
+        &lines.iter().map(|l| l.to_string()).collect::<Vec<_>>(),
+    );
     let pair = format!("{}:{}", path_str(first), path_str(second));
     let mut args = base.to_vec();
     args.extend([flag, &pair]);
