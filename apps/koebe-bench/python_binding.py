@@ -3,7 +3,7 @@
 same meshes.
 
 Usage: python3 python_binding.py [BINDING_REFERENCE] [--sizes 10000,100000,1000000] [--rounds 3]
-       [--dir bench]
+       [--dir bench] [--clock wall|cpu]
 BINDING_REFERENCE is the `binding_reference` program of koebe-bench (cargo build --release -p
 koebe-bench); without it the Rust call is the same library calls compiled into the package
 (`koebe._native._reference_disk_map`: the mesh read from the file, then `disk_map` and
@@ -50,10 +50,13 @@ def wavy_grid(target_faces):
     return V, F
 
 
+CLOCK = time.perf_counter
+
+
 def seconds(fn):
-    start = time.perf_counter()
+    start = CLOCK()
     fn()
-    return time.perf_counter() - start
+    return CLOCK() - start
 
 
 def main():
@@ -62,7 +65,15 @@ def main():
     parser.add_argument("--sizes", default="10000,100000,1000000")
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--dir", default="bench")
+    parser.add_argument("--clock", choices=["wall", "cpu"], default="wall",
+                        help="wall seconds, or the CPU seconds of every thread of the process "
+                             "(time.process_time: on a loaded machine, the work of each call "
+                             "without the time spent waiting for a core)")
     args = parser.parse_args()
+    if args.reference and args.clock == "cpu":
+        parser.error("--clock cpu times the Rust call inside the package; BINDING_REFERENCE has its own clock")
+    global CLOCK
+    CLOCK = time.process_time if args.clock == "cpu" else time.perf_counter
     import igl
     import potpourri3d as pp3d
     import scipy.sparse.linalg
@@ -111,7 +122,8 @@ def main():
                     run = subprocess.run([args.reference, str(path), method, "1"],
                                          capture_output=True, text=True, check=True)
                     return json.loads(run.stdout)["map_and_distortion"]
-                return koebe._native._reference_disk_map(str(path), method)
+                clock = time.process_time if args.clock == "cpu" else None
+                return koebe._native._reference_disk_map(str(path), method, clock=clock)
 
             calls = {
                 "rust": rust_call,

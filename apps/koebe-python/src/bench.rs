@@ -13,21 +13,39 @@ use std::time::Instant;
 
 /// Reads the mesh at `path` (not timed), then `repeat` times maps it by `method` and measures
 /// the map's distortion, as a Rust program would; returns the median seconds of one map with
-/// its measures.
+/// its measures. The seconds are the wall clock's, or with `clock` (a Python callable such as
+/// `time.process_time`, called with the GIL taken just before and after each map) that clock's,
+/// so that the Rust call and the Python call are timed by one clock.
 #[pyfunction]
-#[pyo3(signature = (path, method, repeat = 1))]
-fn reference_disk_map(py: Python<'_>, path: &str, method: &str, repeat: usize) -> PyResult<f64> {
+#[pyo3(signature = (path, method, repeat = 1, clock = None))]
+fn reference_disk_map(
+    py: Python<'_>,
+    path: &str,
+    method: &str,
+    repeat: usize,
+    clock: Option<Py<PyAny>>,
+) -> PyResult<f64> {
     let method = disk_method(choice("method", method, DISK_METHODS)?);
+    // The caller's clock, read with the GIL taken (0 without one: the wall clock is used).
+    let read_clock = || -> Result<f64, Failure> {
+        match &clock {
+            None => Ok(0.0),
+            Some(c) => Ok(Python::attach(|py| c.call0(py)?.extract::<f64>(py))?),
+        }
+    };
     let seconds = py.detach(|| {
         guarded(|| {
             let mesh = read_mesh(path.as_ref())?.mesh;
             let options = DiskOptions::new(method);
             let mut seconds = Vec::new();
             for _ in 0..repeat.max(1) {
-                let start = Instant::now();
+                let (wall, start) = (Instant::now(), read_clock()?);
                 let map = disk_map(&mesh, &options)?;
                 std::hint::black_box(planar_distortion(&mesh, &map.uv)?.report);
-                seconds.push(start.elapsed().as_secs_f64());
+                seconds.push(match &clock {
+                    None => wall.elapsed().as_secs_f64(),
+                    Some(_) => read_clock()? - start,
+                });
             }
             seconds.sort_by(f64::total_cmp);
             Ok::<_, Failure>(seconds[seconds.len() / 2])
