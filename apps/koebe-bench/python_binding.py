@@ -69,6 +69,8 @@ def main():
                         help="wall seconds, or the CPU seconds of every thread of the process "
                              "(time.process_time: on a loaded machine, the work of each call "
                              "without the time spent waiting for a core)")
+    parser.add_argument("--no-peers", action="store_true",
+                        help="time the koebe calls alone (the peers' columns say '-')")
     args = parser.parse_args()
     if args.reference and args.clock == "cpu":
         parser.error("--clock cpu times the Rust call inside the package; BINDING_REFERENCE has its own clock")
@@ -105,13 +107,16 @@ def main():
             return uv
 
         # The two harmonic peers solve one problem: their maps agree.
-        igl_uv = igl.harmonic(V, F, b, circle, 1)
-        assert np.abs(potpourri_harmonic() - igl_uv).max() < 1e-6 * np.abs(igl_uv).max()
+        if not args.no_peers:
+            igl_uv = igl.harmonic(V, F, b, circle, 1)
+            assert np.abs(potpourri_harmonic() - igl_uv).max() < 1e-6 * np.abs(igl_uv).max()
         peers = {
             "lscm": {"libigl": lambda: igl.lscm(V, F, pins, pin_uv)},
             "harmonic": {"libigl": lambda: igl.harmonic(V, F, b, circle, 1),
                          "potpourri3d": potpourri_harmonic},
         }
+        if args.no_peers:
+            peers = {}
         for method in ["lscm", "harmonic", "bff"]:
             times = {"rust": [], "python": [], "mesh": []}
             ratio = {"python": [], "mesh": []}
