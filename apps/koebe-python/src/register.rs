@@ -12,7 +12,9 @@ use koebe_job::{
     register_meshes, JobError, RegisterDomain, RegisterInput, RegisterOptions, Registered,
 };
 use koebe_mesh::TriMesh;
-use koebe_qc::{CurvePair, FeaturePair, QcError, RegistrationPrior, TeichmullerOptions};
+use koebe_qc::{
+    CurvePair, FeaturePair, QcError, Registration, RegistrationPrior, TeichmullerOptions,
+};
 use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -139,31 +141,43 @@ fn register<'py>(
             result.map_err(job_failure)
         })
     })?;
-    let dict = PyDict::new(py);
-    let common = match outcome.registered {
-        Registered::Disk(reg) => {
-            dict.set_item("source_disk", arrays::to_numpy(py, reg.source_disk))?;
-            dict.set_item("target_disk", arrays::to_numpy(py, reg.target_disk))?;
-            dict.set_item("disk_map", arrays::to_numpy(py, reg.disk_map))?;
-            (reg.points, reg.correspondence, reg.mu, reg.baseline_points)
-        }
-        Registered::Sphere(reg) => {
-            dict.set_item("source_sphere", arrays::to_numpy(py, reg.source_sphere))?;
-            dict.set_item("target_sphere", arrays::to_numpy(py, reg.target_sphere))?;
-            dict.set_item("sphere_map", arrays::to_numpy(py, reg.sphere_map))?;
-            (reg.points, reg.correspondence, reg.mu, reg.baseline_points)
-        }
+    let dict = match outcome.registered {
+        Registered::Disk(reg) => registration_dict(py, reg, "disk")?,
+        Registered::Sphere(reg) => registration_dict(py, reg, "sphere")?,
     };
-    let (points, correspondence, mu, baseline_points) = common;
-    dict.set_item("points", arrays::to_numpy(py, points))?;
-    let faces: Vec<i64> = correspondence.iter().map(|c| i64::from(c.face)).collect();
-    let weights: Vec<[f64; 3]> = correspondence.iter().map(|c| c.barycentric).collect();
+    dict.set_item("report", to_python(py, &outcome.report)?)?;
+    Ok(dict)
+}
+
+/// The arrays of a registration through the domain `name` (`disk` or `sphere`): `source_NAME`,
+/// `target_NAME`, `NAME_map`, `points`, `faces`, `barycentric`, `mu` and `baseline_points`.
+fn registration_dict<'py, const K: usize, R>(
+    py: Python<'py>,
+    reg: Registration<[f64; K], R>,
+    name: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let dict = PyDict::new(py);
+    dict.set_item(
+        format!("source_{name}"),
+        arrays::to_numpy(py, reg.source_domain),
+    )?;
+    dict.set_item(
+        format!("target_{name}"),
+        arrays::to_numpy(py, reg.target_domain),
+    )?;
+    dict.set_item(format!("{name}_map"), arrays::to_numpy(py, reg.domain_map))?;
+    dict.set_item("points", arrays::to_numpy(py, reg.points))?;
+    let faces: Vec<i64> = reg
+        .correspondence
+        .iter()
+        .map(|c| i64::from(c.face))
+        .collect();
+    let weights: Vec<[f64; 3]> = reg.correspondence.iter().map(|c| c.barycentric).collect();
     dict.set_item("faces", faces.into_pyarray(py))?;
     dict.set_item("barycentric", arrays::to_numpy(py, weights))?;
-    let mu: Vec<[f64; 2]> = mu.iter().map(|z| [z.re, z.im]).collect();
+    let mu: Vec<[f64; 2]> = reg.mu.iter().map(|z| [z.re, z.im]).collect();
     dict.set_item("mu", arrays::to_numpy(py, mu))?;
-    dict.set_item("baseline_points", arrays::to_numpy(py, baseline_points))?;
-    dict.set_item("report", to_python(py, &outcome.report)?)?;
+    dict.set_item("baseline_points", arrays::to_numpy(py, reg.baseline_points))?;
     Ok(dict)
 }
 

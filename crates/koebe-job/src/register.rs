@@ -13,7 +13,7 @@ use crate::error::JobError;
 use koebe_discrete::locate::PointLocation;
 use koebe_mesh::TriMesh;
 use koebe_qc::{
-    register_disk, register_sphere_with_features, CurvePair, FeaturePair, Registration,
+    register_disk, register_sphere_with_features, CurvePair, DiskRegistration, FeaturePair,
     RegistrationOptions, RegistrationPrior, SphereRegistration, SphereRegistrationOptions,
     TeichmullerProgress,
 };
@@ -63,11 +63,12 @@ pub struct RegisterOptions {
     pub identity_truth: bool,
 }
 
-/// A registration through either domain.
+/// A registration through either domain (one [`koebe_qc::Registration`] type, its domain points two or
+/// three coordinates).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Registered {
     /// Through the unit disk.
-    Disk(Registration),
+    Disk(DiskRegistration),
     /// Through the unit sphere.
     Sphere(SphereRegistration),
 }

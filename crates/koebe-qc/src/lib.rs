@@ -46,8 +46,8 @@ pub use image_registration::{
 pub use koebe_linalg::Complex64;
 pub use lbs::{linear_beltrami_solve, BeltramiSolver, MapConstraints};
 pub use register::{
-    register_disk, resample_overlay, Registration, RegistrationOptions, RegistrationPrior,
-    RegistrationReport,
+    register_disk, resample_overlay, DiskRegistration, Registration, RegistrationOptions,
+    RegistrationPrior, RegistrationReport,
 };
 pub use sphere::{
     register_sphere, register_sphere_with_features, CurvePair, SphereRegistration,

@@ -101,28 +101,33 @@ pub struct RegistrationReport {
     pub holes_filled: [usize; 2],
 }
 
-/// A registration: every source vertex mapped onto the target surface.
+/// A registration: every source vertex mapped onto the target surface through a canonical
+/// domain whose points are `P` (`[f64; 2]` for the unit disk, `[f64; 3]` for the unit sphere),
+/// with the report `R` of that domain.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Registration {
+pub struct Registration<P, R> {
     /// Per source vertex: the target face holding its image and the barycentric weights of that
     /// face's corners (in the face's order).
     pub correspondence: Vec<PointLocation>,
     /// Per source vertex: its image on the target surface.
     pub points: Vec<[f64; 3]>,
-    /// The source's disk map, #V(source) by 2.
-    pub source_disk: Vec<[f64; 2]>,
-    /// The target's disk map after the Mobius alignment, #V(target) by 2.
-    pub target_disk: Vec<[f64; 2]>,
-    /// The Teichmuller map of the source's disk: the image of each source vertex in the target's
-    /// disk.
-    pub disk_map: Vec<[f64; 2]>,
-    /// Its Beltrami coefficient per source face.
+    /// The source's conformal map onto the domain, #V(source).
+    pub source_domain: Vec<P>,
+    /// The target's conformal map onto the domain after the Mobius alignment, #V(target).
+    pub target_domain: Vec<P>,
+    /// The map of the domain onto itself applied to the source: the image of each source vertex
+    /// in the target's (aligned) domain.
+    pub domain_map: Vec<P>,
+    /// Its Beltrami coefficient per source face (in the sphere's chart; 0 in the identity cap).
     pub mu: Vec<Complex64>,
     /// The baseline's images of the source vertices on the target surface.
     pub baseline_points: Vec<[f64; 3]>,
     /// The figures.
-    pub report: RegistrationReport,
+    pub report: R,
 }
+
+/// A registration through the unit disk ([`register_disk`]).
+pub type DiskRegistration = Registration<[f64; 2], RegistrationReport>;
 
 /// Registers the disk-like surface `source` onto `target` with `landmarks` (`(source vertex,
 /// target vertex)` pairs, interior vertices), see the module documentation; `progress` is
@@ -138,7 +143,7 @@ pub fn register_disk(
     landmarks: &[(u32, u32)],
     options: &RegistrationOptions,
     progress: impl FnMut(&TeichmullerProgress) -> bool,
-) -> Result<Registration, QcError> {
+) -> Result<DiskRegistration, QcError> {
     check_landmarks(source, target, landmarks)?;
     if options.identity_truth && source.vertex_count() != target.vertex_count() {
         return Err(QcError::CountMismatch {
@@ -294,9 +299,9 @@ pub fn register_disk(
     Ok(Registration {
         correspondence,
         points,
-        source_disk: source_uv,
-        target_disk,
-        disk_map: disk_images,
+        source_domain: source_uv,
+        target_domain: target_disk,
+        domain_map: disk_images,
         mu,
         baseline_points,
         report,

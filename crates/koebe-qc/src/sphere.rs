@@ -25,7 +25,7 @@ use crate::features::{
     match_features, standardize, FeatureField, FeatureOptions, FeaturePair, FeatureReport,
 };
 use crate::lbs::{BeltramiSolver, MapConstraints};
-use crate::register::RegistrationPrior;
+use crate::register::{Registration, RegistrationPrior};
 use crate::spherical::{angle, distance, inverse_stereo, stereo, unit, Rotation, SphereLocator};
 use crate::teichmuller::{
     count_folds, modulus_statistics, teichmuller_iterate, TeichmullerOptions, TeichmullerProgress,
@@ -129,26 +129,9 @@ pub struct SphereRegistrationReport {
     pub features: Option<FeatureReport>,
 }
 
-/// A sphere registration: every source vertex mapped onto the target surface.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SphereRegistration {
-    /// Per source vertex: the target face and barycentric weights of its image.
-    pub correspondence: Vec<PointLocation>,
-    /// Per source vertex: its image on the target surface.
-    pub points: Vec<[f64; 3]>,
-    /// The source's conformal sphere map.
-    pub source_sphere: Vec<[f64; 3]>,
-    /// The target's conformal sphere map after the Mobius alignment.
-    pub target_sphere: Vec<[f64; 3]>,
-    /// The image of each source vertex on the target's (aligned) sphere.
-    pub sphere_map: Vec<[f64; 3]>,
-    /// The Beltrami coefficient per source face in the chart (0 in the cap).
-    pub mu: Vec<Complex64>,
-    /// The baseline's images of the source vertices on the target surface.
-    pub baseline_points: Vec<[f64; 3]>,
-    /// The figures.
-    pub report: SphereRegistrationReport,
-}
+/// A registration through the unit sphere ([`register_sphere`]): the domain maps are the
+/// conformal sphere maps, `mu` is taken in the stereographic chart (0 in the identity cap).
+pub type SphereRegistration = Registration<[f64; 3], SphereRegistrationReport>;
 
 /// Registers the closed genus-0 surface `source` onto `target` with landmark `points` (`(source
 /// vertex, target vertex)`) and landmark `curves`, see the module documentation; `progress` is
@@ -389,12 +372,12 @@ pub fn register_sphere_with_features(
         cap_degrees: cap.to_degrees(),
         features: feature_report,
     };
-    Ok(SphereRegistration {
+    Ok(Registration {
         correspondence,
         points: mapped,
-        source_sphere,
-        target_sphere,
-        sphere_map,
+        source_domain: source_sphere,
+        target_domain: target_sphere,
+        domain_map: sphere_map,
         mu,
         baseline_points,
         report,

@@ -4,7 +4,7 @@
 
 use anyhow::{anyhow, Context, Result};
 use koebe_mesh::TriMesh;
-use koebe_qc::Registration;
+use koebe_qc::DiskRegistration;
 use koebe_viz::{
     render_surface, ColorScale, Coloring, Colormap, Picture, Rgb, SurfaceOptions, Texture,
 };
@@ -23,7 +23,7 @@ pub fn registration_picture(
     source: &TriMesh,
     target: &TriMesh,
     landmarks: &[(u32, u32)],
-    reg: &Registration,
+    reg: &DiskRegistration,
 ) -> Result<()> {
     let modulus: Vec<f64> = reg.mu.iter().map(|m| m.norm()).collect();
     let top = modulus.iter().copied().fold(0.0, f64::max);
@@ -47,7 +47,7 @@ pub fn registration_picture(
             .map(|p| [0.5 * (p[0] + 1.0), 0.5 * (p[1] + 1.0)])
             .collect()
     };
-    let (on_source, on_target) = (unit(&reg.disk_map), unit(&reg.target_disk));
+    let (on_source, on_target) = (unit(&reg.domain_map), unit(&reg.target_domain));
     let checker = |mesh: &TriMesh, uv: &[[f64; 2]], title: &str| {
         render_surface(
             mesh.positions(),
