@@ -1,6 +1,7 @@
 //! `register`: landmark registration of two surfaces through the unit disk or the unit sphere
 //! (koebe-job's `register_meshes`, the job `koebe register` runs), and `resample_overlay` through
-//! its correspondence.
+//! its correspondence; `register_images`: landmark and intensity registration of two grey images
+//! (koebe-job's `register_image_pair`, the job `koebe register-images` runs).
 
 use crate::arrays;
 use crate::errors::{guarded, Failure};
@@ -9,12 +10,15 @@ use crate::progress::Progress;
 use crate::reports::to_python;
 use koebe_discrete::locate::PointLocation;
 use koebe_job::{
-    register_meshes, JobError, RegisterDomain, RegisterInput, RegisterOptions, Registered,
+    register_image_pair, register_meshes, JobError, RegisterDomain, RegisterImagesInput,
+    RegisterImagesOptions, RegisterInput, RegisterOptions, Registered,
 };
 use koebe_mesh::TriMesh;
 use koebe_qc::{
-    CurvePair, FeaturePair, QcError, Registration, RegistrationPrior, TeichmullerOptions,
+    CurvePair, FeaturePair, GreyImage, ImageLandmark, QcError, Registration, RegistrationPrior,
+    TeichmullerOptions,
 };
+use numpy::ndarray::{Array2, Array3};
 use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -289,9 +293,103 @@ fn resample_overlay<'py>(
     Ok(values.into_pyarray(py))
 }
 
+/// A 2-D float64 array `(height, width)` as a grey image, or a bad-input failure naming `what`.
+fn grey_image(array: &PyReadonlyArray2<'_, f64>, what: &str) -> Result<GreyImage, Failure> {
+    let shape = array.shape();
+    let pixels = array
+        .as_slice()
+        .map_err(|_| Failure::bad_input(format!("{what} must be C-contiguous")))?;
+    GreyImage::new(shape[1], shape[0], pixels.to_vec())
+        .map_err(|e| Failure::bad_input(format!("{what}: {e}")))
+}
+
+/// `koebe register-images`: registers the grey image `moving` onto `fixed` (two `(height,
+/// width)` float64 arrays of one shape) with the landmark pairs `moving_points`, `fixed_points`
+/// (`(k, 2)` arrays of `x y` pixel points, column then row) matched exactly (koebe-job's
+/// `register_image_pair`, the job `koebe register-images` runs). Returns `warped` (`(height,
+/// width)`), `field` (`(height, width, 2)`: pixel `x` of `warped` is `moving` at `x +
+/// field[x]`), `mu_modulus` (`|mu|` per pixel of the fixed image), the finest grid (`points`,
+/// `triangles`, `map`: each grid vertex's image in the moving image), `mu` per grid face (two
+/// columns) and the report of `koebe register-images --report`.
+#[pyfunction]
+#[pyo3(signature = (moving, fixed, moving_points, fixed_points, mesh_cells, levels, iterations, max_modulus))]
+#[allow(clippy::too_many_arguments)]
+fn register_images<'py>(
+    py: Python<'py>,
+    moving: PyReadonlyArray2<'py, f64>,
+    fixed: PyReadonlyArray2<'py, f64>,
+    moving_points: PyReadonlyArray2<'py, f64>,
+    fixed_points: PyReadonlyArray2<'py, f64>,
+    mesh_cells: usize,
+    levels: usize,
+    iterations: usize,
+    max_modulus: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let moving = grey_image(&moving, "moving")?;
+    let fixed = grey_image(&fixed, "fixed")?;
+    let from: Vec<[f64; 2]> = arrays::rows(&moving_points, "moving landmarks")?;
+    let to: Vec<[f64; 2]> = arrays::rows(&fixed_points, "fixed landmarks")?;
+    if from.len() != to.len() {
+        return Err(Failure::bad_input(format!(
+            "{} moving landmarks but {} fixed landmarks: the sets must have the same size",
+            from.len(),
+            to.len()
+        ))
+        .into());
+    }
+    let landmarks: Vec<ImageLandmark> = from
+        .iter()
+        .zip(&to)
+        .map(|(&moving, &fixed)| ImageLandmark { moving, fixed })
+        .collect();
+    let options = RegisterImagesOptions {
+        mesh_cells,
+        levels,
+        iterations,
+        max_modulus,
+    };
+    let input = RegisterImagesInput {
+        moving: &moving,
+        fixed: &fixed,
+        moving_name: None,
+        fixed_name: None,
+        landmarks: &landmarks,
+    };
+    let (outcome, field, modulus) = py.detach(|| {
+        guarded(|| {
+            let outcome = register_image_pair(&input, &options).map_err(job_failure)?;
+            let field = outcome.registration.displacement_field();
+            let modulus = outcome.registration.mu_modulus_per_pixel();
+            Ok((outcome, field, modulus))
+        })
+    })?;
+    let (w, h) = (fixed.width(), fixed.height());
+    let image = |values: Vec<f64>| {
+        Array2::from_shape_vec((h, w), values)
+            .expect("width times height values")
+            .into_pyarray(py)
+    };
+    let dict = PyDict::new(py);
+    dict.set_item("warped", image(outcome.warped.pixels().to_vec()))?;
+    let field = Array3::from_shape_vec((h, w, 2), field.into_flattened())
+        .expect("two values per pixel")
+        .into_pyarray(py);
+    dict.set_item("field", field)?;
+    dict.set_item("mu_modulus", image(modulus))?;
+    let reg = &outcome.registration;
+    dict.set_item("points", arrays::to_numpy(py, reg.points().to_vec()))?;
+    dict.set_item("triangles", arrays::triangles_to_numpy(py, reg.triangles()))?;
+    dict.set_item("map", arrays::to_numpy(py, reg.map().to_vec()))?;
+    let mu: Vec<[f64; 2]> = reg.mu().iter().map(|z| [z.re, z.im]).collect();
+    dict.set_item("mu", arrays::to_numpy(py, mu))?;
+    dict.set_item("report", to_python(py, &outcome.report)?)?;
+    Ok(dict)
+}
+
 /// Adds this module's functions.
 pub fn register_functions(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(register, m)?)?;
     m.add_function(wrap_pyfunction!(resample_overlay, m)?)?;
+    m.add_function(wrap_pyfunction!(register_images, m)?)?;
     Ok(())
 }

@@ -22,8 +22,8 @@ import numpy as np
 from . import _arrays
 from . import _native
 from ._native import BadInputError, KoebeError, TopologyError
-from ._results import (Distortion, MapResult, Registration, RemeshResult, RepairResult,
-                       RouteEmbedding, RouteStudy, SphereRegistration)
+from ._results import (Distortion, ImageRegistration, MapResult, Registration, RemeshResult,
+                       RepairResult, RouteEmbedding, RouteStudy, SphereRegistration)
 
 
 class KoebeWarning(UserWarning):
@@ -43,6 +43,7 @@ __all__ = [
     "RepairResult",
     "Registration",
     "SphereRegistration",
+    "ImageRegistration",
     "Bff",
     "Mesh",
     "read_mesh",
@@ -63,6 +64,7 @@ __all__ = [
     "distortion",
     "register",
     "resample_overlay",
+    "register_images",
     "RemeshResult",
     "remesh",
     "quality",
@@ -455,6 +457,54 @@ def resample_overlay(target_V, target_F, overlay,
                                     _arrays.index_array(registration.faces, "registration.faces"),
                                     _arrays.points(registration.barycentric, 3,
                                                    "registration.barycentric"))
+
+
+def _grey(image, what: str) -> np.ndarray:
+    """A 2-D image as float64 grey values: integer images scaled by their dtype's largest value
+    (``uint8`` by 255, ``uint16`` by 65535), floats as they are; ``(h, w, 3)`` or ``(h, w, 4)``
+    colour as its Rec. 709 luminance, as the command line reads RGB files."""
+    array = _arrays._as_array(image, what)
+    scale = float(np.iinfo(array.dtype).max) if array.dtype.kind in "iu" else 1.0
+    values = array.astype(np.float64) / scale
+    if values.ndim == 3 and values.shape[2] in (3, 4):
+        values = values[:, :, :3] @ np.array([0.2126, 0.7152, 0.0722])
+    if values.ndim != 2:
+        raise BadInputError(f"{what} must have shape (height, width) or (height, width, 3); "
+                            f"got {array.shape}")
+    return np.ascontiguousarray(values)
+
+
+def register_images(moving, fixed, landmarks=None, mesh_cells: int = 256, levels: int = 6,
+                    iterations: int = 60, max_modulus: float = 0.9) -> ImageRegistration:
+    """``koebe register-images``: landmark and intensity quasiconformal registration of the grey
+    image ``moving`` onto ``fixed`` (arrays of one shape ``(height, width)``; ``uint8`` and
+    ``uint16`` scaled to ``[0, 1]``, floats taken as they are, RGB as its luminance), coarse to
+    fine on a triangulated grid (Lam and Lui 2014, QCIR).
+
+    ``landmarks``: a pair ``(moving_points, fixed_points)`` of ``(k, 2)`` arrays of pixel points
+    ``x y`` (column then row, pixel centres at whole numbers), the k-th moving point matched
+    exactly to the k-th fixed point. The other keywords are the command line's flags.
+
+    Returns an ``ImageRegistration`` whose ``report`` has the keys of ``koebe register-images
+    --report`` (``moving`` and ``fixed`` are ``None``).
+    """
+    moving_values = _grey(moving, "moving")
+    fixed_values = _grey(fixed, "fixed")
+    if landmarks is None:
+        moving_points = fixed_points = np.zeros((0, 2))
+    else:
+        try:
+            moving_points, fixed_points = landmarks
+        except (TypeError, ValueError):
+            raise BadInputError("landmarks must be a pair (moving_points, fixed_points) of "
+                                "(k, 2) arrays") from None
+        moving_points, fixed_points = (
+            _arrays.points(np.reshape(p, (-1, 2)) if np.size(p) == 0 else p, 2, name)
+            for p, name in ((moving_points, "moving landmarks"), (fixed_points, "fixed landmarks")))
+    out = _native.register_images(moving_values, fixed_values, moving_points, fixed_points,
+                                  mesh_cells, levels, iterations, max_modulus)
+    mu = out.pop("mu")
+    return ImageRegistration(mu=mu[:, 0] + 1j * mu[:, 1], **out)
 
 
 # ---- remeshing -------------------------------------------------------------------------------

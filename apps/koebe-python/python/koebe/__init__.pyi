@@ -12,6 +12,7 @@ from ._native import BadInputError as BadInputError
 from ._native import KoebeError as KoebeError
 from ._native import TopologyError as TopologyError
 from ._results import Distortion as Distortion
+from ._results import ImageRegistration as ImageRegistration
 from ._results import MapResult as MapResult
 from ._results import Registration as Registration
 from ._results import RemeshResult as RemeshResult
@@ -23,11 +24,12 @@ from ._results import SphereRegistration as SphereRegistration
 __version__: str
 __all__ = [
     "KoebeError", "BadInputError", "TopologyError", "KoebeWarning", "MapResult", "Distortion",
-    "RepairResult", "Registration", "SphereRegistration", "Bff", "Mesh", "read_mesh", "read_overlay",
-    "write_mesh", "info", "repair", "disk_map", "sphere_map", "annulus_map", "rectangle_map",
-    "circle_domain_map", "slit_map", "torus_map", "hyperbolic_map", "flatten", "ricci_flow",
-    "distortion", "register", "resample_overlay", "RemeshResult", "remesh", "quality",
-    "RouteStudy", "RouteEmbedding", "route_simulate", "route_embed",
+    "RepairResult", "Registration", "SphereRegistration", "ImageRegistration", "Bff", "Mesh",
+    "read_mesh", "read_overlay", "write_mesh", "info", "repair", "disk_map", "sphere_map",
+    "annulus_map", "rectangle_map", "circle_domain_map", "slit_map", "torus_map", "hyperbolic_map",
+    "flatten", "ricci_flow", "distortion", "register", "resample_overlay", "register_images",
+    "RemeshResult", "remesh", "quality", "RouteStudy", "RouteEmbedding", "route_simulate",
+    "route_embed",
 ]
 
 _F64 = npt.NDArray[np.float64]
@@ -116,6 +118,11 @@ def register(V: npt.ArrayLike, F: npt.ArrayLike, target_V: npt.ArrayLike,
 def resample_overlay(target_V: npt.ArrayLike, target_F: npt.ArrayLike, overlay: npt.ArrayLike,
                      registration: Union[Registration, SphereRegistration]) -> _F64:
     """A target overlay carried onto the source through a registration."""
+def register_images(moving: npt.ArrayLike, fixed: npt.ArrayLike,
+                    landmarks: Optional[Tuple[npt.ArrayLike, npt.ArrayLike]] = None,
+                    mesh_cells: int = 256, levels: int = 6, iterations: int = 60,
+                    max_modulus: float = 0.9) -> ImageRegistration:
+    """``koebe register-images``."""
 def remesh(V: npt.ArrayLike, F: npt.ArrayLike, target_vertices: Optional[int] = None,
            edge_length: Optional[float] = None, adaptive: float = 0.0, min_angle: float = 30.0,
            max_deviation: Optional[float] = None, keep_boundary: bool = False,

@@ -11,7 +11,8 @@ __all__ = [
     "KoebeError", "BadInputError", "TopologyError", "read_mesh", "read_overlay", "write_mesh",
     "info", "repair", "disk_map", "annulus_map", "rectangle_map", "circle_domain_map", "slit_map",
     "distortion", "sphere_map", "torus_map", "hyperbolic_map", "flatten", "ricci_flow", "register",
-    "resample_overlay", "remesh", "quality", "Bff", "Mesh", "route_simulate", "route_embed",
+    "resample_overlay", "register_images", "remesh", "quality", "Bff", "Mesh", "route_simulate",
+    "route_embed",
 ]
 
 _F64 = npt.NDArray[np.float64]
@@ -58,6 +59,9 @@ def register(v: _F64, f: _I64, target_v: _F64, target_f: _I64, landmarks: _I64, 
              progress: _Progress = None) -> Dict[str, Any]: ...
 def resample_overlay(target_v: _F64, target_f: _I64, overlay: _F64, faces: _I64,
                      barycentric: _F64) -> _F64: ...
+def register_images(moving: _F64, fixed: _F64, moving_points: _F64, fixed_points: _F64,
+                    mesh_cells: int, levels: int, iterations: int,
+                    max_modulus: float) -> Dict[str, Any]: ...
 
 def remesh(v: _F64, f: _I64, target_vertices: Optional[int] = None,
            edge_length: Optional[float] = None, adaptive: float = 0.0, min_angle: float = 30.0,

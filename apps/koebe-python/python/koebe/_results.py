@@ -115,6 +115,29 @@ class SphereRegistration:
 
 
 @dataclass(eq=False)
+class ImageRegistration:
+    """A registration of a moving grey image onto a fixed one (``koebe.register_images``).
+
+    - ``warped``: ``(height, width)`` float64, the moving image warped onto the fixed one;
+    - ``field``: ``(height, width, 2)`` displacement per fixed pixel (``dx``, ``dy``): pixel
+      ``(x, y)`` of ``warped`` is the moving image at ``(x + dx, y + dy)`` (``--field``);
+    - ``mu_modulus``: ``(height, width)``, ``|mu|`` of the map at each fixed pixel;
+    - ``points``, ``triangles``: the finest grid over the fixed image; ``map``: each grid
+      vertex's image in the moving image; ``mu``: ``(m,)`` complex Beltrami coefficient per face;
+    - ``report``: the dictionary ``koebe register-images --report`` writes.
+    """
+
+    warped: np.ndarray
+    field: np.ndarray
+    mu_modulus: np.ndarray
+    points: np.ndarray
+    triangles: np.ndarray
+    map: np.ndarray
+    mu: np.ndarray
+    report: Dict[str, Any]
+
+
+@dataclass(eq=False)
 class RouteStudy:
     """A routing study (``koebe.route_simulate``).
 
