@@ -96,6 +96,60 @@ pub fn planar_certificate(mesh: &TriMesh, uv: &[[f64; 2]]) -> Certificate {
     }
 }
 
+/// A boundary loop whose image is a slit (an arc or segment traced there and back), for
+/// [`slit_certificate`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SlitLoop {
+    /// The loop's vertices in loop order.
+    pub vertices: Vec<u32>,
+    /// A coordinate along the slit at each of them (an angle for an arc of a circle, the
+    /// ordinate for a vertical segment).
+    pub parameter: Vec<f64>,
+}
+
+/// The certificate of the planar map `uv` of `mesh` onto a slit domain: as
+/// [`planar_certificate`], except on the loops of `slits`. A slit's image overlaps itself by
+/// design, so its own edge pairs are not counted; instead its parameter must run from one tip to
+/// the other and back without stalling (exactly two turns around the loop), and each extra pair
+/// of turns, and each edge along which it stalls, counts as a boundary intersection. Crossings
+/// between different loops count as in [`boundary_intersections`].
+pub fn slit_certificate(mesh: &TriMesh, uv: &[[f64; 2]], slits: &[SlitLoop]) -> Certificate {
+    let mut certificate = planar_certificate(mesh, uv);
+    if !certificate.applicable {
+        return certificate;
+    }
+    let mut count = certificate.boundary_intersections;
+    for slit in slits {
+        count = count.saturating_sub(boundary_intersections(
+            std::slice::from_ref(&slit.vertices),
+            uv,
+        ));
+        count += turn_defects(&slit.parameter);
+    }
+    certificate.boundary_intersections = count;
+    certificate
+}
+
+/// Stalls and extra turns of the cyclic sequence `t` (see [`slit_certificate`]).
+fn turn_defects(t: &[f64]) -> usize {
+    let n = t.len();
+    let steps: Vec<f64> = (0..n).map(|i| t[(i + 1) % n] - t[i]).collect();
+    // A NaN step counts as a stall.
+    let stalls = steps
+        .iter()
+        .filter(|d| d.abs().partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater))
+        .count();
+    let moving: Vec<bool> = steps
+        .iter()
+        .filter(|d| d.abs() > 0.0)
+        .map(|&d| d > 0.0)
+        .collect();
+    let turns = (0..moving.len())
+        .filter(|&i| moving[i] != moving[(i + 1) % moving.len()])
+        .count();
+    stalls + turns.saturating_sub(2) / 2
+}
+
 /// The certificate of a map of `mesh` onto the sphere centered at `center`: `mapped` (#V by 3)
 /// are the images of the vertices. Applicable only to a closed orientable manifold.
 pub fn sphere_certificate(mesh: &TriMesh, mapped: &[[f64; 3]], center: [f64; 3]) -> Certificate {
@@ -310,6 +364,16 @@ fn sub2(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_slit_runs_there_and_back_once() {
+        // There and back, from any starting vertex.
+        assert_eq!(turn_defects(&[0.0, 1.0, 2.0, 3.0, 2.0, 1.0]), 0);
+        assert_eq!(turn_defects(&[2.0, 3.0, 2.5, 1.0, 0.0, 1.5]), 0);
+        // Back and forth twice, and a stall along an edge.
+        assert_eq!(turn_defects(&[0.0, 1.0, 2.0, 1.0, 2.0, 1.0]), 1);
+        assert_eq!(turn_defects(&[0.0, 1.0, 1.0, 2.0, 0.5]), 1);
+    }
 
     #[test]
     fn crossing_touching_and_folding_polygons() {

@@ -10,7 +10,9 @@
 //! `mu = f_zbar / f_z`. Every measure is computed face by face in parallel and summarized in face
 //! order, so the result does not depend on the number of threads.
 
-use crate::bijectivity::{planar_certificate, sphere_certificate, Certificate};
+use crate::bijectivity::{
+    planar_certificate, slit_certificate, sphere_certificate, Certificate, SlitLoop,
+};
 use crate::error::ConformalError;
 use koebe_linalg::Complex64;
 use koebe_mesh::geometry::{corner_angles_from_lengths, cross, dot, norm, sub};
@@ -137,6 +139,18 @@ pub fn planar_distortion(mesh: &TriMesh, uv: &[[f64; 2]]) -> Result<Distortion, 
         }
     })?;
     Ok(certified(distortion, planar_certificate(mesh, uv)))
+}
+
+/// [`planar_distortion`] of a map onto a slit domain, certified by
+/// [`crate::bijectivity::slit_certificate`] with the loops `slits` (for example
+/// [`crate::slit::CircularSlitMap::slit_loops`]).
+pub fn slit_distortion(
+    mesh: &TriMesh,
+    uv: &[[f64; 2]],
+    slits: &[SlitLoop],
+) -> Result<Distortion, ConformalError> {
+    let distortion = planar_distortion(mesh, uv)?;
+    Ok(certified(distortion, slit_certificate(mesh, uv, slits)))
 }
 
 /// `distortion` with the certificate's counts and verdict in its report.

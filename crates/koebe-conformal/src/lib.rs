@@ -23,5 +23,7 @@ pub mod torus;
 pub mod transport;
 
 pub use disk::{disk_map, DiskBoundary, DiskMap, DiskMethod, DiskOptions};
-pub use distortion::{planar_distortion, spatial_distortion, DistortionReport, Summary};
+pub use distortion::{
+    planar_distortion, slit_distortion, spatial_distortion, DistortionReport, Summary,
+};
 pub use error::ConformalError;

@@ -17,13 +17,20 @@ use crate::topology_check::gate;
 use koebe_discrete::try_cotan_laplacian;
 use koebe_linalg::quadratic_form;
 use koebe_mesh::topology::TopologyRequirement;
-use koebe_mesh::AsSurface;
+use koebe_mesh::{AsSurface, TriMesh};
+use std::collections::HashMap;
 
 /// A conformal map of a quadrilateral onto a rectangle.
 #[derive(Clone, Debug, PartialEq)]
 pub struct QuadrilateralMap {
-    /// Image of every vertex, #V by 2, in `[0, 1] x [0, module]`.
+    /// Image of every vertex, in `[0, 1] x [0, module]`: the input's vertices first, in their
+    /// order, then the vertices `split` added.
     pub uv: Vec<[f64; 2]>,
+    /// The mesh the map is on when the input had dividing edges (interior edges with both ends
+    /// on one side): the input with each of them split at its midpoint, the same surface with
+    /// one new interior vertex per split, numbered after the input's. `None` when the map is on
+    /// the input itself.
+    pub split: Option<TriMesh>,
     /// Conformal module: height over width of the rectangle.
     pub module: f64,
     /// The module from the first function alone, `1 / E(f)`.
@@ -33,6 +40,9 @@ pub struct QuadrilateralMap {
     pub module_from_second: f64,
     /// The corners `a, b, c, d`.
     pub corners: [u32; 4],
+    /// Where the boundary vertices went: where the harmonic functions put them, or, when that
+    /// map could not be made bijective, a fallback.
+    pub boundary: SideLayout,
     /// Sparse Cholesky factorizations computed (one per harmonic function).
     pub factorizations: usize,
     /// What the fold repair did: faces the harmonic functions flipped (negative cotan weights
@@ -41,8 +51,25 @@ pub struct QuadrilateralMap {
     pub fold_repair: FoldRepair,
 }
 
+/// How the boundary vertices of a [`QuadrilateralMap`] are placed on the rectangle's sides.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SideLayout {
+    /// Where the conformal map's harmonic functions put them.
+    Conformal,
+    /// The conformal positions, sorted into the boundary's order along each side (negative
+    /// cotan weights had put some out of order), then the folds repaired.
+    Ordered,
+    /// Spaced by their 3D arc length along each side, the interior harmonic with these
+    /// boundary values, then the folds repaired (when the conformal boundary is crowded past
+    /// what double precision resolves).
+    ArcLength,
+}
+
 /// Maps the disk `mesh` with boundary corners `corners = [a, b, c, d]` (in the order of the
 /// boundary loop, surface on the left) conformally onto a rectangle; see the module docs.
+/// Dividing edges (interior edges with both ends on one side) are split first
+/// ([`QuadrilateralMap::split`]), and faces the harmonic functions flip are repaired.
 ///
 /// Fails with [`ConformalError::Topology`] unless `mesh` is a disk, with
 /// [`ConformalError::InvalidVertex`] naming a corner that is not on the boundary, repeats
@@ -89,6 +116,14 @@ pub fn quadrilateral_map(
         let len = (index[to] + n - index[from]) % n;
         (0..=len).map(|s| boundary[(index[from] + s) % n]).collect()
     };
+    let mut side_of = vec![0u8; mesh.vertex_count()];
+    for s in 0..4 {
+        for v in side(s, (s + 1) % 4) {
+            side_of[v as usize] |= 1 << s;
+        }
+    }
+    let split = split_dividing_edges(mesh, &side_of)?;
+    let mesh = split.as_ref().unwrap_or(mesh);
     let laplacian = try_cotan_laplacian(mesh)?;
     let solve = |zero: &[u32], one: &[u32]| -> Result<(Vec<f64>, f64), ConformalError> {
         let mut fixed = vec![None; mesh.vertex_count()];
@@ -111,16 +146,213 @@ pub fn quadrilateral_map(
         )));
     }
     let mut uv: Vec<[f64; 2]> = u.iter().zip(&f).map(|(&x, &y)| [x, y / width]).collect();
-    let fold_repair = repair_folds(mesh, &mut uv)?;
+    let mut fold_repair = repair_folds(mesh, &mut uv)?;
+    let sides: Vec<Vec<u32>> = (0..4).map(|s| side(s, (s + 1) % 4)).collect();
+    let height = 1.0 / width;
+    let mut boundary = SideLayout::Conformal;
+    if fold_repair.bad_faces_after > 0 || !sides_monotone(&sides, &uv) {
+        // The nearest bijective maps: the conformal boundary put in order along each side, the
+        // interior laid out again where it folds; or else the sides by arc length with the
+        // interior harmonic, repaired (the repair ends with Tutte's embedding, an embedding
+        // inside a convex boundary once no edge divides a side).
+        let mut ordered = uv.clone();
+        order_sides(&sides, height, &mut ordered);
+        let repair = repair_folds(mesh, &mut ordered)?;
+        if repair.bad_faces_after == 0 {
+            (uv, fold_repair, boundary) = (ordered, repair, SideLayout::Ordered);
+        } else {
+            let mut fixed = vec![None; mesh.vertex_count()];
+            let mut along = uv.clone();
+            arc_length_sides(mesh, &sides, height, &mut along);
+            for lp in &sides {
+                for &v in lp {
+                    fixed[v as usize] = Some(along[v as usize]);
+                }
+            }
+            for k in 0..2 {
+                let values: Vec<Option<f64>> =
+                    fixed.iter().map(|p| p.map(|p: [f64; 2]| p[k])).collect();
+                let x = dirichlet_harmonic(&laplacian, &values, "quadrilateral map")?;
+                for (p, x) in along.iter_mut().zip(x) {
+                    p[k] = x;
+                }
+            }
+            let repair = repair_folds(mesh, &mut along)?;
+            if repair.bad_faces_after < fold_repair.bad_faces_after {
+                (uv, fold_repair, boundary) = (along, repair, SideLayout::ArcLength);
+            }
+        }
+    }
     Ok(QuadrilateralMap {
         uv,
+        split,
         fold_repair,
+        boundary,
         module: 1.0 / width,
         module_from_first: 1.0 / ef,
         module_from_second: eu,
         corners,
         factorizations: 2,
     })
+}
+
+/// The running coordinate of side `s` (0 bottom, 1 right, 2 top, 3 left) and its range.
+fn along(s: usize, p: [f64; 2]) -> f64 {
+    if s % 2 == 0 {
+        p[0]
+    } else {
+        p[1]
+    }
+}
+
+/// Whether every side's vertices run strictly in the side's direction (bottom and right
+/// increasing, top and left decreasing).
+fn sides_monotone(sides: &[Vec<u32>], uv: &[[f64; 2]]) -> bool {
+    sides.iter().enumerate().all(|(s, lp)| {
+        lp.windows(2).all(|w| {
+            let (a, b) = (along(s, uv[w[0] as usize]), along(s, uv[w[1] as usize]));
+            if s < 2 {
+                b > a
+            } else {
+                b < a
+            }
+        })
+    })
+}
+
+/// Puts the interior vertices of each side in order: the side's values sorted into the loop's
+/// direction, then any tie spread evenly between its neighbours (the corners stay).
+fn order_sides(sides: &[Vec<u32>], height: f64, uv: &mut [[f64; 2]]) {
+    for (s, lp) in sides.iter().enumerate() {
+        let m = lp.len();
+        let end = if s % 2 == 0 { 1.0 } else { height };
+        let mut values: Vec<f64> = lp[1..m - 1]
+            .iter()
+            .map(|&v| along(s, uv[v as usize]).clamp(0.0, end))
+            .collect();
+        values.sort_by(f64::total_cmp);
+        if s >= 2 {
+            values.reverse();
+        }
+        let (first, last) = if s < 2 { (0.0, end) } else { (end, 0.0) };
+        let mut all = vec![first];
+        all.extend(values);
+        all.push(last);
+        // Spread runs that do not strictly advance.
+        let mut i = 1;
+        while i < m - 1 {
+            let advances = |a: f64, b: f64| if s < 2 { b > a } else { b < a };
+            let mut j = i;
+            while j < m - 1 && !(advances(all[i - 1], all[j]) && advances(all[j], all[j + 1])) {
+                j += 1;
+            }
+            if j > i {
+                let (a, b) = (all[i - 1], all[j.min(m - 1)]);
+                let k = j - i + 1;
+                for (n, slot) in all[i..j].iter_mut().enumerate() {
+                    *slot = a + (b - a) * (n + 1) as f64 / k as f64;
+                }
+                i = j;
+            } else {
+                i += 1;
+            }
+        }
+        for (k, &v) in lp.iter().enumerate().skip(1).take(m - 2) {
+            if s % 2 == 0 {
+                uv[v as usize][0] = all[k];
+            } else {
+                uv[v as usize][1] = all[k];
+            }
+        }
+    }
+}
+
+/// Places the vertices of each side by their 3D arc length along it.
+fn arc_length_sides(mesh: &TriMesh, sides: &[Vec<u32>], height: f64, uv: &mut [[f64; 2]]) {
+    let corners = [[0.0, 0.0], [1.0, 0.0], [1.0, height], [0.0, height]];
+    for (s, lp) in sides.iter().enumerate() {
+        let mut arc = vec![0.0];
+        for w in lp.windows(2) {
+            let d = koebe_mesh::geometry::sub(
+                mesh.position(w[1] as usize),
+                mesh.position(w[0] as usize),
+            );
+            arc.push(arc[arc.len() - 1] + koebe_mesh::geometry::norm(d));
+        }
+        let total = arc[arc.len() - 1].max(f64::MIN_POSITIVE);
+        let (a, b) = (corners[s], corners[(s + 1) % 4]);
+        for (&v, &t) in lp.iter().zip(&arc) {
+            let t = t / total;
+            uv[v as usize] = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+        }
+    }
+}
+
+/// The mesh with every *dividing edge* split at its midpoint: an interior edge whose two ends
+/// lie on one side of the quadrilateral (corners belong to both of their sides). The rectangle
+/// puts such an edge along a straight side, so the faces it cuts off (an ear, a boundary
+/// triangle with two boundary edges, is the common case) have no room: they degenerate, and no
+/// convex combination map with that boundary is an embedding (Floater 2003 excludes exactly
+/// these edges). The new vertex is interior, so every edge it makes has an interior end; the
+/// surface is the same (the midpoint lies on both faces). New vertices follow the input's, in
+/// order of the splits. `None` when there is no dividing edge.
+///
+/// `side_of[v]`: bit `s` set when boundary vertex `v` lies on side `s` (0 when interior).
+fn split_dividing_edges(mesh: &TriMesh, side_of: &[u8]) -> Result<Option<TriMesh>, ConformalError> {
+    let mut positions = mesh.positions().to_vec();
+    let mut triangles = mesh.triangles().to_vec();
+    let side = |v: u32| side_of.get(v as usize).copied().unwrap_or(0);
+    let shares_side = |p: u32, q: u32| side(p) & side(q) != 0;
+    loop {
+        // The face on the left of each directed edge.
+        let mut left: HashMap<(u32, u32), usize> = HashMap::with_capacity(3 * triangles.len());
+        for (f, t) in triangles.iter().enumerate() {
+            for c in 0..3 {
+                left.insert((t[c], t[(c + 1) % 3]), f);
+            }
+        }
+        let mut busy = vec![false; triangles.len()];
+        let mut splits = Vec::new();
+        for (f, t) in triangles.iter().enumerate() {
+            for c in 0..3 {
+                let (p, q) = (t[c], t[(c + 1) % 3]);
+                if p > q || !shares_side(p, q) {
+                    continue;
+                }
+                let Some(&g) = left.get(&(q, p)) else {
+                    continue;
+                };
+                if !busy[f] && !busy[g] {
+                    busy[f] = true;
+                    busy[g] = true;
+                    splits.push((f, g, p, q));
+                }
+            }
+        }
+        if splits.is_empty() {
+            break;
+        }
+        for (f, g, p, q) in splits {
+            let m = positions.len() as u32;
+            let (a, b) = (positions[p as usize], positions[q as usize]);
+            positions.push([
+                0.5 * (a[0] + b[0]),
+                0.5 * (a[1] + b[1]),
+                0.5 * (a[2] + b[2]),
+            ]);
+            // Face f runs p -> q -> r, face g runs q -> p -> s.
+            let apex = |t: [u32; 3]| t.into_iter().find(|&v| v != p && v != q).unwrap_or(p);
+            let (r, s) = (apex(triangles[f]), apex(triangles[g]));
+            triangles[f] = [p, m, r];
+            triangles.push([m, q, r]);
+            triangles[g] = [q, m, s];
+            triangles.push([m, p, s]);
+        }
+    }
+    if positions.len() == mesh.vertex_count() {
+        return Ok(None);
+    }
+    Ok(Some(TriMesh::new(positions, triangles)?))
 }
 
 /// Four boundary vertices of the disk `mesh` a quarter of the boundary length apart (each the

@@ -25,6 +25,7 @@
 //!   its bottom and top, glued by `w -> w + 2 pi i`), `gamma_0` its right side, `gamma_1` its left
 //!   side, and every other loop a vertical slit `Re w = a_j` (parallel to the sides).
 
+use crate::bijectivity::SlitLoop;
 use crate::error::ConformalError;
 use crate::fold_repair::{flipped_count as flipped, repair_folds, FoldRepair};
 use crate::topology_check::{check_geometry, require_topology};
@@ -140,6 +141,61 @@ pub struct ParallelSlitMap {
     /// on obtuse meshes) laid out again by convex combinations with the rest held
     /// ([`crate::fold_repair::repair_folds`]); all zero when nothing was flipped.
     pub fold_repair: FoldRepair,
+}
+
+/// Relative distance from its slit within which a loop counts as that slit in `slit_loops`.
+const ON_SLIT: f64 = 1e-9;
+
+/// The boundary loops of `mesh` (mapped by `uv`) that lie on one of the slits, each with its
+/// coordinate along the slit: `on(slit, point)` is the point's coordinate along the slit if the
+/// point lies on it.
+fn loops_on_slits<S>(
+    mesh: &TriMesh,
+    uv: &[[f64; 2]],
+    slits: &[S],
+    on: impl Fn(&S, [f64; 2]) -> Option<f64>,
+) -> Result<Vec<SlitLoop>, ConformalError> {
+    let topology = Topology::new(mesh)?;
+    Ok(topology
+        .boundary_loops
+        .into_iter()
+        .filter_map(|vertices| {
+            slits.iter().find_map(|s| {
+                let parameter: Option<Vec<f64>> =
+                    vertices.iter().map(|&v| on(s, uv[v as usize])).collect();
+                parameter.map(|parameter| SlitLoop {
+                    vertices: vertices.clone(),
+                    parameter,
+                })
+            })
+        })
+        .collect())
+}
+
+impl CircularSlitMap {
+    /// The loops of `mesh` (the mesh this map is of) whose images lie on the slit arcs, with the
+    /// angle along each (measured from the arc's middle): the slits for
+    /// [`crate::slit_distortion`].
+    pub fn slit_loops(&self, mesh: &TriMesh) -> Result<Vec<SlitLoop>, ConformalError> {
+        loops_on_slits(mesh, &self.uv, &self.slits, |s, p| {
+            let middle = 0.5 * (s.angle_start + s.angle_end);
+            let (sin, cos) = middle.sin_cos();
+            // The angle from the middle, in (-pi, pi].
+            let angle = (cos * p[1] - sin * p[0]).atan2(cos * p[0] + sin * p[1]);
+            ((p[0].hypot(p[1]) - s.radius).abs() <= ON_SLIT * s.radius).then_some(angle)
+        })
+    }
+}
+
+impl ParallelSlitMap {
+    /// The loops of the cut mesh whose images lie on the vertical slits, with the ordinate
+    /// along each: the slits for [`crate::slit_distortion`].
+    pub fn slit_loops(&self) -> Result<Vec<SlitLoop>, ConformalError> {
+        let tolerance = ON_SLIT * self.width.max(1.0);
+        loops_on_slits(&self.cut.mesh, &self.uv, &self.slits, |s, p| {
+            ((p[0] - s.abscissa).abs() <= tolerance).then_some(p[1])
+        })
+    }
 }
 
 /// Maps `mesh` (genus 0, at least two boundary loops) onto the unit disk minus a concentric disk

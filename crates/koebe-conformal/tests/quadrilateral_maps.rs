@@ -143,3 +143,55 @@ fn equal_arc_corners_split_the_boundary_in_quarters() {
     let err = equal_arc_corners(&closed).unwrap_err().to_string();
     assert!(err.contains("one boundary loop"), "{err}");
 }
+
+/// Ears along the sides (boundary triangles with two boundary edges, as scans and cut-out
+/// faces have them) put a triangle's three corners on one straight side: the ear degenerates,
+/// and no repair that holds the boundary can fix it. The map splits each ear's dividing edge
+/// first; the result has no bad face, and the input's vertices keep their ids.
+#[test]
+fn ears_on_the_sides_are_split_before_the_map() {
+    let (grid, corners) = rectangle(2.0, 1.0, 12, 7);
+    let mut p: Vec<[f64; 2]> = grid.positions().iter().map(|q| [q[0], q[1]]).collect();
+    let mut t = grid.triangles().to_vec();
+    // An ear below bottom edges 2-3 and 7-8, and above top edges (3, 7)-(4, 7).
+    let n = 12;
+    let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
+    for (a, b, y) in [(id(2, 0), id(3, 0), -0.03), (id(7, 0), id(8, 0), -0.05)] {
+        let x = 0.5 * (p[a as usize][0] + p[b as usize][0]);
+        t.push([a, p.len() as u32, b]);
+        p.push([x, y]);
+    }
+    let (a, b) = (id(4, 7), id(3, 7));
+    t.push([a, p.len() as u32, b]);
+    p.push([0.5 * (p[a as usize][0] + p[b as usize][0]), 1.04]);
+    let mesh = TriMesh::from_planar(&p, t).unwrap();
+    let map = quadrilateral_map(&mesh, corners).unwrap();
+    let split = map.split.as_ref().expect("the dividing edges are split");
+    assert_eq!(split.vertex_count(), mesh.vertex_count() + 3);
+    assert_eq!(&split.positions()[..mesh.vertex_count()], mesh.positions());
+    assert_eq!(map.uv.len(), split.vertex_count());
+    let d = planar_distortion(split, &map.uv).unwrap().report;
+    println!("{:?} {:?}", map.fold_repair, map.boundary);
+    assert_eq!((d.flipped_faces, d.degenerate_faces), (0, 0));
+    assert!(d.bijective);
+    // The grid itself has no dividing edge.
+    assert!(quadrilateral_map(&grid, corners).unwrap().split.is_none());
+}
+
+/// The cfwen face scan has 123 ears on its boundary (each degenerated on a side before the
+/// split) and conformal side positions that negative cotan weights put out of order: the map
+/// puts them in order and is bijective.
+#[test]
+#[ignore = "extended data: needs KOEBE_DATA (face/cfwen_face.off)"]
+fn the_cfwen_face_maps_onto_a_rectangle_bijectively() {
+    let mesh = koebe_mesh::io::read_mesh(&koebe_testdata::extended("face/cfwen_face.off"))
+        .unwrap()
+        .mesh;
+    let corners = koebe_conformal::quadrilateral::equal_arc_corners(&mesh).unwrap();
+    let map = quadrilateral_map(&mesh, corners).unwrap();
+    let split = map.split.as_ref().unwrap();
+    assert_eq!(split.vertex_count() - mesh.vertex_count(), 123);
+    let d = planar_distortion(split, &map.uv).unwrap().report;
+    assert_eq!((d.flipped_faces, d.degenerate_faces), (0, 0));
+    assert!(d.bijective);
+}

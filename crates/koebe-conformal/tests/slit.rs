@@ -3,6 +3,7 @@
 
 use koebe_conformal::annulus::{annulus_map, AnnulusOptions};
 use koebe_conformal::slit::{circular_slit_map, parallel_slit_map, SlitOptions};
+use koebe_conformal::{planar_distortion, slit_distortion};
 use koebe_mesh::TriMesh;
 use std::f64::consts::PI;
 
@@ -269,4 +270,26 @@ fn the_bundled_face_maps_onto_slit_domains_without_folds() {
     assert!(parallel.fold_repair.bad_faces_before > 0);
     assert_eq!(parallel.flipped_faces, 0);
     assert!(folded_faces(parallel.cut.mesh.triangles(), &parallel.uv).is_empty());
+    // Certified bijective onto the slit domains: the slits overlap themselves by design, which
+    // the planar certificate counts as boundary intersections and the slit one does not.
+    let slits = circular.slit_loops(&mesh).unwrap();
+    assert_eq!(slits.len(), 2);
+    assert!(
+        !planar_distortion(&mesh, &circular.uv)
+            .unwrap()
+            .report
+            .bijective
+    );
+    assert!(
+        slit_distortion(&mesh, &circular.uv, &slits)
+            .unwrap()
+            .report
+            .bijective
+    );
+    let slits = parallel.slit_loops().unwrap();
+    assert_eq!(slits.len(), 2);
+    let d = slit_distortion(&parallel.cut.mesh, &parallel.uv, &slits)
+        .unwrap()
+        .report;
+    assert!(d.bijective, "{d:?}");
 }

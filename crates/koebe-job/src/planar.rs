@@ -16,8 +16,8 @@ use koebe_conformal::slit::{
 use koebe_conformal::torus::recut_to_parallelogram;
 use koebe_conformal::transport::{area_preserving_map, AreaPreservingMap, AreaPreservingOptions};
 use koebe_conformal::{
-    disk_map, planar_distortion, ConformalError, DiskBoundary, DiskMap, DiskMethod, DiskOptions,
-    DistortionReport,
+    disk_map, planar_distortion, slit_distortion, ConformalError, DiskBoundary, DiskMap,
+    DiskMethod, DiskOptions, DistortionReport,
 };
 use koebe_mesh::io::read_vertex_rows;
 use koebe_mesh::TriMesh;
@@ -299,13 +299,16 @@ pub(crate) fn rectangle(
             let map = quadrilateral_map(mesh, corners)
                 .context(|| format!("quadrilateral map of {label}"))?;
             let seconds = start.elapsed().as_secs_f64();
-            let distortion = planar_distortion(mesh, &map.uv)?;
+            // The map is on the input, or on the input with its dividing edges split (the same
+            // surface, its vertices first).
+            let on = map.split.clone().unwrap_or_else(|| mesh.clone());
+            let distortion = planar_distortion(&on, &map.uv)?;
             let report = quadrilateral_report(
                 &ReportHead::new(Some(label), mesh, seconds),
                 &map,
                 &distortion.report,
             );
-            (mesh.clone(), map.uv, map.module, distortion, report)
+            (on, map.uv, map.module, distortion, report)
         }
         None => {
             let tube =
@@ -355,6 +358,8 @@ pub fn quadrilateral_report(
                 "module_from_first": map.module_from_first,
                 "module_from_second": map.module_from_second,
                 "corners": map.corners,
+                "split_edges": map.split.as_ref().map_or(0, |m| m.vertex_count() - head.mesh.vertex_count()),
+                "boundary": map.boundary,
                 "factorizations": map.factorizations,
                 "fold_repair": map.fold_repair,
             }),
@@ -541,7 +546,7 @@ pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, 
                 .context(|| format!("circular slit map of {label}"))?;
             let seconds = start.elapsed().as_secs_f64();
             run.stage(Stage::Measuring)?;
-            let distortion = planar_distortion(mesh, &map.uv)?;
+            let distortion = slit_distortion(mesh, &map.uv, &map.slit_loops(mesh)?)?;
             let report = circular_slit_report(
                 &ReportHead::new(Some(label), mesh, seconds),
                 &map,
@@ -563,7 +568,7 @@ pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, 
                 .context(|| format!("parallel slit map of {label}"))?;
             let seconds = start.elapsed().as_secs_f64();
             run.stage(Stage::Measuring)?;
-            let distortion = planar_distortion(&map.cut.mesh, &map.uv)?;
+            let distortion = slit_distortion(&map.cut.mesh, &map.uv, &map.slit_loops()?)?;
             let report = parallel_slit_report(
                 &ReportHead::new(Some(label), mesh, seconds),
                 &map,

@@ -3,7 +3,8 @@
 //! Yin, Zhang, Luo, Gu 2009, "Generalized Koebe's method for conformal mapping multiply connected
 //! domains"; linear convergence: Gu and Luo 2009; DESIGN section 4).
 //!
-//! 1. First layout: every hole but the first inner loop is closed by a fan in 3D, and the
+//! 1. First layout: every hole but the first inner loop (or, when some hole of that layout
+//!    cannot be filled, as a nearly slit-like loop can fold, the next one) is closed by a fan in 3D, and the
 //!    resulting annulus is mapped onto `{r < |z| < 1}` ([`crate::annulus::annulus_map`]). The
 //!    outer loop is now the unit circle, the open hole a concentric circle, both put back in
 //!    cycle order ([`order_on_circle`]) as after every step.
@@ -197,7 +198,19 @@ pub fn circle_domain_map(
             ))
         })?,
     };
-    let mut koebe = KoebeIteration::new(mesh, &topology, outer, &holes)?;
+    // The first layout keeps one hole open; a hole that is nearly a slit (a closed eye) can
+    // fold in the layouts that close it by a fan, so each hole is tried as the open one until
+    // every hole's image can be filled.
+    let mut koebe = KoebeIteration::new(mesh, &topology, outer, &holes, 0);
+    for open in 1..holes.len() {
+        if !matches!(koebe, Err(ConformalError::InvalidArgument(_))) {
+            break;
+        }
+        if let Ok(other) = KoebeIteration::new(mesh, &topology, outer, &holes, open) {
+            koebe = Ok(other);
+        }
+    }
+    let mut koebe = koebe?;
     let mut errors = vec![koebe.circularity()];
     let mut step = 1;
     while step < options.max_iterations
@@ -296,19 +309,20 @@ struct Configuration {
 }
 
 impl KoebeIteration {
-    /// First layout (the annulus map with every hole but the first closed by a 3D fan) and the
-    /// planar fills.
+    /// First layout (the annulus map with every hole but `holes[open]` closed by a 3D fan) and
+    /// the planar fills.
     fn new(
         mesh: &TriMesh,
         topology: &Topology,
         outer: usize,
         holes: &[usize],
+        open: usize,
     ) -> Result<Self, ConformalError> {
         let loops = &topology.boundary_loops;
         let nv = mesh.vertex_count();
         let mut positions = mesh.positions().to_vec();
         let mut triangles = mesh.triangles().to_vec();
-        for &h in &holes[1..] {
+        for (_, &h) in holes.iter().enumerate().filter(|&(k, _)| k != open) {
             let lp = &loops[h];
             let mut apex = [0.0; 3];
             for &v in lp {
