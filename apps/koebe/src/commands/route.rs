@@ -80,9 +80,10 @@ pub struct EmbedArgs {
     /// Output CSV: `node,x,y` per node on the surface (with `--packing`, `node,x,y,radius`).
     #[arg(short, long)]
     output: PathBuf,
-    /// Embed by the maximal circle packing of the network's triangulation in the unit disk
-    /// (connectivity only: the positions are used to triangulate, not to place) instead of the
-    /// circle-domain map.
+    /// Embed by a circle packing of the network's triangulation (flat inside, the outer
+    /// boundary turning evenly, each hole closed by a cone; scaled into the unit disk;
+    /// connectivity only: the positions are used to triangulate, not to place) instead of the
+    /// circle-domain map. Not the maximal packing, which is not built.
     #[arg(long)]
     packing: bool,
     /// JSON report of the embedding.
