@@ -106,10 +106,31 @@ pub fn measured<M>(
     on: impl FnOnce(&M) -> (Option<&TriMesh>, &[[f64; 2]]),
     report: impl FnOnce(&ReportHead<'_>, &M, &DistortionReport) -> serde_json::Value,
 ) -> Result<(M, serde_json::Value), Failure> {
+    measured_by(
+        mesh,
+        progress,
+        map,
+        |m| {
+            let (on_mesh, uv) = on(m);
+            Ok(planar_distortion(on_mesh.unwrap_or(mesh), uv)?.report)
+        },
+        report,
+    )
+}
+
+/// [`measured`] with the distortion taken by `measure`, for the maps whose certificate is not the
+/// plain planar one (the slit maps, certified with their slits traced there and back, as the
+/// command line certifies them).
+pub fn measured_by<M>(
+    mesh: &TriMesh,
+    progress: &Progress,
+    map: impl FnOnce() -> Result<M, Failure>,
+    measure: impl FnOnce(&M) -> Result<DistortionReport, Failure>,
+    report: impl FnOnce(&ReportHead<'_>, &M, &DistortionReport) -> serde_json::Value,
+) -> Result<(M, serde_json::Value), Failure> {
     let (value, seconds) = timed(map)?;
     progress.report("measure", 0.0)?;
-    let (on_mesh, uv) = on(&value);
-    let distortion = planar_distortion(on_mesh.unwrap_or(mesh), uv)?.report;
+    let distortion = measure(&value)?;
     let report = report(&ReportHead::new(None, mesh, seconds), &value, &distortion);
     Ok((value, report))
 }

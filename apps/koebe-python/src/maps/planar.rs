@@ -1,7 +1,7 @@
 //! Maps into the plane of surfaces with boundary: `disk_map`, `annulus_map`, `rectangle_map`,
 //! `circle_domain_map`, `slit_map`, and the measure of any planar map, `distortion`.
 
-use super::{choice, measured, planar_on_input, planar_output, run_map, vertex_index};
+use super::{choice, measured, measured_by, planar_on_input, planar_output, run_map, vertex_index};
 use crate::arrays;
 use crate::errors::{guarded, Failure};
 use crate::mesh::MeshArg;
@@ -13,7 +13,8 @@ use koebe_conformal::circle_domain::{
 use koebe_conformal::quadrilateral::{equal_arc_corners, quadrilateral_map};
 use koebe_conformal::slit::{circular_slit_map, parallel_slit_map, SlitOptions};
 use koebe_conformal::{
-    disk_map as library_disk_map, planar_distortion, DiskBoundary, DiskMethod, DiskOptions,
+    disk_map as library_disk_map, planar_distortion, slit_distortion, DiskBoundary, DiskMethod,
+    DiskOptions,
 };
 use koebe_job::options::Method;
 use koebe_job::reports;
@@ -280,18 +281,20 @@ fn slit_map<'py>(
             inner_loop,
         };
         if circular {
-            planar_on_input(
+            let (map, report) = measured_by(
                 mesh,
                 progress,
                 || Ok(circular_slit_map(mesh, &options)?),
+                |m| Ok(slit_distortion(mesh, &m.uv, &m.slit_loops(mesh)?)?.report),
                 reports::circular_slit_report,
-            )
+            )?;
+            Ok(planar_output(map.uv, None, None, report))
         } else {
-            let (map, report) = measured(
+            let (map, report) = measured_by(
                 mesh,
                 progress,
                 || Ok(parallel_slit_map(mesh, &options)?),
-                |m| (Some(&m.cut.mesh), &m.uv),
+                |m| Ok(slit_distortion(&m.cut.mesh, &m.uv, &m.slit_loops()?)?.report),
                 reports::parallel_slit_report,
             )?;
             let original = map.cut.original_vertex;
