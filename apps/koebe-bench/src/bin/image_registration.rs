@@ -9,7 +9,8 @@
 
 use anyhow::Result;
 use clap::Parser;
-use koebe_qc::{register_images, GreyImage, ImageLandmark, ImageRegistrationOptions};
+use koebe_qc::synthetic::warped_image_pair;
+use koebe_qc::{register_images, ImageRegistrationOptions};
 use std::f64::consts::PI;
 use std::time::Instant;
 
@@ -58,22 +59,12 @@ fn main() -> Result<()> {
         );
     }
     for &size in &args.sizes {
-        let side = (size - 1) as f64;
-        let moving = GreyImage::from_fn(size, size, |x, y| pattern(x / side, y / side))?;
-        let fixed = GreyImage::from_fn(size, size, |x, y| {
-            let q = known_map([x, y], size);
-            pattern(q[0] / side, q[1] / side)
-        })?;
-        let landmarks: Vec<ImageLandmark> = [[0.21, 0.32], [0.64, 0.46], [0.5, 0.78], [0.78, 0.21]]
-            .iter()
-            .map(|r| {
-                let p = [r[0] * side, r[1] * side];
-                ImageLandmark {
-                    fixed: p,
-                    moving: known_map(p, size),
-                }
-            })
-            .collect();
+        let (moving, fixed, landmarks) = warped_image_pair(
+            size,
+            pattern,
+            |p| known_map(p, size),
+            &[[0.21, 0.32], [0.64, 0.46], [0.5, 0.78], [0.78, 0.21]],
+        )?;
         let options = ImageRegistrationOptions {
             mesh_cells: args.mesh_cells,
             ..ImageRegistrationOptions::default()

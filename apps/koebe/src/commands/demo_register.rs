@@ -15,9 +15,8 @@ use koebe_job::{
     RegisterImagesOptions, RegisterInput, RegisterOptions, Registered,
 };
 use koebe_mesh::io::{read_mesh_from_bytes, MeshFormat};
-use koebe_qc::synthetic::jaw_opening_and_smile;
+use koebe_qc::synthetic::{jaw_opening_and_smile, warped_image_pair};
 use koebe_qc::RegistrationPrior;
-use koebe_qc::{GreyImage, ImageLandmark};
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -136,21 +135,12 @@ fn swirl(p: [f64; 2], side: f64) -> [f64; 2] {
 /// The ripple image against its swirled copy, with four landmarks.
 fn images(dir: &Path, table: &mut String) -> Result<()> {
     let side = (IMAGE_SIDE - 1) as f64;
-    let moving = GreyImage::from_fn(IMAGE_SIDE, IMAGE_SIDE, |x, y| ripples(x / side, y / side))?;
-    let fixed = GreyImage::from_fn(IMAGE_SIDE, IMAGE_SIDE, |x, y| {
-        let q = swirl([x, y], side);
-        ripples(q[0] / side, q[1] / side)
-    })?;
-    let landmarks: Vec<ImageLandmark> = [[0.3, 0.3], [0.7, 0.3], [0.7, 0.7], [0.3, 0.7]]
-        .iter()
-        .map(|r| {
-            let p = [r[0] * side, r[1] * side];
-            ImageLandmark {
-                fixed: p,
-                moving: swirl(p, side),
-            }
-        })
-        .collect();
+    let (moving, fixed, landmarks) = warped_image_pair(
+        IMAGE_SIDE,
+        ripples,
+        |p| swirl(p, side),
+        &[[0.3, 0.3], [0.7, 0.3], [0.7, 0.7], [0.3, 0.7]],
+    )?;
     let input = RegisterImagesInput {
         moving: &moving,
         fixed: &fixed,
