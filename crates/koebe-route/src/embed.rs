@@ -138,8 +138,8 @@ pub struct VirtualCoordinates {
 /// documentation); a surface without holes goes to the unit disk by the harmonic (Tutte) map.
 ///
 /// Fails with [`RouteError::Conformal`] if the map fails and with [`RouteError::Surface`] if a
-/// hole's image is degenerate or the Koebe iteration stops at its step limit with holes round
-/// only to more than [`ROUND_ENOUGH`] or with triangles turned over.
+/// hole's image is degenerate, if triangles of the layout are turned over, or if the Koebe
+/// iteration stops at its step limit with holes round only to more than [`ROUND_ENOUGH`].
 pub fn virtual_coordinates(
     surface: &NetworkSurface,
     options: &VirtualOptions,
@@ -216,12 +216,20 @@ pub fn virtual_coordinates(
     reordered_vertices += reordered_in_map;
     let flipped_faces = bad_faces(mesh, &uv).len();
     let max_circularity = circularity.iter().copied().fold(0.0, f64::max);
+    if converged && flipped_faces > 0 {
+        return Err(RouteError::Surface(format!(
+            "the circle-domain map converged (holes round to {max_circularity:.1e}) but \
+             {flipped_faces} triangles of its layout are turned over, so greedy forwarding \
+             can get stuck (the network's surface has boundary sides that are not Gabriel \
+             edges, or corridors too thin for the map)"
+        )));
+    }
     if !converged && (max_circularity > ROUND_ENOUGH || flipped_faces > 0) {
         return Err(RouteError::Surface(format!(
             "the circle-domain map did not converge: after {iterations} Koebe steps the holes \
              are round only to {max_circularity:.1e} and {flipped_faces} triangles are turned \
-             over (the network's surface has corridors too thin for the map; filling larger \
-             coverage holes or a longer range helps)"
+             over (the network's surface has corridors too thin for the map; triangulating over \
+             the coverage gaps, filling larger ones or a longer range helps)"
         )));
     }
     Ok(VirtualCoordinates {

@@ -20,7 +20,9 @@
 
 use crate::error::RouteError;
 use geo::algorithm::validation::{InvalidPolygon, RingRole};
-use geo::{Area, BoundingRect, Contains, Coord, LineString, Point, Polygon, Validation};
+use geo::{
+    Area, BoundingRect, Contains, Coord, Intersects, Line, LineString, Point, Polygon, Validation,
+};
 use serde_json::Value;
 
 /// A field: the outer boundary and the holes, each a ring of points `[x, y]` (not closed: the
@@ -211,6 +213,47 @@ impl Field {
     /// on a boundary are not inside).
     pub fn contains(&self, p: [f64; 2]) -> bool {
         self.polygon.contains(&Point::new(p[0], p[1]))
+    }
+
+    /// Whether the triangle with corners `t` lies in the field: its centroid inside, no side
+    /// meeting a boundary ring (the outer one or a hole's), and no ring vertex inside it (a
+    /// hole smaller than the triangle). A triangle of nodes that bridges a hole or a bay of the
+    /// outer boundary is not in the field.
+    pub fn contains_triangle(&self, t: [[f64; 2]; 3]) -> bool {
+        let centroid = [
+            (t[0][0] + t[1][0] + t[2][0]) / 3.0,
+            (t[0][1] + t[1][1] + t[2][1]) / 3.0,
+        ];
+        if !self.contains(centroid) {
+            return false;
+        }
+        let coord = |p: [f64; 2]| Coord { x: p[0], y: p[1] };
+        let (lo, hi) = t.iter().fold(
+            ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]),
+            |(lo, hi), p| {
+                (
+                    [lo[0].min(p[0]), lo[1].min(p[1])],
+                    [hi[0].max(p[0]), hi[1].max(p[1])],
+                )
+            },
+        );
+        let sides = [0, 1, 2].map(|c| Line::new(coord(t[c]), coord(t[(c + 1) % 3])));
+        let triangle = geo::Triangle::new(coord(t[0]), coord(t[1]), coord(t[2]));
+        std::iter::once(&self.outer).chain(&self.holes).all(|ring| {
+            let m = ring.len();
+            (0..m).all(|k| {
+                let (a, b) = (ring[k], ring[(k + 1) % m]);
+                let apart = a[0].max(b[0]) < lo[0]
+                    || a[0].min(b[0]) > hi[0]
+                    || a[1].max(b[1]) < lo[1]
+                    || a[1].min(b[1]) > hi[1];
+                apart
+                    || (!sides
+                        .iter()
+                        .any(|s| s.intersects(&Line::new(coord(a), coord(b))))
+                        && !triangle.contains(&Point::new(a[0], a[1])))
+            })
+        })
     }
 
     /// The area of the field (outer area less the holes').

@@ -1,7 +1,11 @@
-//! Greedy routing in the covering space of a circle domain made by reflections through its hole
-//! circles (Sarkar, Zeng, Gao, Gu, IPSN 2010): the domain `D` and its images under the words
-//! `sigma_{w_1} ... sigma_{w_k}` in the inversions `sigma_i` through the hole circles (reduced:
-//! no letter twice in a row), glued along the images of the circles. A packet heads for the image
+//! Greedy routing in the covering space of a circle domain made by reflections through its
+//! boundary circles (Sarkar, Zeng, Gao, Gu, IPSN 2010): the domain `D` and its images under the
+//! words `sigma_{w_1} ... sigma_{w_k}` in the inversions `sigma_i` through the circles (reduced:
+//! no letter twice in a row), glued along the images of the circles. A study reflects through
+//! the hole circles and the outer one: the copy through a hole is bounded by the image of the
+//! outer circle too, and without its reflection that boundary does not continue, so routes in
+//! the copy crowd along it (on a field with a central lake the most loaded nodes were then the
+//! outer edge's). A packet heads for the image
 //! of its target nearest to its source; at a node on hole `i` it may step into the neighbouring
 //! copy (the word with `i` appended, or removed if it ends with `i`), which continues the
 //! domain through the hole. Routes that would hug a hole's boundary are spread over both sides.
@@ -30,8 +34,9 @@ pub struct Covering {
 }
 
 impl Covering {
-    /// The covering of the circle domain with hole circles `circles`, `hole_of[v]` the hole node
-    /// `v` is on (`u16::MAX` for none), with copies up to `levels` reflections deep.
+    /// The covering of the circle domain with reflecting circles `circles` (its holes' and,
+    /// when it is to continue through it, its outer one), `hole_of[v]` the circle node `v` is
+    /// on (`u16::MAX` for none), with copies up to `levels` reflections deep.
     pub fn new(circles: Vec<Circle>, hole_of: Vec<u16>, levels: usize) -> Self {
         let h = circles.len() as u16;
         let mut words: Vec<Word> = vec![Vec::new()];

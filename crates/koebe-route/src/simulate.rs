@@ -4,7 +4,7 @@
 //! every method, with the seconds of each stage.
 
 use crate::deploy::{deploy, Deployment};
-use crate::embed::{virtual_coordinates, VirtualCoordinates, VirtualOptions};
+use crate::embed::{virtual_coordinates, Circle, VirtualCoordinates, VirtualOptions};
 use crate::error::RouteError;
 use crate::field::Field;
 use crate::links::SurfaceLinks;
@@ -44,7 +44,9 @@ pub struct StudyOptions {
     pub seed: u64,
     /// Packets to route, between distinct surface nodes drawn uniformly [1000].
     pub pairs: usize,
-    /// Reflection levels of the covering space for `greedy_reflected` [1].
+    /// Reflection levels of the covering space for `greedy_reflected` [2]: with one level, the
+    /// copy through a hole is bounded by the image of the outer circle, which does not
+    /// continue, and routes in it crowd along the field's outer edge.
     pub reflections: usize,
     /// Planar subgraph for GPSR [Gabriel].
     pub planarization: Planarization,
@@ -63,10 +65,11 @@ impl Default for StudyOptions {
             deployment: Deployment::Uniform,
             seed: 1,
             pairs: 1000,
-            reflections: 1,
+            reflections: 2,
             planarization: Planarization::Gabriel,
             surface: SurfaceOptions {
                 fill_cycles_up_to: STUDY_FILL_CYCLES,
+                complete_to_field: true,
                 ..SurfaceOptions::default()
             },
             embedding: VirtualOptions::default(),
@@ -184,12 +187,18 @@ pub fn study_network(
     seconds.ricci_flow = t.elapsed().as_secs_f64();
     let n = graph.node_count();
     let (virtual_positions, usable) = surface.per_node(&coordinates.uv);
+    // The reflecting circles: the holes' and, last, the outer one (the unit circle).
     let mut hole_of = vec![u16::MAX; n];
-    for (h, hole) in surface.holes.iter().enumerate() {
-        for &v in hole {
+    for (h, cycle) in surface.holes.iter().chain([&surface.outer]).enumerate() {
+        for &v in cycle {
             hole_of[surface.node_of_vertex[v as usize] as usize] = h as u16;
         }
     }
+    let mut circles = coordinates.hole_circles.clone();
+    circles.push(Circle {
+        center: [0.0, 0.0],
+        radius: 1.0,
+    });
     let eligible = surface.surface_nodes();
     let packets = sample_packets(&eligible, options.pairs, options.seed ^ 0x5eed);
 
@@ -202,12 +211,7 @@ pub fn study_network(
     let links = SurfaceLinks::new(&surface, &graph, &coordinates.uv);
     let greedy_virtual =
         GreedyRouter::with_links(&graph, &virtual_positions, Some(&usable), &links);
-    let covering = Covering::new(
-        coordinates.hole_circles.clone(),
-        hole_of,
-        options.reflections,
-    )
-    .with_links(links.clone());
+    let covering = Covering::new(circles, hole_of, options.reflections).with_links(links.clone());
     let t = Instant::now();
     let mut methods = Vec::with_capacity(METHODS.len());
     for name in METHODS {

@@ -16,15 +16,24 @@ fn network(n: usize, range: f64, model: &str, seed: u64) -> (Field, Vec<[f64; 2]
     (field, positions, graph)
 }
 
-/// The network's surface with a study's options.
-fn study_surface(field: &Field, positions: &[[f64; 2]], graph: &Graph) -> NetworkSurface {
-    NetworkSurface::build(
-        graph,
-        positions,
-        Some(field),
-        &StudyOptions::default().surface,
-    )
-    .unwrap()
+/// A study's surface options with the coverage gaps of more than
+/// [`STUDY_FILL_CYCLES`] nodes kept as holes (the surface not completed to the field), as for
+/// a network given without its field: the cases of the conformal map's own repairs.
+fn gaps_kept() -> SurfaceOptions {
+    SurfaceOptions {
+        complete_to_field: false,
+        ..StudyOptions::default().surface
+    }
+}
+
+/// The network's surface with `options`.
+fn surface_with(
+    field: &Field,
+    positions: &[[f64; 2]],
+    graph: &Graph,
+    options: &SurfaceOptions,
+) -> NetworkSurface {
+    NetworkSurface::build(graph, positions, Some(field), options).unwrap()
 }
 
 /// With a study's surface options: every cycle of the surface goes around its circle in order and every triangle is positive;
@@ -38,7 +47,18 @@ fn check_embedding(
     deliver: bool,
 ) -> VirtualCoordinates {
     let (field, positions, graph) = network(n, range, model, seed);
-    let surface = study_surface(&field, &positions, &graph);
+    check_network(&field, &positions, &graph, &gaps_kept(), deliver)
+}
+
+/// [`check_embedding`] on a given network with surface `options`.
+fn check_network(
+    field: &Field,
+    positions: &[[f64; 2]],
+    graph: &Graph,
+    options: &SurfaceOptions,
+    deliver: bool,
+) -> VirtualCoordinates {
+    let surface = surface_with(field, positions, graph, options);
     assert!(surface.holes.len() >= 2, "the lake and the building");
     let coords = virtual_coordinates(&surface, &VirtualOptions::default()).unwrap();
     assert!(
@@ -68,8 +88,8 @@ fn check_embedding(
     }
     let (virt, usable) = surface.per_node(&coords.uv);
     let eligible = surface.surface_nodes();
-    let links = SurfaceLinks::new(&surface, &graph, &coords.uv);
-    let router = GreedyRouter::with_links(&graph, &virt, Some(&usable), &links);
+    let links = SurfaceLinks::new(&surface, graph, &coords.uv);
+    let router = GreedyRouter::with_links(graph, &virt, Some(&usable), &links);
     for p in sample_packets(&eligible, 4000, 7) {
         let r = router.route(p);
         for w in r.path.windows(2) {
@@ -145,8 +165,10 @@ fn sparse_and_quasi_unit_disk_networks_with_many_coverage_holes_are_embedded() {
 fn a_network_too_sparse_for_the_map_is_refused_not_laid_out_folded() {
     // About 6 links per node: the Koebe iteration stops at its step limit with triangles
     // turned over; greedy on such a layout strands most packets.
+    // Kept as holes, coverage gaps run beside the field's holes in corridors one triangle
+    // wide.
     let (field, positions, graph) = network(1000, 1.5, "udg", 1);
-    let surface = study_surface(&field, &positions, &graph);
+    let surface = surface_with(&field, &positions, &graph, &gaps_kept());
     let e = virtual_coordinates(&surface, &VirtualOptions::default())
         .unwrap_err()
         .to_string();
@@ -154,4 +176,41 @@ fn a_network_too_sparse_for_the_map_is_refused_not_laid_out_folded() {
         e.contains("did not converge") && e.contains("turned over"),
         "{e}"
     );
+}
+
+#[test]
+fn sparse_networks_triangulated_over_their_gaps_are_embedded_and_greedy_delivers() {
+    // About 6 links per node (refused above with the gaps kept as holes) and 7: triangulated
+    // over the gaps, the surface's holes are the lake and the building.
+    let options = StudyOptions::default().surface;
+    assert!(options.complete_to_field);
+    for (n, range, seed) in [(1000, 1.5, 1), (1000, 1.5, 2), (2000, 1.65, 1)] {
+        let (field, positions, graph) = network(n, range, "udg", seed);
+        let coords = check_network(&field, &positions, &graph, &options, true);
+        assert_eq!(coords.hole_circles.len(), 2, "{n} nodes, seed {seed}");
+    }
+}
+
+#[test]
+fn a_uniform_quasi_unit_disk_network_is_embedded_and_greedy_delivers() {
+    // 4000 nodes placed uniformly, links up to 0.7 of the range 1.8 always, beyond it half of
+    // them. With the gaps kept as holes, all three holes of the field merged with the outer
+    // boundary through coverage gaps and 904 triangles turned over; triangulated over the
+    // gaps but with the slivers of the convex hull kept, 3233 turned over.
+    let field = Field::parse(
+        "outer\n0 0\n60 0\n60 40\n0 40\n\
+         hole\n8 8\n20 6\n24 14\n17 12\n12 20\n6 16\n\
+         hole\n34 22\n46 20\n50 30\n44 26\n38 33\n\
+         hole\n30 4\n40 4\n40 8\n34 8\n34 14\n30 14\n",
+        "two lakes and a building",
+    )
+    .unwrap();
+    let positions = deploy(&field, 4000, Deployment::Uniform, 2).unwrap();
+    let model = RadioModel::parse("quasi:0.7:0.5").unwrap();
+    let graph = radio_graph(&positions, 1.8, model, 2).unwrap();
+    let options = StudyOptions::default().surface;
+    let coords = check_network(&field, &positions, &graph, &options, true);
+    assert_eq!(coords.hole_circles.len(), 3);
+    let kept = surface_with(&field, &positions, &graph, &gaps_kept());
+    assert!(virtual_coordinates(&kept, &VirtualOptions::default()).is_err());
 }

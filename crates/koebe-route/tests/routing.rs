@@ -49,7 +49,6 @@ fn options(nodes: usize, model: RadioModel, seed: u64) -> StudyOptions {
         deployment: Deployment::PerturbedGrid { jitter: 0.4 },
         seed,
         pairs: 600,
-        reflections: 1,
         ..StudyOptions::default()
     }
 }
@@ -127,6 +126,10 @@ fn virtual_greedy_delivers_on_quasi_unit_disk_graphs() {
 
 #[test]
 fn reflections_lower_the_maximum_load_around_a_central_lake() {
+    // Two levels through the lake's circle and the outer one. Without the outer circle the
+    // copy through the lake is bounded by the outer circle's image, routes in it crowd along
+    // the field's edge, and the most loaded node had 82 packets against 73 without
+    // reflections.
     let study = simulate(&central_lake(), &options(4000, RadioModel::UnitDisk, 3)).unwrap();
     let (plain, reflected) = check_study(&study, "central lake", true);
     assert!(

@@ -38,7 +38,6 @@ pub fn run(out: &Path) -> Result<String> {
             deployment: Deployment::PerturbedGrid { jitter: 0.4 },
             seed: 1,
             pairs: 2000,
-            reflections: 1,
             ..StudyOptions::default()
         };
         let study = simulate(&field, &options).with_context(|| format!("routing study {model}"))?;

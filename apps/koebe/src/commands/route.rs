@@ -53,12 +53,19 @@ pub struct SimulateArgs {
     /// Packets to route (source and target drawn uniformly among the surface's nodes).
     #[arg(long, default_value_t = 1000)]
     pairs: usize,
-    /// Reflection levels of the covering space used by `greedy_reflected`.
-    #[arg(long, default_value_t = 1)]
+    /// Reflection levels of the covering space used by `greedy_reflected` (through the hole
+    /// circles and the outer circle).
+    #[arg(long, default_value_t = 2)]
     reflections: usize,
-    /// Coverage holes (gaps among the nodes, not holes of the field) whose boundary cycle has
-    /// at most this many nodes are filled with the Delaunay triangles inside them; greedy
-    /// crosses them by relay paths. 0 keeps every hole; the field's own holes are always kept.
+    /// Keep the coverage gaps (gaps among the nodes, not holes of the field) of more than
+    /// `--fill-cycles` nodes as holes of the surface. By default the surface is the Delaunay
+    /// triangulation of the nodes in the field, linked or not, and only the field's holes are
+    /// holes; greedy crosses the gaps by relay paths.
+    #[arg(long)]
+    keep_coverage_holes: bool,
+    /// With `--keep-coverage-holes`: gaps whose boundary cycle has at most this many nodes are
+    /// still filled with the Delaunay triangles inside them. 0 keeps every gap; the field's own
+    /// holes are always kept.
     #[arg(long, default_value_t = STUDY_FILL_CYCLES)]
     fill_cycles: usize,
     /// JSON report: `nodes`, `edges`, `holes`, `seconds` per stage, and per method
@@ -121,6 +128,7 @@ fn run_simulate(args: &SimulateArgs) -> Result<()> {
         reflections: args.reflections,
         surface: SurfaceOptions {
             fill_cycles_up_to: args.fill_cycles,
+            complete_to_field: !args.keep_coverage_holes,
             ..SurfaceOptions::default()
         },
         ..StudyOptions::default()

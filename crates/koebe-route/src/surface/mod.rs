@@ -10,6 +10,9 @@ use koebe_mesh::topology::Topology;
 use koebe_mesh::TriMesh;
 use std::collections::HashMap;
 
+mod peel;
+use peel::peel_encroached;
+
 /// Marks a node that is not a vertex of the surface.
 pub const OFF_SURFACE: u32 = u32::MAX;
 
@@ -24,6 +27,16 @@ pub struct SurfaceOptions {
     /// hole). A cycle around a vertex of a field hole is never filled, nor one whose fill would
     /// leave the field.
     pub fill_cycles_up_to: usize,
+    /// With a field, take every Delaunay triangle of the nodes that lies in the field
+    /// ([`Field::contains_triangle`]), its sides radio links or not: the planar subgraph
+    /// completed to a triangulation of the field, whose holes are the field's holes and
+    /// whose coverage gaps are triangulated over (their sides are carried by relay paths,
+    /// [`crate::links::SurfaceLinks`]). A gap left as a hole can run beside a field hole or
+    /// another gap in a corridor one triangle wide, which the conformal map squeezes
+    /// exponentially and lays out folded; a gap that reaches a field hole merges with it. When
+    /// false (the default), and always without a field, only the triangles whose three sides
+    /// are links are taken and the gaps of up to `fill_cycles_up_to` nodes filled.
+    pub complete_to_field: bool,
     /// Where triangles meet at a node in two or more separate fans (a boundary cycle that
     /// touches itself), keep the largest fan and drop the others' triangles, repeatedly
     /// (default true). When false such a node is an error ([`RouteError::Surface`] naming it).
@@ -34,6 +47,7 @@ impl Default for SurfaceOptions {
     fn default() -> Self {
         Self {
             fill_cycles_up_to: 12,
+            complete_to_field: false,
             repair: true,
         }
     }
@@ -59,7 +73,8 @@ pub struct NetworkSurface {
     /// Coverage holes triangulated over ([`SurfaceOptions::fill_cycles_up_to`]).
     pub filled_holes: usize,
     /// Triangles added by those fills (their sides need not be radio links:
-    /// [`crate::links::SurfaceLinks`] routes along them).
+    /// [`crate::links::SurfaceLinks`] routes along them); with
+    /// [`SurfaceOptions::complete_to_field`], every triangle with a side that is not a link.
     pub fill_triangles: usize,
 }
 
@@ -90,21 +105,29 @@ impl NetworkSurface {
         graph.require_connected()?;
         let delaunay = delaunay_triangles(positions)?;
         let edges = DelaunayEdges::new(&delaunay);
+        let complete = options.complete_to_field && field.is_some();
         let mut triangles: Vec<[u32; 3]> = delaunay
             .iter()
             .copied()
             .filter(|t| {
-                let linked = (0..3).all(|c| graph.has_edge(t[c] as usize, t[(c + 1) % 3] as usize));
-                linked
-                    && field.is_none_or(|f| {
-                        let p = t.map(|v| positions[v as usize]);
-                        f.contains([
-                            (p[0][0] + p[1][0] + p[2][0]) / 3.0,
-                            (p[0][1] + p[1][1] + p[2][1]) / 3.0,
-                        ])
-                    })
+                let p = t.map(|v| positions[v as usize]);
+                match field {
+                    Some(f) if complete => f.contains_triangle(p),
+                    _ => {
+                        (0..3).all(|c| graph.has_edge(t[c] as usize, t[(c + 1) % 3] as usize))
+                            && field.is_none_or(|f| {
+                                f.contains([
+                                    (p[0][0] + p[1][0] + p[2][0]) / 3.0,
+                                    (p[0][1] + p[1][1] + p[2][1]) / 3.0,
+                                ])
+                            })
+                    }
+                }
             })
             .collect();
+        if complete {
+            triangles = peel_encroached(triangles, positions);
+        }
         let before = triangles.len();
         if triangles.is_empty() {
             return Err(RouteError::Surface(
@@ -113,13 +136,10 @@ impl NetworkSurface {
         }
         // Each round drops at least one triangle, so this ends.
         loop {
-            let mut surface =
-                Self::assemble(n, triangles.clone(), positions, field, &edges, options)?;
+            let surface = Self::assemble(n, triangles.clone(), positions, field, &edges, options)?;
             let chords = surface.hole_chord_regions();
             if chords.is_empty() {
-                surface.dropped_triangles =
-                    before - (surface.mesh.face_count() - surface.fill_triangles);
-                return Ok(surface);
+                return Ok(surface.finish(before, graph, complete));
             }
             let tri = surface.mesh.triangles();
             let drop: std::collections::HashSet<[u32; 3]> = chords
@@ -135,11 +155,33 @@ impl NetworkSurface {
             let kept = triangles.len();
             triangles.retain(|t| !drop.contains(t));
             if triangles.len() == kept {
-                surface.dropped_triangles =
-                    before - (surface.mesh.face_count() - surface.fill_triangles);
-                return Ok(surface);
+                return Ok(surface.finish(before, graph, complete));
             }
         }
+    }
+
+    /// The counts of a surface assembled from `before` triangles: those dropped, and with
+    /// `complete` ([`SurfaceOptions::complete_to_field`]) every triangle with a side that is not
+    /// a link of `graph` counted as filled.
+    fn finish(mut self, before: usize, graph: &Graph, complete: bool) -> Self {
+        self.dropped_triangles = before - (self.mesh.face_count() - self.fill_triangles);
+        if complete {
+            let nodes = &self.node_of_vertex;
+            self.fill_triangles = self
+                .mesh
+                .triangles()
+                .iter()
+                .filter(|t| {
+                    (0..3).any(|c| {
+                        !graph.has_edge(
+                            nodes[t[c] as usize] as usize,
+                            nodes[t[(c + 1) % 3] as usize] as usize,
+                        )
+                    })
+                })
+                .count();
+        }
+        self
     }
 
     /// [`NetworkSurface::build`] on the given triangles (node indices), without the removal of
@@ -602,3 +644,6 @@ impl<'a> DelaunayEdges<'a> {
         Some(found.iter().map(|&f| self.triangles[f as usize]).collect())
     }
 }
+
+#[cfg(test)]
+mod tests;
