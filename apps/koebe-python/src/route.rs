@@ -39,7 +39,7 @@ fn read_text(path: &str) -> Result<String, Failure> {
 /// `node_of_vertex`, and the report of `koebe route simulate --report` (`field` is the path as
 /// given; a field of polygons has none).
 #[pyfunction]
-#[pyo3(signature = (field, outer, holes, nodes = 1000, radius = 1.0, model = "udg", deployment = "uniform", seed = 1, pairs = 1000, reflections = 1, progress = None))]
+#[pyo3(signature = (field, outer, holes, nodes = 1000, radius = 1.0, model = "udg", deployment = "uniform", seed = 1, pairs = 1000, reflections = 2, progress = None))]
 #[allow(clippy::too_many_arguments)]
 fn route_simulate<'py>(
     py: Python<'py>,

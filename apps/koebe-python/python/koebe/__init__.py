@@ -553,7 +553,7 @@ def quality(V, F, reference_V=None, reference_F=None) -> Dict[str, Any]:
 
 def route_simulate(field, nodes: int = 1000, radius: float = 1.0, model: str = "udg",
                    deployment: str = "uniform", seed: int = 1, pairs: int = 1000,
-                   reflections: int = 1, progress: Progress = None, *, holes=()) -> RouteStudy:
+                   reflections: int = 2, progress: Progress = None, *, holes=()) -> RouteStudy:
     """``koebe route simulate``: a sensor-network routing study in a field: the file ``field``
     (GeoJSON, or the text format: ``outer`` then ``X Y`` lines, each ``hole`` then its lines), or
     the polygon ``field`` itself (``(k, 2)`` corners, any orientation, the first not repeated)
@@ -562,7 +562,7 @@ def route_simulate(field, nodes: int = 1000, radius: float = 1.0, model: str = "
     ``quasi:ALPHA:P``) of range ``radius``, triangulates the network, computes virtual coordinates
     (the circle-domain map of the surface; Sarkar, Yin, Gao, Luo and Gu 2009) and routes ``pairs``
     packets by greedy on true positions, GPSR, greedy on virtual coordinates and greedy through
-    ``reflections`` levels of reflections in the hole circles.
+    ``reflections`` levels of reflections in the hole circles and the outer circle.
 
     Returns a ``RouteStudy``; its report is the one ``koebe route simulate --report`` writes
     (``field`` is the path as given; a polygon field has none). Raises ``BadInputError`` naming the
