@@ -16,6 +16,7 @@ pub mod newton;
 pub mod normalize;
 pub mod progress;
 pub mod quadrilateral;
+pub mod sides;
 pub mod slit;
 pub mod sphere;
 pub mod topology_check;

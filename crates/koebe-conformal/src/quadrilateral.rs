@@ -13,12 +13,12 @@
 use crate::annulus::dirichlet_harmonic;
 use crate::error::ConformalError;
 use crate::fold_repair::{repair_folds, FoldRepair};
+use crate::sides::split_dividing_edges;
 use crate::topology_check::gate;
 use koebe_discrete::try_cotan_laplacian;
 use koebe_linalg::quadratic_form;
 use koebe_mesh::topology::TopologyRequirement;
 use koebe_mesh::{AsSurface, TriMesh};
-use std::collections::HashMap;
 
 /// A conformal map of a quadrilateral onto a rectangle.
 #[derive(Clone, Debug, PartialEq)]
@@ -116,13 +116,8 @@ pub fn quadrilateral_map(
         let len = (index[to] + n - index[from]) % n;
         (0..=len).map(|s| boundary[(index[from] + s) % n]).collect()
     };
-    let mut side_of = vec![0u8; mesh.vertex_count()];
-    for s in 0..4 {
-        for v in side(s, (s + 1) % 4) {
-            side_of[v as usize] |= 1 << s;
-        }
-    }
-    let split = split_dividing_edges(mesh, &side_of)?;
+    let sides: Vec<Vec<u32>> = (0..4).map(|s| side(s, (s + 1) % 4)).collect();
+    let split = split_dividing_edges(mesh, &sides)?;
     let mesh = split.as_ref().unwrap_or(mesh);
     let laplacian = try_cotan_laplacian(mesh)?;
     let solve = |zero: &[u32], one: &[u32]| -> Result<(Vec<f64>, f64), ConformalError> {
@@ -147,7 +142,6 @@ pub fn quadrilateral_map(
     }
     let mut uv: Vec<[f64; 2]> = u.iter().zip(&f).map(|(&x, &y)| [x, y / width]).collect();
     let mut fold_repair = repair_folds(mesh, &mut uv)?;
-    let sides: Vec<Vec<u32>> = (0..4).map(|s| side(s, (s + 1) % 4)).collect();
     let height = 1.0 / width;
     let mut boundary = SideLayout::Conformal;
     if fold_repair.bad_faces_after > 0 || !sides_monotone(&sides, &uv) {
@@ -286,73 +280,6 @@ fn arc_length_sides(mesh: &TriMesh, sides: &[Vec<u32>], height: f64, uv: &mut [[
             uv[v as usize] = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
         }
     }
-}
-
-/// The mesh with every *dividing edge* split at its midpoint: an interior edge whose two ends
-/// lie on one side of the quadrilateral (corners belong to both of their sides). The rectangle
-/// puts such an edge along a straight side, so the faces it cuts off (an ear, a boundary
-/// triangle with two boundary edges, is the common case) have no room: they degenerate, and no
-/// convex combination map with that boundary is an embedding (Floater 2003 excludes exactly
-/// these edges). The new vertex is interior, so every edge it makes has an interior end; the
-/// surface is the same (the midpoint lies on both faces). New vertices follow the input's, in
-/// order of the splits. `None` when there is no dividing edge.
-///
-/// `side_of[v]`: bit `s` set when boundary vertex `v` lies on side `s` (0 when interior).
-fn split_dividing_edges(mesh: &TriMesh, side_of: &[u8]) -> Result<Option<TriMesh>, ConformalError> {
-    let mut positions = mesh.positions().to_vec();
-    let mut triangles = mesh.triangles().to_vec();
-    let side = |v: u32| side_of.get(v as usize).copied().unwrap_or(0);
-    let shares_side = |p: u32, q: u32| side(p) & side(q) != 0;
-    loop {
-        // The face on the left of each directed edge.
-        let mut left: HashMap<(u32, u32), usize> = HashMap::with_capacity(3 * triangles.len());
-        for (f, t) in triangles.iter().enumerate() {
-            for c in 0..3 {
-                left.insert((t[c], t[(c + 1) % 3]), f);
-            }
-        }
-        let mut busy = vec![false; triangles.len()];
-        let mut splits = Vec::new();
-        for (f, t) in triangles.iter().enumerate() {
-            for c in 0..3 {
-                let (p, q) = (t[c], t[(c + 1) % 3]);
-                if p > q || !shares_side(p, q) {
-                    continue;
-                }
-                let Some(&g) = left.get(&(q, p)) else {
-                    continue;
-                };
-                if !busy[f] && !busy[g] {
-                    busy[f] = true;
-                    busy[g] = true;
-                    splits.push((f, g, p, q));
-                }
-            }
-        }
-        if splits.is_empty() {
-            break;
-        }
-        for (f, g, p, q) in splits {
-            let m = positions.len() as u32;
-            let (a, b) = (positions[p as usize], positions[q as usize]);
-            positions.push([
-                0.5 * (a[0] + b[0]),
-                0.5 * (a[1] + b[1]),
-                0.5 * (a[2] + b[2]),
-            ]);
-            // Face f runs p -> q -> r, face g runs q -> p -> s.
-            let apex = |t: [u32; 3]| t.into_iter().find(|&v| v != p && v != q).unwrap_or(p);
-            let (r, s) = (apex(triangles[f]), apex(triangles[g]));
-            triangles[f] = [p, m, r];
-            triangles.push([m, q, r]);
-            triangles[g] = [q, m, s];
-            triangles.push([m, p, s]);
-        }
-    }
-    if positions.len() == mesh.vertex_count() {
-        return Ok(None);
-    }
-    Ok(Some(TriMesh::new(positions, triangles)?))
 }
 
 /// Four boundary vertices of the disk `mesh` a quarter of the boundary length apart (each the

@@ -10,6 +10,7 @@ use crate::Stage;
 use koebe_conformal::annulus::{annulus_map, AnnulusMap, AnnulusOptions};
 use koebe_conformal::circle_domain::{circle_domain_map, CircleDomainMap, CircleDomainOptions};
 use koebe_conformal::quadrilateral::{equal_arc_corners, quadrilateral_map, QuadrilateralMap};
+use koebe_conformal::sides::split_polygon_sides;
 use koebe_conformal::slit::{
     circular_slit_map, parallel_slit_map, CircularSlitMap, ParallelSlitMap, SlitOptions,
 };
@@ -57,9 +58,16 @@ pub(crate) fn disk(run: &mut Run<'_>, options: &options::Disk) -> Result<Value, 
     if let Some(boundary) = boundary {
         disk_options = disk_options.with_boundary(boundary);
     }
-    let (mesh, label) = (run.mesh, run.label);
+    let (input, label) = (run.mesh, run.label);
     run.stage(Stage::Mapping)?;
     let start = Instant::now();
+    let split = match &disk_options.boundary {
+        Some(b) => split_polygon_sides(input, b).context(|| format!("sides of {label}"))?,
+        None => None,
+    };
+    // The map is on the input, or on the input with the dividing edges of its polygon's sides
+    // split (the same surface, its vertices first).
+    let mesh = split.as_ref().unwrap_or(input);
     let map = disk_map(mesh, &disk_options).context(|| format!("{method} map of {label}"))?;
     let seconds = start.elapsed().as_secs_f64();
     run.stage(Stage::Measuring)?;
@@ -68,12 +76,21 @@ pub(crate) fn disk(run: &mut Run<'_>, options: &options::Disk) -> Result<Value, 
     run.png(|| pictures::layout_distortion(mesh, &map.uv, &distortion.per_face.qc_distortion))?;
     run.render(|| pictures::surface_checkerboard(mesh, &map.uv))?;
     let d = distortion.report;
-    let report = disk_report(
-        &ReportHead::new(Some(label), mesh, seconds),
+    let mut report = disk_report(
+        &ReportHead::new(Some(label), input, seconds),
         method,
         &map,
         &d,
     );
+    if matches!(
+        disk_options.boundary,
+        Some(DiskBoundary::Angles(_) | DiskBoundary::Polygon { .. })
+    ) {
+        if let Value::Object(fields) = &mut report {
+            let added = mesh.vertex_count() - input.vertex_count();
+            fields.insert("split_edges".into(), json!(added));
+        }
+    }
     run.distortion = Some(d);
     Ok(report)
 }

@@ -11,6 +11,9 @@
 
 use std::path::PathBuf;
 
+mod ears;
+pub use ears::grid_with_ears;
+
 /// The repository's `data/` folder.
 pub fn bundled_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../data")
