@@ -9,11 +9,12 @@
 //! extremal map of its class; the iteration stops when `k` and the spread of `|mu|` settle and
 //! no face is folded.
 //!
-//! An interior landmark is a pole of the Teichmuller map's quadratic differential, around which
-//! `arg mu` turns once: averaging `mu` over the faces around it cancels it to round-off, and
-//! setting the modulus back to `k` then hands those faces an arbitrary argument that flips from
-//! one iteration to the next. The smoothing therefore leaves the landmark vertices out (a face
-//! next to one averages its other corners).
+//! An interior landmark is a pole of the Teichmuller map's quadratic differential and `arg mu`
+//! turns once around it; around a zero of the differential it turns once the other way.
+//! Averaging `mu` over the faces around either cancels it to round-off, and setting the modulus
+//! back to `k` then hands those faces an arbitrary argument. The smoothing therefore finds the
+//! vertices around which `arg mu` turns, each round, and leaves them out (a face next to one
+//! averages its own value with its other corners); see [`Smoother`].
 
 use crate::beltrami::{beltrami_coefficient, signed_area, teichmuller_distance};
 use crate::error::QcError;
@@ -149,8 +150,7 @@ pub fn teichmuller_iterate(
     let triangles = solver.triangles().to_vec();
     let points = solver.points().to_vec();
     let areas = solver.face_areas();
-    let smoother =
-        Smoother::new(points.len(), &triangles, &areas).with_singular(solver.interior_landmarks());
+    let smoother = Smoother::new(points.len(), &triangles, &areas);
     let start = match initial {
         Some(mu) => mu.iter().map(|&m| chop(m, options.max_modulus)).collect(),
         None => vec![Complex64::new(0.0, 0.0); triangles.len()],
@@ -311,65 +311,103 @@ pub fn modulus_statistics(mu: &[Complex64], areas: &[f64]) -> (f64, f64, f64) {
 }
 
 /// Face-to-vertex-to-face averaging of per-face values: each vertex takes the area-weighted mean
-/// of its faces, each face the mean of its three vertices. Vertices marked singular (interior
-/// landmarks: poles of the Teichmuller map's quadratic differential, around which `arg mu` turns
-/// once, Lui et al. 2014 section 3) take no part: a face next to one averages its other corners
-/// only, since averaging around a pole cancels `mu` and leaves its argument to round-off.
+/// of its faces, each face the mean of its three vertices.
+///
+/// The singularities of `mu` take no part. A Teichmuller map has `mu = k conj(phi) / |phi|` for a
+/// holomorphic quadratic differential `phi` (Lui et al. 2014, section 3), so `arg mu` turns once
+/// around each simple pole of `phi` (an interior landmark) and once the other way around each
+/// simple zero; averaging the faces around such a vertex cancels `mu` to round-off and leaves its
+/// argument to chance. Every round therefore measures, at each interior vertex, the index of
+/// `mu`: the turning of `arg mu` over the ring of faces, summed from the principal arguments of
+/// the ratios of neighbouring faces, in turns. A vertex of nonzero index is singular for that
+/// round: a face next to one averages its own value with its other corners, so the face keeps
+/// the direction the solver gave it rather than a cancelled one. Poles and zeros are found alike,
+/// wherever they have moved; boundary vertices (no closed ring) are never singular.
 #[derive(Clone, Debug)]
 pub(crate) struct Smoother {
     triangles: Vec<[u32; 3]>,
     areas: Vec<f64>,
     /// Per vertex: the total area of its faces.
     vertex_area: Vec<f64>,
-    /// Per vertex: whether it is left out of the face averages.
-    singular: Vec<bool>,
+    /// Per interior edge side: `(vertex, face before, face after)` with the two faces of an edge
+    /// at `vertex` in counter-clockwise order around it.
+    turns: Vec<(u32, u32, u32)>,
+    /// Per vertex: whether its ring of faces is closed (an interior vertex).
+    interior: Vec<bool>,
 }
 
 impl Smoother {
     pub(crate) fn new(vertex_count: usize, triangles: &[[u32; 3]], areas: &[f64]) -> Self {
         let mut vertex_area = vec![0.0; vertex_count];
-        for (t, &a) in triangles.iter().zip(areas) {
-            for &v in t {
-                vertex_area[v as usize] += a;
+        let mut left = std::collections::HashMap::with_capacity(3 * triangles.len());
+        for (f, (t, &a)) in triangles.iter().zip(areas).enumerate() {
+            for k in 0..3 {
+                vertex_area[t[k] as usize] += a;
+                left.insert((t[k], t[(k + 1) % 3]), f as u32);
             }
         }
+        let mut interior = vec![true; vertex_count];
+        let mut used = vec![false; vertex_count];
+        let mut turns = Vec::with_capacity(2 * left.len());
+        for (&(a, b), &f) in &left {
+            used[a as usize] = true;
+            used[b as usize] = true;
+            match left.get(&(b, a)) {
+                // Around `a`, the ring passes from the face right of a->b to the one on its left.
+                Some(&g) => turns.push((a, g, f)),
+                None => {
+                    interior[a as usize] = false;
+                    interior[b as usize] = false;
+                }
+            }
+        }
+        for (i, u) in interior.iter_mut().zip(&used) {
+            *i &= *u;
+        }
+        turns.sort_unstable();
         Self {
             triangles: triangles.to_vec(),
             areas: areas.to_vec(),
             vertex_area,
-            singular: vec![false; vertex_count],
+            turns,
+            interior,
         }
     }
 
-    /// This smoother with the vertices `singular` left out of the face averages.
-    pub(crate) fn with_singular(mut self, singular: impl IntoIterator<Item = usize>) -> Self {
-        for v in singular {
-            if let Some(s) = self.singular.get_mut(v) {
-                *s = true;
-            }
+    /// Per vertex: whether `values` (#F) turn around it (its index is not zero; see the type's
+    /// documentation).
+    pub(crate) fn singular(&self, values: &[Complex64]) -> Vec<bool> {
+        let mut winding = vec![0.0; self.interior.len()];
+        for &(v, before, after) in &self.turns {
+            winding[v as usize] += (values[after as usize] * values[before as usize].conj()).arg();
         }
-        self
+        winding
+            .iter()
+            .zip(&self.interior)
+            .map(|(&w, &inside)| inside && w.abs() > std::f64::consts::PI)
+            .collect()
     }
 
-    /// One round of averaging of `values` (#F).
+    /// One round of averaging of `values` (#F), the singular vertices of `values` left out.
     pub(crate) fn smooth(&self, values: &[Complex64]) -> Vec<Complex64> {
         let vertex = self.to_vertices(values);
+        let singular = self.singular(values);
         self.triangles
             .par_iter()
             .zip(values)
             .map(|(t, &own)| {
-                let (mut sum, mut count) = (Complex64::new(0.0, 0.0), 0.0);
+                if !t.iter().any(|&v| singular[v as usize]) {
+                    return (vertex[t[0] as usize] + vertex[t[1] as usize] + vertex[t[2] as usize])
+                        / 3.0;
+                }
+                let (mut sum, mut count) = (own, 1.0);
                 for &v in t {
-                    if !self.singular[v as usize] {
+                    if !singular[v as usize] {
                         sum += vertex[v as usize];
                         count += 1.0;
                     }
                 }
-                if count > 0.0 {
-                    sum / count
-                } else {
-                    own
-                }
+                sum / count
             })
             .collect()
     }
@@ -497,6 +535,50 @@ mod tests {
         );
         assert!(map.report.mu_std < 1e-9);
         assert_eq!(map.report.folds, 0);
+    }
+
+    #[test]
+    fn poles_and_zeros_of_mu_are_found_and_not_averaged_away() {
+        // mu = ((c - z) / |c - z|)^(+-1) turns once around the grid's centre vertex c, either way.
+        let n = 10;
+        let (points, triangles) = unit_square_grid(n);
+        let centre = n / 2 * (n + 1) + n / 2;
+        let c = points[centre];
+        let areas: Vec<f64> = triangles.iter().map(|t| signed_area(&points, t)).collect();
+        let smoother = Smoother::new(points.len(), &triangles, &areas);
+        let field = |zero: bool| -> Vec<Complex64> {
+            triangles
+                .iter()
+                .map(|t| {
+                    let g = |k: usize| t.iter().map(|&v| points[v as usize][k]).sum::<f64>() / 3.0;
+                    let d = Complex64::new(g(0) - c[0], g(1) - c[1]);
+                    let d = 0.3 * d / d.norm();
+                    if zero {
+                        d.conj()
+                    } else {
+                        d
+                    }
+                })
+                .collect()
+        };
+        for zero in [false, true] {
+            let mu = field(zero);
+            let singular = smoother.singular(&mu);
+            let found: Vec<usize> = (0..points.len()).filter(|&v| singular[v]).collect();
+            assert_eq!(found, vec![centre], "zero {zero}");
+            // The faces around the centre keep most of their modulus and their direction.
+            let smoothed = smoother.smooth(&mu);
+            for (f, t) in triangles.iter().enumerate() {
+                if t.contains(&(centre as u32)) {
+                    let (a, b) = (smoothed[f], mu[f]);
+                    assert!(a.norm() > 0.75 * b.norm(), "face {f}: {a} from {b}");
+                    assert!((a * b.conj()).arg().abs() < 0.3, "face {f}: {a} from {b}");
+                }
+            }
+        }
+        // A field that does not turn has no singular vertex.
+        let flat = vec![Complex64::new(0.1, 0.2); triangles.len()];
+        assert!(!smoother.singular(&flat).contains(&true));
     }
 
     #[test]
