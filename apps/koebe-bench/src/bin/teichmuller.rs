@@ -34,6 +34,10 @@ struct Args {
     /// Print JSON instead of CSV.
     #[arg(long)]
     json: bool,
+    /// Iterations after which to print k, the spread of |mu|, the largest change of mu and the
+    /// folds of the last run (to standard error), to show how k settles.
+    #[arg(long, value_delimiter = ',')]
+    checkpoints: Vec<usize>,
 }
 
 fn main() -> Result<()> {
@@ -75,8 +79,20 @@ fn main() -> Result<()> {
         for _ in 0..args.runs.max(1) {
             let start = Instant::now();
             let mut solver = BeltramiSolver::new(&points, &triangles, &constraints)?;
-            let map = koebe_qc::teichmuller_iterate(&mut solver, None, &options, |_| true)?;
+            let mut trace = Vec::new();
+            let map = koebe_qc::teichmuller_iterate(&mut solver, None, &options, |p| {
+                if args.checkpoints.contains(&p.iteration) {
+                    trace.push(*p);
+                }
+                true
+            })?;
             let seconds = start.elapsed().as_secs_f64();
+            for p in &trace {
+                eprintln!(
+                    "iteration {}: k {:.6}, std |mu| {:.3e}, largest change of mu {:.2e} (rms {:.2e}), folds {}",
+                    p.iteration, p.k, p.mu_std, p.mu_change, p.mu_change_mean, p.folds
+                );
+            }
             if best.as_ref().is_none_or(|(s, _)| seconds < *s) {
                 best = Some((seconds, map));
             }
