@@ -98,3 +98,44 @@ fn remesh_refuses_bad_sizes_and_surfaces() {
     assert!(e.contains("minimum angle"), "{e}");
     assert!(!out.exists());
 }
+
+#[test]
+fn remesh_samples_on_the_curvature_sensitive_map() {
+    let dir = scratch("remesh-transport");
+    let input = bundled("meshes/gc_cat_head.obj");
+    let (out, report) = (dir.join("cat.obj"), dir.join("cat.json"));
+    succeed(&[
+        "remesh",
+        path_str(&input),
+        "--target-vertices",
+        "800",
+        "--adaptive",
+        "1",
+        "--sampling",
+        "transport",
+        "-o",
+        path_str(&out),
+        "--report",
+        path_str(&report),
+    ]);
+    let r = read_json(&report);
+    assert_eq!(r["remesh"]["sampling"], "transport", "{r}");
+    let n = r["vertices"].as_f64().unwrap();
+    assert!((n / 800.0 - 1.0).abs() <= 0.05, "{n} vertices");
+    assert_eq!(r["flipped_faces"], 0);
+    assert!(r["min_angle_deg"].as_f64().unwrap() >= 30.0, "{r}");
+    // An unknown sampling is a usage error naming the option.
+    let bad = common::koebe(&[
+        "remesh",
+        path_str(&input),
+        "--target-vertices",
+        "800",
+        "--sampling",
+        "optimal",
+        "-o",
+        path_str(&dir.join("bad.obj")),
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&bad.stderr);
+    assert!(e.contains("--sampling"), "{e}");
+}

@@ -13,6 +13,9 @@
 //!   sphere map, higher genus and several boundary loops through a cut graph), watertight, with
 //!   the input's genus and boundary loops.
 //! - [`remesh_disk`]: the same, for disk-like surfaces only.
+//! - [`AdaptiveSampling::Transport`]: sampled uniformly on each chart's curvature-sensitive
+//!   (optimal transport) map, so that the vertex density follows `1 + C |K| A / K_tot` on the
+//!   surface.
 //! - [`features::feature_edges`]: the creases kept with [`RemeshOptions::features`].
 //! - [`mesh_quality`]: smallest angle, share under 30 degrees, shape quality, valence, genus,
 //!   boundary loops; with a reference, Hausdorff distance and normal deviation.
@@ -27,10 +30,12 @@ pub mod quality;
 pub mod remesh;
 mod seams;
 pub mod sizing;
+mod transport;
 
 pub use chart::ChartLayout;
 pub use error::RemeshError;
 pub use quality::{compare, mesh_quality, Comparison, MeshQuality};
 pub use remesh::{
-    remesh_disk, remesh_surface, BoundaryMode, RemeshOptions, RemeshReport, Remeshed, TargetSize,
+    remesh_disk, remesh_surface, AdaptiveSampling, BoundaryMode, RemeshOptions, RemeshReport,
+    Remeshed, TargetSize,
 };

@@ -32,6 +32,7 @@ use crate::features::{boundary_corners, feature_edges};
 use crate::improve::ImproveReport;
 use crate::seams::{ChainPoint, ChainSamples, LoopPoint, SeamGraph, SeamKey};
 use crate::sizing::{boundary_spacing_caps, curvature_size_factors};
+use crate::transport::transport_size_factors;
 use koebe_discrete::delaunay::DelaunayError;
 use koebe_discrete::locate::{interpolate, PointLocation};
 use koebe_mesh::topology::Topology;
@@ -47,6 +48,19 @@ pub enum TargetSize {
     /// This edge length on the surface, in the input's units (the length at zero curvature in
     /// adaptive mode).
     EdgeLength(f64),
+}
+
+/// How [`RemeshOptions::adaptive`] grades the size.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AdaptiveSampling {
+    /// Target lengths from the total curvature, reached by splitting ([`crate::sizing`]).
+    Sizing,
+    /// Sampled uniformly on the curvature-sensitive map of each chart, the optimal transport of
+    /// `e^{2 lambda} + C |K|` to the uniform measure on the disk: target lengths from the map's
+    /// area ratio, so that the vertex density on the surface follows `1 + C |K| A / K_tot`
+    /// ([`crate::transport`]); `C = 0` samples uniformly on the area-preserving map.
+    Transport,
 }
 
 /// Which points make the output boundary.
@@ -65,8 +79,11 @@ pub enum BoundaryMode {
 pub struct RemeshOptions {
     /// Output size.
     pub size: TargetSize,
-    /// Curvature adaptivity `C >= 0` of [`crate::sizing`] (0: uniform).
+    /// Curvature adaptivity `C >= 0` of [`crate::sizing`] (0: uniform), or with
+    /// [`AdaptiveSampling::Transport`] the weight of the curvature measure.
     pub adaptive: f64,
+    /// How `adaptive` grades the size.
+    pub sampling: AdaptiveSampling,
     /// Smallest angle to reach on the surface, degrees (at most 30: Delaunay refinement above it
     /// may not end).
     pub min_angle_deg: f64,
@@ -92,6 +109,7 @@ impl Default for RemeshOptions {
         Self {
             size: TargetSize::Vertices(10_000),
             adaptive: 0.0,
+            sampling: AdaptiveSampling::Sizing,
             min_angle_deg: 30.0,
             boundary: BoundaryMode::Resample,
             quality_sweeps: 12,
@@ -113,6 +131,14 @@ impl RemeshOptions {
     /// These options with curvature adaptivity `c`.
     pub fn with_adaptive(mut self, c: f64) -> Self {
         self.adaptive = c;
+        self
+    }
+
+    /// These options sampled uniformly on the curvature-sensitive map of weight `c`
+    /// ([`AdaptiveSampling::Transport`]).
+    pub fn with_transport_sampling(mut self, c: f64) -> Self {
+        self.adaptive = c;
+        self.sampling = AdaptiveSampling::Transport;
         self
     }
 
@@ -149,6 +175,8 @@ pub struct RemeshReport {
     pub layout: ChartLayout,
     /// Number of charts.
     pub charts: usize,
+    /// How the size was graded ([`RemeshOptions::sampling`]).
+    pub sampling: AdaptiveSampling,
     /// The surface edge length the last sizing round aimed at (at zero curvature).
     pub target_edge_length: f64,
     /// Sizing rounds (each a full triangulation of every chart) the vertex-count calibration ran.
@@ -239,7 +267,14 @@ pub fn remesh_surface(mesh: &TriMesh, options: &RemeshOptions) -> Result<Remeshe
     check_options(options)?;
     let (charts, layout) = charts(mesh)?;
     let topology = Topology::new(mesh)?;
-    let factors = curvature_size_factors(mesh, &topology.is_boundary_vertex(), options.adaptive);
+    let factors = match options.sampling {
+        AdaptiveSampling::Sizing => {
+            curvature_size_factors(mesh, &topology.is_boundary_vertex(), options.adaptive)
+        }
+        AdaptiveSampling::Transport => {
+            transport_size_factors(&charts, mesh.vertex_count(), options.adaptive)?
+        }
+    };
     let features: HashSet<[u32; 2]> = options
         .features
         .map(|degrees| feature_edges(mesh, degrees))
@@ -465,6 +500,7 @@ impl Run<'_> {
         let mut report = RemeshReport {
             layout,
             charts: self.domains.len(),
+            sampling: self.options.sampling,
             target_edge_length: h,
             calibration_rounds: rounds,
             refinement_complete: true,

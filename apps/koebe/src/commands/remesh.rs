@@ -27,9 +27,15 @@ pub struct Args {
     /// Target edge length on the surface, in the mesh's units.
     #[arg(long)]
     edge_length: Option<f64>,
-    /// Curvature adaptivity C >= 0: edge length h / sqrt(1 + C kappa / mean kappa).
+    /// Curvature adaptivity C >= 0: edge length h / sqrt(1 + C kappa / mean kappa), or with
+    /// `--sampling transport` the weight of the curvature measure.
     #[arg(long, default_value_t = 0.0)]
     adaptive: f64,
+    /// How --adaptive grades the size: `sizing` splits faces to curvature-graded target lengths;
+    /// `transport` samples uniformly on the curvature-sensitive (optimal transport) map of the
+    /// measure area + C |Gaussian curvature|, so the vertex density follows that measure.
+    #[arg(long, value_enum, default_value_t = Sampling::Sizing)]
+    sampling: Sampling,
     /// Smallest angle to reach on the surface, degrees (at most 30).
     #[arg(long, default_value_t = 30.0)]
     min_angle: f64,
@@ -56,6 +62,13 @@ pub struct Args {
     png: Option<PathBuf>,
 }
 
+/// The values of `--sampling`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum Sampling {
+    Sizing,
+    Transport,
+}
+
 pub fn run(args: &Args) -> Result<()> {
     for path in std::iter::once(&args.output)
         .chain(&args.report)
@@ -69,8 +82,12 @@ pub fn run(args: &Args) -> Result<()> {
         (None, Some(h)) => TargetSize::EdgeLength(h),
         (None, None) => anyhow::bail!("give --target-vertices or --edge-length"),
     };
-    let mut options = RemeshOptions::new(size)
-        .with_adaptive(args.adaptive)
+    let options = RemeshOptions::new(size);
+    let options = match args.sampling {
+        Sampling::Sizing => options.with_adaptive(args.adaptive),
+        Sampling::Transport => options.with_transport_sampling(args.adaptive),
+    };
+    let mut options = options
         .with_min_angle(args.min_angle)
         .with_boundary(if args.keep_boundary {
             BoundaryMode::Keep
