@@ -28,6 +28,7 @@
 use crate::bijectivity::SlitLoop;
 use crate::error::ConformalError;
 use crate::fold_repair::{flipped_count as flipped, repair_folds, FoldRepair};
+use crate::sides::split_dividing_edges;
 use crate::topology_check::{check_geometry, require_topology};
 use koebe_discrete::forms::{
     closed_forms_dual, exterior_derivative, halfedge_value, inner_product, integrate_on_cut,
@@ -114,8 +115,15 @@ pub struct ParallelSlit {
 /// A parallel slit map: the logarithm of the circular slit map on the mesh cut along a seam.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParallelSlitMap {
-    /// The mesh cut along the shortest edge path from `gamma_1` to `gamma_0`.
+    /// The mesh cut along the shortest edge path from `gamma_1` to `gamma_0`: the input cut, or
+    /// the input with its dividing edges split ([`ParallelSlitMap::split`]) cut, so
+    /// `cut.original_vertex` may name the split's new vertices (numbered after the input's).
     pub cut: CutMesh,
+    /// The input with every interior edge that joins two vertices of one boundary loop split at
+    /// its midpoint ([`crate::sides::split_dividing_edges`]), when it has such edges: every loop
+    /// goes onto a straight line, which would flatten the faces such an edge cuts off. `None`
+    /// when the map is on the input itself.
+    pub split: Option<TriMesh>,
     /// `w = u + i g` per vertex of `cut.mesh`, in `[-width, 0] x [0, height]` (up to the
     /// discretization of the seam), `g = 0` at the first vertex of `gamma_0`.
     pub uv: Vec<[f64; 2]>,
@@ -142,6 +150,10 @@ pub struct ParallelSlitMap {
     /// ([`crate::fold_repair::repair_folds`]); all zero when nothing was flipped.
     pub fold_repair: FoldRepair,
 }
+
+/// What the slit maps need.
+const PLANAR_DOMAIN: &str =
+    "a connected orientable manifold of genus 0 with at least 2 boundary loops";
 
 /// Relative distance from its slit within which a loop counts as that slit in `slit_loops`.
 const ON_SLIT: f64 = 1e-9;
@@ -288,6 +300,16 @@ pub fn parallel_slit_map(
     options: &SlitOptions,
 ) -> Result<ParallelSlitMap, ConformalError> {
     const MAP: &str = "parallel slit map";
+    // Every loop goes onto a straight line (the sides and the slits): an edge joining two
+    // vertices of one loop would flatten the faces it cuts off.
+    let topology = require_topology(
+        mesh,
+        &TopologyRequirement::planar_domain(2),
+        MAP,
+        PLANAR_DOMAIN,
+    )?;
+    let split = split_dividing_edges(mesh, &topology.boundary_loops)?;
+    let mesh = split.as_ref().unwrap_or(mesh);
     let form = SlitForm::new(mesh, options, MAP)?;
     let loops = &form.topology.boundary_loops;
     let seam = shortest_seam(mesh, &form.he, &loops[form.inner], &loops[form.outer])?;
@@ -342,6 +364,7 @@ pub fn parallel_slit_map(
         flipped_faces,
         factorizations: 2,
         cut,
+        split,
     })
 }
 
@@ -373,7 +396,7 @@ impl SlitForm {
             mesh,
             &TopologyRequirement::planar_domain(2),
             map,
-            "a connected orientable manifold of genus 0 with at least 2 boundary loops",
+            PLANAR_DOMAIN,
         )?;
         check_geometry(mesh)?;
         let n = topology.boundary_loops.len();

@@ -293,3 +293,36 @@ fn the_bundled_face_maps_onto_slit_domains_without_folds() {
         .report;
     assert!(d.bijective, "{d:?}");
 }
+
+/// An annulus with an ear on each loop. The parallel slit map puts both loops on straight
+/// lines, where an ear's three vertices would be collinear; the map splits each ear's edge
+/// first and is bijective.
+#[test]
+fn ears_on_the_loops_are_split_before_the_parallel_slit_map() {
+    let n = 48;
+    let (p, t) = koebe_testdata::planar_annulus_with_ears(
+        n,
+        &[0.3, 0.45, 0.65, 1.0],
+        &[[0, 1], [3 * n as u32 + 5, 3 * n as u32 + 6]],
+    );
+    let mesh = TriMesh::from_planar(&p, t).unwrap();
+    // The logarithm of the annulus map (the same map, not split) flattens both ears.
+    let annulus = annulus_map(&mesh, &AnnulusOptions::default()).unwrap();
+    let raw = planar_distortion(&annulus.cut.mesh, &annulus.log_polar)
+        .unwrap()
+        .report;
+    println!(
+        "log of the annulus map: {} degenerate",
+        raw.degenerate_faces
+    );
+    assert!(raw.degenerate_faces >= 2);
+    let map = parallel_slit_map(&mesh, &SlitOptions::default()).unwrap();
+    let split = map.split.as_ref().expect("the ears' edges are split");
+    assert_eq!(split.vertex_count(), mesh.vertex_count() + 2);
+    assert_eq!(&split.positions()[..mesh.vertex_count()], mesh.positions());
+    let d = slit_distortion(&map.cut.mesh, &map.uv, &map.slit_loops().unwrap())
+        .unwrap()
+        .report;
+    assert_eq!((d.flipped_faces, d.degenerate_faces), (0, 0));
+    assert!(d.bijective, "{d:?}");
+}

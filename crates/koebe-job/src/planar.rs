@@ -10,7 +10,7 @@ use crate::Stage;
 use koebe_conformal::annulus::{annulus_map, AnnulusMap, AnnulusOptions};
 use koebe_conformal::circle_domain::{circle_domain_map, CircleDomainMap, CircleDomainOptions};
 use koebe_conformal::quadrilateral::{equal_arc_corners, quadrilateral_map, QuadrilateralMap};
-use koebe_conformal::sides::split_polygon_sides;
+use koebe_conformal::sides::{split_dividing_edges, split_polygon_sides};
 use koebe_conformal::slit::{
     circular_slit_map, parallel_slit_map, CircularSlitMap, ParallelSlitMap, SlitOptions,
 };
@@ -21,6 +21,7 @@ use koebe_conformal::{
     DiskMethod, DiskOptions, DistortionReport,
 };
 use koebe_mesh::io::read_vertex_rows;
+use koebe_mesh::topology::Topology;
 use koebe_mesh::TriMesh;
 use koebe_viz::{conformal_polar_grid, Texture};
 use serde_json::{json, Value};
@@ -388,9 +389,13 @@ pub fn quadrilateral_report(
 /// A tube mapped onto the rectangle `[0, 1] x [0, module]` (`koebe rectangle --tube`).
 #[derive(Clone, Debug)]
 pub struct TubeRectangle {
-    /// The annulus map of the tube; its log-polar coordinates on the tube cut along its seam
-    /// are the map before scaling.
+    /// The annulus map of the tube (with its dividing edges split, see `split_edges`); its
+    /// log-polar coordinates on the tube cut along its seam are the map before scaling.
     pub annulus: AnnulusMap,
+    /// Interior edges joining two vertices of one loop, split at their midpoints before the map
+    /// ([`split_dividing_edges`]): each loop goes onto a straight side, which would flatten the
+    /// faces such an edge cuts off. The new vertices follow the input's.
+    pub split_edges: usize,
     /// The tube re-cut along a straight line of the map (faces split there).
     pub mesh: TriMesh,
     /// Position of every vertex of `mesh`: its image is exactly the rectangle.
@@ -404,7 +409,17 @@ pub struct TubeRectangle {
 /// straight line through the first outer loop vertex so the image is exactly the rectangle, and
 /// scaled to width 1.
 pub fn tube_rectangle(mesh: &TriMesh) -> Result<TubeRectangle, ConformalError> {
-    let annulus = annulus_map(mesh, &AnnulusOptions::default())?;
+    // Both loops go onto straight lines: edges joining two vertices of one loop are split first
+    // (the tube is checked by the annulus map; for anything else there is nothing to split).
+    let loops = Topology::new(mesh)?.boundary_loops;
+    let split = match loops.len() {
+        2 => split_dividing_edges(mesh, &loops)?,
+        _ => None,
+    };
+    let split_edges = split
+        .as_ref()
+        .map_or(0, |m| m.vertex_count() - mesh.vertex_count());
+    let annulus = annulus_map(split.as_ref().unwrap_or(mesh), &AnnulusOptions::default())?;
     // log |z| in [log r, 0] across, the angle (2 pi around the tube) up.
     let width = -annulus.inner_radius.ln();
     let corner = annulus
@@ -425,6 +440,7 @@ pub fn tube_rectangle(mesh: &TriMesh) -> Result<TubeRectangle, ConformalError> {
         .collect();
     Ok(TubeRectangle {
         annulus,
+        split_edges,
         mesh: recut.mesh,
         uv,
         module: TAU / width,
@@ -441,7 +457,8 @@ pub fn tube_report(head: &ReportHead<'_>, tube: &TubeRectangle, d: &DistortionRe
             json!({
                 "module": tube.module,
                 "annulus_modulus": tube.annulus.modulus,
-                "seam_vertices": tube.annulus.cut.mesh.vertex_count() - head.mesh.vertex_count(),
+                "split_edges": tube.split_edges,
+                "seam_vertices": tube.annulus.cut.mesh.vertex_count() - tube.annulus.uv.len(),
                 "output_vertices": tube.mesh.vertex_count(),
                 "output_faces": tube.mesh.face_count(),
                 "factorizations": tube.annulus.factorizations,
@@ -668,6 +685,7 @@ pub fn parallel_slit_report(
                 "slits": map.slits,
                 "conjugate_periods": map.conjugate_periods,
                 "harmonic_residual": map.harmonic_residual,
+                "split_edges": map.split.as_ref().map_or(0, |m| m.vertex_count() - head.mesh.vertex_count()),
                 "factorizations": map.factorizations,
                 "fold_repair": map.fold_repair,
             }),

@@ -3,12 +3,50 @@
 
 use crate::{grid_triangles, Diagonals};
 
+/// Glues an ear outside the boundary edge `edge` of the planar mesh `(points, triangles)`: a new
+/// vertex at the edge's midpoint, pushed away from the face on the edge by `depth` times the
+/// edge's length, and the triangle from the edge to it, oriented as that face. The edge becomes
+/// an interior edge with both ends on one boundary loop. Returns the new vertex, or `None` (and
+/// changes nothing) when no face has the edge.
+pub fn glue_ear(
+    points: &mut Vec<[f64; 2]>,
+    triangles: &mut Vec<[u32; 3]>,
+    edge: [u32; 2],
+    depth: f64,
+) -> Option<u32> {
+    let [a, b] = edge;
+    // The face on the edge, and the edge in that face's direction.
+    let (from, to, apex) = triangles.iter().find_map(|t| {
+        (0..3).find_map(|c| {
+            let (p, q, r) = (t[c], t[(c + 1) % 3], t[(c + 2) % 3]);
+            ((p, q) == (a, b) || (p, q) == (b, a)).then_some((p, q, r))
+        })
+    })?;
+    let (p, q, r) = (
+        points[from as usize],
+        points[to as usize],
+        points[apex as usize],
+    );
+    let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+    // The normal on the side away from the face's third vertex.
+    let mut normal = [dy, -dx];
+    if normal[0] * (r[0] - p[0]) + normal[1] * (r[1] - p[1]) > 0.0 {
+        normal = [-dy, dx];
+    }
+    let v = points.len() as u32;
+    points.push([
+        0.5 * (p[0] + q[0]) + depth * normal[0],
+        0.5 * (p[1] + q[1]) + depth * normal[1],
+    ]);
+    triangles.push([to, from, v]);
+    Some(v)
+}
+
 /// The grid of `nx` by `ny` square cells on `[0, nx] x [0, ny]` (cells cut along alternating
-/// diagonals, vertex `(i, j)` at index `j (nx + 1) + i`) with an ear glued outside every
-/// `every`-th boundary edge of each side (`every >= 1`): a new vertex at the edge's midpoint,
-/// pushed out by `depth` times the edge's length, and the triangle from the edge to it. The ears'
-/// vertices follow the grid's, side by side (bottom, right, top, left). Each ear turns its edge
-/// into an interior edge with both ends on one side of the rectangle.
+/// diagonals, vertex `(i, j)` at index `j (nx + 1) + i`) with an ear ([`glue_ear`], `depth`)
+/// outside every `every`-th boundary edge of each side (`every >= 1`). The ears' vertices follow
+/// the grid's, side by side (bottom, right, top, left). Each ear turns its edge into an interior
+/// edge with both ends on one side of the rectangle.
 ///
 /// Returns (points, counter-clockwise triangles, the grid's corners in the boundary loop's order
 /// starting at the origin).
@@ -27,27 +65,32 @@ pub fn grid_with_ears(
     }
     let mut triangles = grid_triangles(nx, ny, Diagonals::Alternating);
     // The boundary loop counter-clockwise, side by side.
-    let mut sides: [Vec<u32>; 4] = Default::default();
-    sides[0] = (0..=nx).map(|i| id(i, 0)).collect();
-    sides[1] = (0..=ny).map(|j| id(nx, j)).collect();
-    sides[2] = (0..=nx).rev().map(|i| id(i, ny)).collect();
-    sides[3] = (0..=ny).rev().map(|j| id(0, j)).collect();
+    let sides: [Vec<u32>; 4] = [
+        (0..=nx).map(|i| id(i, 0)).collect(),
+        (0..=ny).map(|j| id(nx, j)).collect(),
+        (0..=nx).rev().map(|i| id(i, ny)).collect(),
+        (0..=ny).rev().map(|j| id(0, j)).collect(),
+    ];
     for side in &sides {
-        for (k, w) in side.windows(2).enumerate() {
-            if k % every.max(1) != 0 {
-                continue;
-            }
-            let (a, b) = (points[w[0] as usize], points[w[1] as usize]);
-            // The outward normal of a counter-clockwise boundary edge points to its right.
-            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-            let c = [
-                0.5 * (a[0] + b[0]) + depth * dy,
-                0.5 * (a[1] + b[1]) - depth * dx,
-            ];
-            triangles.push([w[1], w[0], points.len() as u32]);
-            points.push(c);
+        for w in side.windows(2).step_by(every.max(1)) {
+            glue_ear(&mut points, &mut triangles, [w[0], w[1]], depth);
         }
     }
     let corners = [id(0, 0), id(nx, 0), id(nx, ny), id(0, ny)];
     (points, triangles, corners)
+}
+
+/// [`crate::planar_annulus`]`(n, radii)` with an ear ([`glue_ear`], depth 0.3) on each of the
+/// boundary edges `ears` (vertex `i` of ring `k` is `k n + i`; the first and last rings are the
+/// loops). The ears' vertices follow the rings', in the order of `ears`.
+pub fn planar_annulus_with_ears(
+    n: usize,
+    radii: &[f64],
+    ears: &[[u32; 2]],
+) -> (Vec<[f64; 2]>, Vec<[u32; 3]>) {
+    let (mut points, mut triangles) = crate::planar_annulus(n, radii);
+    for &edge in ears {
+        glue_ear(&mut points, &mut triangles, edge, 0.3);
+    }
+    (points, triangles)
 }

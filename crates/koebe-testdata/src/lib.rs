@@ -12,7 +12,7 @@
 use std::path::PathBuf;
 
 mod ears;
-pub use ears::grid_with_ears;
+pub use ears::{glue_ear, grid_with_ears, planar_annulus_with_ears};
 
 /// The repository's `data/` folder.
 pub fn bundled_dir() -> PathBuf {
