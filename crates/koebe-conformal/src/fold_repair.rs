@@ -103,13 +103,8 @@ pub(crate) fn repair_with_fixed(
     uv: &mut [[f64; 2]],
     fixed: &[bool],
 ) -> Result<FoldRepair, ConformalError> {
-    let bad = bad_faces(mesh, uv);
-    let mut report = FoldRepair {
-        bad_faces_before: bad.len(),
-        ..FoldRepair::default()
-    };
-    if bad.is_empty() {
-        return Ok(report);
+    if bad_faces(mesh, uv).is_empty() {
+        return Ok(FoldRepair::default());
     }
     let n = mesh.vertex_count();
     let mut vertex_faces: Vec<Vec<u32>> = vec![Vec::new(); n];
@@ -119,15 +114,42 @@ pub(crate) fn repair_with_fixed(
         }
     }
     let original = uv.to_vec();
-    let mut seeds = untangle(mesh, &vertex_faces, fixed, uv);
+    let seeds = untangle(mesh, &vertex_faces, fixed, uv);
+    ring_rounds(
+        mesh,
+        uv,
+        &original,
+        seeds,
+        "fold repair",
+        |seeds, rings| grow_region(mesh, &vertex_faces, fixed, seeds, rings),
+        |free, uv| convex_combination(mesh, &vertex_faces, free, uv),
+    )
+}
+
+/// The rounds of growing regions that the planar repairs share. `uv` is the map after the
+/// kernel step, `original` the map before it and `seeds` the faces still bad. The region
+/// `region(seeds, rings)` (free flags) is laid out by `lay_out` for rings 1, 2, 4, ...,
+/// 2^(MAX_ROUNDS - 1) and last `usize::MAX` (everything that may move), the bad faces of each
+/// round joining the seeds, until none is bad; the state with the fewest bad faces (the
+/// original first, so the repair never adds any) is kept in `uv` and reported.
+pub(crate) fn ring_rounds(
+    mesh: &TriMesh,
+    uv: &mut [[f64; 2]],
+    original: &[[f64; 2]],
+    mut seeds: Vec<usize>,
+    label: &'static str,
+    mut region: impl FnMut(&[usize], usize) -> Vec<bool>,
+    mut lay_out: impl FnMut(&[bool], &mut [[f64; 2]]) -> Result<(), ConformalError>,
+) -> Result<FoldRepair, ConformalError> {
+    let before = bad_faces(mesh, original).len();
     // The state with the fewest bad faces: their count, the map, the rings, whether the whole
-    // interior was laid out. The input is the first candidate, so the repair never adds any.
-    let mut best = (bad.len(), original.clone(), 0, false);
+    // interior was laid out.
+    let mut best = (before, original.to_vec(), 0, false);
     if seeds.len() < best.0 {
         best = (seeds.len(), uv.to_vec(), 0, false);
     }
     for round in 0..=MAX_ROUNDS {
-        crate::progress::report("fold repair", round as f64 / (MAX_ROUNDS + 1) as f64);
+        crate::progress::report(label, round as f64 / (MAX_ROUNDS + 1) as f64);
         if seeds.is_empty() {
             break;
         }
@@ -136,11 +158,11 @@ pub(crate) fn repair_with_fixed(
         } else {
             1 << round
         };
-        let free = grow_region(mesh, &vertex_faces, fixed, &seeds, rings);
+        let free = region(&seeds, rings);
         if free.iter().all(|&f| !f) {
             break;
         }
-        convex_combination(mesh, &vertex_faces, &free, uv)?;
+        lay_out(&free, uv)?;
         let whole = round == MAX_ROUNDS;
         let now = bad_faces(mesh, uv);
         if now.len() < best.0 {
@@ -159,13 +181,17 @@ pub(crate) fn repair_with_fixed(
         seeds.dedup();
     }
     uv.copy_from_slice(&best.1);
-    report.bad_faces_after = best.0;
-    (report.rings, report.whole_interior) = (best.2, best.3);
-    report.moved_vertex_ids = (0..n as u32)
+    let moved_vertex_ids: Vec<u32> = (0..uv.len() as u32)
         .filter(|&v| uv[v as usize] != original[v as usize])
         .collect();
-    report.moved_vertices = report.moved_vertex_ids.len();
-    Ok(report)
+    Ok(FoldRepair {
+        bad_faces_before: before,
+        bad_faces_after: best.0,
+        moved_vertices: moved_vertex_ids.len(),
+        moved_vertex_ids,
+        rings: best.2,
+        whole_interior: best.3,
+    })
 }
 
 /// Passes of the kernel untangling before the rings.
@@ -181,27 +207,45 @@ fn untangle(
     uv: &mut [[f64; 2]],
 ) -> Vec<usize> {
     let tri = mesh.triangles();
+    kernel_passes(mesh, uv, |v, uv| {
+        let v = v as usize;
+        if fixed[v] {
+            return false;
+        }
+        // The link edges a -> b of the faces (v, a, b), counter-clockwise.
+        let link: Vec<([f64; 2], [f64; 2])> = vertex_faces[v]
+            .iter()
+            .map(|&g| {
+                let t = tri[g as usize];
+                let c = t.iter().position(|&w| w as usize == v).unwrap_or(0);
+                (uv[t[(c + 1) % 3] as usize], uv[t[(c + 2) % 3] as usize])
+            })
+            .collect();
+        match kernel_centroid(&link) {
+            Some(p) => {
+                uv[v] = p;
+                true
+            }
+            None => false,
+        }
+    })
+}
+
+/// The passes of a kernel step that the planar repairs share: `step(vertex, uv)` is offered
+/// every vertex of every bad face and says whether it moved it; passes repeat (at most
+/// `UNTANGLE_PASSES`) while they lower the count of bad faces. Returns the faces still bad.
+pub(crate) fn kernel_passes(
+    mesh: &TriMesh,
+    uv: &mut [[f64; 2]],
+    mut step: impl FnMut(u32, &mut [[f64; 2]]) -> bool,
+) -> Vec<usize> {
+    let tri = mesh.triangles();
     let mut bad = bad_faces(mesh, uv);
     for _ in 0..UNTANGLE_PASSES {
         let mut changed = false;
         for &f in &bad {
-            for v in tri[f].map(|v| v as usize) {
-                if fixed[v] {
-                    continue;
-                }
-                // The link edges a -> b of the faces (v, a, b), counter-clockwise.
-                let link: Vec<([f64; 2], [f64; 2])> = vertex_faces[v]
-                    .iter()
-                    .map(|&g| {
-                        let t = tri[g as usize];
-                        let c = t.iter().position(|&w| w as usize == v).unwrap_or(0);
-                        (uv[t[(c + 1) % 3] as usize], uv[t[(c + 2) % 3] as usize])
-                    })
-                    .collect();
-                if let Some(p) = kernel_centroid(&link) {
-                    uv[v] = p;
-                    changed = true;
-                }
+            for v in tri[f] {
+                changed |= step(v, uv);
             }
         }
         let now = bad_faces(mesh, uv);
@@ -217,7 +261,7 @@ fn untangle(
 /// The centroid of `{p : every (a, b) in link has p strictly left of a -> b}`, or `None` if that
 /// convex region has no interior. Clips the bounding box of the link, enlarged, by each
 /// half-plane in turn (Sutherland and Hodgman 1974).
-fn kernel_centroid(link: &[([f64; 2], [f64; 2])]) -> Option<[f64; 2]> {
+pub(crate) fn kernel_centroid(link: &[([f64; 2], [f64; 2])]) -> Option<[f64; 2]> {
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     for p in link.iter().flat_map(|(a, b)| [a, b]) {
         for k in 0..2 {

@@ -16,6 +16,7 @@ pub mod newton;
 pub mod normalize;
 pub mod progress;
 pub mod quadrilateral;
+pub mod seam_repair;
 pub mod sides;
 pub mod slit;
 pub mod sphere;

@@ -14,7 +14,7 @@ use koebe_conformal::flow::{
     cetm, cone_flatten, CetmOptions, CetmResult, CetmTarget, ConeFlattening, ConeOptions,
     ConePlacement, FlowError,
 };
-use koebe_conformal::fold_repair::repair_folds;
+use koebe_conformal::seam_repair::repair_seamed_folds;
 use koebe_conformal::{planar_distortion, DistortionReport, Summary};
 use koebe_discrete::intrinsic::{CutTriangulation, IntrinsicTriangulation};
 use koebe_mesh::io::{read_cone_file, WriteOptions};
@@ -458,10 +458,20 @@ pub fn flatten_surface(
             }
             let mut layout =
                 FlowLayout::from_cut(mesh, &flat.cut, flat.uv.clone(), flat.seam_gap)?;
-            // Faces the layout flips are laid out again with the cut's two sides held, so the
-            // seam stays as the flow left it (koebe_conformal::fold_repair).
-            let fold_repair = repair_folds(&layout.mesh, &mut layout.uv)
-                .context(|| format!("fold repair of the cone flattening of {label}"))?;
+            // Faces the layout flips are laid out again, each vertex on the cut moving with all
+            // its copies, so the two sides of the cut stay congruent
+            // (koebe_conformal::seam_repair); the cones and the surface's boundary are held.
+            let mut held = topology.is_boundary_vertex();
+            for &(c, _) in &flat.cones {
+                held[c] = true;
+            }
+            let fold_repair = repair_seamed_folds(
+                &layout.mesh,
+                &mut layout.uv,
+                &layout.original_vertex,
+                &held,
+            )
+            .context(|| format!("fold repair of the cone flattening of {label}"))?;
             let mut flow = cetm_run(method, start, &flat.flow, flat.cones.clone(), layout);
             flow.extra
                 .insert("fold_repair".into(), json!(fold_repair));

@@ -3,6 +3,8 @@
 //! it, and the report says what the repair did.
 
 use koebe_job::{Job, RunContext};
+use koebe_mesh::io::{write_mesh, WriteOptions};
+use koebe_mesh::TriMesh;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
@@ -51,11 +53,11 @@ fn auto_cones_on_bundled_closed_surfaces_flip_no_face_and_keep_the_seam() {
     }
 }
 
-/// The closed surfaces of the extended data set where the layout flips faces (10 on the
-/// fsaverage5 pial hemisphere, 5 on its white surface, 25 on the bunny, 10 on the decimated
-/// knight). The repair holds the seam, so it mends the folds away from the cut and not those
-/// whose faces have every vertex on it: this does not meet the zero flips yet, and
-/// asserts only that the repair mends some and never adds any.
+/// The closed surfaces of the extended data set where the layout flips faces (25 on the bunny, 10
+/// on the decimated knight; the fsaverage5 hemispheres need no edge flip and have none). The
+/// repair moves the copies of a cut vertex together, so the bunny's folds on the cut are mended;
+/// one of the knight's is not (its vertices' stars hold faces the flips carried across the cut),
+/// so the test asserts zero on the bunny and fewer after than before overall.
 #[test]
 #[ignore = "extended: needs KOEBE_DATA (closed scans and brains, up to 10k vertices)"]
 fn auto_cones_on_closed_scans_and_brains_flip_no_face_and_keep_the_seam() {
@@ -68,13 +70,31 @@ fn auto_cones_on_closed_scans_and_brains_flip_no_face_and_keep_the_seam() {
     .iter()
     .map(|m| koebe_testdata::extended(m))
     .collect();
-    let (before, after) = meshes
-        .iter()
-        .map(|m| check(m))
-        .fold((0, 0), |(a, b), (c, d)| (a + c, b + d));
+    let counts: Vec<(u64, u64)> = meshes.iter().map(|m| check(m)).collect();
+    assert_eq!(counts[0].1, 0, "the bunny: {:?}", counts[0]);
+    let (before, after) = counts.iter().fold((0, 0), |(a, b), (c, d)| (a + c, b + d));
     println!("{before} faces flipped before the repair, {after} after");
     assert!(
         after < before,
         "the repair mended no fold ({before} before)"
     );
+}
+
+/// Spheres made like decimated models (slivers beside tiny triangles): the flow flips many edges,
+/// its layout on the input faces folds faces at the cut (8 and 16), and the repair, moving every
+/// copy of a cut vertex by the seam's motion, mends them all.
+#[test]
+fn auto_cones_on_sliver_spheres_flip_no_face() {
+    let dir = std::env::temp_dir().join(format!("koebe-flatten-slivers-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for seed in [1, 2] {
+        let (positions, triangles) = koebe_testdata::sliver_sphere(3, 0.3, 0.2, seed);
+        let path = dir.join(format!("sliver_sphere_{seed}.obj"));
+        let mesh = TriMesh::new(positions, triangles).unwrap();
+        write_mesh(&path, &mesh, &WriteOptions::default()).unwrap();
+        let (before, after) = check(&path);
+        assert!(before > 0, "seed {seed}: the case no longer folds");
+        assert_eq!(after, 0, "seed {seed}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }

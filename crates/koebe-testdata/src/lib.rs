@@ -13,6 +13,8 @@ use std::path::PathBuf;
 
 mod ears;
 pub use ears::{glue_ear, grid_with_ears, planar_annulus_with_ears};
+mod slivers;
+pub use slivers::sliver_sphere;
 
 /// The repository's `data/` folder.
 pub fn bundled_dir() -> PathBuf {
