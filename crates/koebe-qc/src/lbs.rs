@@ -181,6 +181,11 @@ pub struct BeltramiSolver {
     u_problem: Option<FixedValueQuadratic>,
     v_problem: Option<FixedValueQuadratic>,
     solves: usize,
+    /// The stiffness matrix of the last solve (its pattern is fixed: the vertex adjacency) and,
+    /// per face, where each entry `(t[d], t[c])` of its block sits among the matrix's values
+    /// (index `3 c + d`), so each solve scatters the new blocks in place.
+    stiffness: SparseMatrix,
+    slots: Vec<[usize; 9]>,
 }
 
 impl BeltramiSolver {
@@ -236,10 +241,12 @@ impl BeltramiSolver {
             v_known.1.push(y);
         }
         let shared = constraints.fixed_u.is_empty() && constraints.fixed_v.is_empty();
-        let faces = triangles
+        let faces: Vec<(f64, [[f64; 2]; 3])> = triangles
             .par_iter()
             .map(|t| hat_gradients(points, t))
             .collect();
+        let stiffness = assemble_face_blocks(n, triangles, |_| [[1.0; 3]; 3])?;
+        let slots = block_slots(&stiffness, triangles);
         Ok(Self {
             points: points.to_vec(),
             triangles: triangles.to_vec(),
@@ -250,6 +257,8 @@ impl BeltramiSolver {
             u_problem: None,
             v_problem: None,
             solves: 0,
+            stiffness,
+            slots,
         })
     }
 
@@ -262,11 +271,13 @@ impl BeltramiSolver {
     /// [`QcError::Linalg`] if the constraints leave the system singular (a component without a
     /// fixed value), and [`QcError::NonFiniteSolution`].
     pub fn solve(&mut self, mu: &[Complex64]) -> Result<Vec<[f64; 2]>, QcError> {
-        let matrix = self.matrix(mu)?;
+        let blocks = self.blocks(mu)?;
+        scatter(&blocks, &self.slots, self.stiffness.val_mut());
+        let matrix = &self.stiffness;
         let n = self.points.len();
         let zero = vec![0.0; n];
         let uv: Vec<[f64; 2]> = if self.shared {
-            let u_problem = refactored(&mut self.u_problem, &matrix, &self.u_known.0)?;
+            let u_problem = refactored(&mut self.u_problem, matrix, &self.u_known.0)?;
             let values: Vec<Complex64> = self
                 .u_known
                 .1
@@ -277,9 +288,9 @@ impl BeltramiSolver {
             let z = u_problem.solve_complex(&vec![Complex64::new(0.0, 0.0); n], &values)?;
             z.iter().map(|z| [z.re, z.im]).collect()
         } else {
-            let u = refactored(&mut self.u_problem, &matrix, &self.u_known.0)?
+            let u = refactored(&mut self.u_problem, matrix, &self.u_known.0)?
                 .solve(&zero, &self.u_known.1)?;
-            let v = refactored(&mut self.v_problem, &matrix, &self.v_known.0)?
+            let v = refactored(&mut self.v_problem, matrix, &self.v_known.0)?
                 .solve(&zero, &self.v_known.1)?;
             u.into_iter().zip(v).map(|(x, y)| [x, y]).collect()
         };
@@ -297,6 +308,13 @@ impl BeltramiSolver {
     ///
     /// Fails as [`BeltramiSolver::solve`] for a bad `mu`.
     pub fn matrix(&self, mu: &[Complex64]) -> Result<SparseMatrix, QcError> {
+        let mut matrix = self.stiffness.clone();
+        scatter(&self.blocks(mu)?, &self.slots, matrix.val_mut());
+        Ok(matrix)
+    }
+
+    /// The stiffness block of every face for `mu`, after checking `mu`.
+    fn blocks(&self, mu: &[Complex64]) -> Result<Vec<[[f64; 3]; 3]>, QcError> {
         if mu.len() != self.triangles.len() {
             return Err(QcError::CountMismatch {
                 what: "Beltrami coefficients (one per face)",
@@ -314,17 +332,12 @@ impl BeltramiSolver {
                 modulus: m.norm(),
             });
         }
-        let blocks: Vec<[[f64; 3]; 3]> = self
+        Ok(self
             .faces
             .par_iter()
             .zip(mu)
             .map(|(&(area, grads), &m)| stiffness_block(area, &grads, m))
-            .collect();
-        Ok(assemble_face_blocks(
-            self.points.len(),
-            &self.triangles,
-            |f| blocks[f],
-        )?)
+            .collect())
     }
 
     /// Numeric factorizations made so far (one symbolic analysis per distinct set of fixed
@@ -411,6 +424,43 @@ fn refactored<'a>(
         .ok_or_else(|| QcError::InvalidArgument("no factorization".into()))
 }
 
+/// The matrix values of the face `blocks` summed into `values` through `slots` (see
+/// [`block_slots`]).
+fn scatter(blocks: &[[[f64; 3]; 3]], slots: &[[usize; 9]], values: &mut [f64]) {
+    values.fill(0.0);
+    for (k, slots) in blocks.iter().zip(slots) {
+        for c in 0..3 {
+            for d in 0..3 {
+                values[slots[3 * c + d]] += k[d][c];
+            }
+        }
+    }
+}
+
+/// Per triangle, the positions among `matrix`'s values (compressed columns, sorted rows) of the
+/// entries `(t[d], t[c])`, at index `3 c + d`.
+fn block_slots(matrix: &SparseMatrix, triangles: &[[u32; 3]]) -> Vec<[usize; 9]> {
+    let symbolic = matrix.symbolic();
+    let (col_ptr, row_idx) = (symbolic.col_ptr(), symbolic.row_idx());
+    triangles
+        .iter()
+        .map(|t| {
+            let mut slots = [0; 9];
+            for c in 0..3 {
+                let column = t[c] as usize;
+                let start = col_ptr[column];
+                let rows = &row_idx[start..col_ptr[column + 1]];
+                for d in 0..3 {
+                    // Every corner pair of a face is in the pattern the faces were assembled into.
+                    let at = rows.binary_search(&(t[d] as usize)).unwrap_or_default();
+                    slots[3 * c + d] = start + at;
+                }
+            }
+            slots
+        })
+        .collect()
+}
+
 /// Area and hat-function gradients of triangle `t`: `grad phi_i = perp(p_{i+2} - p_{i+1}) / (2
 /// area)`, `perp(x, y) = (-y, x)`.
 fn hat_gradients(points: &[[f64; 2]], t: &[u32; 3]) -> (f64, [[f64; 2]; 3]) {
@@ -465,6 +515,35 @@ mod tests {
             .zip(b)
             .map(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]))
             .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn stiffness_scattered_in_place_matches_a_fresh_assembly() {
+        let (points, triangles) = unit_square_grid(6);
+        let constraints = dirichlet(&points, &triangles, &points);
+        let mut solver = BeltramiSolver::new(&points, &triangles, &constraints).unwrap();
+        for round in 0..2 {
+            let mu: Vec<Complex64> = (0..triangles.len())
+                .map(|f| Complex64::from_polar(0.05 * (f % 7) as f64, (f + round) as f64))
+                .collect();
+            solver.solve(&mu).unwrap();
+            let fresh = assemble_face_blocks(points.len(), &triangles, |f| {
+                let (area, grads) = hat_gradients(&points, &triangles[f]);
+                stiffness_block(area, &grads, mu[f])
+            })
+            .unwrap();
+            let kept = solver.matrix(&mu).unwrap();
+            let dense = |m: &SparseMatrix| m.to_dense();
+            let (a, b) = (dense(&fresh), dense(&kept));
+            for i in 0..points.len() {
+                for j in 0..points.len() {
+                    assert!(
+                        (a[(i, j)] - b[(i, j)]).abs() < 1e-13,
+                        "({i}, {j}) round {round}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -100,6 +100,39 @@ fn main() -> Result<()> {
         let Some((seconds, map)) = best else {
             continue;
         };
+        // Where an iteration's time goes: the solve (assembly, numeric factorization and
+        // triangular solves) and the assembly alone, on the result's mu, against the whole.
+        let mu: Vec<_> = map
+            .mu
+            .iter()
+            .map(|m| {
+                let r = m.norm();
+                if r > options.max_modulus {
+                    m * (options.max_modulus / r)
+                } else {
+                    *m
+                }
+            })
+            .collect();
+        let mut solver = BeltramiSolver::new(&points, &triangles, &constraints)?;
+        solver.solve(&mu)?;
+        let repeats = 20;
+        let start = Instant::now();
+        for _ in 0..repeats {
+            solver.solve(&mu)?;
+        }
+        let solve = start.elapsed().as_secs_f64() / repeats as f64;
+        let start = Instant::now();
+        for _ in 0..repeats {
+            solver.matrix(&mu)?;
+        }
+        let assembly = start.elapsed().as_secs_f64() / repeats as f64;
+        eprintln!(
+            "{} faces: {solve:.2e} s a solve, of which {assembly:.2e} s assembly; {:.2e} s an \
+             iteration in all",
+            triangles.len(),
+            seconds / (map.report.iterations + 1) as f64
+        );
         let landmark_error = pins
             .iter()
             .map(|&(v, p)| {
