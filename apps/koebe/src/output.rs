@@ -4,6 +4,21 @@ use anyhow::{Context, Result};
 use koebe_mesh::io::{read_mesh_with_limits, LoadedMesh, ReadLimits};
 use std::path::Path;
 
+/// Reads a mesh that lies in the xy plane (every z exactly 0), with its points; for a vertex off
+/// the plane, an error naming the file, the vertex and its z, then `why` (what needs the plane).
+pub fn load_planar(path: &Path, why: &str) -> Result<(koebe_mesh::TriMesh, Vec<[f64; 2]>)> {
+    let mesh = load(path)?.mesh;
+    if let Some(v) = mesh.positions().iter().position(|p| p[2] != 0.0) {
+        anyhow::bail!(
+            "{}: vertex {v} has z = {}; {why}",
+            path.display(),
+            mesh.position(v)[2]
+        );
+    }
+    let points = mesh.positions().iter().map(|p| [p[0], p[1]]).collect();
+    Ok((mesh, points))
+}
+
 /// Reads a mesh within [`read_limits`], with the file name in the error.
 pub fn load(path: &Path) -> Result<LoadedMesh> {
     let limits = read_limits()?;
@@ -78,11 +93,20 @@ pub fn create_parent(path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Reads a text file, naming it in the error.
+pub fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
+}
+
+/// Writes a text file, creating parent directories, naming it in the error.
+pub fn write_text(path: &Path, text: &str) -> Result<()> {
+    create_parent(path)?;
+    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
+}
+
 /// Writes a JSON value to a file (pretty-printed), creating parent directories.
 pub fn write_json(path: &Path, value: &serde_json::Value) -> Result<()> {
-    create_parent(path)?;
-    let text = serde_json::to_string_pretty(value)?;
-    std::fs::write(path, text + "\n").with_context(|| format!("cannot write {}", path.display()))
+    write_text(path, &(serde_json::to_string_pretty(value)? + "\n"))
 }
 
 /// Writes a planar map of `mesh`: OBJ (the surface with one `vt` per vertex), PLY (with `u`, `v`)

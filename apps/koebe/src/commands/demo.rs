@@ -17,6 +17,7 @@
 //! (`index.html`, with `summary.json` and `summary.csv`). The meshes are compiled into the
 //! program, so it runs anywhere.
 
+use crate::output::write_text;
 use anyhow::{Context, Result};
 use koebe_conformal::DistortionReport;
 use koebe_job::options::{self, Flow, Method, Scheme};
@@ -363,8 +364,7 @@ pub fn run(args: &Args) -> Result<()> {
     print!("\nregistration (register/summary.md):\n{register_table}");
     print!("\nsensor-network routing (route/summary.md):\n{route_table}");
     let summary = args.out.join("summary.md");
-    std::fs::write(&summary, &table)
-        .with_context(|| format!("cannot write {}", summary.display()))?;
+    write_text(&summary, &table)?;
     crate::commands::demo_page::write_demo_page(&args.out)?;
     println!(
         "\nmaps, pictures and reports are in {}/ (summary: {}; open {} in a browser)",
@@ -373,6 +373,34 @@ pub fn run(args: &Args) -> Result<()> {
         args.out.join("index.html").display()
     );
     Ok(())
+}
+
+/// A section of the demo beside the map table: its folder under the results and its Markdown
+/// table, saved as `summary.md` in that folder.
+pub struct Section {
+    /// The section's folder (created by [`Section::open`]).
+    pub dir: PathBuf,
+    /// The table so far: its header lines, then a line a row.
+    pub table: String,
+}
+
+impl Section {
+    /// Creates `out/name/` and starts the table with `header` (its column and alignment lines).
+    pub fn open(out: &Path, name: &str, header: &str) -> Result<Self> {
+        let dir = out.join(name);
+        std::fs::create_dir_all(&dir)
+            .with_context(|| format!("cannot create {}", dir.display()))?;
+        Ok(Self {
+            dir,
+            table: header.to_string(),
+        })
+    }
+
+    /// Saves the table as `summary.md` in the section's folder and returns it.
+    pub fn finish(self) -> Result<String> {
+        write_text(&self.dir.join("summary.md"), &self.table)?;
+        Ok(self.table)
+    }
 }
 
 fn decode(name: &str, bytes: &[u8], format: MeshFormat) -> Result<TriMesh> {

@@ -5,6 +5,7 @@
 //! intensity. Each writes its report and picture under `register/` and a row of the section's
 //! table (`register/summary.md`).
 
+use crate::commands::demo::Section;
 use crate::commands::register::picture::registration_picture;
 use crate::commands::register_images::files::write_image;
 use crate::commands::register_images::picture::registration_picture as image_picture;
@@ -37,20 +38,17 @@ const IMAGE_SIDE: usize = 256;
 /// Runs both registrations into `out/register/`; returns the section's table (Markdown), also
 /// written as `register/summary.md`.
 pub fn run(out: &Path) -> Result<String> {
-    let dir = out.join("register");
-    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let mut table = String::from(
+    let mut section = Section::open(
+        out,
+        "register",
         "| pair | size | landmarks | folds | mean abs(mu) | landmark error max | error | baseline or before | seconds |\n\
          |---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
-    );
-    face(&dir, &mut table)?;
+    )?;
+    face(&section.dir, &mut section.table)?;
     eprint!(".");
-    images(&dir, &mut table)?;
+    images(&section.dir, &mut section.table)?;
     eprint!(".");
-    let summary = dir.join("summary.md");
-    std::fs::write(&summary, &table)
-        .with_context(|| format!("cannot write {}", summary.display()))?;
-    Ok(table)
+    section.finish()
 }
 
 /// The ICT face onto its jaw opening and smile, through the unit disk with the spline prior.

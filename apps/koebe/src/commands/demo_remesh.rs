@@ -3,6 +3,7 @@
 //! graph), each written with a picture of input and output side by side (faces coloured by their
 //! smallest angle), its quality report and a row of a table of its own (`remesh/summary.md`).
 
+use crate::commands::demo::Section;
 use crate::commands::quality::quality_json;
 use crate::commands::remesh::side_by_side;
 use crate::output::write_json;
@@ -53,12 +54,13 @@ const CASES: &[Case] = &[
 /// Remeshes every case into `out/remesh/`; returns the section's table (Markdown), also written
 /// as `remesh/summary.md`.
 pub fn run(out: &Path) -> Result<String> {
-    let dir = out.join("remesh");
-    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let mut table = String::from(
+    let mut section = Section::open(
+        out,
+        "remesh",
         "| mesh | input vertices | vertices | seconds | min angle (deg) | below 30 deg | Q mean | Hausdorff (% diag) | flipped | genus | boundary loops |\n\
          |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
-    );
+    )?;
+    let dir = section.dir.clone();
     for &(name, bytes, format, target, adaptive) in CASES {
         let input = read_mesh_from_bytes(bytes, format)
             .with_context(|| format!("bundled mesh {name}"))?
@@ -82,7 +84,7 @@ pub fn run(out: &Path) -> Result<String> {
         report["remesh"] = serde_json::to_value(&remeshed.report)?;
         write_json(&dir.join(format!("{name}.remesh.json")), &report)?;
         let _ = writeln!(
-            table,
+            section.table,
             "| {name} | {} | {} | {seconds:.3} | {:.1} | {:.2}% | {:.3} | {:.3} | {} | {} | {} |",
             input.vertex_count(),
             quality.vertices,
@@ -98,8 +100,5 @@ pub fn run(out: &Path) -> Result<String> {
         );
         eprint!(".");
     }
-    let summary = dir.join("summary.md");
-    std::fs::write(&summary, &table)
-        .with_context(|| format!("cannot write {}", summary.display()))?;
-    Ok(table)
+    section.finish()
 }

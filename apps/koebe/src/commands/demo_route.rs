@@ -5,6 +5,7 @@
 //! Sarkar, Zeng, Gao, Gu, IPSN 2010), each written with its four-panel picture, its report and
 //! the rows of a table of its own (`route/summary.md`).
 
+use crate::commands::demo::Section;
 use crate::commands::route_pictures::study_picture;
 use crate::output::write_json;
 use anyhow::{Context, Result};
@@ -21,15 +22,16 @@ const NODES: usize = 2000;
 /// Runs every study into `out/route/`; returns the section's table (Markdown), also written as
 /// `route/summary.md`.
 pub fn run(out: &Path) -> Result<String> {
-    let dir = out.join("route");
-    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut section = Section::open(
+        out,
+        "route",
+        "| network | links | holes | method | delivered | stretch mean | stretch max | load max | load mean |\n\
+         |---|---:|---:|---|---:|---:|---:|---:|---:|\n",
+    )?;
+    let dir = section.dir.clone();
     // About one node per unit area: a radio range of 2.5 gives about 20 links per node.
     let side = (NODES as f64 / 1.1 / 0.85).sqrt();
     let field = Field::lake_and_building(side)?;
-    let mut table = String::from(
-        "| network | links | holes | method | delivered | stretch mean | stretch max | load max | load mean |\n\
-         |---|---:|---:|---|---:|---:|---:|---:|---:|\n",
-    );
     for &(tag, model) in NETWORKS {
         let options = StudyOptions {
             nodes: NODES,
@@ -56,7 +58,7 @@ pub fn run(out: &Path) -> Result<String> {
         for m in &study.methods {
             let s = &m.stats;
             let _ = writeln!(
-                table,
+                section.table,
                 "| {model} | {} | {} | {} | {:.1}% | {:.3} | {:.3} | {} | {:.2} |",
                 report.edges,
                 report.holes,
@@ -70,8 +72,5 @@ pub fn run(out: &Path) -> Result<String> {
         }
         eprint!(".");
     }
-    let summary = dir.join("summary.md");
-    std::fs::write(&summary, &table)
-        .with_context(|| format!("cannot write {}", summary.display()))?;
-    Ok(table)
+    section.finish()
 }

@@ -2,8 +2,8 @@
 //! coefficient (the Linear Beltrami Solver), boundary fixed.
 
 use crate::commands::beltrami::read_beltrami;
-use crate::output::{ensure_not_input, load, write_planar_map};
-use anyhow::{bail, Context, Result};
+use crate::output::{ensure_not_input, load_planar, write_planar_map};
+use anyhow::{Context, Result};
 use koebe_qc::lbs::disk_boundary;
 use koebe_qc::teichmuller::count_folds;
 use koebe_qc::{beltrami_coefficient, linear_beltrami_solve, MapConstraints};
@@ -26,17 +26,10 @@ pub struct Args {
 
 pub fn run(args: &Args) -> Result<()> {
     ensure_not_input(&args.output, &[&args.mesh, &args.mu])?;
-    let mesh = load(&args.mesh)?.mesh;
-    if let Some(v) = mesh.positions().iter().position(|p| p[2] != 0.0) {
-        bail!(
-            "{}: vertex {v} has z = {}; koebe qc needs a planar mesh (map a surface to the plane \
-             first, e.g. with koebe disk)",
-            args.mesh.display(),
-            mesh.position(v)[2]
-        );
-    }
+    let why =
+        "koebe qc needs a planar mesh (map a surface to the plane first, e.g. with koebe disk)";
+    let (mesh, points) = load_planar(&args.mesh, why)?;
     let mu = read_beltrami(&args.mu, mesh.face_count())?;
-    let points: Vec<[f64; 2]> = mesh.positions().iter().map(|p| [p[0], p[1]]).collect();
     let start = Instant::now();
     let label = || format!("cannot solve for the map of {}", args.mesh.display());
     let boundary = disk_boundary(&points, mesh.triangles()).with_context(label)?;

@@ -5,16 +5,16 @@
 pub(crate) mod files;
 pub(crate) mod picture;
 
-use crate::output::{create_parent, ensure_not_input, load, write_json};
-use anyhow::{anyhow, bail, Context, Result};
-use files::{pair_landmarks, read_curves, read_landmarks, read_values, split_pair};
-use koebe_discrete::locate::PointLocation;
-use koebe_job::{
-    register_meshes, JobError, RegisterDomain, RegisterInput, RegisterOptions, Registered,
+use crate::output::{create_parent, ensure_not_input, load, write_json, write_text};
+use anyhow::{bail, Context, Result};
+use files::{
+    name_refused_landmark, pair_landmarks, read_curves, read_landmarks, read_values, split_pair,
 };
+use koebe_discrete::locate::PointLocation;
+use koebe_job::{register_meshes, RegisterDomain, RegisterInput, RegisterOptions, Registered};
 use koebe_mesh::io::{write_mesh, WriteOptions};
 use koebe_mesh::TriMesh;
-use koebe_qc::{resample_overlay, CurvePair, FeaturePair, QcError, RegistrationPrior};
+use koebe_qc::{resample_overlay, CurvePair, FeaturePair, RegistrationPrior};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -172,35 +172,20 @@ pub fn run(args: &Args) -> Result<()> {
         identity_truth: args.identity_truth,
     };
     let outcome = register_meshes(&input, &options, |_| true).map_err(|err| {
-        // A landmark point the registration refuses is named by its file and line.
-        let named = match (&err, &landmark_files) {
-            (
-                JobError::Qc(QcError::InvalidLandmark {
-                    index,
-                    mesh,
-                    reason,
-                    ..
-                }),
-                Some((source_file, target_file)),
-            ) if *index < matched.len() => {
-                let (path, l) = if *mesh == "source" {
-                    (source_file, matched[*index].0)
-                } else {
-                    (target_file, matched[*index].1)
-                };
-                Some(anyhow!(
+        name_refused_landmark(
+            err,
+            &landmark_files,
+            &matched,
+            |path, l, reason| {
+                format!(
                     "{}:{}: landmark on vertex {} cannot be used: {reason}",
                     path.display(),
                     l.line,
                     l.vertex
-                ))
-            }
-            _ => None,
-        };
-        named.unwrap_or_else(|| {
-            anyhow::Error::new(err)
-                .context(format!("cannot register {source_name} onto {target_name}"))
-        })
+                )
+            },
+            format!("cannot register {source_name} onto {target_name}"),
+        )
     })?;
     let reg = &outcome.registered;
     write_correspondence(&args.output, &source, reg.correspondence(), reg.points())?;
@@ -318,9 +303,4 @@ fn write_correspondence(
     create_parent(path)?;
     write_mesh(path, &moved, &WriteOptions::default())
         .with_context(|| format!("cannot write {}", path.display()))
-}
-
-fn write_text(path: &Path, text: &str) -> Result<()> {
-    create_parent(path)?;
-    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
 }

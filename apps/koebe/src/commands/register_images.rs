@@ -5,12 +5,12 @@
 pub(crate) mod files;
 pub(crate) mod picture;
 
-use crate::commands::register::files::split_pair;
+use crate::commands::register::files::{check_same_size, name_refused_landmark, split_pair};
 use crate::output::{ensure_not_input, write_json};
-use anyhow::{anyhow, bail, Result};
+use anyhow::{bail, Result};
 use files::{check_output_names, read_image, read_points, write_field, write_image};
-use koebe_job::{register_image_pair, JobError, RegisterImagesInput, RegisterImagesOptions};
-use koebe_qc::{ImageLandmark, QcError};
+use koebe_job::{register_image_pair, RegisterImagesInput, RegisterImagesOptions};
+use koebe_qc::ImageLandmark;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
@@ -81,15 +81,7 @@ pub fn run(args: &Args) -> Result<()> {
         Some((m, f)) => {
             let from = read_points(m, w, h)?;
             let to = read_points(f, w, h)?;
-            if from.len() != to.len() {
-                bail!(
-                    "{} lists {} landmarks but {} lists {}: the sets must have the same size",
-                    m.display(),
-                    from.len(),
-                    f.display(),
-                    to.len()
-                );
-            }
+            check_same_size((m, from.len()), (f, to.len()))?;
             lines = from.iter().zip(&to).map(|(a, b)| (a.1, b.1)).collect();
             from.iter()
                 .zip(&to)
@@ -111,28 +103,18 @@ pub fn run(args: &Args) -> Result<()> {
         landmarks: &landmarks,
     };
     let outcome = register_image_pair(&input, &args.options).map_err(|err| {
-        match (&err, &landmark_files) {
-            (
-                JobError::Qc(QcError::InvalidImageLandmark {
-                    index,
-                    image,
-                    reason,
-                }),
-                Some((m, f)),
-            ) if *index < lines.len() => {
-                let (path, line) = if *image == "moving" {
-                    (m, lines[*index].0)
-                } else {
-                    (f, lines[*index].1)
-                };
-                anyhow!(
+        name_refused_landmark(
+            err,
+            &landmark_files,
+            &lines,
+            |path, line, reason| {
+                format!(
                     "{}:{line}: the landmark cannot be used: {reason}",
                     path.display()
                 )
-            }
-            _ => anyhow::Error::new(err)
-                .context(format!("cannot register {} onto {}", names.0, names.1)),
-        }
+            },
+            format!("cannot register {} onto {}", names.0, names.1),
+        )
     })?;
     let (registration, warped) = (&outcome.registration, &outcome.warped);
     write_image(&args.output, warped, moving.bits)?;

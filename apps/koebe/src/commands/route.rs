@@ -3,13 +3,13 @@
 //! `koebe route embed NETWORK.csv -o COORDS.csv`: virtual coordinates (or a circle packing) of a
 //! given network.
 
-use crate::output::{create_parent, ensure_not_input, write_json};
+use crate::output::{create_parent, ensure_not_input, read_text, write_json};
 use anyhow::{bail, Context, Result};
 use koebe_route::{
     embed_network, simulate, Deployment, EmbedMethod, Field, Network, RadioModel, StudyOptions,
     SurfaceOptions, STUDY_FILL_CYCLES,
 };
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -103,10 +103,6 @@ pub fn run(args: &Args) -> Result<()> {
         RouteCommand::Simulate(a) => run_simulate(a),
         RouteCommand::Embed(a) => run_embed(a),
     }
-}
-
-fn read_text(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
 }
 
 fn run_simulate(args: &SimulateArgs) -> Result<()> {

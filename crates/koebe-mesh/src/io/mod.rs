@@ -27,8 +27,8 @@ mod text;
 mod vertex_files;
 
 pub use vertex_files::{
-    data_lines, encode_uv_csv, parse_angle, read_cone_file, read_curvature_file,
-    read_landmark_file, read_vertex_rows, VertexFileError,
+    data_lines, encode_uv_csv, parse_angle, read_cone_file, read_csv_rows, read_curvature_file,
+    read_indexed_pairs, read_landmark_file, read_vertex_rows, VertexFileError,
 };
 
 pub use limits::ReadLimits;

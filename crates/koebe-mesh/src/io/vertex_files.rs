@@ -232,6 +232,74 @@ pub fn encode_uv_csv(uv: &[[f64; 2]]) -> Vec<u8> {
     text.into_bytes()
 }
 
+/// The numeric rows of a CSV table with a header line (skipped), each with its 1-based line and
+/// its first `columns` comma-separated fields; a row may have more fields (they are ignored), not
+/// fewer. Blank lines are skipped.
+pub fn read_csv_rows(
+    path: &Path,
+    columns: usize,
+) -> Result<Vec<(usize, Vec<f64>)>, VertexFileError> {
+    let text = std::fs::read_to_string(path).map_err(|source| VertexFileError::Os {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mut rows = Vec::new();
+    for (k, raw) in text.lines().enumerate().skip(1) {
+        let line = k + 1;
+        if raw.trim().is_empty() {
+            continue;
+        }
+        let fields: Vec<&str> = raw.split(',').map(str::trim).collect();
+        if fields.len() < columns {
+            return Err(content(
+                path,
+                line,
+                format!(
+                    "expected at least {columns} comma-separated fields, found {}",
+                    fields.len()
+                ),
+            ));
+        }
+        let row = fields[..columns]
+            .iter()
+            .map(|f| {
+                f.parse::<f64>()
+                    .map_err(|_| content(path, line, format!("{f:?} is not a number")))
+            })
+            .collect::<Result<Vec<f64>, _>>()?;
+        rows.push((line, row));
+    }
+    Ok(rows)
+}
+
+/// The pairs of a CSV table keyed by an index (`INDEX,A,B`, a header line first, more columns
+/// ignored), as [`encode_uv_csv`] writes a planar map and `koebe beltrami` its coefficients: the
+/// indices must be `0, 1, 2, ...` in order. `item` and `items` name what the index counts
+/// ("vertex", "vertices") in the error for a row out of order.
+pub fn read_indexed_pairs(
+    path: &Path,
+    item: &str,
+    items: &str,
+) -> Result<Vec<[f64; 2]>, VertexFileError> {
+    let rows = read_csv_rows(path, 3)?;
+    let mut pairs = Vec::with_capacity(rows.len());
+    for (line, row) in rows {
+        if row[0] != pairs.len() as f64 {
+            return Err(content(
+                path,
+                line,
+                format!(
+                    "expected {item} {} ({items} in order), found {}",
+                    pairs.len(),
+                    row[0]
+                ),
+            ));
+        }
+        pairs.push([row[1], row[2]]);
+    }
+    Ok(pairs)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -323,6 +391,41 @@ mod tests {
             err.starts_with("cannot read") && err.contains("koebe-no-such-file"),
             "{err}"
         );
+    }
+
+    #[test]
+    fn indexed_pairs_read_back_the_written_map_and_refuse_rows_out_of_order() {
+        let uv = [[0.1, -2.0 / 3.0], [1e-300, 12345.678], [f64::MAX, -0.0]];
+        let path = file("map.csv", std::str::from_utf8(&encode_uv_csv(&uv)).unwrap());
+        assert_eq!(read_indexed_pairs(&path, "vertex", "vertices").unwrap(), uv);
+        let wide = file("wide.csv", "face,re,im,abs\n0,0.5,0.25,9\n\n1,-1,2,9\n");
+        assert_eq!(
+            read_indexed_pairs(&wide, "face", "faces").unwrap(),
+            vec![[0.5, 0.25], [-1.0, 2.0]]
+        );
+        let refused = [
+            (
+                "swapped.csv",
+                "vertex,u,v\n1,0,0\n0,1,1\n",
+                "swapped.csv:2: expected vertex 0 (vertices in order), found 1",
+            ),
+            (
+                "short.csv",
+                "vertex,u,v\n0,1\n",
+                "short.csv:2: expected at least 3 comma-separated fields, found 2",
+            ),
+            (
+                "word.csv",
+                "vertex,u,v\n0,1,x\n",
+                "word.csv:2: \"x\" is not a number",
+            ),
+        ];
+        for (name, text, message) in refused {
+            let err = read_indexed_pairs(&file(name, text), "vertex", "vertices")
+                .unwrap_err()
+                .to_string();
+            assert!(err.ends_with(message), "{err}");
+        }
     }
 
     #[test]

@@ -1,7 +1,10 @@
 //! The data files of `koebe register`: landmark points, landmark curves and overlays, every
 //! malformed entry refused with its file and line.
 
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{anyhow, bail, Result};
+use koebe_job::JobError;
+use koebe_mesh::io::data_lines;
+use koebe_qc::QcError;
 use std::path::{Path, PathBuf};
 
 /// `A:B` split at its last colon into two paths.
@@ -9,6 +12,56 @@ pub fn split_pair(text: &str, flag: &str) -> Result<(PathBuf, PathBuf)> {
     match text.rsplit_once(':') {
         Some((a, b)) if !a.is_empty() && !b.is_empty() => Ok((a.into(), b.into())),
         _ => bail!("{flag} takes two paths as A:B, got {text:?}"),
+    }
+}
+
+/// Refuses two landmark files that list different numbers of landmarks, naming both.
+pub fn check_same_size((a, a_len): (&Path, usize), (b, b_len): (&Path, usize)) -> Result<()> {
+    if a_len != b_len {
+        bail!(
+            "{} lists {a_len} landmarks but {} lists {b_len}: the sets must have the same size",
+            a.display(),
+            b.display()
+        );
+    }
+    Ok(())
+}
+
+/// A registration's error with a refused landmark named by its file and line: when `err` refuses
+/// landmark `index` of the first (source, moving) or second set, and the landmarks came from
+/// `files` with `lines[index]` the entries of the two files, the error is `describe(file, entry,
+/// reason)`; any other error keeps its own message under `context`.
+pub fn name_refused_landmark<T: Copy>(
+    err: JobError,
+    files: &Option<(PathBuf, PathBuf)>,
+    lines: &[(T, T)],
+    describe: impl Fn(&Path, T, &str) -> String,
+    context: String,
+) -> anyhow::Error {
+    let refused = match &err {
+        JobError::Qc(QcError::InvalidLandmark {
+            index,
+            mesh,
+            reason,
+            ..
+        }) => Some((*index, *mesh == "source", reason)),
+        JobError::Qc(QcError::InvalidImageLandmark {
+            index,
+            image,
+            reason,
+        }) => Some((*index, *image == "moving", reason)),
+        _ => None,
+    };
+    match (refused, files) {
+        (Some((index, first, reason)), Some((a, b))) if index < lines.len() => {
+            let (path, entry) = if first {
+                (a, lines[index].0)
+            } else {
+                (b, lines[index].1)
+            };
+            anyhow!(describe(path, entry, reason))
+        }
+        _ => anyhow::Error::new(err).context(context),
     }
 }
 
@@ -28,15 +81,9 @@ pub struct Landmark {
 /// landmarks are written), `#` starting a comment. Refuses a line that is neither, a mix of the
 /// two forms, an id `>= vertex_count`, a vertex or a number listed twice, and an empty file.
 pub fn read_landmarks(path: &Path, vertex_count: usize) -> Result<Vec<Landmark>> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let mut out: Vec<Landmark> = Vec::new();
-    for (k, raw) in text.lines().enumerate() {
-        let line = k + 1;
-        let content = raw.split('#').next().unwrap_or("").trim();
-        if content.is_empty() {
-            continue;
-        }
+    for (line, content) in data_lines(path)? {
+        let content = content.as_str();
         let at = || format!("{}:{line}", path.display());
         let fields: Vec<&str> = content.split_whitespace().collect();
         let integer = |f: &str| f.parse::<u64>().ok();
@@ -105,15 +152,7 @@ pub fn pair_landmarks(
     (source_path, source): (&Path, &[Landmark]),
     (target_path, target): (&Path, &[Landmark]),
 ) -> Result<Vec<(Landmark, Landmark)>> {
-    if source.len() != target.len() {
-        bail!(
-            "{} lists {} landmarks but {} lists {}: the sets must have the same size",
-            source_path.display(),
-            source.len(),
-            target_path.display(),
-            target.len()
-        );
-    }
+    check_same_size((source_path, source.len()), (target_path, target.len()))?;
     if source[0].label.is_none() || target[0].label.is_none() {
         return Ok(source.iter().copied().zip(target.iter().copied()).collect());
     }
@@ -134,17 +173,11 @@ pub fn pair_landmarks(
 
 /// One number per line (`#` comments), naming the file and line of a bad entry.
 pub fn read_values(path: &Path) -> Result<Vec<f64>> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let mut out = Vec::new();
-    for (k, raw) in text.lines().enumerate() {
-        let content = raw.split('#').next().unwrap_or("").trim();
-        if content.is_empty() {
-            continue;
-        }
-        let x: f64 = content.parse().map_err(|_| {
-            anyhow::anyhow!("{}:{}: {content:?} is not a number", path.display(), k + 1)
-        })?;
+    for (line, content) in data_lines(path)? {
+        let x: f64 = content
+            .parse()
+            .map_err(|_| anyhow!("{}:{line}: {content:?} is not a number", path.display()))?;
         out.push(x);
     }
     Ok(out)
@@ -153,15 +186,9 @@ pub fn read_values(path: &Path) -> Result<Vec<f64>> {
 /// Landmark curves: one polyline of at least two vertex ids per line (`#` comments), each id
 /// below `vertex_count`; errors name the file and line.
 pub fn read_curves(path: &Path, vertex_count: usize) -> Result<Vec<Vec<u32>>> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let mut curves = Vec::new();
-    for (k, raw) in text.lines().enumerate() {
-        let content = raw.split('#').next().unwrap_or("").trim();
-        if content.is_empty() {
-            continue;
-        }
-        let at = format!("{}:{}", path.display(), k + 1);
+    for (line, content) in data_lines(path)? {
+        let at = format!("{}:{line}", path.display());
         let curve: Vec<u32> = content
             .split_whitespace()
             .map(|f| {

@@ -2,9 +2,10 @@
 //! as its luminance), landmark points, and the warped image and displacement field out, every
 //! bad entry refused with its file (and line).
 
-use crate::output::create_parent;
+use crate::output::{create_parent, write_text};
 use anyhow::{anyhow, bail, Context, Result};
 use image::{DynamicImage, ImageBuffer, Luma};
+use koebe_mesh::io::data_lines;
 use koebe_qc::GreyImage;
 use std::path::Path;
 use tiff::encoder::colortype::ColorType;
@@ -115,16 +116,9 @@ fn image_format(path: &Path) -> Result<bool> {
 /// numbers) per line, `#` starting a comment. Refuses a line that is not two finite numbers, a
 /// point outside the `width` by `height` image, a point listed twice and an empty file.
 pub fn read_points(path: &Path, width: usize, height: usize) -> Result<Vec<([f64; 2], usize)>> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let (xmax, ymax) = ((width - 1) as f64, (height - 1) as f64);
     let mut out: Vec<([f64; 2], usize)> = Vec::new();
-    for (k, raw) in text.lines().enumerate() {
-        let line = k + 1;
-        let content = raw.split('#').next().unwrap_or("").trim();
-        if content.is_empty() {
-            continue;
-        }
+    for (line, content) in data_lines(path)? {
         let at = format!("{}:{line}", path.display());
         let numbers: Vec<f64> = content
             .split_whitespace()
@@ -168,8 +162,7 @@ pub fn write_field(path: &Path, width: usize, field: &[[f64; 2]]) -> Result<()> 
                 d[1]
             ));
         }
-        return std::fs::write(path, csv)
-            .with_context(|| format!("cannot write {}", path.display()));
+        return write_text(path, &csv);
     }
     check_output_names(Path::new("field.tif"), Some(path))?;
     let height = field.len() / width.max(1);
