@@ -33,10 +33,8 @@
 use super::lobachevsky::lobachevsky;
 use super::FlowError;
 use crate::circle_packing::angle_sums::{angle_defects, close_triangle};
-use crate::newton::{
-    armijo, energy_direction, newton, Direction, Factorizations, KeptCholesky, NewtonOptions,
-    NewtonProblem, NewtonStop,
-};
+use crate::newton::energy_state;
+use crate::newton::{newton, EnergyNewton, EnergyProblem, NewtonOptions, NewtonStop};
 use koebe_discrete::cotan_laplacian_from_lengths;
 use koebe_discrete::intrinsic::triangle::euclidean_angles_extended;
 use koebe_discrete::intrinsic::{
@@ -270,12 +268,7 @@ pub fn cetm(
     let u = problem.initial_u();
     let ev = problem.evaluate(&u)?;
     let newton_options = options.newton(&free, "cetm newton");
-    let mut flow = CetmNewton {
-        problem: &mut problem,
-        free: &free,
-        armijo: options.armijo,
-        cholesky: KeptCholesky::new(),
-    };
+    let mut flow = EnergyNewton::new(&mut problem, &free, options.armijo);
     let run = newton(&mut flow, u, ev, &free, &newton_options)?;
     let (u, ev, report) = (run.x, run.state, run.report);
     if report.stop == Some(NewtonStop::NoDecrease) {
@@ -331,54 +324,29 @@ pub fn cetm_mesh(
     cetm(&tri, target, options)
 }
 
-/// [`cetm`]'s Newton iteration: Armijo on the convex energy, with the round-off of both
-/// energies as slack, and the Hessian's factorization kept across steps.
-struct CetmNewton<'a> {
-    problem: &'a mut CetmProblem,
-    free: &'a [usize],
-    armijo: f64,
-    cholesky: KeptCholesky,
-}
-
-impl NewtonProblem for CetmNewton<'_> {
+/// [`cetm`]'s Newton iteration ([`EnergyNewton`]): the Hessian on the free scale factors.
+impl EnergyProblem for CetmProblem {
     type State = Evaluation;
     type Error = FlowError;
 
-    fn evaluate(&mut self, u: &[f64]) -> Result<Option<Evaluation>, FlowError> {
-        self.problem.evaluate(u).map(Some)
+    fn evaluate(&mut self, u: &[f64]) -> Result<Evaluation, FlowError> {
+        CetmProblem::evaluate(self, u)
     }
 
     fn residual(&self, ev: &Evaluation) -> f64 {
-        self.problem.residual(ev)
+        CetmProblem::residual(self, ev)
     }
 
-    fn energy(&self, ev: &Evaluation) -> Option<f64> {
-        Some(ev.energy)
-    }
-
-    fn direction(
-        &mut self,
-        _u: &[f64],
-        ev: &Evaluation,
-        factorizations: &mut Factorizations,
-    ) -> Result<Direction, FlowError> {
-        let hessian = self.problem.hessian_of(ev)?;
-        let h = try_submatrix(&hessian, self.free, self.free)?;
-        let cholesky = &mut self.cholesky;
-        Ok(energy_direction(
-            &h,
-            &ev.gradient,
-            self.free,
-            cholesky,
-            factorizations,
+    fn free_hessian(&self, ev: &Evaluation) -> Result<SparseMatrix, FlowError> {
+        Ok(try_submatrix(
+            &self.hessian_of(ev)?,
+            &self.free,
+            &self.free,
         )?)
     }
-
-    fn sufficient_decrease(&self, ev: &Evaluation, trial: &Evaluation, t: f64, slope: f64) -> bool {
-        let roundoff = ev.roundoff.max(trial.roundoff);
-        armijo(ev.energy, trial.energy, roundoff, self.armijo, t, slope)
-    }
 }
+
+energy_state!(Evaluation);
 
 /// The CETM energy, its gradient and Hessian on a triangulation that is flipped along (the
 /// building block of [`cetm`], public for checks and for callers with their own iteration).

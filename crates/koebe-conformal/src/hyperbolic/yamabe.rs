@@ -52,10 +52,8 @@
 
 use crate::error::ConformalError;
 use crate::flow::lobachevsky;
-use crate::newton::{
-    armijo, energy_direction, max_abs, newton, Direction, Factorizations, KeptCholesky,
-    NewtonOptions, NewtonProblem,
-};
+use crate::newton::energy_state;
+use crate::newton::{max_abs, newton, EnergyNewton, EnergyProblem, NewtonOptions};
 use koebe_discrete::assemble_face_blocks;
 use koebe_discrete::intrinsic::triangle::{corner_angles, triangle_area};
 use koebe_discrete::intrinsic::{FlipKind, Geometry, IntrinsicTriangulation};
@@ -356,22 +354,24 @@ impl HyperbolicYamabe {
                 found: u0.len(),
             });
         }
-        let mut flow = YamabeNewton {
-            tri: self.tri.clone(),
-            target: &self.target,
-            all: (0..n).collect(),
-            flips: options.flips,
-            flip_count: 0,
-            cholesky: KeptCholesky::new(),
-        };
-        let ev = flow.flip_and_evaluate(u0)?;
+        let all: Vec<usize> = (0..n).collect();
+        let mut flow = EnergyNewton::new(
+            YamabeEnergy {
+                tri: self.tri.clone(),
+                target: &self.target,
+                flips: options.flips,
+                flip_count: 0,
+            },
+            &all,
+            1e-4,
+        );
+        let ev = flow.problem.evaluate(u0)?;
         // The line search halves from 1 while the step is at least 1e-10 (34 trials); one step
         // past the tolerance takes the residual to the rounding level, which the layout's
         // closing error and the generators' accuracy follow.
         let mut newton_options = NewtonOptions::new(options.tolerance, options.max_iterations, 33)
             .reporting("hyperbolic newton");
         newton_options.polish = true;
-        let all = flow.all.clone();
         let run = newton(&mut flow, u0.to_vec(), ev, &all, &newton_options)?;
         let (u, report) = (run.x, run.report);
         let iterations = report.directions();
@@ -387,8 +387,8 @@ impl HyperbolicYamabe {
             });
         }
         // A rejected trial may have left the triangulation flipped for another point.
-        let ev = flow.flip_and_evaluate(&u)?;
-        let (mut tri, flips) = (flow.tri, flow.flip_count);
+        let ev = flow.problem.evaluate(&u)?;
+        let (mut tri, flips) = (flow.problem.tri, flow.problem.flip_count);
         let residual = max_abs(&ev.gradient);
         let scaled = tri.scaled_lengths(&u, Geometry::Hyperbolic)?;
         tri.set_edge_lengths(&scaled)?;
@@ -414,23 +414,22 @@ impl HyperbolicYamabe {
     }
 }
 
-/// [`HyperbolicYamabe::solve`]'s Newton iteration: Armijo on the convex energy (constant
-/// `1e-4`, the round-off of both energies as slack), flips before every evaluation, the
-/// Hessian's factorization kept across steps.
-struct YamabeNewton<'a> {
+/// [`HyperbolicYamabe::solve`]'s energy for its Newton iteration ([`EnergyNewton`], Armijo
+/// constant `1e-4`): flips before every evaluation, every conformal factor an unknown.
+struct YamabeEnergy<'a> {
     tri: IntrinsicTriangulation,
     target: &'a [f64],
-    /// Every vertex: all conformal factors are unknowns.
-    all: Vec<usize>,
     flips: bool,
     flip_count: usize,
-    cholesky: KeptCholesky,
 }
 
-impl YamabeNewton<'_> {
+impl EnergyProblem for YamabeEnergy<'_> {
+    type State = Evaluation;
+    type Error = ConformalError;
+
     /// Flips to Delaunay for `u` when flips are on, then evaluates `u` (every point has an
     /// energy: a triangle that breaks the triangle inequality gets degenerate angles).
-    fn flip_and_evaluate(&mut self, u: &[f64]) -> Result<Evaluation, ConformalError> {
+    fn evaluate(&mut self, u: &[f64]) -> Result<Evaluation, ConformalError> {
         if self.flips {
             self.flip_count += self
                 .tri
@@ -438,46 +437,17 @@ impl YamabeNewton<'_> {
         }
         Ok(evaluate(&self.tri, u, self.target))
     }
-}
-
-impl NewtonProblem for YamabeNewton<'_> {
-    type State = Evaluation;
-    type Error = ConformalError;
-
-    fn evaluate(&mut self, u: &[f64]) -> Result<Option<Evaluation>, ConformalError> {
-        self.flip_and_evaluate(u).map(Some)
-    }
 
     fn residual(&self, ev: &Evaluation) -> f64 {
         max_abs(&ev.gradient)
     }
 
-    fn energy(&self, ev: &Evaluation) -> Option<f64> {
-        Some(ev.energy)
-    }
-
-    fn direction(
-        &mut self,
-        _u: &[f64],
-        ev: &Evaluation,
-        factorizations: &mut Factorizations,
-    ) -> Result<Direction, ConformalError> {
-        let h = hessian_of(&self.tri, ev)?;
-        let cholesky = &mut self.cholesky;
-        Ok(energy_direction(
-            &h,
-            &ev.gradient,
-            &self.all,
-            cholesky,
-            factorizations,
-        )?)
-    }
-
-    fn sufficient_decrease(&self, ev: &Evaluation, trial: &Evaluation, t: f64, slope: f64) -> bool {
-        let roundoff = ev.roundoff.max(trial.roundoff);
-        armijo(ev.energy, trial.energy, roundoff, 1e-4, t, slope)
+    fn free_hessian(&self, ev: &Evaluation) -> Result<SparseMatrix, ConformalError> {
+        hessian_of(&self.tri, ev)
     }
 }
+
+energy_state!(Evaluation);
 
 /// Per face: scaled lengths, angles, energy term, the magnitude of its terms, degenerate.
 type FaceTerms = ([f64; 3], [f64; 3], f64, f64, bool);

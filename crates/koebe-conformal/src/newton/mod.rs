@@ -17,6 +17,7 @@
 
 mod energy;
 
+pub(crate) use energy::energy_state;
 pub use energy::{EnergyNewton, EnergyProblem, EnergyState};
 
 use crate::progress;
@@ -373,6 +374,7 @@ mod tests {
         energy: f64,
         gradient: Vec<f64>,
         hessian: Vec<f64>,
+        roundoff: f64,
     }
 
     impl NewtonProblem for Exponential {
@@ -390,6 +392,7 @@ mod tests {
                     .sum(),
                 gradient: e.iter().zip(&self.a).map(|(e, a)| e - a).collect(),
                 hessian: e,
+                roundoff: 0.0,
             }))
         }
 
@@ -519,19 +522,7 @@ mod tests {
         assert!(r.report.residual() < 1e-3 && r.report.residual() > 1e-12);
     }
 
-    impl EnergyState for Point {
-        fn energy(&self) -> f64 {
-            self.energy
-        }
-
-        fn gradient(&self) -> &[f64] {
-            &self.gradient
-        }
-
-        fn roundoff(&self) -> f64 {
-            0.0
-        }
-    }
+    energy_state!(Point);
 
     /// The exponential energy with its Hessian on the free unknowns `free`.
     struct ExponentialEnergy {
@@ -544,7 +535,9 @@ mod tests {
         type Error = LinalgError;
 
         fn evaluate(&mut self, x: &[f64]) -> Result<Point, LinalgError> {
-            Ok(NewtonProblem::evaluate(&mut self.problem, x).unwrap().unwrap())
+            Ok(NewtonProblem::evaluate(&mut self.problem, x)
+                .unwrap()
+                .unwrap())
         }
 
         fn residual(&self, p: &Point) -> f64 {
@@ -564,8 +557,9 @@ mod tests {
     fn an_energy_problem_runs_with_a_kept_factorization_and_the_armijo_test() {
         let free = [0, 2];
         let mut energy = ExponentialEnergy {
+            // The fixed unknown sits at its minimum (e^0 = 1), so the residual can vanish.
             problem: Exponential {
-                a: vec![5.0, 0.2, 0.5],
+                a: vec![5.0, 1.0, 0.5],
                 accept: None,
                 stall_below: 0.0,
             },
