@@ -21,6 +21,7 @@
 use crate::bijectivity::is_degenerate;
 use crate::error::ConformalError;
 use koebe_linalg::{Cholesky, TripletBuilder};
+use koebe_mesh::geometry::bounding_box;
 use koebe_mesh::topology::Topology;
 use koebe_mesh::TriMesh;
 use serde::{Deserialize, Serialize};
@@ -262,13 +263,7 @@ pub(crate) fn kernel_passes(
 /// convex region has no interior. Clips the bounding box of the link, enlarged, by each
 /// half-plane in turn (Sutherland and Hodgman 1974).
 pub(crate) fn kernel_centroid(link: &[([f64; 2], [f64; 2])]) -> Option<[f64; 2]> {
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in link.iter().flat_map(|(a, b)| [a, b]) {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    let (lo, hi) = bounding_box(link.iter().flat_map(|(a, b)| [a, b]));
     let pad = (hi[0] - lo[0]).max(hi[1] - lo[1]);
     if !(pad.is_finite() && pad > 0.0) {
         return None;

@@ -29,7 +29,7 @@ use crate::bijectivity::SlitLoop;
 use crate::error::ConformalError;
 use crate::fold_repair::{flipped_count as flipped, repair_folds, FoldRepair};
 use crate::sides::split_dividing_edges;
-use crate::topology_check::{check_geometry, require_topology};
+use crate::topology_check::{outer_loop, require_planar_domain, require_topology, PLANAR_DOMAIN};
 use koebe_discrete::forms::{
     closed_forms_dual, exterior_derivative, halfedge_value, inner_product, integrate_on_cut,
     wedge_integral, HarmonicProjector,
@@ -150,10 +150,6 @@ pub struct ParallelSlitMap {
     /// ([`crate::fold_repair::repair_folds`]); all zero when nothing was flipped.
     pub fold_repair: FoldRepair,
 }
-
-/// What the slit maps need.
-const PLANAR_DOMAIN: &str =
-    "a connected orientable manifold of genus 0 with at least 2 boundary loops";
 
 /// Relative distance from its slit within which a loop counts as that slit in `slit_loops`.
 const ON_SLIT: f64 = 1e-9;
@@ -392,29 +388,9 @@ impl SlitForm {
         options: &SlitOptions,
         map: &'static str,
     ) -> Result<Self, ConformalError> {
-        let topology = require_topology(
-            mesh,
-            &TopologyRequirement::planar_domain(2),
-            map,
-            PLANAR_DOMAIN,
-        )?;
-        check_geometry(mesh)?;
+        let topology = require_planar_domain(mesh, map)?;
         let n = topology.boundary_loops.len();
-        let outer = match options.outer_loop {
-            Some(k) if k < n => k,
-            Some(k) => {
-                return Err(ConformalError::InvalidArgument(format!(
-                    "outer loop {k} does not exist: the mesh has {n} boundary loops"
-                )))
-            }
-            None => {
-                let lengths = topology.boundary_loop_lengths(mesh.positions())?;
-                (0..n).fold(
-                    0,
-                    |best, k| if lengths[k] > lengths[best] { k } else { best },
-                )
-            }
-        };
+        let outer = outer_loop(mesh, &topology, options.outer_loop)?;
         let inner = match options.inner_loop {
             Some(k) if k < n && k != outer => k,
             Some(k) => {

@@ -85,6 +85,51 @@ pub fn require_topology(
     require_surface(&surface, need, map, needs).cloned()
 }
 
+/// What the maps of a planar domain with holes need (circle domain, slit maps).
+pub(crate) const PLANAR_DOMAIN: &str =
+    "a connected orientable manifold of genus 0 with at least 2 boundary loops";
+
+/// The gate of the maps of a planar domain with holes (circle domain, slit maps): a connected
+/// orientable genus-0 surface with at least 2 boundary loops ([`require_topology`]) whose
+/// geometry passes [`check_geometry`]. `map` names the map in the message.
+pub(crate) fn require_planar_domain(
+    mesh: &TriMesh,
+    map: &'static str,
+) -> Result<Topology, ConformalError> {
+    let topology = require_topology(
+        mesh,
+        &TopologyRequirement::planar_domain(2),
+        map,
+        PLANAR_DOMAIN,
+    )?;
+    check_geometry(mesh)?;
+    Ok(topology)
+}
+
+/// The outer boundary loop of a planar domain: `requested` when it is a loop of `topology`,
+/// else the longest loop (the first of equally long ones). Fails with
+/// [`ConformalError::InvalidArgument`] for a requested loop the mesh does not have.
+pub(crate) fn outer_loop(
+    mesh: &TriMesh,
+    topology: &Topology,
+    requested: Option<usize>,
+) -> Result<usize, ConformalError> {
+    let n = topology.boundary_loops.len();
+    match requested {
+        Some(k) if k < n => Ok(k),
+        Some(k) => Err(ConformalError::InvalidArgument(format!(
+            "outer loop {k} does not exist: the mesh has {n} boundary loops"
+        ))),
+        None => {
+            let lengths = topology.boundary_loop_lengths(mesh.positions())?;
+            Ok((0..n).fold(
+                0,
+                |best, k| if lengths[k] > lengths[best] { k } else { best },
+            ))
+        }
+    }
+}
+
 /// Checks that every coordinate is finite; fails with [`ConformalError::NonFiniteVertex`] naming
 /// the first vertex with a coordinate that is not.
 pub fn check_finite_positions(mesh: &TriMesh) -> Result<(), ConformalError> {

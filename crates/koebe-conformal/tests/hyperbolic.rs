@@ -257,13 +257,8 @@ fn hessian_is_the_derivative_of_the_curvature() {
     );
     let problem = HyperbolicYamabe::new(&he, l0).unwrap();
     let n = mesh.vertex_count();
-    let mut seed = 12345u64;
-    let mut rand = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut rng = koebe_testdata::XorShift(12345);
+    let mut rand = move || rng.next() - 0.5;
     let u: Vec<f64> = (0..n).map(|_| 0.2 * rand()).collect();
     let h = problem.hessian(&u).unwrap();
     for _ in 0..3 {

@@ -36,6 +36,22 @@ fn random_hermitian(rng: &mut Rng, n: usize) -> (ComplexSparseMatrix, SparseMatr
     (h, to_sparse(&real))
 }
 
+/// The real matrix `f(h_ij)` on the pattern of `h`.
+fn entrywise(h: &ComplexSparseMatrix, f: impl Fn(Complex64) -> f64) -> SparseMatrix {
+    let n = h.ncols();
+    let mut t = TripletBuilder::new(h.nrows(), n);
+    for j in 0..n {
+        let range = h.symbolic().col_range(j);
+        for (&i, &z) in h.symbolic().row_idx()[range.clone()]
+            .iter()
+            .zip(&h.val()[range])
+        {
+            t.push(i, j, f(z));
+        }
+    }
+    t.build().unwrap()
+}
+
 #[test]
 fn hermitian_solve_equals_the_real_block_form() {
     let mut rng = Rng(11);
@@ -74,19 +90,7 @@ fn real_symbolic_factorization_serves_the_complex_one() {
     let n = 90;
     let (h, _) = random_hermitian(&mut rng, n);
     // The real part alone has the same pattern (K only lives where S does).
-    let re = {
-        let mut t = TripletBuilder::new(n, n);
-        for j in 0..n {
-            let range = h.symbolic().col_range(j);
-            for (&i, z) in h.symbolic().row_idx()[range.clone()]
-                .iter()
-                .zip(&h.val()[range])
-            {
-                t.push(i, j, z.re);
-            }
-        }
-        t.build().unwrap()
-    };
+    let re = entrywise(&h, |z| z.re);
     let symbolic = SymbolicCholesky::new(&re).unwrap();
     assert!(symbolic.matches_pattern(&h));
     let shared = HermitianCholesky::with_symbolic(&symbolic, &h).unwrap();
@@ -97,20 +101,7 @@ fn real_symbolic_factorization_serves_the_complex_one() {
     assert!(diff < 1e-10, "shared vs fresh symbolic: {diff:e}");
     // Refactoring with scaled values gives the scaled-down solution.
     let mut refactored = shared.clone();
-    let doubled = complex_from_parts(&scaled(&re, 2.0), &{
-        let mut t = TripletBuilder::new(n, n);
-        for j in 0..n {
-            let range = h.symbolic().col_range(j);
-            for (&i, z) in h.symbolic().row_idx()[range.clone()]
-                .iter()
-                .zip(&h.val()[range])
-            {
-                t.push(i, j, 2.0 * z.im);
-            }
-        }
-        t.build().unwrap()
-    })
-    .unwrap();
+    let doubled = complex_from_parts(&scaled(&re, 2.0), &entrywise(&h, |z| 2.0 * z.im)).unwrap();
     refactored.refactor(&doubled).unwrap();
     let half = refactored.solve(&b);
     let diff = half

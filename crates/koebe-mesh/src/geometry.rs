@@ -6,6 +6,7 @@
 
 use crate::trimesh::TriMesh;
 use rayon::prelude::*;
+use std::borrow::Borrow;
 use std::f64::consts::PI;
 
 /// Difference `a - b` of two 3-vectors.
@@ -30,6 +31,23 @@ pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 /// Euclidean norm `|a|`.
 pub fn norm(a: [f64; 3]) -> f64 {
     dot(a, a).sqrt()
+}
+
+/// The axis-aligned bounding box `(lo, hi)` of `points`, in any dimension: per coordinate the
+/// least and the greatest value (a NaN coordinate is passed over). Without points `lo` is
+/// `+inf` and `hi` is `-inf` in every coordinate.
+pub fn bounding_box<const N: usize, P: Borrow<[f64; N]>>(
+    points: impl IntoIterator<Item = P>,
+) -> ([f64; N], [f64; N]) {
+    let (mut lo, mut hi) = ([f64::INFINITY; N], [f64::NEG_INFINITY; N]);
+    for p in points {
+        let p = p.borrow();
+        for k in 0..N {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (lo, hi)
 }
 
 /// Edge lengths of every face, #F by 3, `lengths[f][c]` opposite corner `c`.
@@ -164,6 +182,16 @@ pub fn gauss_bonnet_check(mesh: &TriMesh, topology: &crate::topology::Topology) 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn bounding_boxes_in_two_and_three_dimensions() {
+        let planar = [[1.0, -2.0], [-0.5, 3.0], [f64::NAN, 0.25]];
+        assert_eq!(bounding_box(planar), ([-0.5, -2.0], [1.0, 3.0]));
+        let (lo, hi) = bounding_box(vec![[0.0, 5.0, -1.0], [2.0, -5.0, 1.0]]);
+        assert_eq!((lo, hi), ([0.0, -5.0, -1.0], [2.0, 5.0, 1.0]));
+        let (lo, hi) = bounding_box::<2, [f64; 2]>([]);
+        assert!(lo.iter().all(|&x| x == f64::INFINITY) && hi.iter().all(|&x| x == -f64::INFINITY));
+    }
 
     #[test]
     fn right_triangle() {

@@ -4,6 +4,7 @@
 
 use crate::error::QcError;
 use crate::image_registration::{GreyImage, ImageLandmark};
+use koebe_mesh::geometry::bounding_box;
 use koebe_mesh::TriMesh;
 
 /// The face with its lower part pulled down (a jaw opening, ramping in smoothly from 15% of the
@@ -15,13 +16,7 @@ use koebe_mesh::TriMesh;
 /// Fails with [`QcError::Mesh`] only if the moved positions are refused (never for a mesh of
 /// finite positions).
 pub fn jaw_opening_and_smile(mesh: &TriMesh) -> Result<TriMesh, QcError> {
-    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-    for p in mesh.positions() {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    let (lo, hi) = bounding_box(mesh.positions());
     let (h, w, cx) = (hi[1] - lo[1], hi[0] - lo[0], 0.5 * (lo[0] + hi[0]));
     let mouth = lo[1] + 0.3 * h;
     let moved = mesh

@@ -9,15 +9,7 @@ use koebe_qc::{register_disk, resample_overlay, RegistrationOptions};
 
 /// Bounding box (min, max) of the positions.
 fn bounds(mesh: &TriMesh) -> ([f64; 3], [f64; 3]) {
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in mesh.positions() {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    (lo, hi)
+    koebe_mesh::geometry::bounding_box(mesh.positions())
 }
 
 /// `count` interior vertices spread over the face by farthest point sampling (deterministic).

@@ -16,7 +16,7 @@
 //! surface, find their own.
 
 use crate::error::RemeshError;
-use koebe_mesh::geometry::{cross, dot, norm, sub};
+use koebe_mesh::geometry::{bounding_box, cross, dot, norm, sub};
 use koebe_mesh::topology::Topology;
 use koebe_mesh::TriMesh;
 use parry3d_f64::math::Vector;
@@ -276,13 +276,6 @@ fn centroid(p: [[f64; 3]; 3]) -> [f64; 3] {
 
 /// Length of the diagonal of the axis-aligned bounding box of `positions`.
 pub fn bounding_box_diagonal(positions: &[[f64; 3]]) -> f64 {
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in positions {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    let (lo, hi) = bounding_box(positions);
     norm(sub(hi, lo))
 }

@@ -335,14 +335,7 @@ pub(crate) struct CellGrid {
 impl CellGrid {
     /// Buckets `positions` in cells of side `side` over their bounding box.
     pub(crate) fn new(positions: &[[f64; 2]], side: f64) -> Self {
-        let mut lo = [f64::INFINITY; 2];
-        let mut hi = [f64::NEG_INFINITY; 2];
-        for p in positions {
-            for k in 0..2 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
-        }
+        let (mut lo, mut hi) = koebe_mesh::geometry::bounding_box(positions);
         if positions.is_empty() {
             lo = [0.0; 2];
             hi = [0.0; 2];

@@ -297,6 +297,23 @@ impl Rng {
     }
 }
 
+/// Deterministic uniform numbers in `[0, 1)` from a seed by Marsaglia's plain xorshift64 with
+/// shifts 13, 7, 17 (Marsaglia 2003): the generator of [`planar_disk_with_holes`]'s jitter and
+/// of the tests written before [`Rng`], whose numbers it keeps.
+#[derive(Clone, Debug)]
+pub struct XorShift(pub u64);
+
+impl XorShift {
+    /// The next number in `[0, 1)` (53 random bits).
+    #[allow(clippy::should_implement_trait)]
+    pub fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 /// How [`grid_triangles`] cuts each cell of a grid.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Diagonals {
@@ -453,13 +470,8 @@ pub fn planar_disk_with_holes(
     let row = h * 3f64.sqrt() / 2.0;
     let rows = (2.0 / row).ceil() as i64 + 1;
     let cols = (2.0 / h).ceil() as i64 + 1;
-    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-    let mut jitter = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut rng = XorShift(0x9e37_79b9_7f4a_7c15);
+    let mut jitter = move || rng.next() - 0.5;
     for j in -rows..=rows {
         for i in -cols..=cols {
             let x = i as f64 * h + if j % 2 != 0 { 0.5 * h } else { 0.0 };

@@ -59,7 +59,7 @@ pub use order::order_on_circle;
 use crate::annulus::{annulus_map, AnnulusOptions};
 use crate::error::ConformalError;
 use crate::fold_repair::{flipped_count, repair_folds, FoldRepair};
-use crate::topology_check::{check_geometry, require_topology};
+use crate::topology_check::{outer_loop, require_planar_domain};
 use fill::{unsigned_cotangents, Fill};
 use geometry::{
     circle_deviation, circularity_error, complex, concentric_point, disk_automorphism, fit_circle,
@@ -67,7 +67,7 @@ use geometry::{
 };
 use koebe_discrete::try_cotan_laplacian;
 use koebe_linalg::{Cholesky, SparseMatrix, TripletBuilder};
-use koebe_mesh::topology::{Topology, TopologyRequirement};
+use koebe_mesh::topology::Topology;
 use koebe_mesh::TriMesh;
 use rayon::prelude::*;
 use std::f64::consts::PI;
@@ -158,13 +158,7 @@ pub fn circle_domain_map(
     mesh: &TriMesh,
     options: &CircleDomainOptions,
 ) -> Result<CircleDomainMap, ConformalError> {
-    let topology = require_topology(
-        mesh,
-        &TopologyRequirement::planar_domain(2),
-        "circle domain map",
-        "a connected orientable manifold of genus 0 with at least 2 boundary loops",
-    )?;
-    check_geometry(mesh)?;
+    let topology = require_planar_domain(mesh, "circle domain map")?;
     if options.tolerance.is_nan() || options.tolerance <= 0.0 {
         return Err(ConformalError::InvalidArgument(format!(
             "the tolerance must be positive, not {}",
@@ -173,21 +167,7 @@ pub fn circle_domain_map(
     }
     let loops = &topology.boundary_loops;
     let n = loops.len();
-    let outer = match options.outer_loop {
-        Some(k) if k < n => k,
-        Some(k) => {
-            return Err(ConformalError::InvalidArgument(format!(
-                "outer loop {k} does not exist: the mesh has {n} boundary loops"
-            )))
-        }
-        None => {
-            let lengths = topology.boundary_loop_lengths(mesh.positions())?;
-            (0..n).fold(
-                0,
-                |best, k| if lengths[k] > lengths[best] { k } else { best },
-            )
-        }
-    };
+    let outer = outer_loop(mesh, &topology, options.outer_loop)?;
     let holes: Vec<usize> = (0..n).filter(|&k| k != outer).collect();
     let normalized = match options.normalized_hole {
         None => 0,

@@ -90,12 +90,8 @@ impl CirclePattern {
         background: Background,
         angles: &[f64],
     ) -> Result<Self, ConformalError> {
-        let halfedges = connectivity(mesh)?;
-        check_count(
-            "intersection angles (one per edge)",
-            halfedges.edge_count(),
-            angles.len(),
-        )?;
+        let halfedges =
+            connectivity_per_edge(mesh, "intersection angles (one per edge)", angles.len())?;
         if let Some(e) = angles.iter().position(|&a| !(0.0..=FRAC_PI_2).contains(&a)) {
             return Err(ConformalError::InvalidArgument(format!(
                 "edge {e}: intersection angle {} is outside [0, pi/2]",
@@ -125,12 +121,8 @@ impl CirclePattern {
         background: Background,
         inversive: &[f64],
     ) -> Result<Self, ConformalError> {
-        let halfedges = connectivity(mesh)?;
-        check_count(
-            "inversive distances (one per edge)",
-            halfedges.edge_count(),
-            inversive.len(),
-        )?;
+        let halfedges =
+            connectivity_per_edge(mesh, "inversive distances (one per edge)", inversive.len())?;
         Self::build(mesh, &halfedges, background, inversive.to_vec())
     }
 
@@ -203,6 +195,15 @@ impl CirclePattern {
         })
     }
 
+    /// Checks that `u` holds one conformal variable per vertex.
+    fn check_variables(&self, u: &[f64]) -> Result<(), ConformalError> {
+        check_count(
+            "conformal variables (one per vertex)",
+            self.vertex_count,
+            u.len(),
+        )
+    }
+
     /// The background geometry.
     pub fn background(&self) -> Background {
         self.background
@@ -265,11 +266,7 @@ impl CirclePattern {
     /// conformal variables `u` (#V), by the cosine law of the background (equation in
     /// [`CirclePattern`]). Fails with [`ConformalError::CountMismatch`] if `u` is not #V long.
     pub fn edge_lengths(&self, u: &[f64]) -> Result<Vec<f64>, ConformalError> {
-        check_count(
-            "conformal variables (one per vertex)",
-            self.vertex_count,
-            u.len(),
-        )?;
+        self.check_variables(u)?;
         let r = self.radii(u);
         Ok(self.lengths_of_radii(&r))
     }
@@ -319,11 +316,7 @@ impl CirclePattern {
     /// [`ConformalError::DegenerateFace`] naming the first face whose lengths violate the
     /// triangle inequality.
     pub fn curvatures(&self, u: &[f64]) -> Result<Vec<f64>, ConformalError> {
-        check_count(
-            "conformal variables (one per vertex)",
-            self.vertex_count,
-            u.len(),
-        )?;
+        self.check_variables(u)?;
         let state = self
             .face_state(&self.radii(u))
             .map_err(|face| ConformalError::DegenerateFace { face })?;
@@ -346,11 +339,7 @@ impl CirclePattern {
     ///
     /// Fails as [`CirclePattern::curvatures`].
     pub fn total_area(&self, u: &[f64]) -> Result<f64, ConformalError> {
-        check_count(
-            "conformal variables (one per vertex)",
-            self.vertex_count,
-            u.len(),
-        )?;
+        self.check_variables(u)?;
         let state = self
             .face_state(&self.radii(u))
             .map_err(|face| ConformalError::DegenerateFace { face })?;
@@ -389,11 +378,7 @@ impl CirclePattern {
         &self,
         u: &[f64],
     ) -> Result<koebe_linalg::SparseMatrix, ConformalError> {
-        check_count(
-            "conformal variables (one per vertex)",
-            self.vertex_count,
-            u.len(),
-        )?;
+        self.check_variables(u)?;
         let r = self.radii(u);
         let state = self
             .face_state(&r)
@@ -418,6 +403,17 @@ impl CirclePattern {
 /// Halfedge connectivity, with the mesh error converted.
 fn connectivity(mesh: &TriMesh) -> Result<HalfedgeMesh, ConformalError> {
     Ok(HalfedgeMesh::new(mesh)?)
+}
+
+/// [`connectivity`], checking that `found` values (`what`) are one per edge.
+fn connectivity_per_edge(
+    mesh: &TriMesh,
+    what: &'static str,
+    found: usize,
+) -> Result<HalfedgeMesh, ConformalError> {
+    let halfedges = connectivity(mesh)?;
+    check_count(what, halfedges.edge_count(), found)?;
+    Ok(halfedges)
 }
 
 pub(crate) fn check_count(

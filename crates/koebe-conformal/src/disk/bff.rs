@@ -47,7 +47,6 @@ use super::{
     InteriorDirichlet, Slot, SolveInfo,
 };
 use crate::error::ConformalError;
-use crate::fold_repair::FoldRepair;
 use koebe_linalg::{mul_vec, SparseMatrix};
 use koebe_mesh::{AsSurface, Surface};
 use std::f64::consts::{PI, TAU};
@@ -153,16 +152,11 @@ pub fn bff_map(
         BffTarget::Polygon { points, corners } => bff.flatten_to_polygon(points, corners)?,
     };
     crate::progress::report("bff flattening", 1.0);
-    Ok(DiskMap {
+    Ok(bff.domain.map(
         uv,
-        method: DiskMethod::Bff,
-        boundary_loop: bff.domain.boundary_u32(),
-        mollification: bff.domain.mollification().0,
-        mollified_faces: bff.domain.mollification().1,
-        fold_repair: FoldRepair::default(),
-        fallback_from: None,
-        solve: solve.unwrap_or_else(|| SolveInfo::direct(bff.factorizations())),
-    })
+        DiskMethod::Bff,
+        solve.unwrap_or_else(|| SolveInfo::direct(bff.factorizations())),
+    ))
 }
 
 /// Boundary first flattening of one mesh, keeping its factorizations for repeated flattenings

@@ -2,7 +2,9 @@
 //! metric its maps use: the mesh's own edge lengths, or their intrinsic mollification when a face
 //! has zero area (Sharp and Crane 2020, see [`koebe_discrete::mollify`]).
 
+use super::{DiskMap, DiskMethod, SolveInfo};
 use crate::error::ConformalError;
+use crate::fold_repair::FoldRepair;
 use crate::topology_check::{check_finite_positions, require_surface};
 use koebe_discrete::mollify::{angle_defects_from_lengths, mollify_if_degenerate, Mollified};
 use koebe_discrete::{cotan_laplacian, cotan_laplacian_from_lengths};
@@ -78,6 +80,21 @@ impl DiskDomain {
         self.metric
             .as_ref()
             .map_or((0.0, 0), |m| (m.delta, m.thin_faces))
+    }
+
+    /// The map of this domain with coordinates `uv` by `method`, solved as `solve` says: the
+    /// boundary loop and the mollification recorded, no fold repair, no fallback.
+    pub fn map(&self, uv: Vec<[f64; 2]>, method: DiskMethod, solve: SolveInfo) -> DiskMap {
+        DiskMap {
+            uv,
+            method,
+            boundary_loop: self.boundary_u32(),
+            mollification: self.mollification().0,
+            mollified_faces: self.mollification().1,
+            fold_repair: FoldRepair::default(),
+            fallback_from: None,
+            solve,
+        }
     }
 
     /// The cotan Laplacian of `mesh` in the domain's metric.

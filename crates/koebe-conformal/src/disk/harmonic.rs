@@ -12,7 +12,6 @@ use super::{
     InteriorDirichlet, SolveInfo,
 };
 use crate::error::ConformalError;
-use crate::fold_repair::FoldRepair;
 use koebe_discrete::uniform_laplacian;
 use koebe_mesh::AsSurface;
 
@@ -69,14 +68,5 @@ pub fn harmonic_disk_map(
             "harmonic"
         },
     )?;
-    Ok(DiskMap {
-        uv,
-        method,
-        boundary_loop: domain.boundary_u32(),
-        mollification: domain.mollification().0,
-        mollified_faces: domain.mollification().1,
-        fold_repair: FoldRepair::default(),
-        fallback_from: None,
-        solve: SolveInfo::direct(1),
-    })
+    Ok(domain.map(uv, method, SolveInfo::direct(1)))
 }

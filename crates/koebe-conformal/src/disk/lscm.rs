@@ -21,7 +21,6 @@
 
 use super::{check_result, DiskDomain, DiskMap, DiskMethod, SolveInfo};
 use crate::error::ConformalError;
-use crate::fold_repair::FoldRepair;
 use koebe_linalg::{
     complex_from_parts, mul_vec, mul_vec_complex, submatrix, triplets, Cholesky, Complex64,
     HermitianCholesky, SparseMatrix, TripletBuilder,
@@ -120,16 +119,7 @@ pub fn lscm_map_with(
         LscmSystem::Real => solve_real_form(&laplacian, &domain.boundary, &pins)?,
     };
     check_result(&uv, "lscm")?;
-    Ok(DiskMap {
-        uv,
-        method: DiskMethod::Lscm,
-        boundary_loop: domain.boundary_u32(),
-        mollification: domain.mollification().0,
-        mollified_faces: domain.mollification().1,
-        fold_repair: FoldRepair::default(),
-        fallback_from: None,
-        solve: SolveInfo::direct(1),
-    })
+    Ok(domain.map(uv, DiskMethod::Lscm, SolveInfo::direct(1)))
 }
 
 /// The LSCM minimizer from the complex form: `H_FF z_F = -H_FP z_P`, `H = L + i M`.

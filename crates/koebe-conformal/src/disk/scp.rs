@@ -23,7 +23,6 @@
 use super::lscm::boundary_area_matrix;
 use super::{check_result, DiskDomain, DiskMap, DiskMethod, SolveInfo};
 use crate::error::ConformalError;
-use crate::fold_repair::FoldRepair;
 use crate::normalize::signed_area;
 use koebe_discrete::{boundary_mass, MassKind};
 use koebe_linalg::{
@@ -107,21 +106,16 @@ pub fn scp_map(input: &impl AsSurface, options: &ScpOptions) -> Result<DiskMap, 
         p[1] *= s;
     }
     check_result(&uv, "scp")?;
-    Ok(DiskMap {
+    Ok(domain.map(
         uv,
-        method: DiskMethod::Scp,
-        boundary_loop: domain.boundary_u32(),
-        mollification: domain.mollification().0,
-        mollified_faces: domain.mollification().1,
-        fold_repair: FoldRepair::default(),
-        fallback_from: None,
-        solve: SolveInfo {
+        DiskMethod::Scp,
+        SolveInfo {
             factorizations: 1,
             iterations: outcome.iterations,
             converged: outcome.converged,
             residual: outcome.residual,
         },
-    })
+    ))
 }
 
 /// The projection of the mesh onto the plane through its centroid normal to its vector area

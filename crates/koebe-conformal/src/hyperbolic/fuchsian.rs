@@ -80,13 +80,9 @@ pub(crate) fn generators(
         .collect()
 }
 
-/// The relation word: the generators crossed by the walk around the primal tree (module
-/// documentation), with the product of their pairings in that order.
-pub(crate) fn tree_relation(
-    he: &HalfedgeMesh,
-    roles: &[EdgeRole],
-    generators: &[FuchsianGenerator],
-) -> Result<(Vec<Letter>, DiskMobius), ConformalError> {
+/// The letter of every halfedge: generator `k`'s letter on halfedge `h0` of its edge, the inverse
+/// on the twin, `None` off the generators' edges.
+fn halfedge_letters(he: &HalfedgeMesh, generators: &[FuchsianGenerator]) -> Vec<Option<Letter>> {
     let eh = he.edge_halfedge_array();
     let mut letter_of = vec![None; he.halfedge_count()];
     for (k, g) in generators.iter().enumerate() {
@@ -100,6 +96,18 @@ pub(crate) fn tree_relation(
             inverse: true,
         });
     }
+    letter_of
+}
+
+/// The relation word: the generators crossed by the walk around the primal tree (module
+/// documentation), with the product of their pairings in that order.
+pub(crate) fn tree_relation(
+    he: &HalfedgeMesh,
+    roles: &[EdgeRole],
+    generators: &[FuchsianGenerator],
+) -> Result<(Vec<Letter>, DiskMobius), ConformalError> {
+    let eh = he.edge_halfedge_array();
+    let letter_of = halfedge_letters(he, generators);
     let is_tree = |h: Halfedge| roles[he.edge(h).index()] == EdgeRole::Tree;
     let Some(start) = (0..he.edge_count())
         .find(|&e| roles[e] == EdgeRole::Tree)
@@ -174,19 +182,7 @@ pub(crate) fn boundary_word(
     generators: &[FuchsianGenerator],
     boundary: impl Iterator<Item = u32>,
 ) -> Vec<Letter> {
-    let eh = he.edge_halfedge_array();
-    let mut letter_of = vec![None; he.halfedge_count()];
-    for (k, g) in generators.iter().enumerate() {
-        let [h0, h1] = eh[g.edge as usize];
-        letter_of[h0 as usize] = Some(Letter {
-            generator: k as u32,
-            inverse: false,
-        });
-        letter_of[h1 as usize] = Some(Letter {
-            generator: k as u32,
-            inverse: true,
-        });
-    }
+    let letter_of = halfedge_letters(he, generators);
     boundary.filter_map(|h| letter_of[h as usize]).collect()
 }
 

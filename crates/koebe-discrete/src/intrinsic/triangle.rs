@@ -366,13 +366,8 @@ mod tests {
             let den_im = -(w[0] * z[1] - w[1] * z[0]);
             2.0 * (num / den_re.hypot(den_im)).atanh()
         };
-        let mut seed = 7u64;
-        let mut rand = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = koebe_testdata::XorShift(7);
+        let mut rand = move || rng.next();
         let (mut compared, mut both_signs) = (0, [0, 0]);
         for _ in 0..4000 {
             let radius = 0.1 + 0.87 * rand();

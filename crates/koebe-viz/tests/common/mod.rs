@@ -1,6 +1,7 @@
 //! Test meshes generated in code: planar grids and disks, spheres, a torus and a bumpy sheet.
 #![allow(dead_code)]
 
+use koebe_mesh::geometry::{cross, sub};
 use koebe_testdata::Diagonals;
 use std::f64::consts::{PI, TAU};
 
@@ -175,18 +176,6 @@ pub fn bumpy(n: u32) -> Surface {
         |s, t| [2.0 * s - 1.0, 2.0 * t - 1.0],
         |_| [0.0, 0.0, 1.0],
     )
-}
-
-pub fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 
 /// Quasiconformal distortion sigma_max / sigma_min of the affine map taking planar triangle `src` to
