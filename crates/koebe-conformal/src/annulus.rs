@@ -13,6 +13,10 @@
 //!    `(1 / 2 pi) log(1 / r) = 1 / |P|`. `g` is integrated on the annulus cut open to a disk
 //!    along the shortest seam joining the loops, but `phi` is single valued (the jump of `g`
 //!    across the seam is the period), so the image is given per vertex of the original mesh.
+//!
+//! A mesh with a zero-area face (two vertices at one point, as scans have) is mapped in its
+//! intrinsically mollified metric (Sharp and Crane 2020), in which every cotan weight is finite;
+//! [`AnnulusMap::mollification`] says by how much.
 
 use crate::error::ConformalError;
 use crate::topology_check::gate;
@@ -21,7 +25,8 @@ use koebe_discrete::forms::{
     HarmonicProjector,
 };
 use koebe_discrete::homology::{cut_along, homology_basis_of, shortest_seam, CutMesh};
-use koebe_discrete::try_cotan_laplacian;
+use koebe_discrete::mollify::mollify_if_degenerate;
+use koebe_discrete::{try_cotan_laplacian, try_cotan_laplacian_from_lengths};
 use koebe_linalg::{FixedValueQuadratic, SparseMatrix};
 use koebe_mesh::topology::TopologyRequirement;
 use koebe_mesh::AsSurface;
@@ -64,6 +69,13 @@ pub struct AnnulusMap {
     pub harmonic_residual: f64,
     /// Sparse Cholesky factorizations computed (the Dirichlet block and the pinned Laplacian).
     pub factorizations: usize,
+    /// The amount added to every edge length by intrinsic mollification (Sharp and Crane 2020,
+    /// see [`koebe_discrete::mollify`]) because the mesh has a zero-area face; 0 when it has none
+    /// and the mesh's own lengths were used.
+    pub mollification: f64,
+    /// Faces whose triangle inequality margin was below the mollification margin (the zero-area
+    /// faces and any nearly as thin); 0 without mollification.
+    pub mollified_faces: usize,
 }
 
 /// Maps the annulus `mesh` (genus 0, two boundary loops) conformally onto a planar annulus; see
@@ -71,8 +83,7 @@ pub struct AnnulusMap {
 ///
 /// Fails with [`ConformalError::Topology`] unless `mesh` is a connected orientable manifold of
 /// genus 0 with two boundary loops, with [`ConformalError::InvalidArgument`] for an
-/// `outer_loop` other than 0 or 1, with [`ConformalError::Discrete`] naming a degenerate face,
-/// and with [`ConformalError::Linalg`] if a Laplacian block cannot be factored.
+/// `outer_loop` other than 0 or 1, and with [`ConformalError::Linalg`] if a Laplacian block cannot be factored.
 pub fn annulus_map(
     input: &impl AsSurface,
     options: &AnnulusOptions,
@@ -99,7 +110,14 @@ pub fn annulus_map(
     };
     let inner = 1 - outer;
     crate::progress::report("annulus map", 0.0);
-    let laplacian = try_cotan_laplacian(mesh)?;
+    // A zero-area face has no cotan weights: the map is then in the mollified metric, as the
+    // disk maps are.
+    let metric = mollify_if_degenerate(mesh);
+    let lengths = metric.as_ref().map(|m| m.lengths.as_slice());
+    let laplacian = match lengths {
+        Some(l) => try_cotan_laplacian_from_lengths(mesh.vertex_count(), mesh.triangles(), l)?,
+        None => try_cotan_laplacian(mesh)?,
+    };
     let mut fixed = vec![None; mesh.vertex_count()];
     for &v in &loops[inner] {
         fixed[v as usize] = Some(0.0);
@@ -118,7 +136,7 @@ pub fn annulus_map(
             "the annulus has no homology generator".into(),
         ));
     };
-    let projector = HarmonicProjector::new(mesh, he)?;
+    let projector = HarmonicProjector::with_metric(mesh, he, lengths)?;
     let omega = projector.project(generator)?;
     let df = exterior_derivative(he, &f);
     let energy = inner_product(projector.weights(), &df, &df);
@@ -171,6 +189,8 @@ pub fn annulus_map(
         conjugate_period: period,
         harmonic_residual: omega.closedness_residual.max(omega.coclosedness_residual),
         factorizations: 2,
+        mollification: metric.as_ref().map_or(0.0, |m| m.delta),
+        mollified_faces: metric.as_ref().map_or(0, |m| m.thin_faces),
     })
 }
 

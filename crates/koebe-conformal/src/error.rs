@@ -106,12 +106,24 @@ pub enum ConformalError {
     /// A linear algebra failure (factorization of a matrix that is not positive definite, ...).
     #[error("linear algebra: {0}")]
     Linalg(#[from] LinalgError),
-    /// An operator failure reported by `koebe-discrete`.
+    /// An operator failure reported by `koebe-discrete` (other than a zero-area face, which
+    /// converts to [`ConformalError::DegenerateFace`] and its advice).
     #[error("operator: {0}")]
-    Discrete(#[from] DiscreteError),
+    Discrete(DiscreteError),
     /// A mesh failure reported by `koebe-mesh`.
     #[error("mesh: {0}")]
     Mesh(#[from] MeshError),
+}
+
+impl From<DiscreteError> for ConformalError {
+    /// A zero-area face as [`ConformalError::DegenerateFace`] (whose message names the command
+    /// that repairs the mesh), anything else as [`ConformalError::Discrete`].
+    fn from(e: DiscreteError) -> Self {
+        match e {
+            DiscreteError::DegenerateFace { face, .. } => Self::DegenerateFace { face },
+            other => Self::Discrete(other),
+        }
+    }
 }
 
 impl From<FormError> for ConformalError {
@@ -120,7 +132,7 @@ impl From<FormError> for ConformalError {
     fn from(e: FormError) -> Self {
         match e {
             FormError::Mesh(m) => Self::Mesh(m),
-            FormError::Discrete(d) => Self::Discrete(d),
+            FormError::Discrete(d) => Self::from(d),
             FormError::Linalg(l) => Self::Linalg(l),
             FormError::CountMismatch {
                 what,
@@ -194,5 +206,16 @@ mod tests {
             .unwrap_err();
         let e: ConformalError = bad.clone().into();
         assert_eq!(e, ConformalError::Intrinsic(bad));
+    }
+
+    #[test]
+    fn a_zero_area_face_from_an_operator_names_the_repair() {
+        let zero = DiscreteError::DegenerateFace { face: 7, area: 0.0 };
+        let e = ConformalError::from(zero.clone());
+        assert_eq!(e, ConformalError::DegenerateFace { face: 7 });
+        assert!(e.to_string().contains("`koebe repair`"), "{e}");
+        // Through the forms too.
+        let e = ConformalError::from(FormError::Discrete(zero));
+        assert_eq!(e, ConformalError::DegenerateFace { face: 7 });
     }
 }

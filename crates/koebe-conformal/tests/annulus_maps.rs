@@ -193,3 +193,30 @@ fn cylinder_cut_along_its_seam_maps_onto_a_rectangle() {
     // The rectangle's aspect is the modulus: width log(1/r) over height 2 pi.
     assert!((-log_r / (2.0 * PI) - map.modulus).abs() < 1e-12);
 }
+
+/// Two vertices at one point (as scans have them) make two faces of zero area: the map runs in
+/// the mollified metric and stays bijective, with the modulus of the mesh without the collapse
+/// to within the collapse's own effect.
+#[test]
+fn a_zero_area_face_is_mollified_not_refused() {
+    let good = planar_annulus(32, 8, 0.3);
+    let mut p = good.positions().to_vec();
+    // Vertex 3 of ring 4 onto vertex 4 of the same ring.
+    let (a, b) = (4 * 32 + 3, 4 * 32 + 4);
+    p[a] = p[b];
+    let mesh = good.with_positions(p).unwrap();
+    let map = annulus_map(&mesh, &AnnulusOptions::default()).unwrap();
+    let exact = annulus_map(&good, &AnnulusOptions::default()).unwrap();
+    println!(
+        "mollification {:e} on {} faces; modulus {} against {}",
+        map.mollification, map.mollified_faces, map.modulus, exact.modulus
+    );
+    assert!(map.mollification > 0.0);
+    assert_eq!(map.mollified_faces, 2);
+    assert_eq!(exact.mollification, 0.0);
+    assert!((map.modulus - exact.modulus).abs() < 0.02 * exact.modulus);
+    let d = planar_distortion(&mesh, &map.uv).unwrap().report;
+    assert_eq!(d.zero_area_source_faces, 2);
+    assert_eq!((d.flipped_faces, d.degenerate_faces), (0, 0));
+    assert!(d.bijective);
+}

@@ -78,14 +78,18 @@ pub fn halfedge_value(he: &HalfedgeMesh, form: &[f64], h: Halfedge) -> f64 {
 /// opposite `e` (one term on a boundary edge). Fails with [`DiscreteError::DegenerateFace`] or
 /// [`DiscreteError::NonFiniteFace`] naming the face at fault.
 pub fn edge_cotan_weights(mesh: &TriMesh, he: &HalfedgeMesh) -> Result<Vec<f64>, FormError> {
-    let cot = crate::face_cotangents(mesh)?;
+    Ok(edge_weights_of(he, &crate::face_cotangents(mesh)?))
+}
+
+/// The edge cotan weights (as [`edge_cotan_weights`]) from per-face corner cotangents.
+fn edge_weights_of(he: &HalfedgeMesh, cot: &[[f64; 3]]) -> Vec<f64> {
     let mut w = vec![0.0; he.edge_count()];
     for (f, c) in cot.iter().enumerate() {
         for (k, &ck) in c.iter().enumerate() {
             w[he.edge(he.face_halfedge(f, k)).index()] += 0.5 * ck;
         }
     }
-    Ok(w)
+    w
 }
 
 /// The exterior derivative `d f` (#E) of vertex values `f` (#V): `f[head] - f[tail]` per edge
@@ -202,13 +206,36 @@ impl HarmonicProjector {
     /// [`FormError::Linalg`] if the reduced Laplacian is not positive definite (a disconnected
     /// mesh), and with [`MeshError::Topology`] for a mesh with no face.
     pub fn new(mesh: &TriMesh, he: &HalfedgeMesh) -> Result<Self, FormError> {
+        Self::with_metric(mesh, he, None)
+    }
+
+    /// [`HarmonicProjector::new`] in the metric `lengths` (per face, the length of the edge
+    /// opposite each corner, as [`crate::mollify::Mollified::lengths`]) when given, else in the
+    /// mesh's own. Fails as `new`, and with [`DiscreteError::CountMismatch`] for lengths that
+    /// are not #F long.
+    pub fn with_metric(
+        mesh: &TriMesh,
+        he: &HalfedgeMesh,
+        lengths: Option<&[[f64; 3]]>,
+    ) -> Result<Self, FormError> {
         if he.face_count() == 0 {
             return Err(
                 MeshError::Topology("harmonic projection needs at least one face".into()).into(),
             );
         }
-        let weights = edge_cotan_weights(mesh, he)?;
-        let laplacian = try_cotan_laplacian(mesh)?;
+        let (weights, laplacian) = match lengths {
+            None => (edge_cotan_weights(mesh, he)?, try_cotan_laplacian(mesh)?),
+            Some(lengths) => {
+                let cot =
+                    crate::laplacian::face_cotangents_from_lengths_all(lengths, mesh.face_count())?;
+                let laplacian = crate::try_cotan_laplacian_from_lengths(
+                    mesh.vertex_count(),
+                    mesh.triangles(),
+                    lengths,
+                )?;
+                (edge_weights_of(he, &cot), laplacian)
+            }
+        };
         let pinned = he.triangles()[0][0] as usize;
         let mut slot = vec![NONE; he.vertex_count()];
         let mut free = Vec::with_capacity(he.vertex_count());
