@@ -9,9 +9,9 @@ use crate::mesh::{MeshArg, MeshRef};
 use crate::progress::Progress;
 use koebe_conformal::disk::{BffExtension, BffOptions, SolveInfo};
 use koebe_conformal::fold_repair::FoldRepair;
-use koebe_conformal::{planar_distortion, DiskBoundary, DiskMap, DiskMethod};
+use koebe_conformal::{DiskBoundary, DiskMap, DiskMethod};
 use koebe_job::options::Method;
-use koebe_job::reports::{disk_report, ReportHead};
+use koebe_job::reports::{measure_disk, ReportHead, SidedDiskMap};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -153,7 +153,6 @@ impl Bff {
             }
         })?;
         progress.report("measure", 0.0)?;
-        let distortion = planar_distortion(&self.mesh, &uv)?.report;
         // The report of `koebe disk --method bff`: a BFF map with its own lengths, no repair.
         let map = DiskMap {
             uv,
@@ -165,12 +164,20 @@ impl Bff {
             fold_repair: FoldRepair::default(),
             fallback_from: None,
         };
-        let report = disk_report(
-            &ReportHead::new(None, &self.mesh, seconds),
-            Method::Bff,
-            &map,
-            &distortion,
+        // On its own mesh: a polygon's dividing edges are not split (`split_edges` 0), since
+        // the factorization is of this mesh.
+        let polygon = matches!(
+            target,
+            Target::Boundary(DiskBoundary::Polygon { .. } | DiskBoundary::Angles(_))
         );
+        let sided = SidedDiskMap {
+            map,
+            split: None,
+            polygon,
+        };
+        let head = ReportHead::new(None, &self.mesh, seconds);
+        let report = measure_disk(&head, Method::Bff, &sided)?.report;
+        let map = sided.map;
         Ok(planar_output(map.uv, None, None, report))
     }
 }

@@ -98,6 +98,29 @@ def test_rectangle_matches_the_cli(run_cli):
     assert tube.F.shape[0] == report["output_faces"]
 
 
+def test_rectangle_with_ears_is_on_the_split_mesh(run_cli, tmp_path):
+    """A grid whose corner triangles are ears along a side: the map is on the grid with its two
+    dividing edges split, as the command line's, and the split mesh is returned."""
+    n = 4
+    V = np.array([[i, j, 0.0] for j in range(n) for i in range(n)])
+    F = []
+    for j in range(n - 1):
+        for i in range(n - 1):
+            a, b, c, d = i + n * j, i + 1 + n * j, i + 1 + n * (j + 1), i + n * (j + 1)
+            F += [[a, b, d], [b, c, d]]
+    F = np.array(F)
+    koebe.write_mesh(tmp_path / "grid.obj", V, F)
+    # Corners off the grid's corners 0 and 15: the ears there lie along a side.
+    result = koebe.rectangle_map(V, F, corners=[2, 7, 13, 8])
+    uv, report = run_cli("rectangle", tmp_path / "grid.obj", "--corners", "2,7,13,8")
+    assert report["split_edges"] == 2
+    bitwise(result.uv, uv)
+    same_report(result.report, report)
+    assert result.V.shape == (n * n + 2, 3) and len(result.uv) == n * n + 2
+    assert np.array_equal(result.V[: n * n], V)
+    assert result.report["bijective"] and result.report["degenerate_faces"] == 0
+
+
 def test_automatic_corners_match_the_cli(run_cli):
     V, F = mesh(CAT)
     result = koebe.rectangle_map(V, F, corners="auto")

@@ -3,6 +3,7 @@
 
 use crate::error::{Context, JobError};
 use crate::job::Run;
+use crate::measure::{measure_hyperbolic, measure_torus};
 use crate::options::{self, TorusDomain};
 use crate::pictures;
 use crate::report::{with_distortion, ReportHead};
@@ -11,7 +12,7 @@ use koebe_conformal::hyperbolic::{
     hyperbolic_uniformization, DiskMobius, HyperbolicMap, HyperbolicOptions,
 };
 use koebe_conformal::torus::{torus_map, TorusMap};
-use koebe_conformal::{planar_distortion, DistortionReport};
+use koebe_conformal::DistortionReport;
 use koebe_mesh::topology::Topology;
 use koebe_viz::{
     lattice_checkerboard, lattice_texture_coordinates, render_poincare_tiling, render_torus_tiling,
@@ -28,9 +29,6 @@ pub(crate) fn torus(run: &mut Run<'_>, options: &options::Torus) -> Result<Value
     let map = torus_map(mesh).context(|| format!("torus map of {label}"))?;
     let seconds = start.elapsed().as_secs_f64();
     run.stage(Stage::Measuring)?;
-    // The distortion of the map itself, on the cut mesh (the parallelogram's pieces are pieces
-    // of its faces, mapped by the same affine maps).
-    let distortion = planar_distortion(&map.cut.mesh, &map.uv)?;
     let periods = map.deck_transformations();
     let (out_vertices, out_faces) = match options.domain {
         TorusDomain::Cut => {
@@ -59,15 +57,9 @@ pub(crate) fn torus(run: &mut Run<'_>, options: &options::Torus) -> Result<Value
         let lattice = lattice_texture_coordinates(&map.uv, corner, periods);
         pictures::surface_texture(&map.cut.mesh, &lattice, lattice_checkerboard())
     })?;
-    let report = torus_report(
-        &ReportHead::new(Some(label), mesh, seconds),
-        &map,
-        options.domain,
-        (out_vertices, out_faces),
-        &distortion.report,
-    );
-    run.distortion = Some(distortion.report);
-    Ok(report)
+    let head = ReportHead::new(Some(label), mesh, seconds);
+    let measured = measure_torus(&head, &map, options.domain, (out_vertices, out_faces))?;
+    Ok(run.measured(measured))
 }
 
 /// The report of `koebe torus`: the map `map` of the mesh of `head`, written on `domain` (`output`
@@ -107,7 +99,7 @@ pub(crate) fn hyperbolic(run: &mut Run<'_>) -> Result<Value, JobError> {
         .context(|| format!("hyperbolic uniformization of {label}"))?;
     let seconds = start.elapsed().as_secs_f64();
     run.stage(Stage::Measuring)?;
-    let distortion = planar_distortion(&map.cut.mesh, &map.positions)?;
+    let measured = measure_hyperbolic(&ReportHead::new(Some(label), mesh, seconds), &map)?;
     run.planar_map(&map.cut.mesh, &map.positions)?;
     let boundary = if run.outputs.png.is_some() {
         polygon_boundary(&map)?
@@ -116,13 +108,7 @@ pub(crate) fn hyperbolic(run: &mut Run<'_>) -> Result<Value, JobError> {
     };
     run.png(|| tiling_picture(&map, &boundary))?;
     run.render(|| pictures::surface_checkerboard(&map.cut.mesh, &map.positions))?;
-    let report = hyperbolic_report(
-        &ReportHead::new(Some(label), mesh, seconds),
-        &map,
-        &distortion.report,
-    )?;
-    run.distortion = Some(distortion.report);
-    Ok(report)
+    Ok(run.measured(measured))
 }
 
 /// The report of `koebe hyperbolic`: the uniformization `map` of the mesh of `head`, with its

@@ -4,6 +4,7 @@
 
 use crate::error::{Context, JobError};
 use crate::job::Run;
+use crate::measure::measure_flow;
 use crate::options;
 use crate::pictures;
 use crate::report::distortion_fields;
@@ -221,7 +222,8 @@ pub(crate) fn write_flow(run: &mut Run<'_>, flow: FlowRun) -> Result<Value, JobE
             reason: "--render pulls a planar checkerboard back onto the surface; a map onto the sphere has none (--png draws the sphere)",
         });
     }
-    let distortion = flow_distortion(&flow, label)?;
+    let measured = measure_flow(Some(label), mesh, label, &flow)?;
+    let distortion = &measured.distortion;
     let layout = &flow.layout;
     let cone_points: Vec<[f64; 2]> = layout
         .original_vertex
@@ -255,9 +257,7 @@ pub(crate) fn write_flow(run: &mut Run<'_>, flow: FlowRun) -> Result<Value, JobE
             run.render(|| pictures::surface_checkerboard(&layout.mesh, &layout.uv))?;
         }
     }
-    let report = flow_report(Some(label), mesh, &flow, &distortion.report);
-    run.distortion = Some(distortion.report);
-    Ok(report)
+    Ok(run.measured(measured))
 }
 
 /// The report of `koebe flatten` and `koebe ricci`: the flow `flow` of the mesh of `head`

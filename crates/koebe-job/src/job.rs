@@ -1,6 +1,7 @@
 //! The job value, its serialized form and its run.
 
 use crate::error::JobError;
+use crate::measure::Measured;
 use crate::options;
 use crate::output::{ensure_not_input, Outputs, Staging};
 use crate::unused::Expansion;
@@ -245,6 +246,12 @@ impl Run<'_> {
             self.files.picture(path, &picture)?;
         }
         Ok(())
+    }
+
+    /// Keeps the distortion of `measured` as the run's and returns its report.
+    pub fn measured(&mut self, measured: Measured) -> Value {
+        self.distortion = Some(measured.distortion.report);
+        measured.report
     }
 
     /// Stages the planar map `uv` of `mesh` as the `map` output, if asked for.

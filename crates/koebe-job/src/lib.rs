@@ -33,6 +33,7 @@ mod closed;
 mod error;
 mod flow;
 mod job;
+mod measure;
 pub mod options;
 mod output;
 mod pictures;

@@ -3,6 +3,10 @@
 
 use crate::error::{Context, JobError};
 use crate::job::Run;
+use crate::measure::{
+    measure_annulus, measure_area_preserving, measure_circle_domain, measure_circular_slit,
+    measure_disk, measure_parallel_slit, measure_quadrilateral, measure_tube, quadrilateral_mesh,
+};
 use crate::options::{self, Method, SlitKind};
 use crate::pictures;
 use crate::report::{with_certificate, with_distortion, ReportHead};
@@ -17,8 +21,7 @@ use koebe_conformal::slit::{
 use koebe_conformal::torus::recut_to_parallelogram;
 use koebe_conformal::transport::{area_preserving_map, AreaPreservingMap, AreaPreservingOptions};
 use koebe_conformal::{
-    disk_map, planar_distortion, slit_distortion, ConformalError, DiskBoundary, DiskMap,
-    DiskMethod, DiskOptions, DistortionReport,
+    disk_map, ConformalError, DiskBoundary, DiskMap, DiskMethod, DiskOptions, DistortionReport,
 };
 use koebe_mesh::io::read_vertex_rows;
 use koebe_mesh::topology::Topology;
@@ -62,38 +65,63 @@ pub(crate) fn disk(run: &mut Run<'_>, options: &options::Disk) -> Result<Value, 
     let (input, label) = (run.mesh, run.label);
     run.stage(Stage::Mapping)?;
     let start = Instant::now();
-    let split = match &disk_options.boundary {
-        Some(b) => split_polygon_sides(input, b).context(|| format!("sides of {label}"))?,
-        None => None,
-    };
-    // The map is on the input, or on the input with the dividing edges of its polygon's sides
-    // split (the same surface, its vertices first).
-    let mesh = split.as_ref().unwrap_or(input);
-    let map = disk_map(mesh, &disk_options).context(|| format!("{method} map of {label}"))?;
+    let sided =
+        disk_map_on_sides(input, &disk_options).context(|| format!("{method} map of {label}"))?;
     let seconds = start.elapsed().as_secs_f64();
     run.stage(Stage::Measuring)?;
-    let distortion = planar_distortion(mesh, &map.uv)?;
-    run.planar_map(mesh, &map.uv)?;
-    run.png(|| pictures::layout_distortion(mesh, &map.uv, &distortion.per_face.qc_distortion))?;
-    run.render(|| pictures::surface_checkerboard(mesh, &map.uv))?;
-    let d = distortion.report;
-    let mut report = disk_report(
-        &ReportHead::new(Some(label), input, seconds),
-        method,
-        &map,
-        &d,
-    );
-    if matches!(
-        disk_options.boundary,
-        Some(DiskBoundary::Angles(_) | DiskBoundary::Polygon { .. })
-    ) {
-        if let Value::Object(fields) = &mut report {
-            let added = mesh.vertex_count() - input.vertex_count();
-            fields.insert("split_edges".into(), json!(added));
-        }
+    let head = ReportHead::new(Some(label), input, seconds);
+    let measured = measure_disk(&head, method, &sided)?;
+    let (mesh, uv) = (sided.mesh(input), &sided.map.uv);
+    let qc = &measured.distortion.per_face.qc_distortion;
+    run.planar_map(mesh, uv)?;
+    run.png(|| pictures::layout_distortion(mesh, uv, qc))?;
+    run.render(|| pictures::surface_checkerboard(mesh, uv))?;
+    Ok(run.measured(measured))
+}
+
+/// A disk map with the mesh it is on (`koebe disk`).
+#[derive(Clone, Debug)]
+pub struct SidedDiskMap {
+    /// The map.
+    pub map: DiskMap,
+    /// The input with the dividing edges of its polygon's sides split (the same surface, the
+    /// input's vertices first), where the boundary is a polygon with such edges; `None`: the map
+    /// is on the input.
+    pub split: Option<TriMesh>,
+    /// Whether the boundary is a polygon (`--boundary polygon:`, `angles:` or `rectangle`),
+    /// whose sides were looked at for dividing edges.
+    pub polygon: bool,
+}
+
+impl SidedDiskMap {
+    /// The mesh the map is on: `split`, or the `input`.
+    pub fn mesh<'a>(&'a self, input: &'a TriMesh) -> &'a TriMesh {
+        self.split.as_ref().unwrap_or(input)
     }
-    run.distortion = Some(d);
-    Ok(report)
+}
+
+/// `koebe disk`'s map of `input` with `options`: onto a polygon, on the input with the dividing
+/// edges of the polygon's sides split first ([`split_polygon_sides`]), since a straight side
+/// cannot hold the faces such an edge cuts off.
+pub fn disk_map_on_sides(
+    input: &TriMesh,
+    options: &DiskOptions,
+) -> Result<SidedDiskMap, ConformalError> {
+    let split = match &options.boundary {
+        Some(b) => split_polygon_sides(input, b)?,
+        None => None,
+    };
+    let mesh = split.as_ref().unwrap_or(input);
+    let map = disk_map(mesh, options)?;
+    let polygon = matches!(
+        options.boundary,
+        Some(DiskBoundary::Angles(_) | DiskBoundary::Polygon { .. })
+    );
+    Ok(SidedDiskMap {
+        map,
+        split,
+        polygon,
+    })
 }
 
 /// `disk --method area-preserving`: the optimal transport of the conformal disk map
@@ -118,21 +146,13 @@ fn area_preserving(run: &mut Run<'_>, options: &options::Disk) -> Result<Value, 
         .context(|| format!("area-preserving map of {label}"))?;
     let seconds = start.elapsed().as_secs_f64();
     run.stage(Stage::Measuring)?;
-    let distortion = planar_distortion(mesh, &map.uv)?;
+    let head = ReportHead::new(Some(label), mesh, seconds);
+    let measured = measure_area_preserving(&head, &map, ap_options.curvature)?;
+    let area = &measured.distortion.per_face.log_area_ratio;
     run.planar_map(mesh, &map.uv)?;
-    run.png(|| {
-        pictures::layout_area_distortion(mesh, &map.uv, &distortion.per_face.log_area_ratio)
-    })?;
+    run.png(|| pictures::layout_area_distortion(mesh, &map.uv, area))?;
     run.render(|| pictures::surface_checkerboard(mesh, &map.uv))?;
-    let d = distortion.report;
-    let report = area_preserving_report(
-        &ReportHead::new(Some(label), mesh, seconds),
-        &map,
-        ap_options.curvature,
-        &d,
-    );
-    run.distortion = Some(d);
-    Ok(report)
+    Ok(run.measured(measured))
 }
 
 /// The report of `koebe disk --method area-preserving`: the map `map` of the mesh of `head`
@@ -248,7 +268,7 @@ pub(crate) fn annulus(run: &mut Run<'_>, options: &options::Annulus) -> Result<V
     let map = annulus_map(mesh, &annulus_options).context(|| format!("annulus map of {label}"))?;
     let seconds = start.elapsed().as_secs_f64();
     run.stage(Stage::Measuring)?;
-    let distortion = planar_distortion(mesh, &map.uv)?;
+    let measured = measure_annulus(&ReportHead::new(Some(label), mesh, seconds), &map)?;
     run.planar_map(mesh, &map.uv)?;
     let grid = conformal_polar_grid(map.inner_radius);
     run.png(|| {
@@ -262,13 +282,7 @@ pub(crate) fn annulus(run: &mut Run<'_>, options: &options::Annulus) -> Result<V
         )
     })?;
     run.render(|| pictures::surface_texture(mesh, &map.uv, grid))?;
-    let report = annulus_report(
-        &ReportHead::new(Some(label), mesh, seconds),
-        &map,
-        &distortion.report,
-    );
-    run.distortion = Some(distortion.report);
-    Ok(report)
+    Ok(run.measured(measured))
 }
 
 /// The report of `koebe annulus`: the map `map` of the mesh of `head`, with its distortion `d`.
@@ -314,35 +328,21 @@ pub(crate) fn rectangle(
     };
     run.stage(Stage::Mapping)?;
     let start = Instant::now();
-    let (out_mesh, uv, module, distortion, report) = match corners {
+    let (out_mesh, uv, module, measured) = match corners {
         Some(corners) => {
             let map = quadrilateral_map(mesh, corners)
                 .context(|| format!("quadrilateral map of {label}"))?;
-            let seconds = start.elapsed().as_secs_f64();
-            // The map is on the input, or on the input with its dividing edges split (the same
-            // surface, its vertices first).
-            let on = map.split.clone().unwrap_or_else(|| mesh.clone());
-            let distortion = planar_distortion(&on, &map.uv)?;
-            let report = quadrilateral_report(
-                &ReportHead::new(Some(label), mesh, seconds),
-                &map,
-                &distortion.report,
-            );
-            (on, map.uv, map.module, distortion, report)
+            let head = ReportHead::new(Some(label), mesh, start.elapsed().as_secs_f64());
+            let measured = measure_quadrilateral(&head, &map)?;
+            let on = quadrilateral_mesh(&head, &map).clone();
+            (on, map.uv, map.module, measured)
         }
         None => {
             let tube =
                 tube_rectangle(mesh).context(|| format!("rectangle map of the tube {label}"))?;
-            let seconds = start.elapsed().as_secs_f64();
-            // The same map, measured on the mesh cut along the seam (the re-cut pieces are
-            // pieces of its faces).
-            let distortion = planar_distortion(&tube.annulus.cut.mesh, &tube.annulus.log_polar)?;
-            let report = tube_report(
-                &ReportHead::new(Some(label), mesh, seconds),
-                &tube,
-                &distortion.report,
-            );
-            (tube.mesh, tube.uv, tube.module, distortion, report)
+            let head = ReportHead::new(Some(label), mesh, start.elapsed().as_secs_f64());
+            let measured = measure_tube(&head, &tube)?;
+            (tube.mesh, tube.uv, tube.module, measured)
         }
     };
     run.stage(Stage::Measuring)?;
@@ -358,8 +358,7 @@ pub(crate) fn rectangle(
         )
     })?;
     run.render(|| pictures::surface_texture(&out_mesh, &uv, squares))?;
-    run.distortion = Some(distortion.report);
-    Ok(report)
+    Ok(run.measured(measured))
 }
 
 /// The report of `koebe rectangle --corners`: the map `map` of the disk of `head` onto a rectangle,
@@ -510,7 +509,7 @@ pub(crate) fn circle_domain(
         .context(|| format!("circle domain map of {label}"))?;
     let seconds = start.elapsed().as_secs_f64();
     run.stage(Stage::Measuring)?;
-    let distortion = planar_distortion(mesh, &map.uv)?;
+    let measured = measure_circle_domain(&ReportHead::new(Some(label), mesh, seconds), &map)?;
     run.planar_map(mesh, &map.uv)?;
     let circles: Vec<([f64; 2], f64)> = map.circles.iter().map(|c| (c.center, c.radius)).collect();
     let smallest = circles.iter().map(|c| c.1).fold(1.0, f64::min);
@@ -526,13 +525,7 @@ pub(crate) fn circle_domain(
         )
     })?;
     run.render(|| pictures::surface_texture(mesh, &map.uv, grid))?;
-    let report = circle_domain_report(
-        &ReportHead::new(Some(label), mesh, seconds),
-        &map,
-        &distortion.report,
-    );
-    run.distortion = Some(distortion.report);
-    Ok(report)
+    Ok(run.measured(measured))
 }
 
 /// The report of `koebe circle-domain`: the map `map` of the mesh of `head`, with its distortion
@@ -578,18 +571,14 @@ pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, 
     };
     run.stage(Stage::Mapping)?;
     let start = Instant::now();
-    let (report, distortion, out_mesh, uv, curves, texture, circles, title) = match options.kind {
+    let (measured, out_mesh, uv, curves, texture, circles, title) = match options.kind {
         SlitKind::Circular => {
             let map = circular_slit_map(mesh, &slit_options)
                 .context(|| format!("circular slit map of {label}"))?;
             let seconds = start.elapsed().as_secs_f64();
             run.stage(Stage::Measuring)?;
-            let distortion = slit_distortion(mesh, &map.uv, &map.slit_loops(mesh)?)?;
-            let report = circular_slit_report(
-                &ReportHead::new(Some(label), mesh, seconds),
-                &map,
-                &distortion.report,
-            );
+            let measured =
+                measure_circular_slit(&ReportHead::new(Some(label), mesh, seconds), &map)?;
             let arcs = map
                 .slits
                 .iter()
@@ -599,19 +588,15 @@ pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, 
             let circles = vec![([0.0, 0.0], 1.0), ([0.0, 0.0], r)];
             let grid = conformal_polar_grid(r);
             let title = "circular slit map";
-            (report, distortion, None, map.uv, arcs, grid, circles, title)
+            (measured, None, map.uv, arcs, grid, circles, title)
         }
         SlitKind::Parallel => {
             let map = parallel_slit_map(mesh, &slit_options)
                 .context(|| format!("parallel slit map of {label}"))?;
             let seconds = start.elapsed().as_secs_f64();
             run.stage(Stage::Measuring)?;
-            let distortion = slit_distortion(&map.cut.mesh, &map.uv, &map.slit_loops()?)?;
-            let report = parallel_slit_report(
-                &ReportHead::new(Some(label), mesh, seconds),
-                &map,
-                &distortion.report,
-            );
+            let measured =
+                measure_parallel_slit(&ReportHead::new(Some(label), mesh, seconds), &map)?;
             let segments = map
                 .slits
                 .iter()
@@ -621,16 +606,7 @@ pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, 
             let squares = Texture::anchored_checkerboard([0.0, 0.0], TAU / 32.0);
             let cut = Some(map.cut.mesh);
             let title = "parallel slit map";
-            (
-                report,
-                distortion,
-                cut,
-                map.uv,
-                segments,
-                squares,
-                Vec::new(),
-                title,
-            )
+            (measured, cut, map.uv, segments, squares, Vec::new(), title)
         }
     };
     let out_mesh: &TriMesh = out_mesh.as_ref().unwrap_or(mesh);
@@ -639,8 +615,7 @@ pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, 
         pictures::layout_with_circles(out_mesh.triangles(), &uv, texture, &circles, curves, title)
     })?;
     run.render(|| pictures::surface_texture(out_mesh, &uv, texture))?;
-    run.distortion = Some(distortion.report);
-    Ok(report)
+    Ok(run.measured(measured))
 }
 
 /// The report of `koebe slit --kind circular`: the map `map` of the mesh of `head`, with its

@@ -2,12 +2,12 @@
 
 use crate::error::{Context, JobError};
 use crate::job::Run;
+use crate::measure::measure_sphere;
 use crate::options::{self, Center, Refine};
 use crate::output::tagged_path;
 use crate::pictures;
 use crate::report::{with_certificate, ReportHead};
 use crate::Stage;
-use koebe_conformal::distortion::{spatial_distortion, Outward};
 use koebe_conformal::sphere::{
     spherical_conformal_map, SphereCenter, SphereLandmark, SphereMap, SphereOptions, SphereRefine,
 };
@@ -73,7 +73,12 @@ pub(crate) fn sphere(run: &mut Run<'_>, options: &options::Sphere) -> Result<Val
         .context(|| format!("sphere map of {label}"))?;
     let seconds = start.elapsed().as_secs_f64();
     run.stage(Stage::Measuring)?;
-    let distortion = spatial_distortion(mesh, &map.positions, Outward::FromCenter([0.0; 3]))?;
+    let measured = measure_sphere(
+        &ReportHead::new(Some(label), mesh, seconds),
+        options.refine,
+        &map,
+    )?;
+    let distortion = &measured.distortion;
     if let Some(path) = run.outputs.map.as_deref() {
         let sphere = mesh.with_positions(map.positions.clone())?;
         run.files.mesh(path, &sphere, &WriteOptions::default())?;
@@ -90,15 +95,7 @@ pub(crate) fn sphere(run: &mut Run<'_>, options: &options::Sphere) -> Result<Val
         let picture = pictures::sphere_overlay(mesh, &map.positions, values)?;
         run.files.picture(&tagged_path(png, "overlay"), &picture)?;
     }
-    let d = distortion.report;
-    let report = sphere_report(
-        &ReportHead::new(Some(label), mesh, seconds),
-        options.refine,
-        &map,
-        &d,
-    );
-    run.distortion = Some(d);
-    Ok(report)
+    Ok(run.measured(measured))
 }
 
 /// The report of `koebe sphere`: the map `map` of the mesh of `head` onto the sphere with the

@@ -1,19 +1,17 @@
 //! Maps of closed surfaces: `sphere_map` (genus 0), `torus_map` (genus 1) and `hyperbolic_map`
 //! (genus 2 and more).
 
-use super::{choice, planar_output, run_map, timed, vertex_index, Coordinates, MapOutput};
+use super::{choice, measured, planar_output, run_map, vertex_index, Coordinates, MapOutput};
 use crate::arrays;
 use crate::errors::Failure;
 use crate::mesh::MeshArg;
-use koebe_conformal::distortion::{spatial_distortion, Outward};
 use koebe_conformal::hyperbolic::{hyperbolic_uniformization, HyperbolicOptions};
-use koebe_conformal::planar_distortion;
 use koebe_conformal::sphere::{
     spherical_conformal_map, SphereCenter, SphereLandmark, SphereOptions, SphereRefine,
 };
 use koebe_conformal::torus::torus_map as library_torus_map;
 use koebe_job::options::{Refine, TorusDomain};
-use koebe_job::reports::{self, ReportHead};
+use koebe_job::reports;
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -71,16 +69,12 @@ fn sphere_map<'py>(
             .with_refine(refine_value)
             .with_center(center_value)
             .with_landmarks(landmarks);
-        let (map, seconds) = timed(|| Ok(spherical_conformal_map(mesh, &options)?))?;
-        progress.report("measure", 0.0)?;
-        let distortion =
-            spatial_distortion(mesh, &map.positions, Outward::FromCenter([0.0; 3]))?.report;
-        let report = reports::sphere_report(
-            &ReportHead::new(None, mesh, seconds),
-            refine,
-            &map,
-            &distortion,
-        );
+        let (map, report) = measured(
+            mesh,
+            progress,
+            || Ok(spherical_conformal_map(mesh, &options)?),
+            |head, m| reports::measure_sphere(head, refine, m),
+        )?;
         Ok(MapOutput {
             coordinates: Coordinates::Sphere(map.positions),
             mesh: None,
@@ -111,28 +105,28 @@ fn torus_map<'py>(
         ],
     )?;
     run_map(py, &v, f.as_ref(), progress, move |mesh, progress| {
-        let (map, seconds) = timed(|| Ok(library_torus_map(mesh)?))?;
-        progress.report("measure", 0.0)?;
-        let distortion = planar_distortion(&map.cut.mesh, &map.uv)?.report;
-        let (out_mesh, uv, original) = match domain {
-            TorusDomain::Parallelogram => {
-                let recut = map.parallelogram()?;
-                (recut.mesh, recut.uv, None)
-            }
-            TorusDomain::Cut => (
-                map.cut.mesh.clone(),
-                map.uv.clone(),
-                Some(map.cut.original_vertex.clone()),
-            ),
-        };
-        let output = (out_mesh.vertex_count(), out_mesh.face_count());
-        let report = reports::torus_report(
-            &ReportHead::new(None, mesh, seconds),
-            &map,
-            domain,
-            output,
-            &distortion,
-        );
+        // The mesh the coordinates are written on (the cut mesh, or the parallelogram re-cut
+        // from it), which the report counts.
+        let mut written = None;
+        let (map, report) = measured(
+            mesh,
+            progress,
+            || Ok(library_torus_map(mesh)?),
+            |head, map| {
+                let (out_mesh, uv) = match domain {
+                    TorusDomain::Parallelogram => {
+                        let recut = map.parallelogram()?;
+                        (recut.mesh, recut.uv)
+                    }
+                    TorusDomain::Cut => (map.cut.mesh.clone(), map.uv.clone()),
+                };
+                let output = (out_mesh.vertex_count(), out_mesh.face_count());
+                written = Some((out_mesh, uv));
+                reports::measure_torus(head, map, domain, output)
+            },
+        )?;
+        let (out_mesh, uv) = written.expect("the torus map was measured");
+        let original = matches!(domain, TorusDomain::Cut).then_some(map.cut.original_vertex);
         Ok(planar_output(uv, Some(out_mesh), original, report))
     })
 }
@@ -148,16 +142,17 @@ fn hyperbolic_map<'py>(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     run_map(py, &v, f.as_ref(), progress, move |mesh, progress| {
-        let (map, seconds) = timed(|| {
-            Ok(hyperbolic_uniformization(
-                mesh,
-                &HyperbolicOptions::default(),
-            )?)
-        })?;
-        progress.report("measure", 0.0)?;
-        let distortion = planar_distortion(&map.cut.mesh, &map.positions)?.report;
-        let report =
-            reports::hyperbolic_report(&ReportHead::new(None, mesh, seconds), &map, &distortion)?;
+        let (map, report) = measured(
+            mesh,
+            progress,
+            || {
+                Ok(hyperbolic_uniformization(
+                    mesh,
+                    &HyperbolicOptions::default(),
+                )?)
+            },
+            reports::measure_hyperbolic,
+        )?;
         let original = map.cut.original_vertex;
         Ok(planar_output(
             map.positions,

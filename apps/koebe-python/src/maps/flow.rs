@@ -139,8 +139,7 @@ fn given_or_parsed<T>(
 
 /// A flow's layout, measured and reported as the command's job does.
 fn flow_output(mesh: &TriMesh, flow: FlowRun) -> Result<MapOutput, Failure> {
-    let distortion = reports::flow_distortion(&flow, LABEL)?;
-    let report = reports::flow_report(None, mesh, &flow, &distortion.report);
+    let report = reports::measure_flow(None, mesh, LABEL, &flow)?.report;
     let layout = flow.layout;
     let coordinates = match flow.domain {
         Domain::Sphere(points) => Coordinates::Sphere(points),

@@ -1,8 +1,8 @@
 //! One function per map, with the command line's options as keywords and its report as the
 //! result's `report`. Each runs the library exactly as the command does (same options, same
-//! calls), so the coordinates are the same to the bit, and builds the report with the command's
-//! own report builder (`koebe_job::reports`), so it has the same keys and values (but `input`,
-//! which is `None` for arrays, and `seconds`).
+//! calls), so the coordinates are the same to the bit, and measures and reports the map with the
+//! command's own measuring step (`koebe_job::reports::measure_*`), so the report has the same
+//! keys and values (but `input`, which is `None` for arrays, and `seconds`).
 //!
 //! Registration, remeshing and routing functions join here as their crates land: a module beside
 //! `planar` and `closed` whose functions build a [`MapOutput`] and are listed in [`register`].
@@ -16,8 +16,8 @@ use crate::errors::Failure;
 use crate::mesh::MeshArg;
 use crate::progress::Progress;
 use crate::reports::to_python;
-use koebe_conformal::{planar_distortion, DistortionReport};
-use koebe_job::reports::ReportHead;
+use koebe_job::reports::{Measured, ReportHead};
+use koebe_job::JobError;
 use koebe_mesh::TriMesh;
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
@@ -94,61 +94,30 @@ pub fn timed<T>(map: impl FnOnce() -> Result<T, Failure>) -> Result<(T, f64), Fa
     Ok((value, start.elapsed().as_secs_f64()))
 }
 
-/// Runs `map`, timed as the command line times it (the map alone), measures its planar
-/// distortion where `on` says (the coordinates of the map, and the cut mesh they are on where
-/// they are not on `mesh`) and
-/// builds the report with `report` (one of `koebe_job::reports`' builders) from a head naming no
-/// input file.
+/// Runs `map` on `mesh`, timed as the command line times it (the map alone), then `measure`, the
+/// command's measuring step (one of `koebe_job::reports::measure_*`), with a head naming no input
+/// file; returns the map and its report.
 pub fn measured<M>(
     mesh: &TriMesh,
     progress: &Progress,
     map: impl FnOnce() -> Result<M, Failure>,
-    on: impl FnOnce(&M) -> (Option<&TriMesh>, &[[f64; 2]]),
-    report: impl FnOnce(&ReportHead<'_>, &M, &DistortionReport) -> serde_json::Value,
-) -> Result<(M, serde_json::Value), Failure> {
-    measured_by(
-        mesh,
-        progress,
-        map,
-        |m| {
-            let (on_mesh, uv) = on(m);
-            Ok(planar_distortion(on_mesh.unwrap_or(mesh), uv)?.report)
-        },
-        report,
-    )
-}
-
-/// [`measured`] with the distortion taken by `measure`, for the maps whose certificate is not the
-/// plain planar one (the slit maps, certified with their slits traced there and back, as the
-/// command line certifies them).
-pub fn measured_by<M>(
-    mesh: &TriMesh,
-    progress: &Progress,
-    map: impl FnOnce() -> Result<M, Failure>,
-    measure: impl FnOnce(&M) -> Result<DistortionReport, Failure>,
-    report: impl FnOnce(&ReportHead<'_>, &M, &DistortionReport) -> serde_json::Value,
+    measure: impl FnOnce(&ReportHead<'_>, &M) -> Result<Measured, JobError>,
 ) -> Result<(M, serde_json::Value), Failure> {
     let (value, seconds) = timed(map)?;
     progress.report("measure", 0.0)?;
-    let distortion = measure(&value)?;
-    let report = report(&ReportHead::new(None, mesh, seconds), &value, &distortion);
-    Ok((value, report))
+    let measured = measure(&ReportHead::new(None, mesh, seconds), &value)?;
+    Ok((value, measured.report))
 }
 
 /// A library map whose coordinates `uv` are on the input mesh.
 pub trait OnInput {
-    /// The coordinates, one per input vertex.
-    fn uv(&self) -> &[[f64; 2]];
-    /// The same, taken out of the map.
+    /// The coordinates, one per input vertex, taken out of the map.
     fn into_uv(self) -> Vec<[f64; 2]>;
 }
 
 macro_rules! on_input {
     ($($map:ty),*) => {$(
         impl OnInput for $map {
-            fn uv(&self) -> &[[f64; 2]] {
-                &self.uv
-            }
             fn into_uv(self) -> Vec<[f64; 2]> {
                 self.uv
             }
@@ -157,21 +126,19 @@ macro_rules! on_input {
 }
 
 on_input!(
-    koebe_conformal::DiskMap,
     koebe_conformal::annulus::AnnulusMap,
-    koebe_conformal::quadrilateral::QuadrilateralMap,
     koebe_conformal::circle_domain::CircleDomainMap,
     koebe_conformal::slit::CircularSlitMap
 );
 
-/// A planar map of the input mesh, [`measured`] and reported by `report`, as its output.
+/// A planar map of the input mesh, [`measured`] by `measure`, as its output.
 pub fn planar_on_input<M: OnInput>(
     mesh: &TriMesh,
     progress: &Progress,
     map: impl FnOnce() -> Result<M, Failure>,
-    report: impl FnOnce(&ReportHead<'_>, &M, &DistortionReport) -> serde_json::Value,
+    measure: impl FnOnce(&ReportHead<'_>, &M) -> Result<Measured, JobError>,
 ) -> Result<MapOutput, Failure> {
-    let (map, report) = measured(mesh, progress, map, |m| (None, m.uv()), report)?;
+    let (map, report) = measured(mesh, progress, map, measure)?;
     Ok(planar_output(map.into_uv(), None, None, report))
 }
 

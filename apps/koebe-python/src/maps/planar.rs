@@ -1,7 +1,7 @@
 //! Maps into the plane of surfaces with boundary: `disk_map`, `annulus_map`, `rectangle_map`,
 //! `circle_domain_map`, `slit_map`, and the measure of any planar map, `distortion`.
 
-use super::{choice, measured, measured_by, planar_on_input, planar_output, run_map, vertex_index};
+use super::{choice, measured, planar_on_input, planar_output, run_map, vertex_index};
 use crate::arrays;
 use crate::errors::{guarded, Failure};
 use crate::mesh::MeshArg;
@@ -12,10 +12,7 @@ use koebe_conformal::circle_domain::{
 };
 use koebe_conformal::quadrilateral::{equal_arc_corners, quadrilateral_map};
 use koebe_conformal::slit::{circular_slit_map, parallel_slit_map, SlitOptions};
-use koebe_conformal::{
-    disk_map as library_disk_map, planar_distortion, slit_distortion, DiskBoundary, DiskMethod,
-    DiskOptions,
-};
+use koebe_conformal::{planar_distortion, DiskBoundary, DiskMethod, DiskOptions};
 use koebe_job::options::Method;
 use koebe_job::reports;
 use numpy::PyReadonlyArray2;
@@ -123,12 +120,15 @@ fn disk_map<'py>(
         if let Some(boundary) = boundary {
             options = options.with_boundary(boundary);
         }
-        planar_on_input(
+        // Onto a polygon, on the mesh with the dividing edges of its sides split, as the
+        // command line maps it.
+        let (sided, report) = measured(
             mesh,
             progress,
-            || Ok(library_disk_map(mesh, &options)?),
-            |head, m, d| reports::disk_report(head, method, m, d),
-        )
+            || Ok(reports::disk_map_on_sides(mesh, &options)?),
+            |head, m| reports::measure_disk(head, method, m),
+        )?;
+        Ok(planar_output(sided.map.uv, sided.split, None, report))
     })
 }
 
@@ -148,7 +148,7 @@ fn annulus_map<'py>(
             mesh,
             progress,
             || Ok(library_annulus_map(mesh, &options)?),
-            reports::annulus_report,
+            reports::measure_annulus,
         )
     })
 }
@@ -209,22 +209,24 @@ fn rectangle_map<'py>(
                     Corners::Given(c) => c,
                     Corners::Auto => equal_arc_corners(mesh)?,
                 };
-                planar_on_input(
+                // On the input, or on the input with its dividing edges split (its vertices
+                // first, the split points after them).
+                let (map, report) = measured(
                     mesh,
                     progress,
                     || Ok(quadrilateral_map(mesh, corners)?),
-                    reports::quadrilateral_report,
-                )
+                    reports::measure_quadrilateral,
+                )?;
+                Ok(planar_output(map.uv, map.split, None, report))
             }
             None => {
                 // The tube cut along its shortest seam onto [0, 1] x [0, module], as
-                // `koebe rectangle --tube`; measured on the tube cut along the seam.
+                // `koebe rectangle --tube`.
                 let (tube, report) = measured(
                     mesh,
                     progress,
                     || Ok(reports::tube_rectangle(mesh)?),
-                    |m| (Some(&m.annulus.cut.mesh), &m.annulus.log_polar),
-                    reports::tube_report,
+                    reports::measure_tube,
                 )?;
                 Ok(planar_output(tube.uv, Some(tube.mesh), None, report))
             }
@@ -257,7 +259,7 @@ fn circle_domain_map<'py>(
             mesh,
             progress,
             || Ok(library_circle_domain_map(mesh, &options)?),
-            reports::circle_domain_report,
+            reports::measure_circle_domain,
         )
     })
 }
@@ -281,21 +283,18 @@ fn slit_map<'py>(
             inner_loop,
         };
         if circular {
-            let (map, report) = measured_by(
+            planar_on_input(
                 mesh,
                 progress,
                 || Ok(circular_slit_map(mesh, &options)?),
-                |m| Ok(slit_distortion(mesh, &m.uv, &m.slit_loops(mesh)?)?.report),
-                reports::circular_slit_report,
-            )?;
-            Ok(planar_output(map.uv, None, None, report))
+                reports::measure_circular_slit,
+            )
         } else {
-            let (map, report) = measured_by(
+            let (map, report) = measured(
                 mesh,
                 progress,
                 || Ok(parallel_slit_map(mesh, &options)?),
-                |m| Ok(slit_distortion(&m.cut.mesh, &m.uv, &m.slit_loops()?)?.report),
-                reports::parallel_slit_report,
+                reports::measure_parallel_slit,
             )?;
             let original = map.cut.original_vertex;
             Ok(planar_output(
