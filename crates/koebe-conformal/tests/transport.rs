@@ -5,7 +5,7 @@
 use koebe_conformal::planar_distortion;
 use koebe_conformal::transport::{
     area_preserving_map, disk_transport, transport_energy, AreaPreservingOptions, TransportOptions,
-    TransportSites, VERTEX_SITES_MAX,
+    TransportSites, DEFAULT_LATTICE_SITES,
 };
 use koebe_mesh::io::read_mesh;
 use koebe_mesh::TriMesh;
@@ -209,14 +209,27 @@ fn the_area_preserving_map_of_the_face_scans_is_flip_free_and_area_preserving() 
             map.sites,
         );
         assert_eq!(d.flipped_faces, 0, "{name}");
-        // The small scan's own vertices make a fold-free map; the larger one goes to the
-        // lattice with a single solve.
-        let (sites, solves) = if mesh.vertex_count() > VERTEX_SITES_MAX {
-            (TransportSites::Lattice(mesh.vertex_count()), 1)
-        } else {
-            (TransportSites::MeshVertices, 1)
+        // Both go to the lattice, one site per vertex within the default's bounds.
+        let (lo, hi) = DEFAULT_LATTICE_SITES;
+        let sites = TransportSites::Lattice(mesh.vertex_count().clamp(lo, hi));
+        assert_eq!(map.sites, sites, "{name}");
+        // With the lattice sites at the mass centres of their cells' measure (point-sampled
+        // sites, before: 34 folded faces on the bundled face and a mean of 0.139 there; the
+        // small scan's vertices: 0.137).
+        let (folds, mean) = match name {
+            "face/bff_face.obj.gz" => (2, 0.09),
+            _ => (0, 0.1),
         };
-        assert_eq!((map.sites, map.solves), (sites, solves), "{name}");
+        assert!(
+            map.fold_repair.bad_faces_before <= folds,
+            "{name}: {} folded faces",
+            map.fold_repair.bad_faces_before
+        );
+        assert!(
+            d.log_area_ratio.mean < mean,
+            "{name}: {}",
+            d.log_area_ratio.mean
+        );
         assert!(
             d.log_area_ratio.mean < 0.5 * conformal.log_area_ratio.mean,
             "{name}"
@@ -249,4 +262,29 @@ fn the_area_distortion_of_the_hemisphere_nearly_vanishes() {
     assert_eq!(d.flipped_faces, 0);
     assert!(d.log_area_ratio.mean < 0.01, "{}", d.log_area_ratio.mean);
     assert!(d.log_area_ratio.p95 < 0.03, "{}", d.log_area_ratio.p95);
+}
+
+/// The camel head's centred lattice flips two needles that the local repair cannot mend (the
+/// repair would lay out 11,325 of its 11,381 vertices again, the mean |log area ratio| rising to
+/// 2.30); the point-sampled lattice's 15 folds are mended by moving 39 vertices.
+#[test]
+#[ignore = "extended data set: needs KOEBE_DATA"]
+fn the_camel_heads_map_keeps_its_repair_local() {
+    let path = koebe_testdata::extended("meshes/libigl_camelhead.off");
+    let mesh = read_mesh(&path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .mesh;
+    let map = area_preserving_map(&mesh, &AreaPreservingOptions::default()).unwrap();
+    let d = planar_distortion(&mesh, &map.uv).unwrap().report;
+    eprintln!(
+        "camel head: sites {:?}, repair {:?}, mean {:.4}",
+        map.sites, map.fold_repair, d.log_area_ratio.mean
+    );
+    assert_eq!(d.flipped_faces, 0);
+    assert!(
+        map.fold_repair.moved_vertices < 100,
+        "{} vertices moved",
+        map.fold_repair.moved_vertices
+    );
+    assert!(d.log_area_ratio.mean < 0.4, "{}", d.log_area_ratio.mean);
 }

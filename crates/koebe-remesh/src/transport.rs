@@ -23,7 +23,7 @@
 //! shears. Measured on the bump of the tests (4,000 vertices, `c = 1`, vertex density over the
 //! cap `r < 0.2` against the ring `0.6 < r < 0.9`, predicted 11.4): the pulled-back lattice
 //! reaches 9.7 at 30 degrees (without the angle limit it met the prediction to 0.1% on the cap
-//! `r < 0.15`, with angles down to 9 degrees); the sizing here reaches 11.0 at 30 degrees.
+//! `r < 0.15`, with angles down to 9 degrees); the sizing here reaches 11.1 at 30 degrees.
 
 use crate::chart::Chart;
 use crate::error::RemeshError;

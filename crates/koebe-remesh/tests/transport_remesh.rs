@@ -71,8 +71,8 @@ fn cap_over_ring(mesh: &TriMesh, c: f64) -> (f64, f64) {
 
 #[test]
 fn vertex_density_on_a_bump_follows_the_curvature_measure() {
-    // Measured: 0.996 for 1 at c = 0 and 11.0 for 11.4 at c = 1 (at c = 3, 28.3 for 31.6: the
-    // steeper the target, the more splitting lags behind it). The curvature sizing at C = 0,
+    // Measured: 1.01 for 1 at c = 0 and 11.1 for 11.4 at c = 1 (at c = 3, with point-sampled
+    // transport sites, 28.3 for 31.6: the steeper the target, the more splitting lags behind it). The curvature sizing at C = 0,
     // uniform, gives 1.12: the test tells them apart.
     let input = bump();
     for c in [0.0, 1.0] {

@@ -6,24 +6,36 @@
 //!
 //! Two choices of the transport's sites ([`TransportSites`]):
 //! - the mesh's own vertices, each carrying its share of the measure, each moved to its cell's
-//!   centroid: the textbook discrete map. On a scan, whose connectivity disagrees with the power
-//!   diagram's, neighbouring centroids can swap order: on the bundled face (17k vertices) 90
-//!   faces flip.
-//! - a hexagonal lattice of the disk (with samples on the circle), each site carrying the measure
-//!   of its Delaunay dual area with the density interpolated from the mesh's vertices; the
-//!   centroid map of the lattice, linear on its Delaunay triangles, is then applied to every mesh
-//!   vertex. The lattice is well shaped and the density smooth, so the map is an embedding there,
-//!   and the mesh's vertices follow it: on the bundled face 34 faces fold (repaired locally), the
-//!   mean of |log area ratio| being 0.13 against 0.75 for the conformal map. Where the conformal
-//!   factor spans many orders of magnitude over few vertices (the small face scan, conformal
-//!   log area ratios up to 27) the lattice is too coarse there and the vertices do better.
+//!   centroid: the textbook discrete map.
+//! - a hexagonal lattice of the disk (with samples on the circle, which stay there); each other
+//!   site carries the measure of its barycentric dual cell, integrated by a quadrature that
+//!   interpolates the density from the mesh's vertices, and sits at that measure's mass centre.
+//!   The centroid map of the sites, linear on their Delaunay triangles, is then applied to every
+//!   mesh vertex.
 //!
-//! By default a mesh of at most [`VERTEX_SITES_MAX`] vertices tries its vertices first and the
-//! lattice only when their map folds; a larger mesh goes to the lattice at once, with one
-//! transport solve. Measured: on every scan above a few thousand vertices the vertices' map folds
-//! (the bundled face, 17k vertices: 90 faces, against 34 on the lattice; the camel head
-//! subdivided once, 45k: 772 against 12), and their solve is the slower one (on the bundled face
-//! 6.2 s against 3.5 s, dev build), so trying them first only doubles the time.
+//! Why the vertices' map folds. The discrete map sends a site to the mass centre of its power
+//! cell, which is the image of the mass centre of the measure the site stands for, not of the site
+//! itself; the two differ by the site's offset from that mass centre. A mesh vertex of a scan sits
+//! off the mass centre of its star by a fraction of its edges, in directions that change from
+//! vertex to vertex (the stars are irregular), and faces thinner than that offset flip: on the
+//! bundled face (17k vertices) 90 faces, on the camel head subdivided once (45k) 772. A lattice
+//! site sampled at its own position has the same fault where the density varies fast across its
+//! cell: the conformal map shrinks closed eyes and lips by up to e^10 in area, and the lattice
+//! with point-sampled masses folded 34 faces of the bundled face and kept a mean |log area ratio|
+//! of 0.139. With the masses integrated and the sites at their mass centres, 2 faces fold there
+//! and the mean is 0.080 (what 40,000 point-sampled sites gave, at 17,157 sites); on the small
+//! face scan (1,180 vertices) the lattice gives 0.089 against 0.137 for the vertices. So by
+//! default every mesh takes the lattice, one solve.
+//!
+//! What is left: faces that are needles in the conformal map (heights of 1e-5 of the disk against
+//! edges of 1e-3, thin on the surface too) and that the map stretches 20 to 40 times still flip
+//! where they straddle a lattice edge, since the piecewise-linear map bends there. On the camel
+//! head the centred lattice flips 2 such faces that the local untangling cannot mend, and the fold
+//! repair (a convex combination map over growing rings) would lay out most of the mesh again; so
+//! when the repair needs rings the point-sampled lattice ([`TransportSites::SampledLattice`]) is
+//! solved as well and the map whose repair moved fewer vertices is kept (the camel head: 15
+//! faces, mended by moving 39 vertices). On the camel head subdivided once (45k vertices) both
+//! lattices end in a repair of nearly every vertex.
 //!
 //! The density of `mu` at a vertex is its area (a third of its faces', in space) over its area in
 //! the conformal map, `e^{2 lambda_i}`; the curvature term is `|K_i|` (the angle defect at interior
@@ -34,7 +46,7 @@ use super::regular::regular_triangulation;
 use super::{disk_transport, DiskTransport, TransportOptions};
 use crate::disk::{disk_map, DiskBoundary, DiskMethod, DiskOptions};
 use crate::error::ConformalError;
-use crate::fold_repair::{bad_faces, repair_folds, FoldRepair};
+use crate::fold_repair::{repair_folds, FoldRepair};
 use koebe_discrete::locate::PlanarLocator;
 use koebe_mesh::geometry::{corner_angles, face_areas};
 use koebe_mesh::TriMesh;
@@ -47,8 +59,12 @@ use std::f64::consts::TAU;
 pub enum TransportSites {
     /// At the mesh's vertices.
     MeshVertices,
-    /// At about this many points of a hexagonal lattice of the disk.
+    /// At about this many points of a hexagonal lattice of the disk, moved to the mass centres
+    /// of the measure of their cells.
     Lattice(usize),
+    /// At about this many points of a hexagonal lattice of the disk, each carrying the density
+    /// at its own position times its cell's area.
+    SampledLattice(usize),
 }
 
 /// Settings of [`area_preserving_map`].
@@ -57,10 +73,9 @@ pub struct AreaPreservingOptions {
     /// The weight `c` of the absolute Gaussian curvature measure against the area measure (both
     /// normalized to total 1); 0 gives the area-preserving map.
     pub curvature: f64,
-    /// The sites; `None`, for a mesh of at most [`VERTEX_SITES_MAX`] vertices, takes the mesh's
-    /// vertices when their centroid map flips no face, and otherwise whichever of them and a
-    /// lattice of as many points as the mesh has vertices (clamped to `[1000, 20000]`) flips
-    /// fewer; for a larger mesh, that lattice (module documentation).
+    /// The sites; `None` takes a centred lattice of as many points as the mesh has vertices,
+    /// clamped to [`DEFAULT_LATTICE_SITES`], and the point-sampled one too when the first map's
+    /// folds need more than the local repair (module documentation).
     pub sites: Option<TransportSites>,
     /// The transport solve.
     pub transport: TransportOptions,
@@ -94,14 +109,11 @@ pub struct AreaPreservingMap {
     pub transport: DiskTransport,
     /// The repair of any face the map still flips ([`crate::fold_repair`]).
     pub fold_repair: FoldRepair,
-    /// Transport problems solved: 2 when the mesh's vertices were tried and their map folded.
-    #[serde(skip)]
-    pub solves: usize,
 }
 
-/// Meshes of more vertices than this go straight to the lattice when the sites are not given
-/// (module documentation).
-pub const VERTEX_SITES_MAX: usize = 5000;
+/// The smallest and largest lattice taken when the sites are not given: on the hemisphere (2,051
+/// vertices) 2,051 sites leave a p95 of |log area ratio| of 0.029, 4,000 sites 0.017.
+pub const DEFAULT_LATTICE_SITES: (usize, usize) = (4000, 20000);
 
 /// Per vertex: the area density `e^{2 lambda}` and the curvature density `|K|`, both per unit
 /// area of the conformal map `uv`, and the vertex's area in that map.
@@ -189,6 +201,89 @@ fn delaunay(points: &[[f64; 2]]) -> Result<Vec<[u32; 3]>, ConformalError> {
         .collect())
 }
 
+/// Sub-triangles per side of each lattice triangle in [`dual_quadrature`].
+const QUADRATURE_SPLIT: usize = 3;
+
+/// A quadrature of the barycentric dual cells of a triangulation: each triangle split into
+/// `QUADRATURE_SPLIT^2` equal sub-triangles, each sampled at its centroid with its area as the
+/// weight, and each sample given to the triangle's corner of largest barycentric weight.
+/// Returns the samples, their owners and weights.
+fn dual_quadrature(
+    points: &[[f64; 2]],
+    triangles: &[[u32; 3]],
+) -> (Vec<[f64; 2]>, Vec<u32>, Vec<f64>) {
+    let k = QUADRATURE_SPLIT;
+    // Barycentric weights of the sub-triangle centroids: the "upward" ones (i, j), then the
+    // "downward" ones.
+    let mut bary: Vec<[f64; 3]> = Vec::with_capacity(k * k);
+    let kf = k as f64;
+    for i in 0..k {
+        for j in 0..k - i {
+            let (a, b) = ((i as f64 + 1.0 / 3.0) / kf, (j as f64 + 1.0 / 3.0) / kf);
+            bary.push([1.0 - a - b, a, b]);
+            if i + j + 1 < k {
+                let (a, b) = ((i as f64 + 2.0 / 3.0) / kf, (j as f64 + 2.0 / 3.0) / kf);
+                bary.push([1.0 - a - b, a, b]);
+            }
+        }
+    }
+    let n = triangles.len() * bary.len();
+    let (mut samples, mut owner, mut weight) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
+    for t in triangles {
+        let [a, b, c] = t.map(|v| points[v as usize]);
+        let area = 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])).abs();
+        for w in &bary {
+            samples.push([
+                w[0] * a[0] + w[1] * b[0] + w[2] * c[0],
+                w[0] * a[1] + w[1] * b[1] + w[2] * c[1],
+            ]);
+            let corner = (0..3).fold(0, |best, c| if w[c] > w[best] { c } else { best });
+            owner.push(t[corner]);
+            weight.push(area / bary.len() as f64);
+        }
+    }
+    (samples, owner, weight)
+}
+
+/// The lattice's points as samples of their own barycentric dual cells: each point owns one
+/// sample, itself, weighted by a third of the area of its triangles.
+fn point_quadrature(
+    points: &[[f64; 2]],
+    triangles: &[[u32; 3]],
+) -> (Vec<[f64; 2]>, Vec<u32>, Vec<f64>) {
+    let mut cell = vec![0.0; points.len()];
+    for t in triangles {
+        let [a, b, c] = t.map(|v| points[v as usize]);
+        let third = ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])).abs() / 6.0;
+        for &v in t {
+            cell[v as usize] += third;
+        }
+    }
+    (points.to_vec(), (0..points.len() as u32).collect(), cell)
+}
+
+/// The first moments of the combined measure of [`combine`]: per site, the moments of its area
+/// and curvature parts (`moment[i][part]`) normalized by the parts' totals and weighed by `c`.
+fn combine_moments(
+    moment: &[[[f64; 2]; 2]],
+    area_part: &[f64],
+    curvature_part: &[f64],
+    c: f64,
+) -> Vec<[f64; 2]> {
+    let ta: f64 = area_part.iter().sum();
+    let tk: f64 = curvature_part.iter().sum();
+    moment
+        .iter()
+        .map(|m| {
+            std::array::from_fn(|k| m[0][k] / ta + if tk > 0.0 { c * m[1][k] / tk } else { 0.0 })
+        })
+        .collect()
+}
+
 /// Barycentric weights of `p` in the triangle `t` (not clamped: outside it they extrapolate).
 fn barycentric(points: &[[f64; 2]], t: [u32; 3], p: [f64; 2]) -> [f64; 3] {
     let [a, b, c] = t.map(|v| points[v as usize]);
@@ -271,46 +366,31 @@ pub fn area_preserving_map(
         is_boundary[v as usize] = true;
     }
     let densities = vertex_densities(mesh, &conformal_uv, &is_boundary);
-    let solve = |sites| {
-        transport_map(
+    let solve = |sites| -> Result<_, ConformalError> {
+        let (mut uv, transport) = transport_map(
             mesh,
             &conformal_uv,
             &is_boundary,
             &densities,
             sites,
             options,
-        )
+        )?;
+        let repair = repair_folds(mesh, &mut uv)?;
+        Ok((sites, uv, transport, repair))
     };
-    let lattice = TransportSites::Lattice(mesh.vertex_count().clamp(1000, 20000));
-    let chosen = match options.sites {
-        Some(sites) => Some(sites),
-        None if mesh.vertex_count() > VERTEX_SITES_MAX => Some(lattice),
-        None => None,
-    };
-    let mut solves = 1;
-    let (sites, mut uv, transport) = match chosen {
-        Some(sites) => {
-            let (uv, transport) = solve(sites)?;
-            (sites, uv, transport)
+    let (lo, hi) = DEFAULT_LATTICE_SITES;
+    let count = mesh.vertex_count().clamp(lo, hi);
+    let mut best = solve(options.sites.unwrap_or(TransportSites::Lattice(count)))?;
+    // Needles that the centred lattice's map still flips can defeat the local repair (module
+    // documentation); then the point-sampled lattice, whose folds differ, is tried too and the map
+    // whose repair moved fewer vertices kept.
+    if options.sites.is_none() && best.3.rings > 0 {
+        let other = solve(TransportSites::SampledLattice(count))?;
+        if other.3.moved_vertices < best.3.moved_vertices {
+            best = other;
         }
-        None => {
-            let (uv, transport) = solve(TransportSites::MeshVertices)?;
-            let folded = bad_faces(mesh, &uv).len();
-            match folded {
-                0 => (TransportSites::MeshVertices, uv, transport),
-                _ => {
-                    solves = 2;
-                    let (uv2, transport2) = solve(lattice)?;
-                    if bad_faces(mesh, &uv2).len() < folded {
-                        (lattice, uv2, transport2)
-                    } else {
-                        (TransportSites::MeshVertices, uv, transport)
-                    }
-                }
-            }
-        }
-    };
-    let fold_repair = repair_folds(mesh, &mut uv)?;
+    }
+    let (sites, uv, transport, fold_repair) = best;
     Ok(AreaPreservingMap {
         uv,
         conformal_uv,
@@ -318,7 +398,6 @@ pub fn area_preserving_map(
         sites,
         transport,
         fold_repair,
-        solves,
     })
 }
 
@@ -354,29 +433,51 @@ fn transport_map(
                 .collect();
             (uv, transport)
         }
-        TransportSites::Lattice(count) => {
+        TransportSites::Lattice(count) | TransportSites::SampledLattice(count) => {
+            let centred = matches!(sites, TransportSites::Lattice(_));
             let (lattice, rim) = disk_lattice(count);
             let triangles = delaunay(&lattice)?;
-            let mut cell = vec![0.0; lattice.len()];
-            for t in &triangles {
-                let [a, b, c] = t.map(|v| lattice[v as usize]);
-                let third =
-                    ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])).abs() / 6.0;
-                for &v in t {
-                    cell[v as usize] += third;
-                }
-            }
             let per_vertex: Vec<[f64; 2]> = density
                 .iter()
                 .zip(curvature)
                 .map(|(&d, &k)| [d, k])
                 .collect();
-            let at_sites =
-                interpolate(conformal_uv, mesh.triangles(), &per_vertex, &lattice, false)?;
-            let area: Vec<f64> = at_sites.iter().zip(&cell).map(|(d, a)| d[0] * a).collect();
-            let curv: Vec<f64> = at_sites.iter().zip(&cell).map(|(d, a)| d[1] * a).collect();
+            let (samples, owner, weight) = if centred {
+                dual_quadrature(&lattice, &triangles)
+            } else {
+                point_quadrature(&lattice, &triangles)
+            };
+            let at = interpolate(conformal_uv, mesh.triangles(), &per_vertex, &samples, false)?;
+            // Per site and part (area, curvature): mass and first moment.
+            let mut mass = vec![[0.0; 2]; lattice.len()];
+            let mut moment = vec![[[0.0; 2]; 2]; lattice.len()];
+            for ((x, &i), (&w, d)) in samples.iter().zip(&owner).zip(weight.iter().zip(&at)) {
+                for part in 0..2 {
+                    let m = w * d[part];
+                    mass[i as usize][part] += m;
+                    moment[i as usize][part][0] += m * x[0];
+                    moment[i as usize][part][1] += m * x[1];
+                }
+            }
+            let area: Vec<f64> = mass.iter().map(|m| m[0]).collect();
+            let curv: Vec<f64> = mass.iter().map(|m| m[1]).collect();
             let masses = combine(&area, &curv, options.curvature);
-            let transport = disk_transport(&lattice, &masses, &options.transport)?;
+            let centres = combine_moments(&moment, &area, &curv, options.curvature);
+            // The sites: the circle samples where they are, every other at the mass centre of
+            // the measure it carries.
+            let sites: Vec<[f64; 2]> = (0..lattice.len())
+                .map(|s| {
+                    let m = masses[s];
+                    if s < rim || m <= 0.0 {
+                        lattice[s]
+                    } else {
+                        [centres[s][0] / m, centres[s][1] / m]
+                    }
+                })
+                .collect();
+            let transport = disk_transport(&sites, &masses, &options.transport)?;
+            let triangles = delaunay(&sites)?;
+            let lattice = sites;
             let image: Vec<[f64; 2]> = (0..lattice.len())
                 .map(|s| {
                     let c = transport.centroids[s];
@@ -387,7 +488,7 @@ fn transport_map(
                     }
                 })
                 .collect();
-            let uv = interpolate(&lattice, &triangles, &image, conformal_uv, true)?
+            let uv: Vec<[f64; 2]> = interpolate(&lattice, &triangles, &image, conformal_uv, true)?
                 .into_iter()
                 .zip(is_boundary)
                 .map(|(c, &b)| if b { on_circle(c) } else { c })

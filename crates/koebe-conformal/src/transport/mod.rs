@@ -31,7 +31,8 @@ mod cells;
 mod regular;
 
 pub use area::{
-    area_preserving_map, AreaPreservingMap, AreaPreservingOptions, TransportSites, VERTEX_SITES_MAX,
+    area_preserving_map, AreaPreservingMap, AreaPreservingOptions, TransportSites,
+    DEFAULT_LATTICE_SITES,
 };
 
 use crate::error::ConformalError;
