@@ -161,24 +161,35 @@ fn flatten_sphere_with_cones_from_a_file() {
         .collect();
     let file = dir.join("cones.txt");
     std::fs::write(&file, text).unwrap();
-    let MapRun { report, .. } = run_map(
-        &dir,
-        "bunny",
-        &["flatten", path_str(&mesh), "--cones", path_str(&file)],
-        true,
-    );
-    assert_flow_keys(&report);
-    assert_eq!(report["method"], "cetm-cones");
-    assert!(number(&report, "curvature_residual") < 1e-10, "{report}");
-    assert!(number(&report, "seam_gap") < 1e-9, "{report}");
-    let listed = report["cones"].as_array().unwrap();
-    assert_eq!(listed.len(), 6);
-    let total: f64 = listed
-        .iter()
-        .map(|c| c["curvature"].as_f64().unwrap())
-        .sum();
-    assert!((total - 4.0 * PI).abs() < 1e-12, "{total}");
-    assert!(report["log_area_ratio_without_cones"].is_null());
+    // CETM (the discretely conformal metric) and the linear BFF flattening, the default.
+    for (method, name) in [("cetm", "cetm-cones"), ("auto", "bff-cones")] {
+        let MapRun { report, .. } = run_map(
+            &dir,
+            "bunny",
+            &[
+                "flatten",
+                path_str(&mesh),
+                "--cones",
+                path_str(&file),
+                "--method",
+                method,
+            ],
+            true,
+        );
+        assert_flow_keys(&report);
+        assert_eq!(report["method"], name);
+        assert!(number(&report, "curvature_residual") < 1e-10, "{report}");
+        assert!(number(&report, "seam_gap") < 1e-9, "{report}");
+        assert_eq!(report["flipped_faces"], 0, "{report}");
+        let listed = report["cones"].as_array().unwrap();
+        assert_eq!(listed.len(), 6);
+        let total: f64 = listed
+            .iter()
+            .map(|c| c["curvature"].as_f64().unwrap())
+            .sum();
+        assert!((total - 4.0 * PI).abs() < 1e-12, "{total}");
+        assert!(report["log_area_ratio_without_cones"].is_null());
+    }
 }
 
 #[test]

@@ -93,22 +93,7 @@ impl Seams {
         let original: Vec<usize> = original_vertex.iter().map(|&v| v as usize).collect();
         // Twin edges: layout edges copying one surface edge, with different copies at both ends
         // (a pair sharing a copy is a face that straddles the cut, not a seam).
-        let mut by_surface_edge: HashMap<(usize, usize), Vec<(u32, u32)>> = HashMap::new();
-        for t in mesh.triangles() {
-            for k in 0..3 {
-                let (c, d) = (t[k], t[(k + 1) % 3]);
-                let (v, w) = (original[c as usize], original[d as usize]);
-                let (key, pair) = if v < w {
-                    ((v, w), (c, d))
-                } else {
-                    ((w, v), (d, c))
-                };
-                let list = by_surface_edge.entry(key).or_default();
-                if !list.contains(&pair) {
-                    list.push(pair);
-                }
-            }
-        }
+        let by_surface_edge = layout_edges_by_surface_edge(mesh, original_vertex);
         // Relations between copies of one vertex: rotation from copy `from` to copy `to`.
         let mut relations: Vec<Vec<(u32, u32, C)>> = vec![Vec::new(); n];
         for list in by_surface_edge.values() {
@@ -181,6 +166,31 @@ impl Seams {
         let r = self.copies[self.original[c]][0] as usize;
         add(uv[r], mul(conj(self.rotation[c]), sub(z, uv[c])))
     }
+}
+
+/// The layout edges of `mesh` grouped by the surface edge they copy (keyed by its ends, the
+/// smaller first), each as (copy of the smaller end, copy of the larger), once each.
+pub(crate) fn layout_edges_by_surface_edge(
+    mesh: &TriMesh,
+    original_vertex: &[u32],
+) -> HashMap<(u32, u32), Vec<(u32, u32)>> {
+    let mut by_surface_edge: HashMap<(u32, u32), Vec<(u32, u32)>> = HashMap::new();
+    for t in mesh.triangles() {
+        for k in 0..3 {
+            let (c, d) = (t[k], t[(k + 1) % 3]);
+            let (v, w) = (original_vertex[c as usize], original_vertex[d as usize]);
+            let (key, pair) = if v < w {
+                ((v, w), (c, d))
+            } else {
+                ((w, v), (d, c))
+            };
+            let list = by_surface_edge.entry(key).or_default();
+            if !list.contains(&pair) {
+                list.push(pair);
+            }
+        }
+    }
+    by_surface_edge
 }
 
 /// Repairs the folds of the seamed layout `uv` of `mesh` (the surface cut open; layout vertex `c`

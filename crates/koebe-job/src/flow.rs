@@ -6,14 +6,15 @@ use crate::error::{Context, JobError};
 use crate::job::Run;
 use crate::measure::measure_flow;
 use crate::options;
+use crate::options::FlattenMethod;
 use crate::pictures;
 use crate::report::distortion_fields;
 use crate::Stage;
 use koebe_conformal::distortion::Distortion;
 use koebe_conformal::distortion::{spatial_distortion, Outward};
 use koebe_conformal::flow::{
-    cetm, cone_flatten, CetmOptions, CetmResult, CetmTarget, ConeFlattening, ConeOptions,
-    ConePlacement, FlowError,
+    bff_cone_flatten, cetm, cone_flatten, CetmOptions, CetmResult, CetmTarget, ConeFlattening,
+    ConeOptions, ConePlacement, FlowError,
 };
 use koebe_conformal::seam_repair::repair_seamed_folds;
 use koebe_conformal::{planar_distortion, DistortionReport, Summary};
@@ -354,7 +355,7 @@ pub(crate) fn flatten(run: &mut Run<'_>, options: &options::Flatten) -> Result<V
     run.stage(Stage::Reading)?;
     let cones = Cones::parse(&options.cones, mesh.vertex_count())?;
     run.stage(Stage::Mapping)?;
-    let flow = flatten_surface(mesh, label, cones, options.quarter_turns)?;
+    let flow = flatten_surface_with(mesh, label, cones, options.quarter_turns, options.method)?;
     run.warnings.extend(flow.warnings.iter().cloned());
     write_flow(run, flow)
 }
@@ -369,6 +370,18 @@ pub fn flatten_surface(
     label: &str,
     cones: Cones,
     quarter_turns: bool,
+) -> Result<FlowRun, JobError> {
+    flatten_surface_with(mesh, label, cones, quarter_turns, FlattenMethod::Auto)
+}
+
+/// [`flatten_surface`] with the method of a closed genus-0 surface with cones: linear boundary
+/// first flattening ([`bff_flatten_sphere`]) unless `method` is [`FlattenMethod::Cetm`].
+pub fn flatten_surface_with(
+    mesh: &TriMesh,
+    label: &str,
+    cones: Cones,
+    quarter_turns: bool,
+    method: FlattenMethod,
 ) -> Result<FlowRun, JobError> {
     let mut warnings = Vec::new();
     let topology = Topology::new(mesh)?;
@@ -436,6 +449,12 @@ pub fn flatten_surface(
                 option: "cones",
                 reason: format!("{label} is a closed genus-0 surface: it has no flat metric, so cones are needed: --cones auto:N (N >= 3) or --cones FILE (curvatures summing to 4 pi, e.g. eight vertices with 0.5pi each)"),
             })
+        }
+        (Shape::Sphere, Some(placement)) if method != FlattenMethod::Cetm => {
+            let quantum = quarter_turns.then_some(FRAC_PI_2);
+            let mut flow = bff_flatten_sphere(mesh, label, &placement, quantum)?;
+            flow.seconds = start.elapsed().as_secs_f64();
+            (flow, None)
         }
         (shape, Some(placement)) => {
             let method = match placement {
@@ -571,4 +590,50 @@ pub(crate) fn cetm_run(
         without_cones: None,
         warnings: Vec::new(),
     }
+}
+
+/// Linear cone flattening of the closed genus-0 `mesh` by boundary first flattening
+/// ([`koebe_conformal::flow::bff_cone_flatten`]): cones, the cut through them, the layout of the
+/// cut surface on the input faces and its fold repair, as a [`FlowRun`] (`seconds` left 0).
+fn bff_flatten_sphere(
+    mesh: &TriMesh,
+    label: &str,
+    placement: &ConePlacement,
+    quantum: Option<f64>,
+) -> Result<FlowRun, JobError> {
+    let flat = bff_cone_flatten(mesh, placement, quantum)
+        .context(|| format!("cone flattening of {label}"))?;
+    let method = match placement {
+        ConePlacement::Greedy { .. } => "bff-cones-auto",
+        ConePlacement::Given(_) => "bff-cones",
+    };
+    let layout = FlowLayout {
+        mesh: flat.cut.mesh.clone(),
+        uv: flat.uv.clone(),
+        original_vertex: flat.cut.original_vertex.clone(),
+        seam_gap: Some(flat.seam_gap),
+        placed_by_nearest_copy: 0,
+    };
+    let mut extra = Map::new();
+    extra.insert("fold_repair".into(), json!(flat.fold_repair));
+    extra.insert(
+        "cut_edges".into(),
+        json!(flat.cut.is_cut_edge.iter().filter(|&&c| c).count()),
+    );
+    extra.insert("factorizations".into(), json!(flat.factorizations));
+    Ok(FlowRun {
+        method: method.to_string(),
+        seconds: 0.0,
+        iterations: 0,
+        curvature_residual: flat.residual,
+        converged: flat.residual < 1e-8,
+        flips: 0,
+        cones: flat.cones.clone(),
+        layout,
+        domain: Domain::Plane,
+        extra,
+        head: Map::new(),
+        without_cones: None,
+        warnings: Vec::new(),
+    })
 }

@@ -244,6 +244,11 @@ pub struct Flatten {
     /// Round the curvatures of `auto` cones to multiples of pi/2 (cones that suit quad meshes).
     #[cfg_attr(feature = "clap", arg(long))]
     pub quarter_turns: bool,
+    /// How a closed genus-0 surface is flattened with its cones: `auto` (linear, by boundary
+    /// first flattening), `bff` (the same) or `cetm` (the discretely conformal flat cone metric
+    /// by CETM's Newton iterations, slower). Disks and tori are flattened by CETM.
+    #[cfg_attr(feature = "clap", arg(long, default_value = "auto"))]
+    pub method: FlattenMethod,
 }
 
 impl Default for Flatten {
@@ -251,8 +256,21 @@ impl Default for Flatten {
         Self {
             cones: "none".to_string(),
             quarter_turns: false,
+            method: FlattenMethod::Auto,
         }
     }
+}
+
+value_enum! {
+    /// How `flatten` flattens a closed genus-0 surface with cones.
+    FlattenMethod {
+        /// Boundary first flattening (linear), as `bff`.
+        Auto => "auto",
+        /// Boundary first flattening with cones (Sawhney and Crane 2017): linear solves.
+        Bff => "bff",
+        /// CETM (Springborn, Schroder and Pinkall 2008): the discretely conformal flat cone metric.
+        Cetm => "cetm",
+    } default Auto
 }
 
 value_enum! {

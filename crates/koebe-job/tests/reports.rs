@@ -187,7 +187,8 @@ fn jobs_serialize_to_the_manifest_format_and_back() {
         job.command,
         koebe_job::MapCommand::Flatten(koebe_job::options::Flatten {
             cones: "none".into(),
-            quarter_turns: false
+            quarter_turns: false,
+            method: koebe_job::options::FlattenMethod::Auto,
         })
     );
     // A misspelt option, an unknown command, a missing required option, two inputs.

@@ -339,7 +339,7 @@ pub fn run(args: &Args) -> Result<()> {
         let mesh = decode(name, bytes, format)?;
         let command = MapCommand::Flatten(options::Flatten {
             cones: format!("auto:{cones}"),
-            quarter_turns: false,
+            ..options::Flatten::default()
         });
         let outputs = map_outputs(&flow_dir, name, &format!("flatten-auto-{cones}"));
         demo.job(name, &mesh, command, None, outputs)?;

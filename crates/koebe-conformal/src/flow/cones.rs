@@ -387,7 +387,7 @@ fn shortest_edge_paths(
 /// curvatures must still sum to `2 pi chi`: when `2 pi chi` is a multiple of `q`, the cones
 /// whose rounding moved them most are moved by one quantum the other way until the sum fits;
 /// otherwise the curvatures are kept unrounded.
-fn round_cones(raw: &[(usize, f64)], q: f64, chi: Option<i64>) -> Vec<(usize, f64)> {
+pub(crate) fn round_cones(raw: &[(usize, f64)], q: f64, chi: Option<i64>) -> Vec<(usize, f64)> {
     let mut out: Vec<(usize, f64)> = raw.iter().map(|&(c, k)| (c, q * (k / q).round())).collect();
     let Some(chi) = chi else { return out };
     let total = 2.0 * std::f64::consts::PI * chi as f64;

@@ -9,11 +9,13 @@
 //!   cones and laid out, with the area distortion it saves.
 //! - [`lobachevsky`]: Milnor's Lobachevsky function, the building block of the energy.
 
+pub mod bff_cones;
 pub mod cetm;
 pub mod cones;
 pub mod lobachevsky;
 pub mod spherical;
 
+pub use bff_cones::{bff_cone_flatten, BffConeFlattening};
 pub use cetm::{
     cetm, cetm_mesh, CetmOptions, CetmProblem, CetmResult, CetmTarget, FlatLayout, VertexTarget,
 };
