@@ -262,3 +262,37 @@ fn wrong_topology_says_what_the_map_needs() {
     ]);
     assert!(err.contains("input"), "{err}");
 }
+
+/// The bundled maze's rectangle maps need scales some fifty orders of magnitude apart: they are
+/// refused in words that say so and name the maps that hold the maze, and the one named first
+/// does map it bijectively.
+#[test]
+fn the_maze_rectangles_are_refused_as_beyond_double_precision() {
+    let dir = scratch("maze");
+    let maze = bundled("meshes/bff_maze.obj.gz");
+    let maze = maze.to_str().unwrap();
+    let out = dir.join("maze.obj");
+    let out = out.to_str().unwrap();
+    for args in [
+        vec!["rectangle", maze, "--corners", "auto", "-o", out],
+        vec![
+            "disk",
+            maze,
+            "--method",
+            "bff",
+            "--boundary",
+            "rectangle",
+            "-o",
+            out,
+        ],
+    ] {
+        let err = fail(&args);
+        assert!(err.contains("cannot be held in double precision"), "{err}");
+        assert!(err.contains("orders of magnitude"), "{err}");
+        assert!(err.contains("`koebe disk --method bff`"), "{err}");
+        assert!(!Path::new(out).exists());
+    }
+    let args = ["disk", maze, "--method", "bff"];
+    let r = run_map(&dir, "free", &args, false).report;
+    assert_eq!(r["bijective"], true, "{r}");
+}

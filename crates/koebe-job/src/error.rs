@@ -81,7 +81,8 @@ pub enum JobError {
         /// Which command or option fits it instead (empty, or starting with `; ` or ` (`).
         hint: String,
     },
-    /// The map did not reach its goal (a flow that did not converge).
+    /// The map did not reach its goal (a flow that did not converge, or a map whose scales
+    /// double precision cannot hold).
     #[error("{0}")]
     NotConverged(String),
     /// A step of the job failed; `context` says which (for example `annulus map of face.obj`).

@@ -38,6 +38,7 @@ pub mod options;
 mod output;
 mod pictures;
 mod planar;
+mod precision;
 pub mod register;
 pub mod register_images;
 mod report;

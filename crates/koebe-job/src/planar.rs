@@ -9,6 +9,7 @@ use crate::measure::{
 };
 use crate::options::{self, Method, SlitKind};
 use crate::pictures;
+use crate::precision::beyond_double_precision;
 use crate::report::{with_certificate, with_distortion, ReportHead};
 use crate::Stage;
 use koebe_conformal::annulus::{annulus_map, AnnulusMap, AnnulusOptions};
@@ -71,6 +72,12 @@ pub(crate) fn disk(run: &mut Run<'_>, options: &options::Disk) -> Result<Value, 
     run.stage(Stage::Measuring)?;
     let head = ReportHead::new(Some(label), input, seconds);
     let measured = measure_disk(&head, method, &sided)?;
+    if sided.polygon {
+        let what = format!("{method} map onto a polygon");
+        if let Some(e) = beyond_double_precision(&what, label, &measured.distortion, ADVICE) {
+            return Err(e);
+        }
+    }
     let (mesh, uv) = (sided.mesh(input), &sided.map.uv);
     let qc = &measured.distortion.per_face.qc_distortion;
     run.planar_map(mesh, uv)?;
@@ -123,6 +130,11 @@ pub fn disk_map_on_sides(
         polygon,
     })
 }
+
+/// What maps a mesh that a map with prescribed straight sides cannot hold.
+const ADVICE: &str =
+    "maps whose boundary follows the mesh's hold it: try `koebe disk --method bff` \
+                      (free boundary) or `koebe disk --method tutte` (onto the disk)";
 
 /// `disk --method area-preserving`: the optimal transport of the conformal disk map
 /// ([`area_preserving_map`]).
@@ -334,6 +346,11 @@ pub(crate) fn rectangle(
                 .context(|| format!("quadrilateral map of {label}"))?;
             let head = ReportHead::new(Some(label), mesh, start.elapsed().as_secs_f64());
             let measured = measure_quadrilateral(&head, &map)?;
+            let precision =
+                beyond_double_precision("rectangle map", label, &measured.distortion, ADVICE);
+            if let Some(e) = precision {
+                return Err(e);
+            }
             let on = quadrilateral_mesh(&head, &map).clone();
             (on, map.uv, map.module, measured)
         }
