@@ -26,6 +26,9 @@ struct Args {
     /// Print JSON instead of CSV.
     #[arg(long)]
     json: bool,
+    /// Register by intensity alone, without the four landmarks (as the peers do).
+    #[arg(long)]
+    no_landmarks: bool,
 }
 
 /// The pattern at relative coordinates `(s, t)` in `[0, 1]^2`.
@@ -70,7 +73,12 @@ fn main() -> Result<()> {
             ..ImageRegistrationOptions::default()
         };
         let start = Instant::now();
-        let registration = register_images(&moving, &fixed, &landmarks, &options)?;
+        let landmarks = if args.no_landmarks {
+            &[][..]
+        } else {
+            &landmarks[..]
+        };
+        let registration = register_images(&moving, &fixed, landmarks, &options)?;
         let seconds = start.elapsed().as_secs_f64();
         let field = registration.displacement_field();
         let (mut error, mut truth) = (0.0, 0.0);
