@@ -60,6 +60,12 @@ fn a_known_smooth_warp_is_registered_back() {
         truth > 2.0,
         "the known map moves pixels by {truth} on average"
     );
+    assert_registered_back(rep, error, truth);
+    assert!(rep.level_sizes.len() >= 2 && rep.level_sizes.last() == Some(&[size, size]));
+}
+
+/// The map within a tenth of the known displacement, the intensity error down tenfold.
+fn assert_registered_back(rep: &ImageRegistrationReport, error: f64, truth: f64) {
     assert!(
         error < 0.1 * truth,
         "mean displacement error {error} of {truth}"
@@ -70,25 +76,51 @@ fn a_known_smooth_warp_is_registered_back() {
         rep.intensity_error_before,
         rep.intensity_error_after
     );
-    assert!(rep.level_sizes.len() >= 2 && rep.level_sizes.last() == Some(&[size, size]));
+}
+
+/// Four landmarks of the 96-pixel problem (points divided by `scale` for a larger drawing of it)
+/// at their images under the known map.
+fn four_landmarks(size: usize, amplitude: f64, scale: f64) -> Vec<ImageLandmark> {
+    [[20.3, 30.7], [61.25, 44.5], [47.9, 75.1], [75.0, 20.0]]
+        .iter()
+        .map(|&p| {
+            let p = [p[0] / scale, p[1] / scale];
+            ImageLandmark {
+                fixed: p,
+                moving: known_map(p, size, amplitude),
+            }
+        })
+        .collect()
+}
+
+/// The registration with default options and its mean distance from the known map (and the
+/// known mean displacement).
+fn registered(
+    moving: &GreyImage,
+    fixed: &GreyImage,
+    landmarks: &[ImageLandmark],
+    size: usize,
+    amplitude: f64,
+) -> (ImageRegistration, f64, f64) {
+    let r = register_images(
+        moving,
+        fixed,
+        landmarks,
+        &ImageRegistrationOptions::default(),
+    )
+    .unwrap();
+    let (error, truth) = displacement_error(&r, size, amplitude);
+    eprintln!("{:?} displacement error {error} of {truth}", r.report);
+    (r, error, truth)
 }
 
 #[test]
 fn landmarks_are_matched_exactly() {
     let (size, amplitude) = (96, 8.0);
     let (moving, fixed) = problem(size, amplitude);
-    let landmarks: Vec<ImageLandmark> = [[20.3, 30.7], [61.25, 44.5], [47.9, 75.1], [75.0, 20.0]]
-        .iter()
-        .map(|&p| ImageLandmark {
-            fixed: p,
-            moving: known_map(p, size, amplitude),
-        })
-        .collect();
-    let options = ImageRegistrationOptions::default();
-    let r = register_images(&moving, &fixed, &landmarks, &options).unwrap();
+    let landmarks = four_landmarks(size, amplitude, 1.0);
+    let (r, error, truth) = registered(&moving, &fixed, &landmarks, size, amplitude);
     let rep = &r.report;
-    let (error, truth) = displacement_error(&r, size, amplitude);
-    eprintln!("{rep:?} displacement error {error} of {truth}");
     assert!(rep.landmark_error_max < 1e-9, "{}", rep.landmark_error_max);
     for l in &landmarks {
         let q = r.map_point(l.fixed);
@@ -146,4 +178,29 @@ fn bad_input_is_refused_with_the_landmark_named() {
     let small = GreyImage::from_fn(30, 40, pattern).unwrap();
     let e = register_images(&small, &fixed, &[], &options).unwrap_err();
     assert!(e.to_string().contains("one size"), "{e}");
+}
+
+/// The 96-pixel problem drawn at 1024 by 1024 pixels (the pattern and the warp scaled with the
+/// image): coarse to fine over six levels, the finest mesh at its default cap of 256 cells a side
+/// (4 pixels a cell). The field must stay within the same tenth of the known displacement as at
+/// 96 pixels, with four landmarks exact and no fold.
+#[test]
+#[ignore = "1024^2 pixels: a few minutes unoptimized; runs with the extended suite"]
+fn a_1024_pixel_pair_is_registered_back_on_the_capped_mesh() {
+    let size = 1024;
+    let scale = 96.0 / size as f64;
+    let amplitude = 8.0 / scale;
+    let moving = GreyImage::from_fn(size, size, |x, y| pattern(x * scale, y * scale)).unwrap();
+    let fixed = GreyImage::from_fn(size, size, |x, y| {
+        let q = known_map([x, y], size, amplitude);
+        pattern(q[0] * scale, q[1] * scale)
+    })
+    .unwrap();
+    let landmarks = four_landmarks(size, amplitude, scale);
+    let (r, error, truth) = registered(&moving, &fixed, &landmarks, size, amplitude);
+    let rep = &r.report;
+    assert_eq!(rep.mesh_vertices, 257 * 257);
+    assert_eq!(rep.folds, 0);
+    assert!(rep.landmark_error_max < 1e-9, "{}", rep.landmark_error_max);
+    assert_registered_back(rep, error, truth);
 }
