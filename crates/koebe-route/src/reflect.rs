@@ -96,6 +96,34 @@ impl Covering {
         usable: &[bool],
         packet: Packet,
     ) -> Route {
+        self.walk(graph, coords, usable, packet, None)
+    }
+
+    /// [`Covering::route`], and the position in the covering of every node the packet visits
+    /// (relays included): its image in the copy the packet is in there, as it is to be drawn
+    /// (a route that goes through a hole runs inside the hole's circle).
+    pub fn route_in_copies(
+        &self,
+        graph: &Graph,
+        coords: &[[f64; 2]],
+        usable: &[bool],
+        packet: Packet,
+    ) -> (Route, Vec<[f64; 2]>) {
+        let mut points = Vec::new();
+        let route = self.walk(graph, coords, usable, packet, Some(&mut points));
+        (route, points)
+    }
+
+    /// The walk of [`Covering::route`]; with `points`, the covering positions of the visited
+    /// nodes are pushed onto it.
+    fn walk(
+        &self,
+        graph: &Graph,
+        coords: &[[f64; 2]],
+        usable: &[bool],
+        packet: Packet,
+        mut points: Option<&mut Vec<[f64; 2]>>,
+    ) -> Route {
         let (s, t) = (packet.source as usize, packet.target as usize);
         let start = coords[s];
         let mut goal = coords[t];
@@ -112,6 +140,9 @@ impl Covering {
         let mut word: Word = Vec::new();
         let mut here = best;
         let mut path = vec![packet.source];
+        if let Some(points) = points.as_mut() {
+            points.push(start);
+        }
         while v != t {
             let hole = self.hole_of[v];
             let mut other: Option<Word> = None;
@@ -162,6 +193,14 @@ impl Covering {
             here = d;
             v = y;
             path.push(y as u32);
+            if let Some(points) = points.as_mut() {
+                points.extend(
+                    relays
+                        .iter()
+                        .chain([&path[path.len() - 1]])
+                        .map(|&r| self.image(&word, coords[r as usize])),
+                );
+            }
         }
         Route {
             delivered: true,

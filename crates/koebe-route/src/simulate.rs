@@ -136,6 +136,9 @@ pub struct Study {
     /// The edges of the virtual layout's Delaunay triangulation that are not radio links, with
     /// their relay paths ([`SurfaceLinks`]), candidates of greedy on the virtual coordinates.
     pub links: SurfaceLinks,
+    /// The covering space of `greedy_reflected` (its copies drawn with
+    /// [`Covering::route_in_copies`]).
+    pub covering: Covering,
     /// The packets routed.
     pub packets: Vec<Packet>,
     /// Breadth-first hop count of each packet.
@@ -256,6 +259,7 @@ pub fn study_network(
         ricci_delivery_rate,
         virtual_positions,
         links,
+        covering,
         packets,
         shortest,
         methods,

@@ -132,6 +132,40 @@ fn reflections_lower_the_maximum_load_around_a_central_lake() {
     // reflections.
     let study = simulate(&central_lake(), &options(4000, RadioModel::UnitDisk, 3)).unwrap();
     let (plain, reflected) = check_study(&study, "central lake", true);
+    // Drawn in the covering, the routes that go through a copy leave the domain: into the
+    // lake's circle or out of the unit circle; the others stay at the virtual positions.
+    let usable: Vec<bool> = study
+        .virtual_positions
+        .iter()
+        .map(|p| p[0].is_finite())
+        .collect();
+    let lake = study.coordinates.hole_circles[0];
+    let mut through_copies = 0;
+    let routes = &study.method("greedy_reflected").unwrap().routes;
+    for (k, &p) in study.packets.iter().enumerate() {
+        let (route, points) =
+            study
+                .covering
+                .route_in_copies(&study.graph, &study.virtual_positions, &usable, p);
+        assert_eq!(route.path, routes[k].path);
+        assert_eq!(points.len(), route.path.len());
+        let outside = |q: [f64; 2]| {
+            let d = (q[0] - lake.center[0]).hypot(q[1] - lake.center[1]);
+            d < lake.radius * (1.0 - 1e-9) || q[0].hypot(q[1]) > 1.0 + 1e-9
+        };
+        if points.iter().any(|&q| outside(q)) {
+            through_copies += 1;
+        } else {
+            for (&v, q) in route.path.iter().zip(&points) {
+                let p = study.virtual_positions[v as usize];
+                assert!(
+                    (p[0] - q[0]).hypot(p[1] - q[1]) < 1e-9,
+                    "{p:?} drawn at {q:?}"
+                );
+            }
+        }
+    }
+    assert!(through_copies > 0);
     assert!(
         reflected < plain,
         "max load {reflected} with reflections, {plain} without"

@@ -47,6 +47,26 @@ pub fn study_picture(path: &Path, field: &Field, study: &Study, label: &str) -> 
         }
         paths
     };
+    // In the virtual coordinates the reflected routes are drawn in the copies they pass
+    // through: into a hole's circle, out of the outer one.
+    let usable: Vec<bool> = study
+        .virtual_positions
+        .iter()
+        .map(|p| p[0].is_finite() && p[1].is_finite())
+        .collect();
+    let mut virtual_paths = routes_in(&study.virtual_positions, &[2]);
+    for &k in &samples {
+        let (_, points) = study.covering.route_in_copies(
+            &study.graph,
+            &study.virtual_positions,
+            &usable,
+            study.packets[k],
+        );
+        virtual_paths.push(NetworkPath {
+            points,
+            color: Rgb::hex(METHOD_COLORS[3]),
+        });
+    }
     let mut outlines = vec![field.outer().to_vec()];
     outlines.extend(field.holes().iter().cloned());
     let on_surface: Vec<[u32; 2]> = links
@@ -100,7 +120,7 @@ pub fn study_picture(path: &Path, field: &Field, study: &Study, label: &str) -> 
             links: &on_surface,
             outlines: Vec::new(),
             circles,
-            paths: routes_in(&study.virtual_positions, &[2, 3]),
+            paths: virtual_paths,
             node_values: None,
             key: key[2..].to_vec(),
         },
