@@ -31,7 +31,7 @@ use crate::fold_repair::{flipped_count as flipped, repair_folds, FoldRepair};
 use crate::sides::split_dividing_edges;
 use crate::topology_check::{outer_loop, require_planar_domain, require_topology, PLANAR_DOMAIN};
 use koebe_discrete::forms::{
-    closed_forms_dual, exterior_derivative, halfedge_value, inner_product, integrate_on_cut,
+    exterior_derivative, halfedge_value, harmonic_forms_dual, inner_product, integrate_on_cut,
     wedge_integral, HarmonicProjector,
 };
 use koebe_discrete::homology::{cut_along, cut_graph, homology_basis_of, shortest_seam, CutMesh};
@@ -483,19 +483,11 @@ impl SlitForm {
         // The conjugate: sum_j c_j omega_j with int df_m ^ *du = <df_m, du>.
         let he = HalfedgeMesh::new(mesh)?;
         let basis = homology_basis_of(mesh, &he)?;
-        let closed = closed_forms_dual(&he, &basis)?;
         let projector = HarmonicProjector::new(mesh, &he)?;
-        let mut omegas = Vec::with_capacity(closed.len());
-        let mut residual = 0.0f64;
-        for w in &closed {
-            let h = projector.project(w)?;
-            residual = residual
-                .max(h.closedness_residual)
-                .max(h.coclosedness_residual);
-            omegas.push(h.form);
-            // One projection (a solve of the factored Laplacian) per generator.
-            crate::progress::report(map, 0.25 + 0.25 * omegas.len() as f64 / closed.len() as f64);
-        }
+        // One projection (a solve of the factored Laplacian) per generator.
+        let (omegas, residual) = harmonic_forms_dual(&he, &basis, &projector, |k, count| {
+            crate::progress::report(map, 0.25 + 0.25 * k as f64 / count as f64)
+        })?;
         if omegas.len() != m {
             return Err(ConformalError::InvalidArgument(format!(
                 "expected {m} homology generators, found {}",

@@ -432,6 +432,32 @@ fn solve_dense(a: &[Vec<f64>], b: &[f64]) -> Result<Vec<f64>, FormError> {
     Ok(x)
 }
 
+/// The harmonic 1-forms dual to the generators of `basis`: the closed forms of
+/// [`closed_forms_dual`] projected by `projector` (one solve of its factored Laplacian per form),
+/// with the largest closedness and co-closedness residual of the projections. `each(k, count)` is
+/// called after the `k`-th of `count` projections (progress reports).
+///
+/// Fails like [`closed_forms_dual`] and [`HarmonicProjector::project`].
+pub fn harmonic_forms_dual(
+    he: &HalfedgeMesh,
+    basis: &HomologyBasis,
+    projector: &HarmonicProjector,
+    mut each: impl FnMut(usize, usize),
+) -> Result<(Vec<Vec<f64>>, f64), FormError> {
+    let closed = closed_forms_dual(he, basis)?;
+    let mut forms = Vec::with_capacity(closed.len());
+    let mut residual = 0.0f64;
+    for w in &closed {
+        let h = projector.project(w)?;
+        residual = residual
+            .max(h.closedness_residual)
+            .max(h.coclosedness_residual);
+        forms.push(h.form);
+        each(forms.len(), closed.len());
+    }
+    Ok((forms, residual))
+}
+
 /// A basis of holomorphic 1-forms `omega_i + i *omega_i` of a closed surface.
 #[derive(Clone, Debug, PartialEq)]
 pub struct HolomorphicBasis {
@@ -456,16 +482,7 @@ pub fn holomorphic_basis(
     basis: &HomologyBasis,
     projector: &HarmonicProjector,
 ) -> Result<HolomorphicBasis, FormError> {
-    let closed = closed_forms_dual(he, basis)?;
-    let mut real = Vec::with_capacity(closed.len());
-    let mut residual = 0.0f64;
-    for w in &closed {
-        let h = projector.project(w)?;
-        residual = residual
-            .max(h.closedness_residual)
-            .max(h.coclosedness_residual);
-        real.push(h.form);
-    }
+    let (real, residual) = harmonic_forms_dual(he, basis, projector, |_, _| {})?;
     let star = conjugate_coefficients(he, projector.weights(), &real)?;
     let imaginary = star
         .iter()
