@@ -140,22 +140,10 @@ pub fn render_circles(
         ..Stroke::default()
     };
     if let Some(path) = fill_path {
-        if let Some(fill) = options.fill {
-            let mut color = fill.to_skia();
-            color.set_alpha(options.fill_opacity.clamp(0.0, 1.0) as f32);
-            paint.set_color(color);
-            canvas.pixmap.fill_path(
-                &path,
-                &paint,
-                FillRule::Winding,
-                Transform::identity(),
-                None,
-            );
-        }
-        paint.set_color(options.stroke.to_skia());
-        canvas
-            .pixmap
-            .stroke_path(&path, &paint, &stroke, Transform::identity(), None);
+        let fill = options
+            .fill
+            .map(|fill| (fill, options.fill_opacity, FillRule::Winding));
+        canvas.fill_and_stroke(&path, &mut paint, fill, (options.stroke, &stroke));
     }
     if let Some(path) = curve_path {
         paint.set_color(options.stroke.to_skia());
@@ -267,23 +255,10 @@ pub fn render_poincare_disk(
         frame.push_polyline(&mut pb, poly);
         pb.close();
         let Some(path) = pb.finish() else { continue };
-        if !options.polygon_fills.is_empty() {
-            let fill = options.polygon_fills[i % options.polygon_fills.len()];
-            let mut color = fill.to_skia();
-            color.set_alpha(options.fill_opacity.clamp(0.0, 1.0) as f32);
-            paint.set_color(color);
-            canvas.pixmap.fill_path(
-                &path,
-                &paint,
-                FillRule::EvenOdd,
-                Transform::identity(),
-                None,
-            );
-        }
-        paint.set_color(options.polygon_stroke.to_skia());
-        canvas
-            .pixmap
-            .stroke_path(&path, &paint, &stroke, Transform::identity(), None);
+        let fills = &options.polygon_fills;
+        let fill = (!fills.is_empty())
+            .then(|| (fills[i % fills.len()], options.fill_opacity, FillRule::EvenOdd));
+        canvas.fill_and_stroke(&path, &mut paint, fill, (options.polygon_stroke, &stroke));
     }
     if let Some(circle) = PathBuilder::from_circle(cx, cy, r) {
         paint.set_color(options.circle_color.to_skia());
@@ -342,6 +317,27 @@ impl<'a> Canvas<'a> {
             bar,
             flipped: 0,
         })
+    }
+
+    /// Fills `path` by `fill` (a colour, its opacity clamped to `[0, 1]`, the rule), when given,
+    /// then strokes it with `outline` (a colour and the stroke).
+    fn fill_and_stroke(
+        &mut self,
+        path: &tiny_skia::Path,
+        paint: &mut Paint<'_>,
+        fill: Option<(Rgb, f64, FillRule)>,
+        (outline, stroke): (Rgb, &Stroke),
+    ) {
+        if let Some((fill, opacity, rule)) = fill {
+            let mut color = fill.to_skia();
+            color.set_alpha(opacity.clamp(0.0, 1.0) as f32);
+            paint.set_color(color);
+            self.pixmap
+                .fill_path(path, paint, rule, Transform::identity(), None);
+        }
+        paint.set_color(outline.to_skia());
+        self.pixmap
+            .stroke_path(path, paint, stroke, Transform::identity(), None);
     }
 
     fn draw_layout(
