@@ -180,28 +180,24 @@ pub fn repair(mesh: &TriMesh, options: &RepairOptions) -> Result<Repaired, MeshE
     if options.drop_repeated_vertex_faces {
         report.dropped_repeated_vertex_faces =
             retain_faces(&mut triangles, &mut origin, |t| !has_repeated_vertex(t));
-        if report.dropped_repeated_vertex_faces > 0 {
-            report.lines.push(format!(
-                "dropped {} that repeat a vertex",
-                count(report.dropped_repeated_vertex_faces, "face", "faces")
-            ));
-        }
+        note(
+            &mut report.lines,
+            report.dropped_repeated_vertex_faces,
+            ("face", "faces"),
+            |c| format!("dropped {c} that repeat a vertex"),
+        );
     }
 
     if options.drop_degenerate_faces {
         report.dropped_degenerate_faces = retain_faces(&mut triangles, &mut origin, |t| {
             has_repeated_vertex(t) || !is_degenerate(mesh, t)
         });
-        if report.dropped_degenerate_faces > 0 {
-            report.lines.push(format!(
-                "dropped {}",
-                count(
-                    report.dropped_degenerate_faces,
-                    "degenerate face",
-                    "degenerate faces"
-                )
-            ));
-        }
+        note(
+            &mut report.lines,
+            report.dropped_degenerate_faces,
+            ("degenerate face", "degenerate faces"),
+            |c| format!("dropped {c}"),
+        );
     }
 
     if options.drop_duplicate_faces {
@@ -211,16 +207,12 @@ pub fn repair(mesh: &TriMesh, options: &RepairOptions) -> Result<Repaired, MeshE
             keep[dup as usize] = false;
         }
         report.dropped_duplicate_faces = retain_by_flag(&mut triangles, &mut origin, &keep);
-        if report.dropped_duplicate_faces > 0 {
-            report.lines.push(format!(
-                "dropped {}",
-                count(
-                    report.dropped_duplicate_faces,
-                    "duplicate face",
-                    "duplicate faces"
-                )
-            ));
-        }
+        note(
+            &mut report.lines,
+            report.dropped_duplicate_faces,
+            ("duplicate face", "duplicate faces"),
+            |c| format!("dropped {c}"),
+        );
     }
 
     if options.keep_largest_component && !triangles.is_empty() {
@@ -245,12 +237,9 @@ pub fn repair(mesh: &TriMesh, options: &RepairOptions) -> Result<Repaired, MeshE
         let (flipped, bad) = orient_consistently(positions, mesh.vertex_count(), &mut triangles)?;
         report.flipped_faces = flipped;
         report.non_orientable_components = bad;
-        if flipped > 0 {
-            report.lines.push(format!(
-                "flipped {} to orient every component consistently",
-                count(flipped, "face", "faces")
-            ));
-        }
+        note(&mut report.lines, flipped, ("face", "faces"), |c| {
+            format!("flipped {c} to orient every component consistently")
+        });
         if bad > 0 {
             report.lines.push(format!(
                 "{} not orientable and left as {}",
@@ -283,16 +272,12 @@ pub fn repair(mesh: &TriMesh, options: &RepairOptions) -> Result<Repaired, MeshE
     if options.remove_unreferenced_vertices {
         report.removed_unreferenced_vertices =
             positions.len() - new_positions.len() - report.welded_vertices;
-        if report.removed_unreferenced_vertices > 0 {
-            report.lines.push(format!(
-                "removed {}",
-                count(
-                    report.removed_unreferenced_vertices,
-                    "unreferenced vertex",
-                    "unreferenced vertices"
-                )
-            ));
-        }
+        note(
+            &mut report.lines,
+            report.removed_unreferenced_vertices,
+            ("unreferenced vertex", "unreferenced vertices"),
+            |c| format!("removed {c}"),
+        );
     }
     let vertex_map: Vec<Option<u32>> = (0..positions.len())
         .map(|v| {
@@ -538,6 +523,18 @@ fn retain_by_flag(triangles: &mut Vec<[u32; 3]>, origin: &mut Vec<u32>, keep: &[
 }
 
 /// "1 face", "3 faces".
+/// Adds `line(count)` to `lines` when `n > 0`, `count` being [`count`]`(n, one, many)`.
+fn note(
+    lines: &mut Vec<String>,
+    n: usize,
+    (one, many): (&str, &str),
+    line: impl FnOnce(String) -> String,
+) {
+    if n > 0 {
+        lines.push(line(count(n, one, many)));
+    }
+}
+
 fn count(n: usize, one: &str, many: &str) -> String {
     if n == 1 {
         format!("1 {one}")
