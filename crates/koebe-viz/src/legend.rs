@@ -71,6 +71,21 @@ impl<'a> ColorBar<'a> {
         self.title_w() + self.bar_w + self.tick_len + self.gap * 0.5 + self.label_w
     }
 
+    /// Draws the colour bar at the right edge of a `width` by `height` picture, inside `margin`,
+    /// its gradient over the middle 70% of the rows between `top` and the bottom margin.
+    pub(crate) fn draw_at_right(
+        &self,
+        pixmap: &mut Pixmap,
+        (width, height): (u32, u32),
+        margin: f32,
+        top: f32,
+        ink: Rgb,
+    ) {
+        let span = height as f32 - top - margin;
+        let x0 = width as f32 - margin - self.width();
+        self.draw(pixmap, x0, top + 0.15 * span, top + 0.85 * span, ink);
+    }
+
     /// Draws the colour bar in the column starting at `x0`, the gradient spanning rows `y0..y1`.
     pub(crate) fn draw(&self, pixmap: &mut Pixmap, x0: f32, y0: f32, y1: f32, ink: Rgb) {
         let bx = (x0 + self.title_w()).round();

@@ -256,8 +256,13 @@ pub fn render_poincare_disk(
         pb.close();
         let Some(path) = pb.finish() else { continue };
         let fills = &options.polygon_fills;
-        let fill = (!fills.is_empty())
-            .then(|| (fills[i % fills.len()], options.fill_opacity, FillRule::EvenOdd));
+        let fill = (!fills.is_empty()).then(|| {
+            (
+                fills[i % fills.len()],
+                options.fill_opacity,
+                FillRule::EvenOdd,
+            )
+        });
         canvas.fill_and_stroke(&path, &mut paint, fill, (options.polygon_stroke, &stroke));
     }
     if let Some(circle) = PathBuilder::from_circle(cx, cy, r) {

@@ -215,11 +215,9 @@ pub(crate) fn finish_legends(
     ink: Rgb,
 ) {
     let margin = options.margin as f32;
-    let (w, h) = (options.width as f32, options.height as f32);
+    let h = options.height as f32;
     if let Some(bar) = bar {
-        let span = h - top - margin;
-        let (y0, y1) = (top + 0.15 * span, top + 0.85 * span);
-        bar.draw(pixmap, w - margin - bar.width(), y0, y1, ink);
+        bar.draw_at_right(pixmap, (options.width, options.height), margin, top, ink);
     }
     if flipped > 0 && options.highlight_flips {
         let text_h = text_height(options.width, options.height);

@@ -259,12 +259,11 @@ pub fn render_surface(
         options.edges,
     )?;
     if let Some(bar) = &bar {
-        let span = options.height as f32 - top - margin;
-        bar.draw(
+        bar.draw_at_right(
             &mut pixmap,
-            options.width as f32 - margin - bar.width(),
-            top + 0.15 * span,
-            top + 0.85 * span,
+            (options.width, options.height),
+            margin,
+            top,
             ink,
         );
     }
@@ -402,14 +401,7 @@ pub fn render_sphere(
         frames.push(frame);
     }
     if let Some(bar) = &bar {
-        let span = so.height as f32 - top - margin;
-        bar.draw(
-            &mut pixmap,
-            so.width as f32 - margin - bar.width(),
-            top + 0.15 * span,
-            top + 0.85 * span,
-            ink,
-        );
+        bar.draw_at_right(&mut pixmap, (so.width, so.height), margin, top, ink);
     }
     if flip_count > 0 {
         draw_flip_note(
