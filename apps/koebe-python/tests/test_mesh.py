@@ -110,3 +110,19 @@ def test_threads_share_one_mesh():
     reference = koebe.disk_map(V, F, method="harmonic").uv
     for r in in_threads(lambda: koebe.disk_map(mesh, method="harmonic").uv):
         assert np.array_equal(r, reference)
+
+
+def test_info_repair_remesh_and_quality_take_a_mesh():
+    V, F = koebe.read_mesh(bundled("meshes/gc_cat_head.obj"))
+    mesh = koebe.Mesh(V, F)
+    assert koebe.info(mesh) == koebe.info(V, F)
+    assert koebe.quality(mesh, reference_V=mesh) == koebe.quality(V, F, V, F)
+    built, given = koebe.repair(mesh), koebe.repair(V, F)
+    assert np.array_equal(built.V, given.V) and np.array_equal(built.F, given.F)
+    assert built.report == given.report
+    remeshed = koebe.remesh(mesh, target_vertices=200)
+    assert np.array_equal(remeshed.F, koebe.remesh(V, F, target_vertices=200).F)
+    with pytest.raises(koebe.BadInputError, match="not a Mesh and F"):
+        koebe.info(mesh, F)
+    with pytest.raises(koebe.BadInputError, match="F is missing"):
+        koebe.quality(V)

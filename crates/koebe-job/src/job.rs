@@ -358,14 +358,9 @@ impl Job {
             MapCommand::Ricci(o) => crate::ricci::ricci(&mut run, o)?,
         };
         let mut report = report;
-        if let (Some(e), Some(fields)) = (&run.files.expansion, report.as_object_mut()) {
-            fields.insert("vertices".into(), e.vertex_count().into());
-            fields.insert("unreferenced_vertices".into(), e.unused().into());
-            run.warnings.push(format!(
-                "{} vertices are used by no face: mapped without them, written without \
-                 coordinates under their ids",
-                e.unused()
-            ));
+        if let Some(e) = &run.files.expansion {
+            let warning = e.annotate(&mut report);
+            run.warnings.push(warning);
         }
         if let Some(path) = &self.outputs.report {
             run.files.json(path, &report)?;

@@ -18,3 +18,4 @@ pub use crate::measure::{
 pub use crate::planar::{disk_map_on_sides, tube_rectangle, SidedDiskMap, TubeRectangle};
 pub use crate::report::{distortion_fields, ReportHead};
 pub use crate::ricci::{ricci_flow, Target};
+pub use crate::unused::Expansion;

@@ -9,9 +9,11 @@
 //! every vertex. The report counts them (`unreferenced_vertices`).
 
 use koebe_mesh::TriMesh;
+use serde_json::Value;
 
 /// How to put the input's numbering back on outputs of its compacted mesh.
-pub(crate) struct Expansion {
+#[derive(Clone, Debug)]
+pub struct Expansion {
     /// Vertices of the input.
     vertex_count: usize,
     /// Per vertex of the compacted mesh, its id in the input.
@@ -23,7 +25,14 @@ pub(crate) struct Expansion {
 impl Expansion {
     /// The mesh without unused vertices and the expansion back, or `None` when every vertex is
     /// used.
-    pub(crate) fn of(mesh: &TriMesh) -> Option<(TriMesh, Expansion)> {
+    pub fn of(mesh: &TriMesh) -> Option<(TriMesh, Expansion)> {
+        let mut used = vec![false; mesh.vertex_count()];
+        for &v in mesh.triangles().iter().flatten() {
+            used[v as usize] = true;
+        }
+        if used.iter().all(|&u| u) {
+            return None;
+        }
         let (compact, new_of_old) = koebe_mesh::repair::remove_unreferenced_vertices(mesh);
         if compact.vertex_count() == mesh.vertex_count() {
             return None;
@@ -43,23 +52,52 @@ impl Expansion {
     }
 
     /// Vertices of the input.
-    pub(crate) fn vertex_count(&self) -> usize {
+    pub fn vertex_count(&self) -> usize {
         self.vertex_count
     }
 
     /// Vertices of the input that no face uses.
-    pub(crate) fn unused(&self) -> usize {
+    pub fn unused(&self) -> usize {
         self.vertex_count - self.input_vertex.len()
+    }
+
+    /// Per vertex of the compacted mesh, its id in the input.
+    pub fn input_vertex(&self) -> &[u32] {
+        &self.input_vertex
+    }
+
+    /// A vertex id of a mesh the map made from the compacted one (a cut or split mesh, whose
+    /// first vertices are the compacted ones, numbered alike): an input id, or for a vertex the
+    /// map added, its place after the input's vertices.
+    pub fn input_id(&self, v: u32) -> u32 {
+        match self.input_vertex.get(v as usize) {
+            Some(&input) => input,
+            None => (v as usize - self.input_vertex.len() + self.vertex_count) as u32,
+        }
+    }
+
+    /// Puts the input's vertex count in `report` (`vertices`) beside the unused ones
+    /// (`unreferenced_vertices`), and returns the warning that says so.
+    pub fn annotate(&self, report: &mut Value) -> String {
+        if let Some(fields) = report.as_object_mut() {
+            fields.insert("vertices".into(), self.vertex_count.into());
+            fields.insert("unreferenced_vertices".into(), self.unused().into());
+        }
+        format!(
+            "{} vertices are used by no face: mapped without them, written without coordinates \
+             under their ids",
+            self.unused()
+        )
     }
 
     /// Whether `rows` are per vertex of the compacted mesh (and so are expanded); outputs on
     /// other vertex sets (a mesh cut open along seams) keep their own numbering.
-    pub(crate) fn applies_to(&self, rows: usize) -> bool {
+    pub fn applies_to(&self, rows: usize) -> bool {
         rows == self.input_vertex.len()
     }
 
     /// `rows` (one per compacted vertex) in the input's numbering, `fill` for unused vertices.
-    pub(crate) fn rows<T: Copy>(&self, rows: &[T], fill: T) -> Vec<T> {
+    pub fn rows<T: Copy>(&self, rows: &[T], fill: T) -> Vec<T> {
         let mut out = vec![fill; self.vertex_count];
         for (row, &v) in rows.iter().zip(&self.input_vertex) {
             out[v as usize] = *row;
@@ -68,13 +106,13 @@ impl Expansion {
     }
 
     /// The input mesh, every vertex at its input position: what a planar map is written on.
-    pub(crate) fn input(&self) -> &TriMesh {
+    pub fn input(&self) -> &TriMesh {
         &self.input
     }
 
     /// `mesh` (on the compacted vertices, with new positions: a map onto the sphere) with the
     /// input's numbering, the unused vertices at NaN.
-    pub(crate) fn mesh(&self, mesh: &TriMesh) -> TriMesh {
+    pub fn mesh(&self, mesh: &TriMesh) -> TriMesh {
         let positions = self.rows(mesh.positions(), [f64::NAN; 3]);
         let triangles = mesh
             .triangles()

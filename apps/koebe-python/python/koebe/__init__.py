@@ -110,23 +110,24 @@ def write_mesh(path: PathLike, V, F, uv=None) -> None:
     _native.write_mesh(os.fspath(path), V, F, uv)
 
 
-def info(V, F) -> Dict[str, Any]:
+def info(V, F=None) -> Dict[str, Any]:
     """Topology and validation findings of the mesh, with the keys of ``koebe info --json``:
     ``vertices``, ``faces``, ``edges``, ``boundary_loops``, ``components``,
     ``euler_characteristic``, ``genus`` (``None`` where undefined), ``orientable``, ``manifold``
-    and ``problems`` (each ``{"kind", "message"}``)."""
-    return _native.info(_arrays.vertices(V), _arrays.faces(F))
+    and ``problems`` (each ``{"kind", "message"}``). ``V`` may be a ``Mesh`` (then no ``F``)."""
+    return _native.info(*_arrays_of(V, F))
 
 
-def repair(V, F, weld: bool = True, weld_tolerance: Optional[float] = None,
+def repair(V, F=None, weld: bool = True, weld_tolerance: Optional[float] = None,
            largest_component: bool = False) -> RepairResult:
     """``koebe repair``: welds coincident vertices (bitwise equal; within ``weld_tolerance`` times
     the bounding-box diagonal; or not at all with ``weld=False``), drops faces that repeat a
     vertex, degenerate and duplicate faces, orients consistently, removes unreferenced vertices,
     and with ``largest_component`` keeps only the largest component. Returns a ``RepairResult``
     with the new ``V``, ``F``, ``vertex_map`` and ``face_map`` (new index of each input vertex and
-    face, -1 if removed) and ``report`` (counts and ``lines``, the sentences the CLI prints)."""
-    out = _native.repair(_arrays.vertices(V), _arrays.faces(F), weld, weld_tolerance, largest_component)
+    face, -1 if removed) and ``report`` (counts and ``lines``, the sentences the CLI prints).
+    ``V`` may be a ``Mesh`` (then no ``F``)."""
+    out = _native.repair(*_arrays_of(V, F), weld, weld_tolerance, largest_component)
     return RepairResult(**out)
 
 
@@ -149,6 +150,17 @@ def _result(out: Dict[str, Any], V: np.ndarray, F: np.ndarray) -> MapResult:
 
 def _mesh(V, F) -> Tuple[np.ndarray, np.ndarray]:
     return _arrays.vertices(V), _arrays.faces(F)
+
+
+def _arrays_of(V, F) -> Tuple[np.ndarray, np.ndarray]:
+    """The arrays of a ``Mesh`` given as ``V`` (with no ``F``), or ``V``, ``F`` converted."""
+    if isinstance(V, Mesh):
+        if F is not None:
+            raise BadInputError("give a koebe.Mesh alone, or the arrays V and F, not a Mesh and F")
+        return V.V, V.F
+    if F is None:
+        raise BadInputError("F is missing: give the arrays V and F, or a koebe.Mesh")
+    return _mesh(V, F)
 
 
 class Mesh:
@@ -510,7 +522,7 @@ def register_images(moving, fixed, landmarks=None, mesh_cells: int = 256, levels
 # ---- remeshing -------------------------------------------------------------------------------
 
 
-def remesh(V, F, target_vertices: Optional[int] = None, edge_length: Optional[float] = None,
+def remesh(V, F=None, target_vertices: Optional[int] = None, edge_length: Optional[float] = None,
            adaptive: float = 0.0, min_angle: float = 30.0, max_deviation: Optional[float] = None,
            keep_boundary: bool = False, progress: Progress = None) -> RemeshResult:
     """``koebe remesh``: the surface remeshed on its conformal parameter domain (a disk whole, a
@@ -527,24 +539,26 @@ def remesh(V, F, target_vertices: Optional[int] = None, edge_length: Optional[fl
     Returns a ``RemeshResult`` (the new ``V``, ``F``, each new vertex's input face and
     barycentric weights, its domain ``uv``) whose report has the keys of ``koebe remesh
     --report``: the quality of the output against the input, ``seconds`` and ``remesh``.
+    ``V`` may be a ``Mesh`` (then no ``F``).
     """
-    V, F = _mesh(V, F)
+    V, F = _arrays_of(V, F)
     out = _native.remesh(V, F, target_vertices, edge_length, float(adaptive), float(min_angle),
                          None if max_deviation is None else float(max_deviation), keep_boundary,
                          progress)
     return RemeshResult(**out)
 
 
-def quality(V, F, reference_V=None, reference_F=None) -> Dict[str, Any]:
+def quality(V, F=None, reference_V=None, reference_F=None) -> Dict[str, Any]:
     """``koebe quality --json``: the mesh's smallest angle, share of angles below 30 degrees,
     shape quality ``Q`` (min and mean), share of valence-6 interior vertices, degenerate faces,
     genus and boundary loops; with a reference mesh of the same surface also the Hausdorff
-    distance (percent of the diagonal), the normal deviation (mean, max) and flipped faces."""
-    V, F = _mesh(V, F)
-    if (reference_V is None) != (reference_F is None):
-        raise BadInputError("give both reference_V and reference_F, or neither")
+    distance (percent of the diagonal), the normal deviation (mean, max) and flipped faces.
+    ``V`` and ``reference_V`` may be ``Mesh`` objects (then no ``F``, ``reference_F``)."""
+    V, F = _arrays_of(V, F)
     if reference_V is not None:
-        reference_V, reference_F = _mesh(reference_V, reference_F)
+        reference_V, reference_F = _arrays_of(reference_V, reference_F)
+    elif reference_F is not None:
+        raise BadInputError("give both reference_V and reference_F, or neither")
     return _native.quality(V, F, reference_V, reference_F)
 
 

@@ -55,9 +55,9 @@ def read_overlay(path: PathLike) -> _F64:
 def write_mesh(path: PathLike, V: npt.ArrayLike, F: npt.ArrayLike,
                uv: Optional[npt.ArrayLike] = None) -> None:
     """Writes a mesh in the format its name says."""
-def info(V: npt.ArrayLike, F: npt.ArrayLike) -> Dict[str, Any]:
+def info(V: _MeshLike, F: Optional[npt.ArrayLike] = None) -> Dict[str, Any]:
     """``koebe info --json``."""
-def repair(V: npt.ArrayLike, F: npt.ArrayLike, weld: bool = True,
+def repair(V: _MeshLike, F: Optional[npt.ArrayLike] = None, weld: bool = True,
            weld_tolerance: Optional[float] = None,
            largest_component: bool = False) -> RepairResult:
     """``koebe repair``."""
@@ -123,12 +123,12 @@ def register_images(moving: npt.ArrayLike, fixed: npt.ArrayLike,
                     mesh_cells: int = 256, levels: int = 6, iterations: int = 60,
                     max_modulus: float = 0.9) -> ImageRegistration:
     """``koebe register-images``."""
-def remesh(V: npt.ArrayLike, F: npt.ArrayLike, target_vertices: Optional[int] = None,
+def remesh(V: _MeshLike, F: Optional[npt.ArrayLike] = None, target_vertices: Optional[int] = None,
            edge_length: Optional[float] = None, adaptive: float = 0.0, min_angle: float = 30.0,
            max_deviation: Optional[float] = None, keep_boundary: bool = False,
            progress: Progress = None) -> RemeshResult:
     """``koebe remesh``."""
-def quality(V: npt.ArrayLike, F: npt.ArrayLike, reference_V: Optional[npt.ArrayLike] = None,
+def quality(V: _MeshLike, F: Optional[npt.ArrayLike] = None, reference_V: Optional[_MeshLike] = None,
             reference_F: Optional[npt.ArrayLike] = None) -> Dict[str, Any]:
     """``koebe quality --json``."""
 

@@ -16,7 +16,7 @@ use crate::errors::Failure;
 use crate::mesh::MeshArg;
 use crate::progress::Progress;
 use crate::reports::to_python;
-use koebe_job::reports::{Measured, ReportHead};
+use koebe_job::reports::{Expansion, Measured, ReportHead};
 use koebe_job::JobError;
 use koebe_mesh::TriMesh;
 use numpy::PyReadonlyArray2;
@@ -50,6 +50,9 @@ pub struct MapOutput {
 /// Takes the mesh of `v` (a built `koebe.Mesh`, or the arrays `V`, `F`), runs `work` on it with
 /// the GIL released and panics caught, and returns the output as a dictionary with `uv` or
 /// `points`, `V` and `F` of a cut mesh, `original_vertex` and `report`.
+///
+/// Vertices no face uses are carried as the command line's jobs carry them: the map is of the
+/// mesh without them, and its output comes back in the input's numbering ([`expanded`]).
 pub fn run_map<'py>(
     py: Python<'py>,
     v: &MeshArg<'_>,
@@ -59,8 +62,35 @@ pub fn run_map<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let mesh = v.mesh(f)?;
     let progress = Progress::new(progress);
-    let output = py.detach(|| progress.run("map", || work(&mesh, &progress)))?;
+    let output = py.detach(|| {
+        progress.run("map", || match Expansion::of(&mesh) {
+            None => work(&mesh, &progress),
+            Some((compact, expansion)) => Ok(expanded(work(&compact, &progress)?, &expansion)),
+        })
+    })?;
     output_to_python(py, output)
+}
+
+/// The output of a map of the mesh without its unused vertices in the input's numbering, as the
+/// command line writes it: coordinates on the input get a NaN row for each unused vertex;
+/// coordinates on a mesh of the map's own (cut or split) keep that mesh's numbering, and its
+/// `original_vertex` names input vertices; the report counts the input's vertices (`vertices`)
+/// and the unused ones (`unreferenced_vertices`), with the command line's warning.
+fn expanded(mut output: MapOutput, expansion: &Expansion) -> MapOutput {
+    if output.mesh.is_none() {
+        match &mut output.coordinates {
+            Coordinates::Plane(uv) => *uv = expansion.rows(uv, [f64::NAN; 2]),
+            Coordinates::Sphere(points) => *points = expansion.rows(points, [f64::NAN; 3]),
+        }
+    }
+    if let Some(original) = &mut output.original_vertex {
+        for v in original.iter_mut() {
+            *v = expansion.input_id(*v);
+        }
+    }
+    let warning = expansion.annotate(&mut output.report);
+    output.warnings.push(warning);
+    output
 }
 
 /// The dictionary of a [`MapOutput`].
