@@ -134,7 +134,7 @@ def quality(V: _MeshLike, F: Optional[npt.ArrayLike] = None, reference_V: Option
 
 def route_simulate(field: Union[PathLike, npt.ArrayLike], nodes: int = 1000, radius: float = 1.0,
                    model: str = "udg", deployment: str = "uniform", seed: int = 1,
-                   pairs: int = 1000, reflections: int = 1, progress: Progress = None, *,
+                   pairs: int = 1000, reflections: int = 2, progress: Progress = None, *,
                    holes: Sequence[npt.ArrayLike] = ()) -> RouteStudy:
     """``koebe route simulate`` in a field file or polygon."""
 def route_embed(network: Union[PathLike, npt.ArrayLike], packing: bool = False,
