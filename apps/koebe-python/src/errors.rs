@@ -118,6 +118,8 @@ impl From<ConformalError> for Failure {
             | ConformalError::CountMismatch { .. }
             | ConformalError::InvalidVertex { .. }
             | ConformalError::InvalidArgument(_)
+            | ConformalError::UnfillableHole { .. }
+            | ConformalError::SingularTransportHessian { .. }
             | ConformalError::Form(_)
             | ConformalError::Intrinsic(_)
             | ConformalError::GaussBonnet { .. }

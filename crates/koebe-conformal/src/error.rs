@@ -1,5 +1,6 @@
 //! Errors of the conformal maps, naming the element at fault.
 
+use koebe_discrete::delaunay::DelaunayError;
 use koebe_discrete::forms::FormError;
 use koebe_discrete::intrinsic::IntrinsicError;
 use koebe_discrete::DiscreteError;
@@ -65,6 +66,22 @@ pub enum ConformalError {
     /// An argument that is not valid for the map, with the reason.
     #[error("invalid argument: {0}")]
     InvalidArgument(String),
+    /// The planar image of a boundary loop (a hole of a circle domain) cannot be filled with
+    /// triangles: a nearly closed hole can fold in the layout that closes it.
+    #[error("the planar image of boundary loop {hole} cannot be filled: {problem}")]
+    UnfillableHole {
+        /// The boundary loop.
+        hole: usize,
+        /// What is wrong with its image.
+        problem: FillProblem,
+    },
+    /// The Hessian of the optimal transport energy (Gu, Luo, Sun, Yau 2016) cannot be factored:
+    /// the cells of the power diagram are not connected through shared edges.
+    #[error("the transport Hessian is singular ({source}): the power diagram's adjacency is not connected")]
+    SingularTransportHessian {
+        /// The factorization's failure.
+        source: LinalgError,
+    },
     /// Prescribed boundary curvatures that violate Gauss-Bonnet for a disk.
     #[error(
         "prescribed boundary curvatures sum to {sum} rad; a flat disk needs 2 pi (6.283185307179586)"
@@ -145,6 +162,33 @@ impl From<FormError> for ConformalError {
             },
             other => Self::Form(other),
         }
+    }
+}
+
+/// Why the planar image of a hole cannot be filled ([`ConformalError::UnfillableHole`]).
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum FillProblem {
+    /// The loop does not run clockwise (the surface would lie inside the hole), or has fewer
+    /// than three vertices.
+    #[error("it does not run clockwise around a hole")]
+    NotClockwise,
+    /// The constrained Delaunay triangulation of the loop failed.
+    #[error("{}", triangulation_problem(.0))]
+    Triangulation(DelaunayError),
+    /// A vertex of the loop is missing from the triangulation.
+    #[error("a vertex of it is not on the fill")]
+    LostVertex,
+    /// A triangle of the fill has no positive area.
+    #[error("a fill triangle is degenerate")]
+    DegenerateTriangle,
+}
+
+/// The triangulation's failure in the words of a hole's loop.
+fn triangulation_problem(e: &DelaunayError) -> String {
+    match e {
+        DelaunayError::DuplicatePoint { .. } => "two of its vertices coincide".to_string(),
+        DelaunayError::SelfIntersectingLoop { .. } => "it intersects itself".to_string(),
+        other => other.to_string(),
     }
 }
 

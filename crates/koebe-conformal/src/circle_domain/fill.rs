@@ -4,8 +4,8 @@
 //! boundary moves.
 
 use super::geometry::{signed_area2, Complex};
-use crate::error::ConformalError;
-use koebe_discrete::delaunay::{constrained_delaunay, DelaunayError, RefinementOptions};
+use crate::error::{ConformalError, FillProblem};
+use koebe_discrete::delaunay::{constrained_delaunay, RefinementOptions};
 use koebe_linalg::{Cholesky, TripletBuilder};
 
 /// The triangulation that fills one hole.
@@ -38,14 +38,10 @@ impl Fill {
         hole: usize,
     ) -> Result<(Self, Vec<Complex>), ConformalError> {
         let m = boundary.len();
-        let folded = |what: &str| {
-            ConformalError::InvalidArgument(format!(
-                "the planar image of boundary loop {hole} cannot be filled: {what}"
-            ))
-        };
+        let folded = |problem| ConformalError::UnfillableHole { hole, problem };
         let polygon: Vec<Complex> = boundary.iter().map(|&v| z[v as usize]).collect();
         if m < 3 || signed_area2(&polygon) >= 0.0 {
-            return Err(folded("it does not run clockwise around a hole"));
+            return Err(folded(FillProblem::NotClockwise));
         }
         let loop_points: Vec<[f64; 2]> = polygon.iter().map(|p| [p.re, p.im]).collect();
         let refinement = RefinementOptions::new()
@@ -53,16 +49,11 @@ impl Fill {
             .keep_constraint_edges(true)
             .exclude_outer_faces(true)
             .with_max_added_vertices(20 * m + 1000);
-        let fill = constrained_delaunay(&[loop_points], &[], Some(&refinement)).map_err(|e| {
-            folded(&match e {
-                DelaunayError::DuplicatePoint { .. } => "two of its vertices coincide".to_string(),
-                DelaunayError::SelfIntersectingLoop { .. } => "it intersects itself".to_string(),
-                other => other.to_string(),
-            })
-        })?;
+        let fill = constrained_delaunay(&[loop_points], &[], Some(&refinement))
+            .map_err(|e| folded(FillProblem::Triangulation(e)))?;
         // The loop's vertices come first, in loop order, then the Steiner points.
         if fill.source.len() < m || (0..m).any(|i| fill.source[i] != Some(i as u32)) {
-            return Err(folded("a vertex of it is not on the fill"));
+            return Err(folded(FillProblem::LostVertex));
         }
         let points: Vec<Complex> = fill
             .points
@@ -82,7 +73,7 @@ impl Fill {
             let [a, b, c] = t.map(|l| points[l]);
             let area = (b.re - a.re) * (c.im - a.im) - (b.im - a.im) * (c.re - a.re);
             if area <= 0.0 {
-                return Err(folded("a fill triangle is degenerate"));
+                return Err(folded(FillProblem::DegenerateTriangle));
             }
             local_triangles.push(t);
         }
@@ -175,6 +166,39 @@ pub(crate) fn unsigned_cotangents(p: [Complex; 3]) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A loop the fill refuses says which loop and why, as a matchable error; a clockwise square
+    /// is filled.
+    #[test]
+    fn unfillable_loops_are_named_with_the_problem() {
+        let square =
+            [(0.0, 0.0), (0.0, 1.0), (1.0, 1.0), (1.0, 0.0)].map(|(x, y)| Complex::new(x, y));
+        let loop_ids = [0, 1, 2, 3];
+        let (fill, interior) = Fill::new(&square, &loop_ids, 4, 2).unwrap();
+        assert!(!fill.triangles.is_empty() && interior.len() == fill.interior);
+        let counter_clockwise = [square[0], square[3], square[2], square[1]];
+        let err = Fill::new(&counter_clockwise, &loop_ids, 4, 2).unwrap_err();
+        assert_eq!(
+            err,
+            ConformalError::UnfillableHole {
+                hole: 2,
+                problem: FillProblem::NotClockwise
+            }
+        );
+        assert_eq!(
+            err.to_string(),
+            "the planar image of boundary loop 2 cannot be filled: it does not run clockwise around a hole"
+        );
+        // A bow tie: clockwise by its signed area, but it crosses itself.
+        let bow = [(1.0, 3.0), (2.0, 0.0), (0.0, 2.0), (0.0, 0.0)].map(|(x, y)| Complex::new(x, y));
+        match Fill::new(&bow, &loop_ids, 4, 5) {
+            Err(ConformalError::UnfillableHole {
+                hole: 5,
+                problem: FillProblem::Triangulation(_),
+            }) => {}
+            other => panic!("{other:?}"),
+        }
+    }
 
     #[test]
     fn a_turned_over_triangle_has_the_cotangents_of_its_shape() {

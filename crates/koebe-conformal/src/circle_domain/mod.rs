@@ -149,8 +149,9 @@ pub struct CircleDomainMap {
 ///
 /// Fails with [`ConformalError::Topology`] for another topology, with
 /// [`ConformalError::InvalidArgument`] for an `outer_loop` or `normalized_hole` that does not
-/// exist (or names the outer loop), a non-positive tolerance, or a hole whose planar image
-/// cannot be filled (it folded over), with [`ConformalError::NonFiniteVertex`] /
+/// exist (or names the outer loop) or a non-positive tolerance, with
+/// [`ConformalError::UnfillableHole`] for a hole whose planar image cannot be filled (it folded
+/// over, whichever hole is kept open first), with [`ConformalError::NonFiniteVertex`] /
 /// [`ConformalError::DegenerateFace`] naming a bad vertex or face, and with
 /// [`ConformalError::Linalg`] if a Laplacian block cannot be factored (a fill folded over
 /// during the iteration).
@@ -183,7 +184,11 @@ pub fn circle_domain_map(
     // every hole's image can be filled.
     let mut koebe = KoebeIteration::new(mesh, &topology, outer, &holes, 0);
     for open in 1..holes.len() {
-        if !matches!(koebe, Err(ConformalError::InvalidArgument(_))) {
+        let unfillable = matches!(
+            koebe,
+            Err(ConformalError::InvalidArgument(_) | ConformalError::UnfillableHole { .. })
+        );
+        if !unfillable {
             break;
         }
         if let Ok(other) = KoebeIteration::new(mesh, &topology, outer, &holes, open) {

@@ -240,11 +240,8 @@ fn newton_direction(
         }
     }
     let hessian = builder.build()?;
-    let factor = Cholesky::new(&hessian).map_err(|e| {
-        ConformalError::InvalidArgument(format!(
-            "the transport Hessian is singular ({e}): the power diagram's adjacency is not connected"
-        ))
-    })?;
+    let factor = Cholesky::new(&hessian)
+        .map_err(|source| ConformalError::SingularTransportHessian { source })?;
     let rhs: Vec<f64> = (1..n).map(|i| targets[i] - cells[i].area).collect();
     let mut step = vec![0.0];
     step.extend(factor.solve(&rhs));
@@ -256,7 +253,8 @@ fn newton_direction(
 /// documentation), with the cells' areas and centroids.
 ///
 /// Fails with [`ConformalError::InvalidArgument`] for a site outside the closed unit disk, two
-/// sites at one position, a mass that is not positive and finite, or fewer than two sites. A run
+/// sites at one position, a mass that is not positive and finite, or fewer than two sites, and
+/// with [`ConformalError::SingularTransportHessian`] when the cells' adjacency falls apart. A run
 /// that does not meet the tolerance within `max_iterations` steps (or whose line search stalls)
 /// returns with `converged == false`.
 pub fn disk_transport(
