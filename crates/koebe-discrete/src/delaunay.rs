@@ -93,6 +93,14 @@ pub enum DelaunayError {
         /// Why.
         reason: &'static str,
     },
+    /// Spade stopped inside an insertion or a refinement on an internal failure (it lost a
+    /// point it was locating, which near-degenerate constraint geometry can cause). The
+    /// triangulation is no longer usable.
+    #[error("Delaunay triangulation failed inside spade ({reason}); the domain's constraint edges are nearly degenerate")]
+    Internal {
+        /// Spade's own message.
+        reason: String,
+    },
 }
 
 /// Options of Delaunay refinement, after spade's `RefinementParameters`; `Default` gives a 30
@@ -221,7 +229,7 @@ pub fn constrained_delaunay(
     let mut cdt = ConstrainedDelaunay::new(loops, points)?;
     match refinement {
         Some(options) => {
-            cdt.refine(options);
+            cdt.refine(options)?;
             Ok(cdt.triangulation(options.exclude_outer_faces))
         }
         None => Ok(cdt.triangulation(true)),
@@ -365,18 +373,20 @@ impl ConstrainedDelaunay {
             }
             _ => {}
         }
-        self.cdt
-            .insert(point)
-            .map_err(|e| bad(insertion_reason(e)))?;
+        let cdt = &mut self.cdt;
+        guarded(|| cdt.insert(point))?.map_err(|e| bad(insertion_reason(e)))?;
         Ok(())
     }
 
     /// Runs Delaunay refinement with `options`; returns whether it finished (see the module
     /// documentation).
-    pub fn refine(&mut self, options: &RefinementOptions) -> bool {
-        let result = self.cdt.refine(options.parameters());
+    ///
+    /// Fails with [`DelaunayError::Internal`] if spade fails inside the refinement.
+    pub fn refine(&mut self, options: &RefinementOptions) -> Result<bool, DelaunayError> {
+        let cdt = &mut self.cdt;
+        let result = guarded(|| cdt.refine(options.parameters()))?;
         self.refinement_complete = result.refinement_complete;
-        result.refinement_complete
+        Ok(result.refinement_complete)
     }
 
     /// The current triangulation as plain data: all finite faces, or with `exclude_outer_faces`
@@ -489,6 +499,19 @@ impl ConstrainedDelaunay {
         }
         inside
     }
+}
+
+/// Runs a spade operation, turning a panic inside it (spade panics on an internal failure to
+/// locate a point) into [`DelaunayError::Internal`] with spade's message.
+fn guarded<T>(operation: impl FnOnce() -> T) -> Result<T, DelaunayError> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(operation)).map_err(|payload| {
+        let reason = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown failure".to_string());
+        DelaunayError::Internal { reason }
+    })
 }
 
 fn insertion_reason(e: InsertionError) -> &'static str {

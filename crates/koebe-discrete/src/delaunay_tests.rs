@@ -212,7 +212,9 @@ fn inserted_points_join_the_triangulation() {
     assert_eq!(t.points.len(), 9);
     assert_eq!(t.points[8], [0.1, 0.2]);
     assert_eq!(t.source[8], None);
-    assert!(cdt.refine(&RefinementOptions::new().with_max_area(0.05)));
+    assert!(cdt
+        .refine(&RefinementOptions::new().with_max_area(0.05))
+        .unwrap());
     assert!(cdt.triangulation(true).points.len() > 9);
 }
 
@@ -277,7 +279,7 @@ fn interior_constraints_are_kept_and_bound_nothing() {
     let options = RefinementOptions::new()
         .with_max_area(0.05)
         .keep_constraint_edges(true);
-    assert!(cdt.refine(&options));
+    assert!(cdt.refine(&options).unwrap());
     let t = cdt.triangulation(true);
     assert!((total_area(&t) - (16.0 - 1.0)).abs() < 1e-12);
     let index = |i: u32| t.source.iter().position(|s| *s == Some(i)).unwrap() as u32;

@@ -8,7 +8,9 @@ use crate::improve::{improve, ImproveReport};
 use crate::lift::Lift;
 use crate::seams::{ChainPoint, LoopPoint, SeamKey};
 use koebe_conformal::{disk_map, DiskBoundary, DiskOptions};
-use koebe_discrete::delaunay::{ConstrainedDelaunay, DelaunayTriangulation, RefinementOptions};
+use koebe_discrete::delaunay::{
+    ConstrainedDelaunay, DelaunayError, DelaunayTriangulation, RefinementOptions,
+};
 use koebe_discrete::locate::{interpolate_scalar, PointLocation};
 use koebe_mesh::geometry::{cross, dot, norm, sub};
 use rayon::prelude::*;
@@ -280,7 +282,7 @@ impl<'a> ChartDomain<'a> {
             .with_angle_limit(min_angle_deg)
             .keep_constraint_edges(true)
             .with_max_added_vertices(4 * expected_vertices + 1000);
-        let mut complete = cdt.refine(&refinement);
+        let mut complete = cdt.refine(&refinement)?;
         let target_area = |len: f64| SPLIT_RATIO * 3f64.sqrt() / 4.0 * len * len;
         let triangles = self.chart.mesh.triangles();
         let mut round = 0;
@@ -351,10 +353,12 @@ impl<'a> ChartDomain<'a> {
             }
             for p in split {
                 // A centroid on top of a vertex cannot happen in a face of positive area; any
-                // refusal is skipped.
-                let _ = cdt.insert(p);
+                // refusal is skipped, but not a failure inside spade.
+                if let Err(e @ DelaunayError::Internal { .. }) = cdt.insert(p) {
+                    return Err(e.into());
+                }
             }
-            complete = cdt.refine(&refinement);
+            complete = cdt.refine(&refinement)?;
             round += 1;
         }
     }

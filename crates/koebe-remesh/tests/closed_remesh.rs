@@ -50,3 +50,21 @@ fn torus_is_remeshed_watertight_with_its_genus() {
     assert!(q.min_angle_deg >= 30.0, "min angle {}", q.min_angle_deg);
     assert_eq!(q.flipped_faces, Some(0));
 }
+
+#[test]
+#[ignore = "extended data set: needs KOEBE_DATA"]
+fn a_failure_inside_spade_is_an_error_not_a_panic() {
+    // The small bunny upsampled to 5,000 vertices: spade loses a point it is locating while
+    // refining one hemisphere's domain. The remesh answers with a named error (or a mesh
+    // without flipped faces), never a panic.
+    let path = koebe_testdata::extended("meshes/potpourri3d_bunny_small.ply");
+    let input = read_mesh(&path).unwrap().mesh;
+    let options = RemeshOptions::new(TargetSize::Vertices(5000)).with_max_deviation(0.0015);
+    match remesh_surface(&input, &options) {
+        Ok(out) => {
+            let q = mesh_quality(&out.mesh, Some(&input)).unwrap();
+            assert_eq!(q.flipped_faces, Some(0));
+        }
+        Err(e) => assert!(e.to_string().contains("inside spade"), "{e}"),
+    }
+}
