@@ -4,13 +4,16 @@ report, on the bundled face and a smooth deformation of it (the identity is the 
 from __future__ import annotations
 
 import json
+import os
+import re
 import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 import koebe
-from conftest import bundled
+from conftest import REPO, bundled
 
 LANDMARKS = [100, 250, 400, 520, 640, 760, 880, 1000]  # interior vertices of the face
 
@@ -192,3 +195,20 @@ def test_resample_overlay_takes_any_dtype_and_order():
     short = koebe.Registration(**{**reg.__dict__, "faces": reg.faces[:-1]})
     with pytest.raises(koebe.BadInputError, match="entries but barycentric has"):
         koebe.resample_overlay(W, F, height, short)
+
+
+def test_the_registration_guide_script_runs_as_written(tmp_path):
+    """docs/registration.md's end-to-end script (two fsaverage5 cortices through the sphere with
+    landmarks and sulcal depth, two images with landmarks) runs in a fresh interpreter; its own
+    assertions check the folds, the exact landmarks and the errors against the known truth."""
+    if not os.environ.get("KOEBE_DATA"):
+        pytest.skip("needs the extended data set (KOEBE_DATA) with fsaverage5")
+    page = (REPO / "docs" / "registration.md").read_text()
+    blocks = re.findall(r"^```python\n(.*?)^```", page, flags=re.S | re.M)
+    assert len(blocks) == 1, f"{len(blocks)} Python blocks"
+    run = subprocess.run([sys.executable, "-c", blocks[0]], cwd=tmp_path, capture_output=True,
+                         text=True, timeout=1800)
+    assert run.returncode == 0, run.stderr
+    assert "folds 0" in run.stdout, run.stdout
+    for picture in ("cortex_error.png", "images.png"):
+        assert (tmp_path / "koebe-out" / picture).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
