@@ -342,6 +342,17 @@ fn grow_region(
     (0..n).map(|v| inside[v] && !fixed[v]).collect()
 }
 
+/// The `free` vertices in order, and each vertex's place among them (`usize::MAX` for a held
+/// one): the unknowns of a repair's linear solve.
+pub(crate) fn unknown_slots(free: &[bool]) -> (Vec<usize>, Vec<usize>) {
+    let unknowns: Vec<usize> = (0..free.len()).filter(|&v| free[v]).collect();
+    let mut slot = vec![usize::MAX; free.len()];
+    for (k, &v) in unknowns.iter().enumerate() {
+        slot[v] = k;
+    }
+    (unknowns, slot)
+}
+
 /// Lays out the `free` vertices as the average of their neighbours, the others fixed.
 fn convex_combination(
     mesh: &TriMesh,
@@ -349,11 +360,7 @@ fn convex_combination(
     free: &[bool],
     uv: &mut [[f64; 2]],
 ) -> Result<(), ConformalError> {
-    let unknowns: Vec<usize> = (0..free.len()).filter(|&v| free[v]).collect();
-    let mut slot = vec![usize::MAX; free.len()];
-    for (k, &v) in unknowns.iter().enumerate() {
-        slot[v] = k;
-    }
+    let (unknowns, slot) = unknown_slots(free);
     let m = unknowns.len();
     let mut matrix = TripletBuilder::new(m, m);
     let mut rhs = vec![0.0; 2 * m];

@@ -27,7 +27,9 @@
 //! hands back more bad faces than it was given.
 
 use crate::error::ConformalError;
-use crate::fold_repair::{bad_faces, kernel_centroid, kernel_passes, ring_rounds, FoldRepair};
+use crate::fold_repair::{
+    bad_faces, kernel_centroid, kernel_passes, ring_rounds, unknown_slots, FoldRepair,
+};
 use koebe_linalg::{Cholesky, TripletBuilder};
 use koebe_mesh::TriMesh;
 use std::collections::{HashMap, HashSet};
@@ -329,11 +331,7 @@ fn connection_combination(
     free: &[bool],
     uv: &mut [[f64; 2]],
 ) -> Result<(), ConformalError> {
-    let unknowns: Vec<usize> = (0..free.len()).filter(|&v| free[v]).collect();
-    let mut slot = vec![usize::MAX; free.len()];
-    for (k, &v) in unknowns.iter().enumerate() {
-        slot[v] = k;
-    }
+    let (unknowns, slot) = unknown_slots(free);
     // Layout edges once each, weighted by one over the copies of their surface edge.
     let mut edges: HashSet<(u32, u32)> = HashSet::new();
     let mut copies_of: HashMap<(usize, usize), u32> = HashMap::new();
