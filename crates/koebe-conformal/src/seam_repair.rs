@@ -30,6 +30,7 @@ use crate::error::ConformalError;
 use crate::fold_repair::{
     bad_faces, kernel_centroid, kernel_passes, ring_rounds, unknown_slots, FoldRepair,
 };
+use koebe_discrete::homology::copies_of;
 use koebe_linalg::{Cholesky, TripletBuilder};
 use koebe_mesh::TriMesh;
 use std::collections::{HashMap, HashSet};
@@ -81,17 +82,11 @@ impl Seams {
         held: &[bool],
     ) -> Result<Self, ConformalError> {
         let n = held.len();
-        let mut copies: Vec<Vec<u32>> = vec![Vec::new(); n];
-        for (c, &v) in original_vertex.iter().enumerate() {
-            copies
-                .get_mut(v as usize)
-                .ok_or_else(|| {
-                    ConformalError::InvalidArgument(format!(
-                        "layout vertex {c} copies vertex {v}, beyond the {n} vertices of the surface"
-                    ))
-                })?
-                .push(c as u32);
-        }
+        let copies = copies_of(original_vertex, n).map_err(|(c, v)| {
+            ConformalError::InvalidArgument(format!(
+                "layout vertex {c} copies vertex {v}, beyond the {n} vertices of the surface"
+            ))
+        })?;
         let original: Vec<usize> = original_vertex.iter().map(|&v| v as usize).collect();
         // Twin edges: layout edges copying one surface edge, with different copies at both ends
         // (a pair sharing a copy is a face that straddles the cut, not a seam).

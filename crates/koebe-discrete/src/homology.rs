@@ -276,6 +276,17 @@ pub fn cut_graph(he: &HalfedgeMesh, basis: &HomologyBasis) -> Result<Vec<bool>, 
     Ok(cut)
 }
 
+/// The copies of each of `n` vertices in a layout whose vertex `c` copies vertex
+/// `original_vertex[c]` (as [`CutMesh::original_vertex`]), in layout order. Fails with the
+/// first `(c, v)` whose `v` is not below `n`.
+pub fn copies_of(original_vertex: &[u32], n: usize) -> Result<Vec<Vec<u32>>, (usize, u32)> {
+    let mut copies: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for (c, &v) in original_vertex.iter().enumerate() {
+        copies.get_mut(v as usize).ok_or((c, v))?.push(c as u32);
+    }
+    Ok(copies)
+}
+
 /// A surface cut open along a set of edges: the vertices on the cut are duplicated, one copy per
 /// side, and the faces keep their indices and corner order.
 #[derive(Clone, Debug, PartialEq)]
@@ -626,5 +637,18 @@ impl Ord for DijkstraEntry {
             .0
             .total_cmp(&self.0)
             .then_with(|| other.1.cmp(&self.1))
+    }
+}
+
+#[cfg(test)]
+mod copies_tests {
+    use super::copies_of;
+
+    #[test]
+    fn copies_are_grouped_by_vertex_in_layout_order() {
+        // Layout vertices 0..5 copying vertices 0, 1, 2, 1, 0.
+        let copies = copies_of(&[0, 1, 2, 1, 0], 3).unwrap();
+        assert_eq!(copies, vec![vec![0, 4], vec![1, 3], vec![2]]);
+        assert_eq!(copies_of(&[0, 3, 1], 3), Err((1, 3)));
     }
 }

@@ -18,6 +18,7 @@ use koebe_conformal::flow::{
 };
 use koebe_conformal::seam_repair::repair_seamed_folds;
 use koebe_conformal::{planar_distortion, DistortionReport, Summary};
+use koebe_discrete::homology::copies_of;
 use koebe_discrete::intrinsic::{CutTriangulation, IntrinsicTriangulation};
 use koebe_mesh::io::{read_cone_file, WriteOptions};
 use koebe_mesh::topology::Topology;
@@ -61,17 +62,9 @@ impl FlowLayout {
         seam_gap: f64,
     ) -> Result<Self, JobError> {
         let n = input.vertex_count();
-        let mut copies: Vec<Vec<u32>> = vec![Vec::new(); n];
-        for (c, &v) in cut.original_vertex.iter().enumerate() {
-            copies
-                .get_mut(v as usize)
-                .ok_or_else(|| {
-                    FlowError::InvalidArgument(format!(
-                        "the cut refers to vertex {v}, beyond the input"
-                    ))
-                })?
-                .push(c as u32);
-        }
+        let copies = copies_of(&cut.original_vertex, n).map_err(|(_, v)| {
+            FlowError::InvalidArgument(format!("the cut refers to vertex {v}, beyond the input"))
+        })?;
         if let Some(v) = copies.iter().position(|c| c.is_empty()) {
             return Err(FlowError::InvalidArgument(format!(
                 "vertex {v} of the input is not in the layout"
