@@ -352,35 +352,6 @@ impl BeltramiSolver {
         self.solves
     }
 
-    /// The vertices fixed in both coordinates that are not on the triangulation's boundary
-    /// (landmarks), in increasing order.
-    pub fn interior_landmarks(&self) -> Vec<usize> {
-        let mut boundary_edges = std::collections::HashMap::new();
-        for t in &self.triangles {
-            for k in 0..3 {
-                let (a, b) = (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]));
-                *boundary_edges.entry((a, b)).or_insert(0u8) += 1;
-            }
-        }
-        let mut on_boundary = vec![false; self.points.len()];
-        for ((a, b), count) in boundary_edges {
-            if count == 1 {
-                on_boundary[a as usize] = true;
-                on_boundary[b as usize] = true;
-            }
-        }
-        let v_fixed: std::collections::HashSet<usize> = self.v_known.0.iter().copied().collect();
-        let mut out: Vec<usize> = self
-            .u_known
-            .0
-            .iter()
-            .copied()
-            .filter(|v| v_fixed.contains(v) && !on_boundary[*v])
-            .collect();
-        out.sort_unstable();
-        out
-    }
-
     /// The source points, #V by 2.
     pub fn points(&self) -> &[[f64; 2]] {
         &self.points

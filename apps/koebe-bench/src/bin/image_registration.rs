@@ -26,6 +26,24 @@ struct Args {
     /// Print JSON instead of CSV.
     #[arg(long)]
     json: bool,
+    /// The demons `alpha` (a step moves at most `1 / (2 alpha)` pixels of its level).
+    #[arg(long, default_value_t = ImageRegistrationOptions::default().alpha)]
+    alpha: f64,
+    /// Rounds of smoothing of the demons step.
+    #[arg(long, default_value_t = ImageRegistrationOptions::default().step_smoothing)]
+    step_smoothing: usize,
+    /// Rounds of smoothing of mu per iteration.
+    #[arg(long, default_value_t = ImageRegistrationOptions::default().mu_smoothing)]
+    mu_smoothing: usize,
+    /// Most iterations per level.
+    #[arg(long, default_value_t = ImageRegistrationOptions::default().iterations)]
+    iterations: usize,
+    /// A level stops when an iteration lowers its intensity error by less than this fraction.
+    #[arg(long, default_value_t = ImageRegistrationOptions::default().tolerance)]
+    tolerance: f64,
+    /// The pyramid's coarsest longer side (pixels).
+    #[arg(long, default_value_t = ImageRegistrationOptions::default().coarsest_side)]
+    coarsest_side: usize,
     /// Register by intensity alone, without the four landmarks (as the peers do).
     #[arg(long)]
     no_landmarks: bool,
@@ -70,6 +88,12 @@ fn main() -> Result<()> {
         )?;
         let options = ImageRegistrationOptions {
             mesh_cells: args.mesh_cells,
+            alpha: args.alpha,
+            step_smoothing: args.step_smoothing,
+            mu_smoothing: args.mu_smoothing,
+            iterations: args.iterations,
+            tolerance: args.tolerance,
+            coarsest_side: args.coarsest_side,
             ..ImageRegistrationOptions::default()
         };
         let start = Instant::now();

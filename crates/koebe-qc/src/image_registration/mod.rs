@@ -80,8 +80,8 @@ impl Default for ImageRegistrationOptions {
             iterations: 60,
             tolerance: 1e-3,
             alpha: 1.0,
-            step_smoothing: 2,
-            mu_smoothing: 1,
+            step_smoothing: 6,
+            mu_smoothing: 3,
             max_modulus: 0.9,
         }
     }

@@ -61,6 +61,13 @@ fn a_known_smooth_warp_is_registered_back() {
         "the known map moves pixels by {truth} on average"
     );
     assert_registered_back(rep, error, truth);
+    // The smoothing of the step and of mu resolves what the intensities leave open (a flat
+    // region, motion along an edge): within 6% of the known displacement (4.9% with the default
+    // smoothing; 9.6% with the former 2 and 1 rounds).
+    assert!(
+        error < 0.06 * truth,
+        "mean displacement error {error} of {truth}"
+    );
     assert!(rep.level_sizes.len() >= 2 && rep.level_sizes.last() == Some(&[size, size]));
 }
 
