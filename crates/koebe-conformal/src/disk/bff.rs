@@ -200,12 +200,7 @@ impl Bff {
         let mesh = surface.mesh();
         let (domain, laplacian) = DiskDomain::with_laplacian(surface)?;
         let dirichlet = factor(&laplacian, &domain)?;
-        let is_boundary: Vec<bool> = domain
-            .slot
-            .iter()
-            .map(|s| matches!(s, Slot::Boundary(_)))
-            .collect();
-        let defects = domain.angle_defects(mesh, &is_boundary);
+        let defects = domain.angle_defects(mesh);
         let interior_curvature = domain.interior.iter().map(|&v| defects[v]).collect();
         let boundary_curvature = domain.boundary.iter().map(|&v| defects[v]).collect();
         let boundary_lengths = domain.boundary_edge_lengths(mesh);

@@ -107,17 +107,23 @@ impl DiskDomain {
         }
     }
 
-    /// The angle defect of every vertex in the domain's metric (`pi - angle sum` at the vertices
-    /// flagged in `is_boundary`, `2 pi - angle sum` elsewhere).
-    pub fn angle_defects(&self, mesh: &TriMesh, is_boundary: &[bool]) -> Vec<f64> {
+    /// The angle defect of every vertex in the domain's metric: `pi - angle sum` on the boundary
+    /// loop (the integrated geodesic curvature), `2 pi - angle sum` inside (the Gaussian
+    /// curvature).
+    pub fn angle_defects(&self, mesh: &TriMesh) -> Vec<f64> {
+        let is_boundary: Vec<bool> = self
+            .slot
+            .iter()
+            .map(|s| matches!(s, Slot::Boundary(_)))
+            .collect();
         match &self.metric {
             Some(m) => angle_defects_from_lengths(
                 mesh.vertex_count(),
                 mesh.triangles(),
                 &m.lengths,
-                is_boundary,
+                &is_boundary,
             ),
-            None => koebe_mesh::geometry::angle_defects(mesh, is_boundary),
+            None => koebe_mesh::geometry::angle_defects(mesh, &is_boundary),
         }
     }
 

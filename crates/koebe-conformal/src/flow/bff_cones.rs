@@ -346,12 +346,7 @@ fn lay_out_cut(cut: &CutMesh, u: &[f64]) -> Result<(Vec<[f64; 2]>, usize), FlowE
         FlowError::InvalidArgument(format!("the surface cut through the cones: {e}"))
     })?;
     let u_d: Vec<f64> = cut.original_vertex.iter().map(|&v| u[v as usize]).collect();
-    let on_boundary: Vec<bool> = domain
-        .slot
-        .iter()
-        .map(|s| matches!(s, Slot::Boundary(_)))
-        .collect();
-    let kappa = domain.angle_defects(disk, &on_boundary);
+    let kappa = domain.angle_defects(disk);
     let lu = mul_vec(&laplacian, &u_d);
     let loop_ = &domain.boundary;
     let m = loop_.len();
