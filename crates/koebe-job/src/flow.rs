@@ -12,9 +12,10 @@ use crate::report::distortion_fields;
 use crate::Stage;
 use koebe_conformal::distortion::Distortion;
 use koebe_conformal::distortion::{spatial_distortion, Outward};
+use koebe_conformal::flow::bff_cones::seam_gap;
 use koebe_conformal::flow::{
-    bff_cone_flatten, cetm, cone_flatten, CetmOptions, CetmResult, CetmTarget, ConeFlattening,
-    ConeOptions, ConePlacement, FlowError,
+    bff_cone_flatten, cetm, cone_flatten, unflipped_edges, CetmOptions, CetmResult, CetmTarget,
+    ConeFlattening, ConeOptions, ConePlacement, FlowError,
 };
 use koebe_conformal::seam_repair::repair_seamed_folds;
 use koebe_conformal::{planar_distortion, DistortionReport, Summary};
@@ -39,8 +40,10 @@ pub struct FlowLayout {
     pub uv: Vec<[f64; 2]>,
     /// For each vertex of `mesh`, the input vertex it copies.
     pub original_vertex: Vec<u32>,
-    /// Largest distance between two corners of one vertex of the final triangulation in the
-    /// layout; `None` for layouts placed vertex by vertex.
+    /// How far the layout is from seamless: for `flatten`, measured on this layout itself
+    /// ([`FlowLayout::measure_seam`]); for the other flows, the largest distance between two
+    /// corners of one vertex of the final triangulation in its own layout. `None` for layouts
+    /// placed vertex by vertex.
     pub seam_gap: Option<f64>,
     /// Input faces that flips removed from the final triangulation, placed by the nearest
     /// copies of their vertices (see [`FlowLayout::from_cut`]).
@@ -124,6 +127,20 @@ impl FlowLayout {
             }
             triangles.push(best.0);
         }
+        let mut layout = Self::on_copies(input, cut, triangles, uv)?;
+        layout.seam_gap = Some(seam_gap);
+        layout.placed_by_nearest_copy = placed_by_nearest_copy;
+        Ok(layout)
+    }
+
+    /// The faces `triangles` on the vertices of `cut` at `uv`, each vertex at the 3D position
+    /// of the `input` vertex it copies (no seam gap measured, no face placed by nearest copy).
+    fn on_copies(
+        input: &TriMesh,
+        cut: &CutTriangulation,
+        triangles: Vec<[u32; 3]>,
+        uv: Vec<[f64; 2]>,
+    ) -> Result<Self, JobError> {
         let positions = input.positions();
         let cut_positions: Vec<[f64; 3]> = cut
             .original_vertex
@@ -134,15 +151,62 @@ impl FlowLayout {
             mesh: TriMesh::new(cut_positions, triangles)?,
             uv,
             original_vertex: cut.original_vertex.clone(),
-            seam_gap: Some(seam_gap),
-            placed_by_nearest_copy,
+            seam_gap: None,
+            placed_by_nearest_copy: 0,
         })
     }
 
-    /// The planar layout of a flat (or flat cone) metric found by CETM on `input`.
-    pub(crate) fn of_cetm(input: &TriMesh, flow: &CetmResult) -> Result<Self, JobError> {
+    /// The layout `uv` of `cut`, a cut of the final triangulation of the CETM `flow` that
+    /// started from `tri` (the triangulation of `input`), carried to the faces of `input`. When
+    /// the cut runs along edges the flow's flips left alone, every input face lies in the chart
+    /// of the cut and takes the copies of its wedges
+    /// ([`CutTriangulation::input_face_copies`]), so the layout is as seamless as the cut's;
+    /// otherwise as [`FlowLayout::from_cut`]. `seam_gap` is measured on the layout written
+    /// ([`FlowLayout::measure_seam`], the cones given by `cones`).
+    pub(crate) fn of_flat_cut(
+        input: &TriMesh,
+        tri: &IntrinsicTriangulation,
+        flow: &CetmResult,
+        cut: &CutTriangulation,
+        uv: Vec<[f64; 2]>,
+        cones: &[(usize, f64)],
+    ) -> Result<Self, JobError> {
+        let unflipped = unflipped_edges(tri, flow);
+        let mut layout = match cut.input_face_copies(tri, &flow.triangulation, &unflipped) {
+            Some(triangles) => Self::on_copies(input, cut, triangles, uv)?,
+            None => Self::from_cut(input, cut, uv, f64::NAN)?,
+        };
+        layout.measure_seam(input.vertex_count(), cones);
+        Ok(layout)
+    }
+
+    /// Sets `seam_gap` to the gap of this layout's own seam: across every pair of copies of a
+    /// cut vertex other than a cone (`cones`, of the `surface_vertices` input vertices), how far
+    /// the rigid motions carrying the copies of its cut edges onto their twins disagree
+    /// ([`koebe_conformal::flow::bff_cones::seam_gap`]).
+    pub(crate) fn measure_seam(&mut self, surface_vertices: usize, cones: &[(usize, f64)]) {
+        let mut is_cone = vec![false; surface_vertices];
+        for &(c, _) in cones {
+            if let Some(flag) = is_cone.get_mut(c) {
+                *flag = true;
+            }
+        }
+        self.seam_gap = Some(seam_gap(
+            &self.mesh,
+            &self.uv,
+            &self.original_vertex,
+            &is_cone,
+        ));
+    }
+
+    /// The planar layout of a flat metric found by CETM on `input` (from `tri`), without cones.
+    pub(crate) fn of_cetm(
+        input: &TriMesh,
+        tri: &IntrinsicTriangulation,
+        flow: &CetmResult,
+    ) -> Result<Self, JobError> {
         let layout = flow.flat_layout()?;
-        Self::from_cut(input, &layout.cut, layout.uv, layout.seam_gap)
+        Self::of_flat_cut(input, tri, flow, &layout.cut, layout.uv, &[])
     }
 }
 
@@ -425,14 +489,14 @@ pub fn flatten_surface_with(
     let (flow, without) = match (shape, placement) {
         (Shape::Disk, None) => {
             let flow = flat_disk(&tri)?;
-            let layout = FlowLayout::of_cetm(mesh, &flow)?;
+            let layout = FlowLayout::of_cetm(mesh, &tri, &flow)?;
             (cetm_run("cetm", start, &flow, Vec::new(), layout), None)
         }
         (Shape::Torus, None) => {
             let flow = flat_torus(&tri, &cetm_options)
                 .context(|| format!("flat metric of the torus {label}"))?;
             let flat = flow.flat_layout()?;
-            let layout = FlowLayout::from_cut(mesh, &flat.cut, flat.uv, flat.seam_gap)?;
+            let layout = FlowLayout::of_flat_cut(mesh, &tri, &flow, &flat.cut, flat.uv, &[])?;
             let mut torus = cetm_run("cetm-flat-torus", start, &flow, Vec::new(), layout);
             torus.extra.insert("tau".into(), json!(flat.tau));
             (torus, None)
@@ -468,8 +532,14 @@ pub fn flatten_surface_with(
                     flat.cones.len()
                 ));
             }
-            let mut layout =
-                FlowLayout::from_cut(mesh, &flat.cut, flat.uv.clone(), flat.seam_gap)?;
+            let mut layout = FlowLayout::of_flat_cut(
+                mesh,
+                &tri,
+                &flat.flow,
+                &flat.cut,
+                flat.uv.clone(),
+                &flat.cones,
+            )?;
             // Faces the layout flips are laid out again, each vertex on the cut moving with all
             // its copies, so the two sides of the cut stay congruent
             // (koebe_conformal::seam_repair); the cones and the surface's boundary are held.
@@ -484,6 +554,7 @@ pub fn flatten_surface_with(
                 &held,
             )
             .context(|| format!("fold repair of the cone flattening of {label}"))?;
+            layout.measure_seam(mesh.vertex_count(), &flat.cones);
             let mut flow = cetm_run(method, start, &flat.flow, flat.cones.clone(), layout);
             flow.extra
                 .insert("fold_repair".into(), json!(fold_repair));
@@ -500,12 +571,14 @@ pub fn flatten_surface_with(
             );
             // The same measure of the flattening without cones, on its own layout.
             let plain = match shape {
-                Shape::Disk => Some(FlowLayout::of_cetm(mesh, &flat_disk(&tri)?)?),
+                Shape::Disk => Some(FlowLayout::of_cetm(mesh, &tri, &flat_disk(&tri)?)?),
                 Shape::Torus => {
                     let plain = flat_torus(&tri, &cetm_options)
                         .context(|| format!("flat metric of the torus {label}"))?;
                     let flat = plain.flat_layout()?;
-                    Some(FlowLayout::from_cut(mesh, &flat.cut, flat.uv, flat.seam_gap)?)
+                    Some(FlowLayout::of_flat_cut(
+                        mesh, &tri, &plain, &flat.cut, flat.uv, &[],
+                    )?)
                 }
                 Shape::Sphere => None,
             };

@@ -1,20 +1,23 @@
-//! Cone flattening with automatic cones on closed surfaces: the faces the flat cone metric's
-//! layout flips are laid out again with the seam held, the seam stays as tight as the flow left
-//! it, and the report says what the repair did.
+//! Cone flattening with automatic cones on closed surfaces: the written layout is seamless (its
+//! two sides of the cut measured on the map file itself), the faces it flips are laid out again
+//! with the seam held, and the report says what the repair did.
 
+use koebe_conformal::flow::bff_cones::seam_gap;
 use koebe_job::{Job, RunContext};
-use koebe_mesh::io::{write_mesh, WriteOptions};
+use koebe_mesh::io::{read_mesh, write_mesh, WriteOptions};
 use koebe_mesh::TriMesh;
 use serde_json::{json, Value};
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-/// Runs `koebe flatten --cones auto:8 --method METHOD` on `input` as a job with a report only.
-fn flatten_auto8(input: &Path, method: &str) -> Value {
+/// Runs `koebe flatten --cones auto:8 --method METHOD` on `input` as a job writing the map to
+/// `map` (an OBJ, which keeps every digit) and the report.
+fn flatten_auto8(input: &Path, method: &str, map: &Path) -> Value {
     let job: Job = serde_json::from_value(json!({
         "command": "flatten",
         "input": input,
         "options": {"cones": "auto:8", "method": method},
-        "outputs": {"map": null, "report": null, "png": null},
+        "outputs": {"map": map, "report": null, "png": null},
     }))
     .unwrap();
     job.run(&RunContext::new())
@@ -22,10 +25,73 @@ fn flatten_auto8(input: &Path, method: &str) -> Value {
         .report
 }
 
-/// The faces flipped by the layout of `input` before and after the repair, checking that the
-/// repair kept the seam, never made things worse and reported what the map shows.
-fn check(input: &Path, method: &str) -> (u64, u64) {
-    let r = flatten_auto8(input, method);
+/// The seam of the map written to `map`, read back from the file alone: its vertices grouped by
+/// their 3D position into the copies of one surface vertex, then over the layout edges copying
+/// one surface edge at two different pairs of copies (the two sides of the cut), the largest
+/// difference of their lengths and the seam gap of the pairs of copies (the rigid motions across
+/// the cut disagreeing, `koebe_conformal::flow::bff_cones::seam_gap`, the report's cones
+/// excepted).
+fn written_seam(map: &Path, report: &Value) -> (f64, f64) {
+    let loaded = read_mesh(map).unwrap();
+    let uv = loaded.uv.clone().expect("the map has texture coordinates");
+    let mesh = loaded.mesh;
+    let mut surface_vertex: HashMap<[u64; 3], u32> = HashMap::new();
+    let original: Vec<u32> = mesh
+        .positions()
+        .iter()
+        .map(|p| {
+            let next = surface_vertex.len() as u32;
+            *surface_vertex.entry(p.map(f64::to_bits)).or_insert(next)
+        })
+        .collect();
+    let n = surface_vertex.len();
+    let mut is_cone = vec![false; n];
+    for cone in report["cones"].as_array().unwrap() {
+        let v = cone["vertex"].as_u64().unwrap() as usize;
+        // The input vertex `v` is the copy `v` of the layout (copies keep the input's order).
+        is_cone[original[v] as usize] = true;
+    }
+    let mut sides: HashMap<(u32, u32), Vec<(u32, u32)>> = HashMap::new();
+    for t in mesh.triangles() {
+        for k in 0..3 {
+            let (c, d) = (t[k], t[(k + 1) % 3]);
+            let (v, w) = (original[c as usize], original[d as usize]);
+            let (key, pair) = if v < w {
+                ((v, w), (c, d))
+            } else {
+                ((w, v), (d, c))
+            };
+            sides.entry(key).or_default().push(pair);
+        }
+    }
+    let length = |(c, d): (u32, u32)| {
+        let (p, q) = (uv[c as usize], uv[d as usize]);
+        (p[0] - q[0]).hypot(p[1] - q[1])
+    };
+    let mismatch = sides
+        .values()
+        .filter_map(|pairs| match pairs.as_slice() {
+            [a, b] if a != b => Some((length(*a) - length(*b)).abs()),
+            _ => None,
+        })
+        .fold(0.0, f64::max);
+    (mismatch, seam_gap(&mesh, &uv, &original, &is_cone))
+}
+
+/// The faces flipped by the layout of `input` before and after the repair and the flow's
+/// Ptolemy flips, checking that the two sides of the cut match in the written map, that the
+/// repair never made things worse and that the report says what the map shows.
+fn check(input: &Path, method: &str) -> (u64, u64, u64) {
+    let stem = input
+        .file_name()
+        .unwrap()
+        .to_string_lossy()
+        .replace('.', "_");
+    let map = std::env::temp_dir().join(format!(
+        "koebe-flatten-cones-{}-{stem}-{method}.obj",
+        std::process::id()
+    ));
+    let r = flatten_auto8(input, method, &map);
     let name = input.display();
     let repair = &r["fold_repair"];
     let before = repair["bad_faces_before"].as_u64().unwrap();
@@ -33,15 +99,23 @@ fn check(input: &Path, method: &str) -> (u64, u64) {
     assert!(after <= before, "{name}: {repair}");
     let flipped = r["flipped_faces"].as_u64().unwrap() + r["degenerate_faces"].as_u64().unwrap();
     assert_eq!(flipped, after, "{name}: {repair}");
+    let (mismatch, written) = written_seam(&map, &r);
+    std::fs::remove_file(&map).ok();
     let gap = r["seam_gap"].as_f64().unwrap();
-    // CETM: the flow's own gap (round-off for 100 mm brains); BFF: the layout's, measured on
-    // the pairs of copies of the cut edges after the repair.
-    assert!(gap < 1e-8, "{name}: seam gap {gap}");
+    // Round-off for 100 mm brains; the report's gap is the written map's.
+    assert!(
+        mismatch < 1e-8 && written < 1e-8,
+        "{name} ({method}): the two sides of the cut differ in the written map: edge lengths by {mismatch:e}, motions by {written:e}"
+    );
+    assert!(
+        (gap - written).abs() < 1e-12,
+        "{name}: reported {gap}, written {written}"
+    );
     println!(
-        "{name} ({method}): {} vertices, {before} faces flipped before the repair, {after} after, {} vertices moved, seam gap {gap:.1e}, {} Ptolemy flips, {} faces placed by the nearest copy",
+        "{name} ({method}): {} vertices, {before} faces flipped before the repair, {after} after, {} vertices moved, seam gap {gap:.1e} (edge lengths {mismatch:.1e}), {} Ptolemy flips, {} faces placed by the nearest copy",
         r["vertices"], repair["moved_vertices"], r["flips"], r["faces_off_final_triangulation"]
     );
-    (before, after)
+    (before, after, r["flips"].as_u64().unwrap())
 }
 
 #[test]
@@ -51,22 +125,19 @@ fn auto_cones_on_bundled_closed_surfaces_flip_no_face_and_keep_the_seam() {
         "meshes/gc_bob_small.ply",
     ] {
         for method in ["bff", "cetm"] {
-            assert_eq!(
-                check(&koebe_testdata::bundled(m), method),
-                (0, 0),
-                "{m} {method}"
-            );
+            let (before, after, _) = check(&koebe_testdata::bundled(m), method);
+            assert_eq!((before, after), (0, 0), "{m} {method}");
         }
     }
 }
 
-/// The closed surfaces of the extended data set where CETM's layout flips faces (25 on the bunny,
-/// 10 on the decimated knight; the fsaverage5 hemispheres need no edge flip and have none). The
-/// repair moves the copies of a cut vertex together, so the bunny's folds on the cut are mended;
-/// one of the knight's is not (its vertices' stars hold faces the flips carried across the cut),
-/// so the test asserts zero on the bunny and fewer after than before overall for CETM. The
-/// linear BFF flattening (the default) lays out the input cut along input edges: its layout
-/// folds 5 of the knight's faces, which the repair mends, and it must end with none anywhere.
+/// The closed surfaces of the extended data set where CETM flips many edges (1218 on the bunny,
+/// 606 on the decimated knight; the fsaverage5 hemispheres need none). The cut runs along edges
+/// the flips left alone and every input face takes the copies of its wedges, so the written
+/// layout is seamless (before, faces carried across the cut by the flips matched the other side
+/// on one end only, and 25 and 10 faces folded); the layout folds 1 and 2 faces, which the repair
+/// mends. The linear BFF flattening (the default) lays out the input cut along input edges: its
+/// layout folds 5 of the knight's faces, which the repair mends. Both must end with none.
 #[test]
 #[ignore = "extended: needs KOEBE_DATA (closed scans and brains, up to 10k vertices)"]
 fn auto_cones_on_closed_scans_and_brains_flip_no_face_and_keep_the_seam() {
@@ -80,22 +151,18 @@ fn auto_cones_on_closed_scans_and_brains_flip_no_face_and_keep_the_seam() {
     .map(|m| koebe_testdata::extended(m))
     .collect();
     for m in &meshes {
-        let (_, after) = check(m, "bff");
-        assert_eq!(after, 0, "{}", m.display());
+        for method in ["bff", "cetm"] {
+            let (_, after, _) = check(m, method);
+            assert_eq!(after, 0, "{} {method}", m.display());
+        }
     }
-    let counts: Vec<(u64, u64)> = meshes.iter().map(|m| check(m, "cetm")).collect();
-    assert_eq!(counts[0].1, 0, "the bunny: {:?}", counts[0]);
-    let (before, after) = counts.iter().fold((0, 0), |(a, b), (c, d)| (a + c, b + d));
-    println!("{before} faces flipped before the repair, {after} after");
-    assert!(
-        after < before,
-        "the repair mended no fold ({before} before)"
-    );
 }
 
-/// Spheres made like decimated models (slivers beside tiny triangles): CETM flips many edges, its
-/// layout on the input faces folds faces at the cut (8 and 16), and the repair, moving every copy
-/// of a cut vertex by the seam's motion, mends them all; the BFF flattening ends with none too.
+/// Spheres made like decimated models (slivers beside tiny triangles): CETM flips hundreds of
+/// edges, so most input faces are not faces of its final triangulation. Placed by the nearest
+/// copies of their vertices, faces carried across the cut folded (8 and 16) and the two sides of
+/// the cut differed by a third of an edge; through the wedges of the cut the written layout is
+/// seamless and flips no face. The BFF flattening ends with none too.
 #[test]
 fn auto_cones_on_sliver_spheres_flip_no_face() {
     let dir = std::env::temp_dir().join(format!("koebe-flatten-slivers-{}", std::process::id()));
@@ -105,8 +172,11 @@ fn auto_cones_on_sliver_spheres_flip_no_face() {
         let path = dir.join(format!("sliver_sphere_{seed}.obj"));
         let mesh = TriMesh::new(positions, triangles).unwrap();
         write_mesh(&path, &mesh, &WriteOptions::default()).unwrap();
-        let (before, after) = check(&path, "cetm");
-        assert!(before > 0, "seed {seed}: the case no longer folds");
+        let (_, after, flips) = check(&path, "cetm");
+        assert!(
+            flips > 100,
+            "seed {seed}: the case no longer flips edges ({flips})"
+        );
         assert_eq!(after, 0, "seed {seed}");
         assert_eq!(check(&path, "bff").1, 0, "seed {seed}");
     }

@@ -281,7 +281,12 @@ pub fn cone_flatten(
     let final_tri = &flow.triangulation;
     let cone_vertices: Vec<usize> = cones.iter().map(|&(c, _)| c).collect();
     let cut_edges = if disk || chi == 2 {
-        cone_cut(final_tri, &cone_vertices, disk)
+        // Along edges the flips left alone if they reach every cone: such a cut crosses no
+        // input face, so the input faces lay out seamlessly across it.
+        let unflipped = unflipped_edges(tri, &flow);
+        cone_cut(final_tri, &cone_vertices, disk, Some(&unflipped))
+            .or_else(|| cone_cut(final_tri, &cone_vertices, disk, None))
+            .unwrap_or_else(|| vec![false; final_tri.edge_count()])
     } else {
         // The complement of a spanning tree of the faces that crosses no edge of a vertex
         // spanning tree: a cut graph through every vertex.
@@ -434,12 +439,47 @@ fn area_summary(tri: &IntrinsicTriangulation, u: &[f64], areas: &[f64]) -> (Vec<
     (ratio, summary)
 }
 
+/// Per edge of `flow`'s final triangulation, #E: whether it is still the edge of `tri` (the
+/// triangulation the flow started from) that it began as, untouched by the flow's Ptolemy flips:
+/// the same two ends, and as its final length exactly the scaled input length
+/// `e^{(u_i + u_j) / 2} l_ij` (a flipped edge gets its length from the Ptolemy relation). Such an
+/// edge is the same curve on the surface in both triangulations, so a cut along these edges
+/// crosses no face of `tri`.
+pub fn unflipped_edges(tri: &IntrinsicTriangulation, flow: &CetmResult) -> Vec<bool> {
+    let last = &flow.triangulation;
+    if last.edge_count() != tri.edge_count() || flow.u.len() != tri.vertex_count() {
+        return vec![false; last.edge_count()];
+    }
+    let lengths = last.edge_lengths();
+    (0..tri.edge_count())
+        .map(|e| {
+            let same_ends = {
+                let ([a, b], [c, d]) = (tri.edge_vertices(e), last.edge_vertices(e));
+                (a, b) == (c, d) || (a, b) == (d, c)
+            };
+            let scaled = tri.scaled_length(e, &flow.u, Geometry::Euclidean);
+            same_ends && (lengths[e] - scaled).abs() <= 1e-12 * scaled
+        })
+        .collect()
+}
+
 /// The cut through the cones: shortest edge paths (by the current lengths), each joining the
 /// nearest unconnected cone to the set already connected (the boundary for a disk, the first
-/// cone for a closed surface). Flags per edge.
-fn cone_cut(tri: &IntrinsicTriangulation, cones: &[usize], disk: bool) -> Vec<bool> {
+/// cone for a closed surface). Flags per edge. With `allowed` (#E) the paths use only the
+/// edges it flags, and `None` is returned if a cone cannot be reached that way.
+fn cone_cut(
+    tri: &IntrinsicTriangulation,
+    cones: &[usize],
+    disk: bool,
+    allowed: Option<&[bool]>,
+) -> Option<Vec<bool>> {
     let (nv, ne) = (tri.vertex_count(), tri.edge_count());
-    let adjacency = edge_adjacency(tri);
+    let mut adjacency = edge_adjacency(tri);
+    if let Some(allowed) = allowed {
+        for list in &mut adjacency {
+            list.retain(|&(_, e)| allowed[e]);
+        }
+    }
     let mut cut = vec![false; ne];
     let mut connected: Vec<bool> = if disk {
         tri.boundary_vertex_flags().to_vec()
@@ -463,6 +503,9 @@ fn cone_cut(tri: &IntrinsicTriangulation, cones: &[usize], disk: bool) -> Vec<bo
             break;
         };
         let cone = remaining.remove(pos);
+        if allowed.is_some() && !dist[cone].is_finite() {
+            return None;
+        }
         let mut v = cone;
         while !connected[v] && via[v] != usize::MAX {
             let e = via[v];
@@ -473,5 +516,5 @@ fn cone_cut(tri: &IntrinsicTriangulation, cones: &[usize], disk: bool) -> Vec<bo
         }
         connected[cone] = true;
     }
-    cut
+    Some(cut)
 }

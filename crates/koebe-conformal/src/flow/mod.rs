@@ -19,7 +19,9 @@ pub use bff_cones::{bff_cone_flatten, BffConeFlattening};
 pub use cetm::{
     cetm, cetm_mesh, CetmOptions, CetmProblem, CetmResult, CetmTarget, FlatLayout, VertexTarget,
 };
-pub use cones::{cone_flatten, AreaDistortion, ConeFlattening, ConeOptions, ConePlacement};
+pub use cones::{
+    cone_flatten, unflipped_edges, AreaDistortion, ConeFlattening, ConeOptions, ConePlacement,
+};
 pub use lobachevsky::lobachevsky;
 pub use spherical::{spherical_cetm, spherical_cetm_with_pole, SphericalCetm};
 

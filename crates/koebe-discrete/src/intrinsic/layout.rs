@@ -432,6 +432,72 @@ pub fn cut_triangulation(
     })
 }
 
+impl CutTriangulation {
+    /// The faces of `input` on the vertices of this cut, which cuts `last`: a triangulation of
+    /// the same surface on the same vertices, reached from `input` by edge flips (edge and
+    /// face indices as [`IntrinsicTriangulation`] keeps them through flips). `unflipped` (#E)
+    /// flags the edges of `last` that are still the edges of `input` they began as (the same
+    /// curve on the surface). When every cut edge is one of them, the cut crosses no face of
+    /// `input`, and each corner of an input face belongs to one wedge of its vertex: the corners
+    /// met turning about the vertex (across the sides that leave it) up to the first cut or
+    /// boundary edge. That edge is a side of a face of `last` on the same side of it, and the
+    /// corner of that face at the vertex names the copy. So the input faces, drawn on the
+    /// positions of the cut's vertices, lie in the chart of the cut and meet across the cut as
+    /// its faces do. Returns `None` if a cut edge is not flagged in `unflipped` (or the counts
+    /// do not match).
+    pub fn input_face_copies(
+        &self,
+        input: &IntrinsicTriangulation,
+        last: &IntrinsicTriangulation,
+        unflipped: &[bool],
+    ) -> Option<Vec<[u32; 3]>> {
+        let ne = input.edge_count();
+        let counts_match = last.edge_count() == ne
+            && unflipped.len() == ne
+            && self.is_cut_edge.len() == ne
+            && last.face_count() == input.face_count()
+            && self.triangles.len() == input.face_count()
+            && last.vertex_count() == input.vertex_count();
+        if !counts_match || (0..ne).any(|e| self.is_cut_edge[e] && !unflipped[e]) {
+            return None;
+        }
+        let mut faces = input.triangles().to_vec();
+        for (f, face) in faces.iter_mut().enumerate() {
+            for (c, slot) in face.iter_mut().enumerate() {
+                let v = input.triangles()[f][c] as usize;
+                // The side from the corner's vertex to the next corner.
+                let start = 3 * f + (c + 2) % 3;
+                let mut h = start;
+                let anchor = loop {
+                    let twin = input.twin(h);
+                    if self.is_cut_edge[input.edge(h)] || twin.is_none() {
+                        break Some(h);
+                    }
+                    let g = twin?;
+                    // `g` ends at `v`, at corner `g % 3 + 2` of its face; leave `v` from there.
+                    h = 3 * (g / 3) + (g % 3 + 1) % 3;
+                    if h == start {
+                        break None;
+                    }
+                };
+                *slot = match anchor {
+                    // No cut or boundary edge at `v`: one copy, which keeps its index.
+                    None => v as u32,
+                    Some(h) => {
+                        let (x, y) = last.edge_halfedges(input.edge(h));
+                        let side = [Some(x), y]
+                            .into_iter()
+                            .flatten()
+                            .find(|&k| last.tail(k) == v && last.head(k) == input.head(h))?;
+                        self.triangles[side / 3][(side % 3 + 1) % 3]
+                    }
+                };
+            }
+        }
+        Some(faces)
+    }
+}
+
 fn find(parent: &mut [u32], mut x: u32) -> u32 {
     while parent[x as usize] != x {
         let p = parent[x as usize];
