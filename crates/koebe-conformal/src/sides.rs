@@ -82,9 +82,32 @@ pub fn split_dividing_edges(
     mesh: &TriMesh,
     sides: &[Vec<u32>],
 ) -> Result<Option<TriMesh>, ConformalError> {
+    Ok(split_dividing_edges_traced(mesh, sides)?.map(|s| s.mesh))
+}
+
+/// A mesh with its dividing edges split ([`split_dividing_edges_traced`]), and where each new
+/// vertex and face came from.
+#[derive(Clone, Debug)]
+pub struct EdgeSplits {
+    /// The split mesh: the input's vertices, then one per split.
+    pub mesh: TriMesh,
+    /// Per new vertex (vertex `n + i` for an input of `n` vertices), the two input vertices of the
+    /// edge it is the midpoint of.
+    pub ends: Vec<[u32; 2]>,
+    /// Per face of `mesh`, the input face that holds it.
+    pub face_origin: Vec<u32>,
+}
+
+/// [`split_dividing_edges`], with the ends of each split edge and the input face of each face.
+pub fn split_dividing_edges_traced(
+    mesh: &TriMesh,
+    sides: &[Vec<u32>],
+) -> Result<Option<EdgeSplits>, ConformalError> {
     let on = Membership::new(mesh.vertex_count(), sides);
     let mut positions = mesh.positions().to_vec();
     let mut triangles = mesh.triangles().to_vec();
+    let mut face_origin: Vec<u32> = (0..triangles.len() as u32).collect();
+    let mut ends = Vec::new();
     loop {
         // The face on the left of each directed edge.
         let mut left: HashMap<(u32, u32), usize> = HashMap::with_capacity(3 * triangles.len());
@@ -118,19 +141,26 @@ pub fn split_dividing_edges(
             let m = positions.len() as u32;
             let (a, b) = (positions[p as usize], positions[q as usize]);
             positions.push([0, 1, 2].map(|k| 0.5 * (a[k] + b[k])));
+            ends.push([p, q]);
             // Face f runs p -> q -> r, face g runs q -> p -> s.
             let apex = |t: [u32; 3]| t.into_iter().find(|&v| v != p && v != q).unwrap_or(p);
             let (r, s) = (apex(triangles[f]), apex(triangles[g]));
             triangles[f] = [p, m, r];
             triangles.push([m, q, r]);
+            face_origin.push(face_origin[f]);
             triangles[g] = [q, m, s];
             triangles.push([m, p, s]);
+            face_origin.push(face_origin[g]);
         }
     }
-    if positions.len() == mesh.vertex_count() {
+    if ends.is_empty() {
         return Ok(None);
     }
-    Ok(Some(TriMesh::new(positions, triangles)?))
+    Ok(Some(EdgeSplits {
+        mesh: TriMesh::new(positions, triangles)?,
+        ends,
+        face_origin,
+    }))
 }
 
 /// The disk `mesh` with the dividing edges of the sides of a polygonal `boundary` split
@@ -179,6 +209,17 @@ mod tests {
         assert_eq!(split.vertex_count(), 5);
         assert_eq!(split.face_count(), 4);
         assert_eq!(split.positions()[4], [0.5, 0.5, 0.0]);
+        let traced = split_dividing_edges_traced(&mesh, &sides).unwrap().unwrap();
+        assert_eq!(traced.mesh.triangles(), split.triangles());
+        assert_eq!(traced.ends, vec![[0, 3]]);
+        // Each input face is cut in two, and the halves keep it as their origin.
+        for (t, &f) in split.triangles().iter().zip(&traced.face_origin) {
+            let input = mesh.triangles()[f as usize];
+            assert!(
+                t.iter().filter(|v| input.contains(v)).count() == 2 && t.contains(&4),
+                "{t:?} in {input:?}"
+            );
+        }
         // The input's vertices keep their ids and places.
         assert_eq!(&split.positions()[..4], mesh.positions());
         // Every face keeps its orientation (positive area in the plane z = 0).

@@ -110,9 +110,11 @@ impl<'a> ChartDomain<'a> {
                 edge_faces.insert((t[c], t[(c + 1) % 3]), (f as u32, c));
             }
         }
+        // Edges at a chord's midpoint are no input edges.
+        let copied = |v: u32| (v as usize) < origin.len();
         let features: HashSet<[u32; 2]> = edge_faces
             .keys()
-            .filter(|&&(a, b)| a < b && edge_faces.contains_key(&(b, a)))
+            .filter(|&&(a, b)| a < b && copied(a) && copied(b) && edge_faces.contains_key(&(b, a)))
             .map(|&(a, b)| {
                 let (i, j) = (origin[a as usize], origin[b as usize]);
                 [i.min(j), i.max(j)]
@@ -150,11 +152,7 @@ impl<'a> ChartDomain<'a> {
             area_ratio,
             lift,
             boundary: map.boundary_loop,
-            factors: chart
-                .vertex_origin
-                .iter()
-                .map(|&v| input_factors[v as usize])
-                .collect(),
+            factors: chart.vertex_values(input_factors),
             uv: map.uv,
             features,
             chart_vertex,

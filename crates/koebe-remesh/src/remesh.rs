@@ -556,11 +556,7 @@ impl Run<'_> {
                     if id == fresh {
                         uv.push(local_uv[v]);
                         positions.push(local_positions[v]);
-                        let l = local_locations[v];
-                        locations.push(PointLocation {
-                            face: d.chart.face_origin[l.face as usize],
-                            barycentric: l.barycentric,
-                        });
+                        locations.push(d.chart.input_location(&local_locations[v]));
                     }
                     id
                 })

@@ -77,6 +77,8 @@ pub(crate) fn transport_size_factors(
 ) -> Result<Vec<f64>, RemeshError> {
     let (mut sum, mut count) = (vec![0.0; vertex_count], vec![0.0; vertex_count]);
     for chart in charts {
+        // The copied vertices come first; the chords' midpoints (after them) are no input
+        // vertices.
         for (&v, f) in chart.vertex_origin.iter().zip(chart_factors(chart, c)?) {
             sum[v as usize] += f;
             count[v as usize] += 1.0;

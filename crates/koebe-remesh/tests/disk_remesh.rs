@@ -111,6 +111,33 @@ fn per_vertex_data_is_carried_exactly_when_linear() {
 }
 
 #[test]
+fn a_coarse_disk_with_ears_is_refined_without_needles() {
+    // A 4 by 4 grid with an ear on every boundary edge: each ear has all three corners on the
+    // boundary, so the disk map, which puts them on the circle, squashes it into a sliver as thin
+    // as the arc between them is short. Remeshed 50 times finer, many output vertices land in
+    // the ears. Measured: 31.0 degrees, 28.5 with the chords left unsplit (2.3 degrees before
+    // the quality pass against 9.0).
+    let (points, triangles, _) = koebe_testdata::grid_with_ears(4, 4, 1, 0.3);
+    let input = TriMesh::from_planar(&points, triangles).unwrap();
+    let out = remesh_disk(&input, &RemeshOptions::new(TargetSize::Vertices(2000))).unwrap();
+    let q = mesh_quality(&out.mesh, Some(&input)).unwrap();
+    eprintln!("{q:?}\n{:?}", out.report);
+    assert!(q.min_angle_deg >= 30.0, "min angle {}", q.min_angle_deg);
+    assert_eq!(q.flipped_faces, Some(0));
+    assert_eq!((q.genus, q.boundary_loops), (Some(0), 1));
+    // Each vertex's input location reproduces it (an affine function is carried exactly), also
+    // in the faces cut by the chords' midpoints.
+    let values: Vec<[f64; 2]> = input.positions().iter().map(|p| [p[0], p[1]]).collect();
+    for (v, c) in out.transfer(input.triangles(), &values).iter().enumerate() {
+        let p = out.mesh.position(v);
+        assert!(
+            (c[0] - p[0]).abs() < 1e-9 && (c[1] - p[1]).abs() < 1e-9,
+            "vertex {v}: {c:?} for {p:?}"
+        );
+    }
+}
+
+#[test]
 fn bad_options_are_refused() {
     let input = planar_disk();
     for options in [
