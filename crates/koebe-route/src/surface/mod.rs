@@ -10,6 +10,7 @@ use koebe_mesh::topology::Topology;
 use koebe_mesh::TriMesh;
 use std::collections::HashMap;
 
+mod cycles;
 mod peel;
 use peel::peel_encroached;
 
@@ -70,11 +71,17 @@ pub struct NetworkSurface {
     pub holes: Vec<Vec<u32>>,
     /// Triangles dropped to make the surface a manifold, plus those of smaller components.
     pub dropped_triangles: usize,
-    /// Coverage holes triangulated over ([`SurfaceOptions::fill_cycles_up_to`]).
+    /// Coverage holes (cycles of the triangles with three links) filled with the Delaunay
+    /// triangles inside them ([`SurfaceOptions::fill_cycles_up_to`]). With
+    /// [`SurfaceOptions::complete_to_field`] the gaps are part of the surface from the start,
+    /// so they leave no cycle to fill and this is usually 0: count the triangles over them in
+    /// `fill_triangles`.
     pub filled_holes: usize,
-    /// Triangles added by those fills (their sides need not be radio links:
-    /// [`crate::links::SurfaceLinks`] routes along them); with
-    /// [`SurfaceOptions::complete_to_field`], every triangle with a side that is not a link.
+    /// Triangles of the surface that need not have radio links for sides (such sides are
+    /// crossed by relay paths, [`crate::links::SurfaceLinks`]). Without
+    /// [`SurfaceOptions::complete_to_field`]: the triangles added by the fills of
+    /// `filled_holes`. With it: every triangle of the surface with a side that is not a link,
+    /// whether over a coverage gap or beside one.
     pub fill_triangles: usize,
 }
 
@@ -134,30 +141,8 @@ impl NetworkSurface {
                 "no triangle of the nodes has three radio links inside the field (the network is too sparse for its range)".into(),
             ));
         }
-        // Each round drops at least one triangle, so this ends.
-        loop {
-            let surface = Self::assemble(n, triangles.clone(), positions, field, &edges, options)?;
-            let chords = surface.hole_chord_regions();
-            if chords.is_empty() {
-                return Ok(surface.finish(before, graph, complete));
-            }
-            let tri = surface.mesh.triangles();
-            let drop: std::collections::HashSet<[u32; 3]> = chords
-                .iter()
-                .map(|&f| tri[f].map(|v| surface.node_of_vertex[v as usize]))
-                .collect();
-            if !options.repair {
-                let [a, b, _] = tri[chords[0]].map(|v| surface.node_of_vertex[v as usize]);
-                return Err(RouteError::Surface(format!(
-                    "a hole's boundary cycle is joined to itself across the surface near nodes {a} and {b}: the hole cannot be made round"
-                )));
-            }
-            let kept = triangles.len();
-            triangles.retain(|t| !drop.contains(t));
-            if triangles.len() == kept {
-                return Ok(surface.finish(before, graph, complete));
-            }
-        }
+        let surface = Self::assemble(n, triangles, positions, field, &edges, options)?;
+        Ok(surface.finish(before, graph, complete))
     }
 
     /// The counts of a surface assembled from `before` triangles: those dropped, and with
@@ -184,89 +169,76 @@ impl NetworkSurface {
         self
     }
 
-    /// [`NetworkSurface::build`] on the given triangles (node indices), without the removal of
-    /// hole chords: made a manifold, the largest component kept, cycles found, small coverage
-    /// holes filled with the Delaunay triangles of the nodes inside them (`delaunay`).
+    /// [`NetworkSurface::build`] on the given triangles (node indices): made a manifold, the
+    /// largest component kept, then, until no hole has a chord, the cycles found on the nodes,
+    /// small coverage holes filled with the Delaunay triangles of the nodes inside them
+    /// (`delaunay`) and the triangles cut off by chords of the holes dropped
+    /// ([`cycles::hole_chord_regions`]); the mesh is assembled and checked once, at the end.
+    /// A drop leaves the surface a connected manifold (every node of a cut-off side but the
+    /// chord's two ends goes with it, and the ends keep one fan each), so the repair is not
+    /// repeated.
     fn assemble(
         n: usize,
-        mut triangles: Vec<[u32; 3]>,
+        triangles: Vec<[u32; 3]>,
         positions: &[[f64; 2]],
         field: Option<&Field>,
         delaunay: &DelaunayEdges,
         options: &SurfaceOptions,
     ) -> Result<Self, RouteError> {
         let before = triangles.len();
-        loop {
-            let pinched = pinched_fans(n, &triangles);
-            let Some(&(node, _)) = pinched.first() else {
-                break;
+        let mut triangles = manifold_part(n, triangles, options)?;
+        let dropped_triangles = before - triangles.len();
+        // Each round drops at least one triangle, so this ends.
+        let (all, filled_holes, fill_triangles) = loop {
+            let sides = cycles::Sides::new(n, &triangles);
+            let mut holes = cycles::boundary_cycles(n, &triangles, &sides);
+            if holes.is_empty() {
+                break (triangles, 0, 0);
+            }
+            let outer = holes.remove(cycles::outer_cycle(&holes, positions));
+            let mut on_surface = vec![false; n];
+            for t in &triangles {
+                for &v in t {
+                    on_surface[v as usize] = true;
+                }
+            }
+            let (fills, kept_holes) =
+                fill_coverage_holes(&holes, &on_surface, positions, field, delaunay, options);
+            let filled = holes.len() - kept_holes.len();
+            let count = fills.len();
+            let mut all = triangles.clone();
+            all.extend(fills);
+            let all_sides = if count == 0 {
+                sides
+            } else {
+                cycles::Sides::new(n, &all)
             };
+            let chords = cycles::hole_chord_regions(&all, &all_sides, &kept_holes, &outer, n);
+            if chords.is_empty() {
+                break (all, filled, count);
+            }
             if !options.repair {
+                let [a, b, _] = all[chords[0]];
                 return Err(RouteError::Surface(format!(
-                    "the boundary cycle through node {node} cannot be closed into a simple loop: triangles meet there in {} separate fans",
-                    pinched_fan_count(n, &triangles, node)
+                    "a hole's boundary cycle is joined to itself across the surface near nodes {a} and {b}: the hole cannot be made round"
                 )));
             }
-            let drop: std::collections::HashSet<usize> = pinched.iter().map(|&(_, f)| f).collect();
+            let kept = triangles.len();
+            let mut drop = vec![false; kept];
+            for &f in chords.iter().filter(|&&f| f < kept) {
+                drop[f] = true;
+            }
+            if !drop.contains(&true) {
+                break (all, filled, count);
+            }
             triangles = triangles
                 .into_iter()
-                .enumerate()
-                .filter(|(f, _)| !drop.contains(f))
-                .map(|(_, t)| t)
+                .zip(drop)
+                .filter(|&(_, d)| !d)
+                .map(|(t, _)| t)
                 .collect();
-        }
-        let mut triangles = largest_component(triangles);
-        if triangles.is_empty() {
-            return Err(RouteError::Surface(
-                "no triangle is left after the repair".into(),
-            ));
-        }
-        let dropped_triangles = before - triangles.len();
-        let mut surface = Disk::new(n, &triangles, positions)?;
-        let mut fills: Vec<[u32; 3]> = Vec::new();
-        let mut filled_holes = 0;
-        for cycle in &surface.holes {
-            let nodes: Vec<u32> = cycle
-                .iter()
-                .map(|&v| surface.node_of_vertex[v as usize])
-                .collect();
-            let polygon: Vec<[f64; 2]> = nodes.iter().map(|&v| positions[v as usize]).collect();
-            let around_field_hole = field.is_some_and(|f| {
-                f.holes()
-                    .iter()
-                    .flatten()
-                    .any(|&p| inside_polygon(&polygon, p))
-            });
-            if around_field_hole || cycle.len() > options.fill_cycles_up_to {
-                continue;
-            }
-            // Room for a few nodes the surface left out inside the gap.
-            let limit = 4 * cycle.len() + 32;
-            let Some(inside) = delaunay.inside(&nodes, limit) else {
-                continue;
-            };
-            let cycle_nodes: std::collections::HashSet<u32> = nodes.iter().copied().collect();
-            let fits = inside.iter().all(|t| {
-                let p = t.map(|v| positions[v as usize]);
-                t.iter().all(|&v| {
-                    cycle_nodes.contains(&v) || surface.vertex_of_node[v as usize] == OFF_SURFACE
-                }) && field.is_none_or(|f| {
-                    f.contains([
-                        (p[0][0] + p[1][0] + p[2][0]) / 3.0,
-                        (p[0][1] + p[1][1] + p[2][1]) / 3.0,
-                    ])
-                })
-            });
-            if fits {
-                fills.extend(inside);
-                filled_holes += 1;
-            }
-        }
-        let fill_triangles = fills.len();
-        if !fills.is_empty() {
-            triangles.extend(fills);
-            surface = Disk::new(n, &triangles, positions)?;
-        }
+        };
+        let surface = Disk::new(n, &all, positions)?;
         Ok(Self {
             mesh: surface.mesh,
             node_of_vertex: surface.node_of_vertex,
@@ -277,80 +249,6 @@ impl NetworkSurface {
             filled_holes,
             fill_triangles,
         })
-    }
-
-    /// The triangles (indices into `mesh`) cut off by chords of the holes: a link between two
-    /// nodes of one hole's cycle that is not a side of the cycle. In a circle domain both ends
-    /// lie on the hole's circle, so the chord runs inside the hole's disk and the triangles
-    /// between it and the cycle fold over (an ear of the hole, a node with a single triangle,
-    /// is the usual case). Per chord, the side whose triangles reach no outer boundary edge.
-    fn hole_chord_regions(&self) -> Vec<usize> {
-        let tri = self.mesh.triangles();
-        let nv = self.vertex_count();
-        let mut hole_of = vec![u32::MAX; nv];
-        let mut boundary: std::collections::HashSet<[u32; 2]> = std::collections::HashSet::new();
-        for (h, cycle) in self.holes.iter().enumerate() {
-            for (k, &v) in cycle.iter().enumerate() {
-                hole_of[v as usize] = h as u32;
-                let w = cycle[(k + 1) % cycle.len()];
-                boundary.insert([v.min(w), v.max(w)]);
-            }
-        }
-        let outer: std::collections::HashSet<[u32; 2]> = (0..self.outer.len())
-            .map(|k| {
-                let (v, w) = (self.outer[k], self.outer[(k + 1) % self.outer.len()]);
-                [v.min(w), v.max(w)]
-            })
-            .collect();
-        let mut faces_of: HashMap<[u32; 2], Vec<usize>> = HashMap::with_capacity(3 * tri.len());
-        for (f, t) in tri.iter().enumerate() {
-            for c in 0..3 {
-                let (a, b) = (t[c], t[(c + 1) % 3]);
-                faces_of.entry([a.min(b), a.max(b)]).or_default().push(f);
-            }
-        }
-        let mut dropped = vec![false; tri.len()];
-        for (edge, faces) in &faces_of {
-            let [a, b] = *edge;
-            let chord = faces.len() == 2
-                && hole_of[a as usize] != u32::MAX
-                && hole_of[a as usize] == hole_of[b as usize]
-                && !boundary.contains(edge);
-            if !chord {
-                continue;
-            }
-            for &seed in faces {
-                // The faces on this side of the chord, reached across interior edges.
-                let mut side = vec![seed];
-                let mut seen = std::collections::HashSet::from([seed]);
-                let mut k = 0;
-                let mut reaches_outer = false;
-                while k < side.len() {
-                    let t = tri[side[k]];
-                    k += 1;
-                    for c in 0..3 {
-                        let (u, w) = (t[c], t[(c + 1) % 3]);
-                        let e = [u.min(w), u.max(w)];
-                        reaches_outer |= outer.contains(&e);
-                        if e == *edge {
-                            continue;
-                        }
-                        for &g in &faces_of[&e] {
-                            if seen.insert(g) {
-                                side.push(g);
-                            }
-                        }
-                    }
-                }
-                if !reaches_outer {
-                    for f in side {
-                        dropped[f] = true;
-                    }
-                    break;
-                }
-            }
-        }
-        (0..tri.len()).filter(|&f| dropped[f]).collect()
     }
 
     /// Per node of the network, its point in `uv` (one per surface vertex, such as
@@ -383,6 +281,93 @@ impl NetworkSurface {
     pub fn positions(&self) -> Vec<[f64; 2]> {
         self.mesh.positions().iter().map(|p| [p[0], p[1]]).collect()
     }
+}
+
+/// `triangles` made a manifold: where a node's triangles form separate fans, those of all
+/// fans but the largest dropped, repeatedly ([`SurfaceOptions::repair`]; without it such a node
+/// is an error naming it), then the largest edge-connected component kept.
+fn manifold_part(
+    n: usize,
+    mut triangles: Vec<[u32; 3]>,
+    options: &SurfaceOptions,
+) -> Result<Vec<[u32; 3]>, RouteError> {
+    loop {
+        let pinched = pinched_fans(n, &triangles);
+        let Some(&(node, _)) = pinched.first() else {
+            break;
+        };
+        if !options.repair {
+            return Err(RouteError::Surface(format!(
+                "the boundary cycle through node {node} cannot be closed into a simple loop: triangles meet there in {} separate fans",
+                pinched_fan_count(n, &triangles, node)
+            )));
+        }
+        let drop: std::collections::HashSet<usize> = pinched.iter().map(|&(_, f)| f).collect();
+        triangles = triangles
+            .into_iter()
+            .enumerate()
+            .filter(|(f, _)| !drop.contains(f))
+            .map(|(_, t)| t)
+            .collect();
+    }
+    let triangles = largest_component(triangles);
+    if triangles.is_empty() {
+        return Err(RouteError::Surface(
+            "no triangle is left after the repair".into(),
+        ));
+    }
+    Ok(triangles)
+}
+
+/// The Delaunay triangles (`delaunay`) that fill the coverage holes among `holes` (node
+/// cycles, the surface on their left) of at most [`SurfaceOptions::fill_cycles_up_to`] nodes,
+/// with the holes left open. A hole is filled with the triangles inside its cycle when they
+/// are few (room for a few nodes the surface left out in the gap), their corners are the
+/// cycle's nodes or nodes off the surface (`on_surface`), and their centroids lie in the
+/// field; a cycle around a vertex of a field hole is never filled.
+fn fill_coverage_holes(
+    holes: &[Vec<u32>],
+    on_surface: &[bool],
+    positions: &[[f64; 2]],
+    field: Option<&Field>,
+    delaunay: &DelaunayEdges,
+    options: &SurfaceOptions,
+) -> (Vec<[u32; 3]>, Vec<Vec<u32>>) {
+    let mut fills: Vec<[u32; 3]> = Vec::new();
+    let mut open = Vec::new();
+    for nodes in holes {
+        let polygon: Vec<[f64; 2]> = nodes.iter().map(|&v| positions[v as usize]).collect();
+        let around_field_hole = field.is_some_and(|f| {
+            f.holes()
+                .iter()
+                .flatten()
+                .any(|&p| inside_polygon(&polygon, p))
+        });
+        let inside = if around_field_hole || nodes.len() > options.fill_cycles_up_to {
+            None
+        } else {
+            delaunay.inside(nodes, 4 * nodes.len() + 32)
+        };
+        let cycle_nodes: std::collections::HashSet<u32> = nodes.iter().copied().collect();
+        let fits = |inside: &[[u32; 3]]| {
+            inside.iter().all(|t| {
+                let p = t.map(|v| positions[v as usize]);
+                t.iter()
+                    .all(|&v| cycle_nodes.contains(&v) || !on_surface[v as usize])
+                    && field.is_none_or(|f| {
+                        f.contains([
+                            (p[0][0] + p[1][0] + p[2][0]) / 3.0,
+                            (p[0][1] + p[1][1] + p[2][1]) / 3.0,
+                        ])
+                    })
+            })
+        };
+        match inside {
+            Some(inside) if fits(&inside) => fills.extend(inside),
+            _ => open.push(nodes.clone()),
+        }
+    }
+    (fills, open)
 }
 
 /// Whether `p` is inside the polygon `ring` (even-odd rule).
@@ -560,20 +545,8 @@ impl Disk {
                 topology.describe()
             )));
         }
-        let area = |cycle: &[u32]| {
-            let mut a = 0.0;
-            for k in 0..cycle.len() {
-                let p = points[cycle[k] as usize];
-                let q = points[cycle[(k + 1) % cycle.len()] as usize];
-                a += p[0] * q[1] - p[1] * q[0];
-            }
-            0.5 * a
-        };
         let mut holes = topology.boundary_loops;
-        let outer_index = (0..holes.len())
-            .max_by(|&a, &b| area(&holes[a]).total_cmp(&area(&holes[b])))
-            .unwrap_or(0);
-        let outer = holes.remove(outer_index);
+        let outer = holes.remove(cycles::outer_cycle(&holes, &points));
         Ok(Self {
             mesh,
             node_of_vertex,
