@@ -18,7 +18,7 @@
 //! | [`embed`] | virtual coordinates: the conformal map onto a circle domain |
 //! | [`packing`] | connectivity-only embedding: a circle packing of the network's surface |
 //! | [`routing`] | greedy and GPSR routing, shortest paths, stretch and load |
-//! | [`ricci`] | virtual coordinates by the paper's Ricci flow, the cross-check of the circle-domain map |
+//! | [`ricci`] | virtual coordinates by Ricci flow (the paper's targets, or round cycles: a circle domain), the cross-check of the circle-domain map |
 //! | [`reflect`] | greedy routing in the covering space of reflections through the hole circles |
 //! | [`simulate`] | a whole study in one call: deployment to per-method statistics |
 
@@ -49,7 +49,7 @@ pub use packing::{circle_packing, packing_embedding, PackingEmbedding};
 pub use planar::{planar_subgraph, Planarization};
 pub use radio::{radio_graph, Graph, RadioModel};
 pub use reflect::Covering;
-pub use ricci::{ricci_coordinates, RicciCoordinates};
+pub use ricci::{ricci_coordinates, ricci_coordinates_with, RicciCoordinates, RicciTargets};
 pub use routing::{gpsr_route, greedy_route, GreedyRouter, Packet, PlanarRouter, Route};
 pub use simulate::{
     simulate, study_network, Study, StudyOptions, StudyReport, METHODS, STUDY_FILL_CYCLES,

@@ -13,19 +13,41 @@
 //! The paper's targets fix each hole's turning per node, not its curvature per length, so the
 //! holes come out as polygons that turn evenly, round only where their edges are equal, and a
 //! flat metric on a domain with holes need not close up around them: the copies of a node
-//! reached around a hole differ by a translation. Both are measured ([`RicciCoordinates`]); the
-//! circle-domain map has neither defect, which is why it gives the study's virtual coordinates.
+//! reached around a hole differ by a translation. [`RicciTargets::Circles`] (the default) gives
+//! every boundary cycle the turning of the polygon inscribed in a circle with the cycle's own
+//! side lengths instead: a side of length `l` subtends `theta = 2 asin(l / 2 R)` of that circle,
+//! `R` chosen so that the angles of the cycle add up to `2 pi`, and a node turns by half the
+//! angles of its two sides (`+` on the outer cycle, `-` on a hole's). The targets depend on the
+//! lengths the flow produces, so the flow is repeated, each time from the last metric, towards
+//! the targets of its lengths, with the step towards them halved until the gap between the
+//! curvatures and the targets of the resulting lengths shrinks (a damped fixed-point iteration).
+//! At the fixed point each developed boundary cycle is its inscribed polygon, which closes, so
+//! the layout closes around every hole and the cycles lie on circles: a circle domain. Both
+//! defects are measured ([`RicciCoordinates`]).
 
 use crate::embed::Circle;
 use crate::error::RouteError;
 use crate::surface::NetworkSurface;
 use koebe_conformal::circle_packing::{
-    circle_packing_flow, Background, CirclePackingOptions, CirclePattern, InitialRadii,
+    circle_packing_flow, Background, CirclePacking, CirclePackingOptions, CirclePattern,
+    InitialRadii,
 };
 use koebe_conformal::fold_repair::bad_faces;
 use koebe_discrete::intrinsic::{layout_flat, IntrinsicTriangulation};
 use serde::Serialize;
+use std::collections::HashMap;
 use std::f64::consts::PI;
+
+/// The boundary curvatures a Ricci flow is given.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub enum RicciTargets {
+    /// The paper's: every node of a cycle turns by the same angle ([`paper_targets`]).
+    Paper,
+    /// Every cycle turns as the polygon inscribed in a circle with its side lengths (module
+    /// documentation), found by the damped iteration: the layout is a circle domain.
+    #[default]
+    Circles,
+}
 
 /// The Ricci-flow layout of a network's surface and how far it is from a circle domain.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -38,8 +60,15 @@ pub struct RicciCoordinates {
     pub converged: bool,
     /// The flow's final largest curvature error, radians.
     pub curvature_residual: f64,
-    /// Newton steps of the flow.
+    /// Newton steps of the flow (summed over the rounds of [`RicciTargets::Circles`]).
     pub iterations: usize,
+    /// Flows run towards new targets after the first ([`RicciTargets::Circles`]; 0 for the
+    /// paper's targets), including those whose step was halved.
+    pub target_rounds: usize,
+    /// The largest difference between a boundary node's curvature and the turning the
+    /// inscribed polygon of its cycle's final side lengths asks there, radians: what is left of
+    /// the fixed-point iteration (for the paper's targets, how far they are from circles).
+    pub circle_gap: f64,
     /// The largest distance between two copies of one node in the layout, in the scale of
     /// `uv`: 0 when the metric closes up around every hole.
     pub closing_error: f64,
@@ -67,27 +96,136 @@ pub fn paper_targets(surface: &NetworkSurface) -> Vec<f64> {
     target
 }
 
-/// The Ricci-flow layout of `surface` (module documentation).
+/// The largest gap ([`RicciCoordinates::circle_gap`]) at which the iteration of
+/// [`RicciTargets::Circles`] stops, radians.
+pub const CIRCLE_GAP_TOLERANCE: f64 = 1e-9;
+
+/// Flows run towards new targets at most, in [`RicciTargets::Circles`].
+const MAX_TARGET_ROUNDS: usize = 60;
+
+/// Halvings of the step towards the targets at most, in one round.
+const MAX_HALVINGS: usize = 20;
+
+/// The Ricci-flow layout of `surface` with the circle targets ([`RicciTargets::Circles`]).
+///
+/// Fails as [`ricci_coordinates_with`].
+pub fn ricci_coordinates(surface: &NetworkSurface) -> Result<RicciCoordinates, RouteError> {
+    ricci_coordinates_with(surface, RicciTargets::Circles)
+}
+
+/// The Ricci-flow layout of `surface` with the boundary curvatures `targets` (module
+/// documentation).
 ///
 /// Fails with [`RouteError::Conformal`] if the pattern or the flow fails, and with
-/// [`RouteError::Surface`] if the flow does not converge or its metric cannot be laid out.
-pub fn ricci_coordinates(surface: &NetworkSurface) -> Result<RicciCoordinates, RouteError> {
+/// [`RouteError::Surface`] if the first flow does not converge, if a cycle has no inscribed
+/// polygon with the centre inside (one side at least as long as all the others), if the
+/// iteration of [`RicciTargets::Circles`] stops with a gap above [`CIRCLE_GAP_TOLERANCE`], or if
+/// the metric cannot be laid out.
+pub fn ricci_coordinates_with(
+    surface: &NetworkSurface,
+    targets: RicciTargets,
+) -> Result<RicciCoordinates, RouteError> {
     let mesh = &surface.mesh;
     let (pattern, u0) = CirclePattern::from_mesh_lengths(
         mesh,
         Background::Euclidean,
         &InitialRadii::SmallestTangentLength,
     )?;
-    let options = CirclePackingOptions {
-        target_curvature: Some(paper_targets(surface)),
-        ..CirclePackingOptions::default()
+    let edge_of: HashMap<[u32; 2], usize> = pattern
+        .edge_vertices()
+        .iter()
+        .enumerate()
+        .map(|(e, &[a, b])| ([a.min(b), a.max(b)], e))
+        .collect();
+    let cycles: Vec<(&[u32], f64)> = std::iter::once((surface.outer.as_slice(), 1.0))
+        .chain(surface.holes.iter().map(|h| (h.as_slice(), -1.0)))
+        .collect();
+    let circle_targets = |flow: &CirclePacking| -> Result<Vec<f64>, RouteError> {
+        let mut target = flow.target_curvature.clone();
+        for (h, &(cycle, sign)) in cycles.iter().enumerate() {
+            let m = cycle.len();
+            let lengths: Vec<f64> = (0..m)
+                .map(|k| {
+                    let (a, b) = (cycle[k], cycle[(k + 1) % m]);
+                    flow.edge_lengths[edge_of[&[a.min(b), a.max(b)]]]
+                })
+                .collect();
+            let turning = inscribed_turning(&lengths).ok_or_else(|| {
+                RouteError::Surface(format!(
+                    "the {} has no inscribed polygon with the centre inside in the Ricci flow metric (one side is as long as all the others)",
+                    if h == 0 { "outer cycle".to_string() } else { format!("hole {h}") }
+                ))
+            })?;
+            for (&v, t) in cycle.iter().zip(turning) {
+                target[v as usize] = sign * t;
+            }
+        }
+        Ok(target)
     };
-    let flow = circle_packing_flow(&pattern, &u0, &options)?;
+    let gap = |flow: &CirclePacking, goal: &[f64]| {
+        cycles
+            .iter()
+            .flat_map(|(c, _)| c.iter())
+            .map(|&v| (goal[v as usize] - flow.curvature[v as usize]).abs())
+            .fold(0.0, f64::max)
+    };
+    let run = |u: &[f64], target: Vec<f64>| {
+        circle_packing_flow(
+            &pattern,
+            u,
+            &CirclePackingOptions {
+                target_curvature: Some(target),
+                ..CirclePackingOptions::default()
+            },
+        )
+    };
+    let mut flow = run(&u0, paper_targets(surface))?;
     if !flow.report.converged {
         return Err(RouteError::Surface(format!(
             "the Ricci flow stopped ({:?}) at curvature error {:.3e} after {} steps",
             flow.report.termination, flow.report.curvature_residual, flow.report.iterations
         )));
+    }
+    let mut iterations = flow.report.iterations;
+    let mut goal = circle_targets(&flow)?;
+    let mut circle_gap = gap(&flow, &goal);
+    let mut target_rounds = 0;
+    if targets == RicciTargets::Circles {
+        let mut step = 1.0f64;
+        'rounds: while circle_gap > CIRCLE_GAP_TOLERANCE {
+            for _ in 0..=MAX_HALVINGS {
+                if target_rounds == MAX_TARGET_ROUNDS {
+                    break 'rounds;
+                }
+                target_rounds += 1;
+                let trial_target: Vec<f64> = flow
+                    .target_curvature
+                    .iter()
+                    .zip(&goal)
+                    .map(|(&t, &g)| t + step * (g - t))
+                    .collect();
+                // A flow that fails or stops short counts as a failed trial.
+                if let Ok(trial) = run(&flow.u, trial_target) {
+                    iterations += trial.report.iterations;
+                    if trial.report.converged {
+                        let trial_goal = circle_targets(&trial)?;
+                        let trial_gap = gap(&trial, &trial_goal);
+                        if trial_gap < (1.0 - 1e-4 * step) * circle_gap {
+                            (flow, goal, circle_gap) = (trial, trial_goal, trial_gap);
+                            step = (2.0 * step).min(1.0);
+                            continue 'rounds;
+                        }
+                    }
+                }
+                step *= 0.5;
+            }
+            break;
+        }
+        if circle_gap > CIRCLE_GAP_TOLERANCE {
+            return Err(RouteError::Surface(format!(
+                "the Ricci flow towards round cycles stopped after {target_rounds} rounds with the curvatures {circle_gap:.3e} from those of the inscribed polygons"
+            )));
+        }
     }
     let unlaid = |e: koebe_discrete::intrinsic::IntrinsicError| {
         RouteError::Surface(format!("the Ricci flow metric cannot be laid out: {e}"))
@@ -139,12 +277,60 @@ pub fn ricci_coordinates(surface: &NetworkSurface) -> Result<RicciCoordinates, R
         uv,
         converged: flow.report.converged,
         curvature_residual: flow.report.curvature_residual,
-        iterations: flow.report.iterations,
+        iterations,
+        target_rounds,
+        circle_gap,
         closing_error,
         hole_circles,
         max_circularity,
         flipped_faces,
     })
+}
+
+/// The turning at each corner of the polygon inscribed in a circle, with the circle's centre
+/// inside, whose sides (side `k` from corner `k` to corner `k + 1`) have `lengths`: side `k`
+/// subtends `theta_k = 2 asin(l_k / 2 R)` with `R` such that the `theta_k` add up to `2 pi`
+/// (found by bisection; the sum falls as `R` grows), and corner `k` turns by
+/// `(theta_{k-1} + theta_k) / 2`; the turnings add up to `2 pi`. `None` for fewer than three
+/// sides, a side that is not positive and finite, or one so long that the centre lies outside
+/// (the angles add up to less than `2 pi` already at `R = l_max / 2`).
+pub fn inscribed_turning(lengths: &[f64]) -> Option<Vec<f64>> {
+    let m = lengths.len();
+    if m < 3 || lengths.iter().any(|&l| !(l > 0.0 && l.is_finite())) {
+        return None;
+    }
+    let angles = |r: f64| -> f64 {
+        lengths
+            .iter()
+            .map(|&l| 2.0 * (l / (2.0 * r)).min(1.0).asin())
+            .sum()
+    };
+    let longest = lengths.iter().copied().fold(0.0, f64::max);
+    let (mut lo, mut hi) = (0.5 * longest, 0.5 * lengths.iter().sum::<f64>());
+    if angles(lo) < 2.0 * PI {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if angles(mid) >= 2.0 * PI {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let theta: Vec<f64> = lengths
+        .iter()
+        .map(|&l| 2.0 * (l / (2.0 * lo)).min(1.0).asin())
+        .collect();
+    let scale = 2.0 * PI / theta.iter().sum::<f64>();
+    Some(
+        (0..m)
+            .map(|k| 0.5 * scale * (theta[(k + m - 1) % m] + theta[k]))
+            .collect(),
+    )
 }
 
 #[cfg(test)]
@@ -204,5 +390,71 @@ mod tests {
             let p = r.uv[v as usize];
             assert!((p[0].hypot(p[1]) - 1.0).abs() < 1e-10);
         }
+    }
+}
+
+#[cfg(test)]
+mod circle_tests {
+    use super::*;
+    use crate::deploy::{deploy, Deployment};
+    use crate::field::Field;
+    use crate::radio::{radio_graph, RadioModel};
+    use crate::simulate::StudyOptions;
+
+    #[test]
+    fn inscribed_polygons_turn_as_known() {
+        // Regular: 2 pi / m at every corner.
+        let t = inscribed_turning(&[0.7; 9]).unwrap();
+        assert!(t.iter().all(|&x| (x - 2.0 * PI / 9.0).abs() < 1e-14));
+        // A 3 by 4 rectangle (in a circle of radius 5/2): a right angle at every corner.
+        let t = inscribed_turning(&[3.0, 4.0, 3.0, 4.0]).unwrap();
+        assert!(t.iter().all(|&x| (x - 0.5 * PI).abs() < 1e-14), "{t:?}");
+        // A triangle turns by pi minus its angles; the angle of 4-4-6 opposite 6 is obtuse,
+        // so its circumcentre is outside.
+        let t = inscribed_turning(&[5.0, 5.0, 6.0]).unwrap();
+        let apex = (1.0 - 2.0 * 0.6f64.powi(2)).acos(); // between the sides of 5, opposite 6
+        assert!((t[1] - (PI - apex)).abs() < 1e-13, "{t:?}");
+        assert!(inscribed_turning(&[4.0, 4.0, 6.0]).is_none());
+        assert!(inscribed_turning(&[1.0, 1.0]).is_none());
+    }
+
+    /// The surface of 900 nodes on a perturbed grid in the benchmark's field (a spiked lake and
+    /// a building), range 2.5.
+    fn lake_surface() -> NetworkSurface {
+        let field = Field::lake_and_building(32.0).unwrap();
+        let positions = deploy(&field, 900, Deployment::PerturbedGrid { jitter: 0.4 }, 3).unwrap();
+        let graph = radio_graph(&positions, 2.5, RadioModel::UnitDisk, 3).unwrap();
+        NetworkSurface::build(
+            &graph,
+            &positions,
+            Some(&field),
+            &StudyOptions::default().surface,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn round_targets_close_the_layout_around_the_holes_on_circles() {
+        let surface = lake_surface();
+        assert_eq!(surface.holes.len(), 2);
+        let paper = ricci_coordinates_with(&surface, RicciTargets::Paper).unwrap();
+        // The paper's targets: the metric does not close, the holes are not round.
+        assert!(paper.closing_error > 1e-3, "{:e}", paper.closing_error);
+        assert!(paper.max_circularity > 1e-2, "{:e}", paper.max_circularity);
+        assert!(paper.circle_gap > 1e-3, "{:e}", paper.circle_gap);
+        let round = ricci_coordinates(&surface).unwrap();
+        assert!(
+            round.circle_gap <= CIRCLE_GAP_TOLERANCE,
+            "{:e}",
+            round.circle_gap
+        );
+        assert!(round.closing_error < 1e-6, "{:e}", round.closing_error);
+        assert!(round.max_circularity < 1e-6, "{:e}", round.max_circularity);
+        assert!(round.target_rounds > 0);
+        for &v in &surface.outer {
+            let p = round.uv[v as usize];
+            assert!((p[0].hypot(p[1]) - 1.0).abs() < 1e-6);
+        }
+        assert_eq!(round.flipped_faces, 0);
     }
 }

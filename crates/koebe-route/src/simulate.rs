@@ -106,7 +106,7 @@ pub struct StageSeconds {
     pub triangulation: f64,
     /// The conformal map onto the circle domain: the virtual coordinates.
     pub flow: f64,
-    /// The paper's Ricci flow and its layout, the cross-check ([`crate::ricci`]).
+    /// The Ricci flow towards round cycles and its layout, the cross-check ([`crate::ricci`]).
     pub ricci_flow: f64,
     /// Breadth-first shortest paths of the packets.
     pub shortest_paths: f64,
@@ -310,14 +310,22 @@ pub struct StudyReport {
     /// Hole vertices put back in cycle order on their circle
     /// ([`VirtualCoordinates::reordered_vertices`]).
     pub reordered_vertices: usize,
-    /// Coverage holes triangulated over.
+    /// Coverage holes filled as cycles ([`NetworkSurface::filled_holes`]): 0 on the surface
+    /// completed to the field (the study's default), whose gaps are triangulated over from the
+    /// start and counted in `fill_triangles`.
     pub filled_holes: usize,
+    /// Triangles of the surface with a side that is not a radio link
+    /// ([`NetworkSurface::fill_triangles`]): on the surface completed to the field, the
+    /// triangles over and beside the coverage gaps; with `--keep-coverage-holes`, those of
+    /// the filled holes.
+    pub fill_triangles: usize,
     /// Edges of the virtual layout's Delaunay triangulation that are not radio links, crossed
     /// by relay paths ([`SurfaceLinks`]).
     pub relay_links: usize,
-    /// The cross-check by the paper's Ricci flow ([`crate::ricci`]): `converged`,
-    /// `curvature_residual`, `iterations`, `closing_error`, `circularity_max`, `flipped_faces`
-    /// and the `delivery_rate` of greedy forwarding on its layout; or the `error`.
+    /// The cross-check by Ricci flow towards round cycles ([`crate::ricci`]): `converged`,
+    /// `curvature_residual`, `iterations` (Newton steps of all rounds), `target_rounds`,
+    /// `circle_gap`, `closing_error`, `circularity_max`, `flipped_faces` and the
+    /// `delivery_rate` of greedy forwarding on its layout; or the `error`.
     pub ricci_flow: serde_json::Value,
     /// Per method (`greedy_true`, `gpsr`, `greedy_virtual`, `greedy_reflected`).
     pub methods: serde_json::Map<String, serde_json::Value>,
@@ -356,12 +364,15 @@ impl Study {
             flipped_faces: self.coordinates.flipped_faces,
             reordered_vertices: self.coordinates.reordered_vertices,
             filled_holes: self.surface.filled_holes,
+            fill_triangles: self.surface.fill_triangles,
             relay_links: self.links.count(),
             ricci_flow: match &self.ricci {
                 Ok(r) => serde_json::json!({
                     "converged": r.converged,
                     "curvature_residual": r.curvature_residual,
                     "iterations": r.iterations,
+                    "target_rounds": r.target_rounds,
+                    "circle_gap": r.circle_gap,
                     "closing_error": r.closing_error,
                     "circularity_max": r.max_circularity,
                     "flipped_faces": r.flipped_faces,

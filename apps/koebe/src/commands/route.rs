@@ -150,7 +150,8 @@ fn run_simulate(args: &SimulateArgs) -> Result<()> {
     );
     match &study.ricci {
         Ok(r) => println!(
-            "  Ricci flow (cross-check): {} steps, curvature error {:.1e}, closing error {:.2e}, hole circularity {:.2e}, greedy delivery {:.1}%",
+            "  Ricci flow to round cycles (cross-check): {} rounds, {} steps, curvature error {:.1e}, closing error {:.2e}, hole circularity {:.2e}, greedy delivery {:.1}%",
+            r.target_rounds,
             r.iterations,
             r.curvature_residual,
             r.closing_error,
