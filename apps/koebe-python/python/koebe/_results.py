@@ -9,7 +9,46 @@ import numpy as np
 
 
 @dataclass(eq=False)
-class MapResult:
+class _Result:
+    """What every result holds: ``report``, the dictionary the command's ``--report`` writes.
+    Results are plain data: they pickle and copy, and compare by identity (``eq=False``: numpy
+    arrays have no single truth value)."""
+
+    report: Dict[str, Any]
+
+
+@dataclass(eq=False)
+class _OnMesh(_Result):
+    """A result with a mesh: vertices ``V`` (``(n, 3)`` float64), triangles ``F`` (``(m, 3)``
+    int64)."""
+
+    V: np.ndarray
+    F: np.ndarray
+
+
+@dataclass(eq=False)
+class _OnFaces(_Result):
+    """A result placing points on another mesh: per point the ``faces`` index (``(n,)``) of the
+    triangle holding it and its ``barycentric`` weights there (``(n, 3)``, one per corner)."""
+
+    faces: np.ndarray
+    barycentric: np.ndarray
+
+
+@dataclass(eq=False)
+class _SurfaceRegistration(_OnFaces):
+    """What the registrations of surfaces share: ``points`` (``(n, 3)``, each source vertex's
+    image on the target, in target face ``faces`` at weights ``barycentric``), ``mu`` (complex
+    Beltrami coefficient per source face) and ``baseline_points`` (the thin-plate spline
+    baseline's images on the target)."""
+
+    points: np.ndarray
+    mu: np.ndarray
+    baseline_points: np.ndarray
+
+
+@dataclass(eq=False)
+class MapResult(_OnMesh):
     """What a map returns.
 
     - ``uv``: ``(k, 2)`` float64 coordinates in the plane or the Poincare disk (``None`` for a
@@ -25,10 +64,7 @@ class MapResult:
 
     uv: Optional[np.ndarray]
     points: Optional[np.ndarray]
-    V: np.ndarray
-    F: np.ndarray
     original_vertex: Optional[np.ndarray]
-    report: Dict[str, Any] = field(default_factory=dict)
     warnings: List[str] = field(default_factory=list)
 
     def __repr__(self) -> str:
@@ -40,12 +76,11 @@ class MapResult:
 
 
 @dataclass(eq=False)
-class Distortion:
+class Distortion(_Result):
     """Distortion of a planar map: ``report`` (the summary keys of the map reports) and per-face
     ``qc_distortion``, ``beltrami_abs``, ``log_area_ratio`` (``(m,)``), ``flipped`` (``(m,)``
     bool) and per-corner ``angle_error_deg`` (``(m, 3)``, degrees)."""
 
-    report: Dict[str, Any]
     qc_distortion: np.ndarray
     beltrami_abs: np.ndarray
     log_area_ratio: np.ndarray
@@ -54,20 +89,17 @@ class Distortion:
 
 
 @dataclass(eq=False)
-class RepairResult:
+class RepairResult(_OnMesh):
     """A repaired mesh ``V``, ``F``; ``vertex_map`` / ``face_map`` give the new index of each input
     vertex / face (-1 if removed); ``report`` counts what changed (``lines``: the CLI's
     sentences)."""
 
-    V: np.ndarray
-    F: np.ndarray
     vertex_map: np.ndarray
     face_map: np.ndarray
-    report: Dict[str, Any]
 
 
 @dataclass(eq=False)
-class Registration:
+class Registration(_SurfaceRegistration):
     """A registration of a source surface onto a target (``koebe.register``).
 
     - ``points``: ``(n, 3)``, each source vertex's image on the target surface;
@@ -80,19 +112,13 @@ class Registration:
     - ``report``: the dictionary ``koebe register --report`` writes.
     """
 
-    points: np.ndarray
-    faces: np.ndarray
-    barycentric: np.ndarray
     source_disk: np.ndarray
     target_disk: np.ndarray
     disk_map: np.ndarray
-    mu: np.ndarray
-    baseline_points: np.ndarray
-    report: Dict[str, Any]
 
 
 @dataclass(eq=False)
-class SphereRegistration:
+class SphereRegistration(_SurfaceRegistration):
     """A registration of a closed genus-0 source surface onto a target through the unit sphere
     (``koebe.register(..., domain="sphere")``).
 
@@ -103,19 +129,13 @@ class SphereRegistration:
       target's sphere.
     """
 
-    points: np.ndarray
-    faces: np.ndarray
-    barycentric: np.ndarray
     source_sphere: np.ndarray
     target_sphere: np.ndarray
     sphere_map: np.ndarray
-    mu: np.ndarray
-    baseline_points: np.ndarray
-    report: Dict[str, Any]
 
 
 @dataclass(eq=False)
-class ImageRegistration:
+class ImageRegistration(_Result):
     """A registration of a moving grey image onto a fixed one (``koebe.register_images``).
 
     - ``warped``: ``(height, width)`` float64, the moving image warped onto the fixed one;
@@ -134,11 +154,10 @@ class ImageRegistration:
     triangles: np.ndarray
     map: np.ndarray
     mu: np.ndarray
-    report: Dict[str, Any]
 
 
 @dataclass(eq=False)
-class RouteStudy:
+class RouteStudy(_OnMesh):
     """A routing study (``koebe.route_simulate``).
 
     - ``positions``: ``(N, 2)`` node positions; ``virtual_positions``: their virtual coordinates
@@ -150,14 +169,11 @@ class RouteStudy:
 
     positions: np.ndarray
     virtual_positions: np.ndarray
-    V: np.ndarray
-    F: np.ndarray
     node_of_vertex: np.ndarray
-    report: Dict[str, Any]
 
 
 @dataclass(eq=False)
-class RouteEmbedding:
+class RouteEmbedding(_OnMesh):
     """A network's embedding (``koebe.route_embed``): ``names`` of its nodes, its triangulated
     surface ``V``, ``F`` with ``node_of_vertex``, per surface vertex ``uv`` (virtual coordinates,
     or the circle centers of a packing, with their ``radii``), and ``report`` (``koebe route embed
@@ -165,15 +181,12 @@ class RouteEmbedding:
 
     names: List[str]
     node_of_vertex: np.ndarray
-    V: np.ndarray
-    F: np.ndarray
     uv: np.ndarray
-    report: Dict[str, Any]
     radii: Optional[np.ndarray] = None
 
 
 @dataclass(eq=False)
-class RemeshResult:
+class RemeshResult(_OnMesh, _OnFaces):
     """A remeshed surface (``koebe.remesh``).
 
     - ``V``, ``F``: the new mesh;
@@ -183,10 +196,5 @@ class RemeshResult:
     - ``report``: the dictionary ``koebe remesh --report`` writes.
     """
 
-    V: np.ndarray
-    F: np.ndarray
-    faces: np.ndarray
-    barycentric: np.ndarray
     uv: np.ndarray
-    report: Dict[str, Any]
 
