@@ -145,6 +145,23 @@ def test_zero_area_faces_are_mollified(cat):
     assert report["bijective"] and report["flipped_faces"] == 0
 
 
+@pytest.mark.parametrize("V", [np.full((3, 3), 0.5), [[0.0, 0, 0], [1, 1, 0], [2, 2, 0]]],
+                         ids=["point", "line"])
+def test_a_disk_without_area_is_refused(V):
+    # Three corners at one point leave mollification no margin; three on a line leave the mesh no
+    # area of its own to measure a map's distortion against. Every disk method refuses both, as
+    # the command line does, instead of a non-finite coordinate or a NaN distortion.
+    F = [[0, 1, 2]]
+    message = "face 0 has zero area"
+    for method in ["tutte", "harmonic", "lscm", "scp", "bff"]:
+        with pytest.raises(koebe.BadInputError, match=message):
+            koebe.disk_map(V, F, method=method)
+    with pytest.raises(koebe.BadInputError, match=message):
+        koebe.disk_map(V, F, boundary="disk")
+    with pytest.raises(koebe.BadInputError, match=message):
+        koebe.Bff(V, F)
+
+
 def test_missing_and_bad_files():
     with pytest.raises(koebe.KoebeError, match="no_such_mesh.obj"):
         koebe.read_mesh("no_such_mesh.obj")

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{read_json, scratch, succeed};
+use common::{fail, read_json, scratch, succeed, write_obj};
 
 #[test]
 fn a_disk_with_coincident_vertices_maps_bijectively_and_reports_the_mollification() {
@@ -50,5 +50,28 @@ fn a_disk_with_coincident_vertices_maps_bijectively_and_reports_the_mollificatio
             r["qc_distortion"]["max"].as_f64().unwrap().is_finite(),
             "{r}"
         );
+    }
+}
+
+#[test]
+fn a_disk_without_area_is_refused_naming_the_face_and_the_repair() {
+    // Three corners at one point, and three corners on a line: no map is written, no NaN
+    // distortion reported.
+    let dir = scratch("degenerate-no-area");
+    let point = [[0.25, 0.5, 1.0]; 3];
+    let line = [[0.0, 0.0, 0.0], [1.0, 1.0, 0.0], [2.0, 2.0, 0.0]];
+    for (name, positions) in [("point", point), ("line", line)] {
+        let mesh = dir.join(format!("{name}.obj"));
+        write_obj(&mesh, &positions, &[[0, 1, 2]]);
+        for method in ["tutte", "harmonic", "lscm", "scp", "bff"] {
+            let out = dir.join(format!("{name}-{method}.obj"));
+            let (input, output) = (mesh.to_str().unwrap(), out.to_str().unwrap());
+            let message = fail(&["disk", input, "--method", method, "-o", output]);
+            assert!(
+                message.contains("face 0 has zero area (`koebe repair`"),
+                "{name} {method}: {message}"
+            );
+            assert!(!out.exists(), "{name} {method}");
+        }
     }
 }

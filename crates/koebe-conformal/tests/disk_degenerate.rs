@@ -4,7 +4,9 @@
 mod disk_support;
 
 use disk_support::*;
-use koebe_conformal::{disk_map, planar_distortion, DiskBoundary, DiskMethod, DiskOptions};
+use koebe_conformal::{
+    disk_map, planar_distortion, ConformalError, DiskBoundary, DiskMethod, DiskOptions,
+};
 use koebe_mesh::TriMesh;
 
 /// The grid disk of `n` cells a side lifted onto a smooth bump, with each vertex of `collapse`
@@ -137,5 +139,34 @@ fn a_disk_with_flat_caps_maps_without_flips_by_the_harmonic_maps() {
         assert_eq!(d.zero_area_source_faces, zero);
         assert_eq!(d.flipped_faces, 0, "{method:?} {d:?}");
         assert!(d.bijective, "{method:?} {d:?}");
+    }
+}
+
+#[test]
+fn a_disk_that_mollification_cannot_give_area_is_refused_naming_a_face() {
+    // A triangle with its three corners at one point (every length 0: no margin to mollify
+    // with), a triangle on a line, and the grid disk squashed onto the x axis: the mollified
+    // metric of the last two has area, their own embedding none.
+    let point = TriMesh::new(vec![[0.5, 0.5, 0.5]; 3], vec![[0, 1, 2]]).unwrap();
+    let line = TriMesh::new(
+        vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]],
+        vec![[0, 1, 2]],
+    )
+    .unwrap();
+    let (points, triangles) = unit_square_grid(6);
+    let squashed: Vec<[f64; 2]> = points.iter().map(|p| [p[0] + 0.3 * p[1], 0.0]).collect();
+    let squashed = planar(&squashed, &triangles);
+    for (name, mesh) in [("point", &point), ("line", &line), ("squashed", &squashed)] {
+        for method in DiskMethod::ALL {
+            for opts in options(method) {
+                let err = disk_map(mesh, &opts).unwrap_err();
+                assert_eq!(
+                    err,
+                    ConformalError::DegenerateFace { face: 0 },
+                    "{name} {method:?}: {err}"
+                );
+                assert!(err.to_string().contains("koebe repair"), "{err}");
+            }
+        }
     }
 }

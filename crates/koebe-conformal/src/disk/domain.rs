@@ -9,7 +9,7 @@ use crate::topology_check::{check_finite_positions, require_surface};
 use koebe_discrete::mollify::{angle_defects_from_lengths, mollify_if_degenerate, Mollified};
 use koebe_discrete::{cotan_laplacian, cotan_laplacian_from_lengths};
 use koebe_linalg::SparseMatrix;
-use koebe_mesh::geometry::{norm, sub};
+use koebe_mesh::geometry::{area_from_lengths, face_areas, norm, sub};
 use koebe_mesh::topology::TopologyRequirement;
 use koebe_mesh::{Surface, TriMesh};
 
@@ -49,11 +49,17 @@ impl DiskDomain {
 
     /// Checks that `mesh` is a disk with finite coordinates, finds its boundary loop and, if a
     /// face has zero area, mollifies the edge lengths ([`DiskDomain::metric`]).
+    ///
+    /// Fails with [`ConformalError::DegenerateFace`] for a mesh that no mollification makes a
+    /// surface ([`check_mollified`]).
     pub fn new(surface: &Surface<'_>) -> Result<Self, ConformalError> {
         let mesh = surface.mesh();
         check_finite_positions(mesh)?;
         let metric = mollify_if_degenerate(mesh);
         let boundary = disk_boundary_loop(surface)?;
+        if let Some(m) = &metric {
+            check_mollified(mesh, m)?;
+        }
         let n = mesh.vertex_count();
         let mut slot = vec![Slot::Interior(0); n];
         for (k, &v) in boundary.iter().enumerate() {
@@ -157,6 +163,24 @@ impl DiskDomain {
             })
             .collect()
     }
+}
+
+/// Fails with [`ConformalError::DegenerateFace`] naming a face that still has zero area in the
+/// mollified metric `m` of `mesh` (every edge of length zero leaves a margin `epsilon` of zero,
+/// Sharp and Crane 2020, section 4.5), or the first zero-area face of a mesh whose total area is
+/// zero (all its vertices on one line): the mollified metric of such a mesh has area, but none of
+/// it is the mesh's, and the distortion of a map, a ratio to the mesh's own areas, is undefined.
+fn check_mollified(mesh: &TriMesh, m: &Mollified) -> Result<(), ConformalError> {
+    let flat = |a: f64| a.is_nan() || a <= 0.0;
+    if let Some(face) = m.lengths.iter().position(|&l| flat(area_from_lengths(l))) {
+        return Err(ConformalError::DegenerateFace { face });
+    }
+    let areas = face_areas(mesh);
+    if flat(areas.iter().sum()) {
+        let face = areas.iter().position(|&a| flat(a)).unwrap_or(0);
+        return Err(ConformalError::DegenerateFace { face });
+    }
+    Ok(())
 }
 
 /// The single boundary loop of a disk-like mesh, surface on the left, starting at its lowest
