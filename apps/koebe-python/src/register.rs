@@ -11,7 +11,7 @@ use crate::reports::to_python;
 use koebe_discrete::locate::PointLocation;
 use koebe_job::{
     register_image_pair, register_meshes, JobError, RegisterDomain, RegisterImagesInput,
-    RegisterImagesOptions, RegisterInput, RegisterOptions, Registered,
+    RegisterImagesOptions, RegisterInput, RegisterOptions, RegisterPair, Registered,
 };
 use koebe_mesh::TriMesh;
 use koebe_qc::{
@@ -115,10 +115,7 @@ fn register<'py>(
         identity_truth,
     };
     let input = RegisterInput {
-        source: &source,
-        target: &target,
-        source_name: None,
-        target_name: None,
+        surfaces: RegisterPair::new(&source, &target),
         landmarks: &pairs,
         curves: &curves,
         features: features.as_ref(),
@@ -349,10 +346,7 @@ fn register_images<'py>(
         max_modulus,
     };
     let input = RegisterImagesInput {
-        moving: &moving,
-        fixed: &fixed,
-        moving_name: None,
-        fixed_name: None,
+        images: RegisterPair::new(&moving, &fixed),
         landmarks: &landmarks,
     };
     let (outcome, field, modulus) = py.detach(|| {

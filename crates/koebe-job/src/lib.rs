@@ -51,7 +51,9 @@ mod unused;
 pub use error::JobError;
 pub use job::{Job, MapCommand, COMMANDS};
 pub use output::{ensure_not_input, tagged_path, Outputs};
-pub use register::{register_meshes, RegisterDomain, RegisterInput, RegisterOptions, Registered};
+pub use register::{
+    register_meshes, RegisterDomain, RegisterInput, RegisterOptions, RegisterPair, Registered,
+};
 pub use register_images::{
     register_image_pair, RegisterImagesInput, RegisterImagesOptions, RegisterImagesOutcome,
 };

@@ -33,17 +33,61 @@ pub enum RegisterDomain {
     Sphere,
 }
 
+/// Two things of one kind, the first registered onto the second, with the names the report
+/// gives them: the source and target surfaces of `register`, the moving and fixed images of
+/// `register-images`.
+#[derive(Debug)]
+pub struct RegisterPair<'a, T> {
+    /// The one mapped (the source surface, the moving image).
+    pub from: &'a T,
+    /// The one it is mapped onto (the target surface, the fixed image).
+    pub onto: &'a T,
+    /// Their names in the report, `from`'s first (`null` when `None`).
+    pub names: [Option<&'a str>; 2],
+}
+
+// By hand: a pair of references is `Copy` whatever `T` is (a derive would ask `T: Copy`).
+impl<T> Clone for RegisterPair<'_, T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<T> Copy for RegisterPair<'_, T> {}
+
+impl<'a, T> RegisterPair<'a, T> {
+    /// `from` registered onto `onto`, both unnamed.
+    pub fn new(from: &'a T, onto: &'a T) -> Self {
+        Self {
+            from,
+            onto,
+            names: [None, None],
+        }
+    }
+
+    /// The same pair named `from` and `onto` in the report.
+    pub fn named(self, from: &'a str, onto: &'a str) -> Self {
+        Self {
+            names: [Some(from), Some(onto)],
+            ..self
+        }
+    }
+}
+
+/// A report object: the fields of a registration's own report `fields` (a JSON object) with the
+/// job's `head` fields added (command, names, counts, seconds).
+pub(crate) fn with_head(mut fields: Value, head: Value) -> Value {
+    if let (Some(fields), Value::Object(head)) = (fields.as_object_mut(), head) {
+        fields.extend(head);
+    }
+    fields
+}
+
 /// The surfaces and the constraints of one registration.
 #[derive(Clone, Copy, Debug)]
 pub struct RegisterInput<'a> {
-    /// The surface mapped.
-    pub source: &'a TriMesh,
-    /// The surface it is mapped onto.
-    pub target: &'a TriMesh,
-    /// The source's name in the report (`null` when `None`).
-    pub source_name: Option<&'a str>,
-    /// The target's name in the report.
-    pub target_name: Option<&'a str>,
+    /// The surface mapped and the surface it is mapped onto.
+    pub surfaces: RegisterPair<'a, TriMesh>,
     /// Landmark points, `(source vertex, target vertex)`.
     pub landmarks: &'a [(u32, u32)],
     /// Landmark curves (sphere domain only).
@@ -112,7 +156,7 @@ pub fn register_meshes(
     options: &RegisterOptions,
     progress: impl FnMut(&TeichmullerProgress) -> bool,
 ) -> Result<RegisterOutcome, JobError> {
-    let (source, target) = (input.source, input.target);
+    let (source, target) = (input.surfaces.from, input.surfaces.onto);
     let start = Instant::now();
     let (registered, report) = match options.domain {
         RegisterDomain::Disk => {
@@ -157,10 +201,10 @@ pub fn register_meshes(
         }
     };
     let seconds = start.elapsed().as_secs_f64();
-    let mut full = json!({
+    let head = json!({
         "command": "register",
-        "source": input.source_name,
-        "target": input.target_name,
+        "source": input.surfaces.names[0],
+        "target": input.surfaces.names[1],
         "domain": options.domain,
         "prior": options.prior,
         "landmarks": input.landmarks.len(),
@@ -170,14 +214,11 @@ pub fn register_meshes(
         "source_faces": source.face_count(),
         "target_vertices": target.vertex_count(),
         "target_faces": target.face_count(),
+        "seconds": seconds,
     });
-    if let (Some(head), Value::Object(body)) = (full.as_object_mut(), report) {
-        head.extend(body);
-        head.insert("seconds".into(), json!(seconds));
-    }
     Ok(RegisterOutcome {
         registered,
-        report: full,
+        report: with_head(report, head),
         seconds,
     })
 }
@@ -207,10 +248,10 @@ mod tests {
             .collect();
         let landmarks: Vec<(u32, u32)> = interior.iter().map(|&v| (v, v)).collect();
         let input = RegisterInput {
-            source: &source,
-            target: &target,
-            source_name: Some("a.obj"),
-            target_name: None,
+            surfaces: RegisterPair {
+                names: [Some("a.obj"), None],
+                ..RegisterPair::new(&source, &target)
+            },
             landmarks: &landmarks,
             curves: &[],
             features: None,

@@ -9,6 +9,7 @@
 //! registration, the warp and the report are made in one place.
 
 use crate::error::JobError;
+use crate::register::{with_head, RegisterPair};
 use koebe_qc::ImageRegistrationOptions;
 use koebe_qc::{register_images, GreyImage, ImageLandmark, ImageRegistration};
 use serde::{Deserialize, Serialize};
@@ -63,14 +64,9 @@ impl RegisterImagesOptions {
 /// The images and landmarks of one image registration.
 #[derive(Clone, Copy, Debug)]
 pub struct RegisterImagesInput<'a> {
-    /// The image that is warped.
-    pub moving: &'a GreyImage,
-    /// The image it is warped onto (the same size).
-    pub fixed: &'a GreyImage,
-    /// The moving image's name in the report (`null` when `None`).
-    pub moving_name: Option<&'a str>,
-    /// The fixed image's name in the report.
-    pub fixed_name: Option<&'a str>,
+    /// The image that is warped (`from`) and the image it is warped onto (`onto`, the same
+    /// size).
+    pub images: RegisterPair<'a, GreyImage>,
     /// Landmark pairs, matched exactly.
     pub landmarks: &'a [ImageLandmark],
 }
@@ -96,32 +92,29 @@ pub fn register_image_pair(
     input: &RegisterImagesInput<'_>,
     options: &RegisterImagesOptions,
 ) -> Result<RegisterImagesOutcome, JobError> {
+    let (moving, fixed) = (input.images.from, input.images.onto);
     let start = Instant::now();
     let registration = register_images(
-        input.moving,
-        input.fixed,
+        moving,
+        fixed,
         input.landmarks,
         &options.registration_options(),
     )?;
-    let warped = registration.warp(input.moving)?;
+    let warped = registration.warp(moving)?;
     let seconds = start.elapsed().as_secs_f64();
-    let mut report = serde_json::to_value(&registration.report)?;
     let head = json!({
         "command": "register-images",
-        "moving": input.moving_name,
-        "fixed": input.fixed_name,
-        "width": input.fixed.width(),
-        "height": input.fixed.height(),
+        "moving": input.images.names[0],
+        "fixed": input.images.names[1],
+        "width": fixed.width(),
+        "height": fixed.height(),
         "landmarks": input.landmarks.len(),
         "seconds": seconds,
     });
-    if let (Some(fields), Value::Object(head)) = (report.as_object_mut(), head) {
-        fields.extend(head);
-    }
     Ok(RegisterImagesOutcome {
+        report: with_head(serde_json::to_value(&registration.report)?, head),
         registration,
         warped,
-        report,
         seconds,
     })
 }
@@ -167,10 +160,10 @@ mod tests {
             fixed: [22.0, 25.0],
         }];
         let input = RegisterImagesInput {
-            moving: &moving,
-            fixed: &fixed,
-            moving_name: Some("m.png"),
-            fixed_name: None,
+            images: RegisterPair {
+                names: [Some("m.png"), None],
+                ..RegisterPair::new(&moving, &fixed)
+            },
             landmarks: &landmarks,
         };
         let outcome = register_image_pair(&input, &RegisterImagesOptions::default()).unwrap();
@@ -199,7 +192,7 @@ mod tests {
         let small = GreyImage::new(8, 8, vec![0.5; 64]).unwrap();
         let err = register_image_pair(
             &RegisterImagesInput {
-                moving: &small,
+                images: RegisterPair::new(&small, &fixed),
                 ..input
             },
             &RegisterImagesOptions::default(),

@@ -6,14 +6,14 @@
 //! table (`register/summary.md`).
 
 use crate::commands::demo::Section;
-use crate::commands::register::picture::registration_picture;
+use crate::commands::register::picture::draw as registration_picture;
 use crate::commands::register_images::files::write_image;
-use crate::commands::register_images::picture::registration_picture as image_picture;
+use crate::commands::register_images::picture::draw as image_picture;
 use crate::output::write_json;
 use anyhow::{Context, Result};
 use koebe_job::{
     register_image_pair, register_meshes, RegisterDomain, RegisterImagesInput,
-    RegisterImagesOptions, RegisterInput, RegisterOptions, Registered,
+    RegisterImagesOptions, RegisterInput, RegisterOptions, RegisterPair, Registered,
 };
 use koebe_mesh::io::{read_mesh_from_bytes, MeshFormat};
 use koebe_qc::synthetic::{jaw_opening_and_smile, warped_image_pair};
@@ -66,10 +66,8 @@ fn face(dir: &Path, table: &mut String) -> Result<()> {
         })
         .collect();
     let input = RegisterInput {
-        source: &source,
-        target: &target,
-        source_name: Some("ict_face"),
-        target_name: Some("ict_face (jaw opened, smiling)"),
+        surfaces: RegisterPair::new(&source, &target)
+            .named("ict_face", "ict_face (jaw opened, smiling)"),
         landmarks: &landmarks,
         curves: &[],
         features: None,
@@ -84,13 +82,7 @@ fn face(dir: &Path, table: &mut String) -> Result<()> {
     let r = &outcome.report;
     write_json(&dir.join("ict_face.register.json"), r)?;
     if let Registered::Disk(disk) = &outcome.registered {
-        registration_picture(
-            &dir.join("ict_face.register.png"),
-            &source,
-            &target,
-            &landmarks,
-            disk,
-        )?;
+        registration_picture(&dir.join("ict_face.register.png"), &input, disk)?;
     }
     let number = |key: &str| r[key].as_f64().unwrap_or(f64::NAN);
     let _ = writeln!(
@@ -140,10 +132,8 @@ fn images(dir: &Path, table: &mut String) -> Result<()> {
         &[[0.3, 0.3], [0.7, 0.3], [0.7, 0.7], [0.3, 0.7]],
     )?;
     let input = RegisterImagesInput {
-        moving: &moving,
-        fixed: &fixed,
-        moving_name: Some("ripples (synthetic)"),
-        fixed_name: Some("ripples swirled (synthetic)"),
+        images: RegisterPair::new(&moving, &fixed)
+            .named("ripples (synthetic)", "ripples swirled (synthetic)"),
         landmarks: &landmarks,
     };
     let outcome = register_image_pair(&input, &RegisterImagesOptions::default())
@@ -152,15 +142,7 @@ fn images(dir: &Path, table: &mut String) -> Result<()> {
     write_image(&dir.join("ripples.moving.png"), &moving, 8)?;
     write_image(&dir.join("ripples.fixed.png"), &fixed, 8)?;
     write_image(&dir.join("ripples.warped.png"), warped, 8)?;
-    let pairs: Vec<([f64; 2], [f64; 2])> = landmarks.iter().map(|l| (l.moving, l.fixed)).collect();
-    image_picture(
-        &dir.join("ripples.register-images.png"),
-        &moving,
-        &fixed,
-        warped,
-        registration,
-        &pairs,
-    )?;
+    image_picture(&dir.join("ripples.register-images.png"), &input, &outcome)?;
     let r = &registration.report;
     let mut report = outcome.report.clone();
     report["input"] = "ripples (synthetic)".into();

@@ -11,7 +11,9 @@ use files::{
     name_refused_landmark, pair_landmarks, read_curves, read_landmarks, read_values, split_pair,
 };
 use koebe_discrete::locate::PointLocation;
-use koebe_job::{register_meshes, RegisterDomain, RegisterInput, RegisterOptions, Registered};
+use koebe_job::{
+    register_meshes, RegisterDomain, RegisterInput, RegisterOptions, RegisterPair, Registered,
+};
 use koebe_mesh::io::{write_mesh, WriteOptions};
 use koebe_mesh::TriMesh;
 use koebe_qc::{resample_overlay, CurvePair, FeaturePair, RegistrationPrior};
@@ -155,10 +157,7 @@ pub fn run(args: &Args) -> Result<()> {
         args.target.display().to_string(),
     );
     let input = RegisterInput {
-        source: &source,
-        target: &target,
-        source_name: Some(&source_name),
-        target_name: Some(&target_name),
+        surfaces: RegisterPair::new(&source, &target).named(&source_name, &target_name),
         landmarks: &pairs,
         curves: &curves,
         features: features.as_ref(),
@@ -196,7 +195,7 @@ pub fn run(args: &Args) -> Result<()> {
         write_text(out, &text)?;
     }
     if let (Some(path), Registered::Disk(disk)) = (&args.png, reg) {
-        picture::registration_picture(path, &source, &target, &pairs, disk)?;
+        picture::draw(path, &input, disk)?;
     }
     if let Some(path) = &args.report {
         write_json(path, &outcome.report)?;

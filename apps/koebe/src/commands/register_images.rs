@@ -9,7 +9,7 @@ use crate::commands::register::files::{check_same_size, name_refused_landmark, s
 use crate::output::{ensure_not_input, write_json};
 use anyhow::{bail, Result};
 use files::{check_output_names, read_image, read_points, write_field, write_image};
-use koebe_job::{register_image_pair, RegisterImagesInput, RegisterImagesOptions};
+use koebe_job::{register_image_pair, RegisterImagesInput, RegisterImagesOptions, RegisterPair};
 use koebe_qc::ImageLandmark;
 use std::path::{Path, PathBuf};
 
@@ -96,10 +96,7 @@ pub fn run(args: &Args) -> Result<()> {
     let names = (args.moving.display(), args.fixed.display());
     let (moving_name, fixed_name) = (names.0.to_string(), names.1.to_string());
     let input = RegisterImagesInput {
-        moving: &moving.image,
-        fixed: &fixed.image,
-        moving_name: Some(&moving_name),
-        fixed_name: Some(&fixed_name),
+        images: RegisterPair::new(&moving.image, &fixed.image).named(&moving_name, &fixed_name),
         landmarks: &landmarks,
     };
     let outcome = register_image_pair(&input, &args.options).map_err(|err| {
@@ -122,16 +119,7 @@ pub fn run(args: &Args) -> Result<()> {
         write_field(path, w, &registration.displacement_field())?;
     }
     if let Some(path) = &args.png {
-        let pairs: Vec<([f64; 2], [f64; 2])> =
-            landmarks.iter().map(|l| (l.moving, l.fixed)).collect();
-        picture::registration_picture(
-            path,
-            &moving.image,
-            &fixed.image,
-            warped,
-            registration,
-            &pairs,
-        )?;
+        picture::draw(path, &input, &outcome)?;
     }
     let r = &registration.report;
     let seconds = outcome.seconds;

@@ -3,6 +3,7 @@
 //! landmarks marked on both.
 
 use anyhow::{anyhow, Context, Result};
+use koebe_job::RegisterInput;
 use koebe_mesh::TriMesh;
 use koebe_qc::DiskRegistration;
 use koebe_viz::{
@@ -17,14 +18,9 @@ const PANEL: u32 = 768;
 /// Squares of the checkerboard across the unit disk's diameter.
 const SQUARES: u32 = 16;
 
-/// Writes the three panels side by side as one PNG.
-pub fn registration_picture(
-    path: &Path,
-    source: &TriMesh,
-    target: &TriMesh,
-    landmarks: &[(u32, u32)],
-    reg: &DiskRegistration,
-) -> Result<()> {
+/// Writes the three panels of the registration `reg` of `input` side by side as one PNG.
+pub fn draw(path: &Path, input: &RegisterInput<'_>, reg: &DiskRegistration) -> Result<()> {
+    let (source, target) = (input.surfaces.from, input.surfaces.onto);
     let modulus: Vec<f64> = reg.mu.iter().map(|m| m.norm()).collect();
     let top = modulus.iter().copied().fold(0.0, f64::max);
     let options = |title: &str, scale: ColorScale| SurfaceOptions {
@@ -61,11 +57,13 @@ pub fn registration_picture(
     };
     let mut source_panel = checker(source, &on_source, "target checkerboard on the source")?;
     let mut target_panel = checker(target, &on_target, "target")?;
-    let source_marks: Vec<[f64; 3]> = landmarks
+    let source_marks: Vec<[f64; 3]> = input
+        .landmarks
         .iter()
         .map(|l| source.position(l.0 as usize))
         .collect();
-    let target_marks: Vec<[f64; 3]> = landmarks
+    let target_marks: Vec<[f64; 3]> = input
+        .landmarks
         .iter()
         .map(|l| target.position(l.1 as usize))
         .collect();

@@ -5,7 +5,7 @@
 
 use anyhow::{Context, Result};
 use image::{Rgb, RgbImage};
-use koebe_qc::{GreyImage, ImageRegistration};
+use koebe_job::{RegisterImagesInput, RegisterImagesOutcome};
 use koebe_viz::Colormap;
 use std::path::Path;
 
@@ -18,15 +18,14 @@ const GAP: usize = 8;
 /// Pixels of the moving image between the lines of the pulled-back grid.
 const GRID: f64 = 16.0;
 
-/// Writes the four panels as one PNG.
-pub fn registration_picture(
+/// Writes the four panels of the registration `outcome` of `input` as one PNG.
+pub fn draw(
     path: &Path,
-    moving: &GreyImage,
-    fixed: &GreyImage,
-    warped: &GreyImage,
-    registration: &ImageRegistration,
-    landmarks: &[([f64; 2], [f64; 2])],
+    input: &RegisterImagesInput<'_>,
+    outcome: &RegisterImagesOutcome,
 ) -> Result<()> {
+    let (moving, fixed) = (input.images.from, input.images.onto);
+    let (warped, registration) = (&outcome.warped, &outcome.registration);
     let (w, h) = (fixed.width(), fixed.height());
     let zoom = PANEL as f64 / w.max(h) as f64;
     let (pw, ph) = (
@@ -70,7 +69,8 @@ pub fn registration_picture(
             canvas.put_pixel((3 * (pw + GAP) + i) as u32, j as u32, colour);
         }
     }
-    for &(m, f) in landmarks {
+    for l in input.landmarks {
+        let (m, f) = (l.moving, l.fixed);
         for (panel, p) in [(0, m), (1, f), (2, f), (3, f)] {
             mark(
                 &mut canvas,
