@@ -188,6 +188,21 @@ pub fn split_polygon_sides(
     split_dividing_edges(mesh, &polygon_sides(lp, &corners))
 }
 
+/// The disk `mesh` with every interior edge joining two of its boundary vertices split
+/// ([`split_dividing_edges`], the whole boundary loop as one side), for a conformal map onto
+/// the unit disk: such a map opens the angle at a convex corner of the boundary towards a
+/// straight one, and an ear (a face with two boundary edges) at that corner would have to open
+/// with it, down to a sliver of its own (the corners of a square grid: qc distortion in the
+/// thousands); split, the ear's corner angle is shared by two faces standing on an interior
+/// vertex. `None` when no edge joins two boundary vertices through the interior.
+pub fn split_circle_ears(mesh: &TriMesh) -> Result<Option<TriMesh>, ConformalError> {
+    let topology = Topology::new(mesh)?;
+    let Some(lp) = topology.boundary_loops.first() else {
+        return Ok(None);
+    };
+    split_dividing_edges(mesh, std::slice::from_ref(lp))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -15,7 +15,7 @@ use crate::Stage;
 use koebe_conformal::annulus::{annulus_map, AnnulusMap, AnnulusOptions};
 use koebe_conformal::circle_domain::{circle_domain_map, CircleDomainMap, CircleDomainOptions};
 use koebe_conformal::quadrilateral::{equal_arc_corners, quadrilateral_map, QuadrilateralMap};
-use koebe_conformal::sides::{split_dividing_edges, split_polygon_sides};
+use koebe_conformal::sides::{split_circle_ears, split_dividing_edges, split_polygon_sides};
 use koebe_conformal::slit::{
     circular_slit_map, parallel_slit_map, CircularSlitMap, ParallelSlitMap, SlitOptions,
 };
@@ -95,8 +95,8 @@ pub struct SidedDiskMap {
     /// input's vertices first), where the boundary is a polygon with such edges; `None`: the map
     /// is on the input.
     pub split: Option<TriMesh>,
-    /// Whether the boundary is a polygon (`--boundary polygon:`, `angles:` or `rectangle`),
-    /// whose sides were looked at for dividing edges.
+    /// Whether the boundary's sides were looked at for dividing edges: a polygon
+    /// (`--boundary polygon:`, `angles:` or `rectangle`), or the circle of BFF onto the disk.
     pub polygon: bool,
 }
 
@@ -109,21 +109,27 @@ impl SidedDiskMap {
 
 /// `koebe disk`'s map of `input` with `options`: onto a polygon, on the input with the dividing
 /// edges of the polygon's sides split first ([`split_polygon_sides`]), since a straight side
-/// cannot hold the faces such an edge cuts off.
+/// cannot hold the faces such an edge cuts off; BFF onto the disk with the ears of the boundary
+/// split first ([`split_circle_ears`]).
 pub fn disk_map_on_sides(
     input: &TriMesh,
     options: &DiskOptions,
 ) -> Result<SidedDiskMap, ConformalError> {
+    // BFF onto the circle opens convex corners to straight angles: their ears need room too.
+    let conformal_disk =
+        options.method == DiskMethod::Bff && options.boundary == Some(DiskBoundary::Disk);
     let split = match &options.boundary {
+        Some(_) if conformal_disk => split_circle_ears(input)?,
         Some(b) => split_polygon_sides(input, b)?,
         None => None,
     };
     let mesh = split.as_ref().unwrap_or(input);
     let map = disk_map(mesh, options)?;
-    let polygon = matches!(
-        options.boundary,
-        Some(DiskBoundary::Angles(_) | DiskBoundary::Polygon { .. })
-    );
+    let polygon = conformal_disk
+        || matches!(
+            options.boundary,
+            Some(DiskBoundary::Angles(_) | DiskBoundary::Polygon { .. })
+        );
     Ok(SidedDiskMap {
         map,
         split,
