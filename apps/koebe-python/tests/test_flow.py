@@ -19,7 +19,7 @@ def test_flatten_matches_the_cli(run_cli, tmp_path):
     uv, report = run_cli("flatten", bundled(HEMISPHERE), "--cones", "auto:4")
     bitwise(result.uv, uv)
     same_report(result.report, report)
-    assert result.report["method"] == "cetm-cones-auto"
+    assert result.report["method"] == "bff-cones-auto"
     assert len(result.report["cones"]) == 4
     # The layout is on the input cut through the cones.
     assert result.V.shape[0] == len(result.uv) == report["output_vertices"]

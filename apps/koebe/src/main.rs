@@ -44,8 +44,8 @@ enum Command {
     /// Hyperbolic uniformization of a closed surface of genus at least 2: its fundamental
     /// polygon in the Poincare disk and its Fuchsian group.
     Hyperbolic(commands::hyperbolic::Args),
-    /// Flat metric with few cone singularities (CETM with Ptolemy flips), cut through the cones
-    /// and laid out seamlessly.
+    /// Flat metric with few cone singularities (linear boundary first flattening, or CETM with
+    /// Ptolemy flips), cut through the cones and laid out seamlessly.
     Flatten(commands::flatten::Args),
     /// Curvature flow to a prescribed curvature (flat, sphere, hyperbolic or per-vertex from a
     /// file): discrete Yamabe (CETM) or circle packing Ricci flow.

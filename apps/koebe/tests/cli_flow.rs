@@ -74,37 +74,42 @@ fn flatten_disk_with_automatic_cones_reduces_area_distortion() {
     let dir = scratch("flatten-auto");
     let render = dir.join("hemi.surface.png");
     let mesh = bundled_str("meshes/bff_hemisphere.obj");
-    let MapRun { out, png, report } = run_map(
-        &dir,
-        "hemi",
-        &[
-            "flatten",
-            &mesh,
-            "--cones",
-            "auto:4",
-            "--render",
-            path_str(&render),
-        ],
-        true,
-    );
-    assert!(png.exists() && render.exists());
-    assert_flow_keys(&report);
-    assert_eq!(report["method"], "cetm-cones-auto");
-    assert!(number(&report, "curvature_residual") < 1e-10, "{report}");
-    assert_eq!(report["flipped_faces"], 0, "{report}");
-    assert_eq!(report["cones"].as_array().unwrap().len(), 4, "{report}");
-    // The layout is seamless: the copies of a vertex of the final triangulation coincide.
-    assert!(number(&report, "seam_gap") < 1e-9, "{report}");
-    // Cones take up curvature the flat disk would spread as scale: less area distortion.
-    let with = report["log_area_ratio"]["mean"].as_f64().unwrap();
-    let without = report["log_area_ratio_without_cones"]["mean"]
-        .as_f64()
-        .unwrap();
-    assert!(with < 0.6 * without, "{with} vs {without}");
-    // One vt per vertex of the cut surface.
-    let uv = texture_coordinates(&out);
-    assert_eq!(uv.len() as u64, report["output_vertices"].as_u64().unwrap());
-    assert!(uv.iter().all(|p| p[0].is_finite() && p[1].is_finite()));
+    // CETM (the discretely conformal metric) and the linear BFF flattening, the default.
+    for (method, name) in [("cetm", "cetm-cones-auto"), ("auto", "bff-cones-auto")] {
+        let MapRun { out, png, report } = run_map(
+            &dir,
+            "hemi",
+            &[
+                "flatten",
+                &mesh,
+                "--cones",
+                "auto:4",
+                "--method",
+                method,
+                "--render",
+                path_str(&render),
+            ],
+            true,
+        );
+        assert!(png.exists() && render.exists());
+        assert_flow_keys(&report);
+        assert_eq!(report["method"], name);
+        assert!(number(&report, "curvature_residual") < 1e-10, "{report}");
+        assert_eq!(report["flipped_faces"], 0, "{report}");
+        assert_eq!(report["cones"].as_array().unwrap().len(), 4, "{report}");
+        // The layout is seamless: the copies of a vertex of the final triangulation coincide.
+        assert!(number(&report, "seam_gap") < 1e-9, "{report}");
+        // Cones take up curvature the flat disk would spread as scale: less area distortion.
+        let with = report["log_area_ratio"]["mean"].as_f64().unwrap();
+        let without = report["log_area_ratio_without_cones"]["mean"]
+            .as_f64()
+            .unwrap();
+        assert!(with < 0.6 * without, "{method}: {with} vs {without}");
+        // One vt per vertex of the cut surface.
+        let uv = texture_coordinates(&out);
+        assert_eq!(uv.len() as u64, report["output_vertices"].as_u64().unwrap());
+        assert!(uv.iter().all(|p| p[0].is_finite() && p[1].is_finite()));
+    }
 }
 
 #[test]
@@ -495,28 +500,40 @@ fn flatten_places_cones_on_a_sphere_and_on_a_torus() {
     let total: f64 = cones.iter().map(|c| c["curvature"].as_f64().unwrap()).sum();
     assert!((total - 4.0 * PI).abs() < 1e-9, "{total}");
 
-    // A torus: cone pairs sum to zero and never raise the area distortion of the flat torus.
+    // A torus: the cones sum to zero. CETM keeps cone pairs only where they lower the area
+    // distortion of the flat torus; the linear flattening (the default) keeps all it places.
     let (positions, triangles) = koebe_testdata::torus_of_revolution(40, 20, 2.0, 0.9);
     let torus = dir.join("torus.obj");
     write_obj(&torus, &positions, &triangles);
-    let MapRun { report, .. } = run_map(
-        &dir,
-        "torus",
-        &["flatten", path_str(&torus), "--cones", "auto:4"],
-        false,
-    );
-    assert!(number(&report, "curvature_residual") < 1e-10, "{report}");
-    assert!(number(&report, "seam_gap") < 1e-9, "{report}");
-    let total: f64 = report["cones"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| c["curvature"].as_f64().unwrap())
-        .sum();
-    assert!(total.abs() < 1e-9, "{total}");
-    let with = report["log_area_ratio"]["mean"].as_f64().unwrap();
-    let without = report["log_area_ratio_without_cones"]["mean"]
-        .as_f64()
-        .unwrap();
-    assert!(with <= without + 1e-12, "{with} vs {without}");
+    for method in ["cetm", "auto"] {
+        let MapRun { report, .. } = run_map(
+            &dir,
+            "torus",
+            &[
+                "flatten",
+                path_str(&torus),
+                "--cones",
+                "auto:4",
+                "--method",
+                method,
+            ],
+            false,
+        );
+        assert!(number(&report, "curvature_residual") < 1e-10, "{report}");
+        assert!(number(&report, "seam_gap") < 1e-9, "{report}");
+        assert_eq!(report["flipped_faces"], 0, "{report}");
+        let cones = report["cones"].as_array().unwrap();
+        let total: f64 = cones.iter().map(|c| c["curvature"].as_f64().unwrap()).sum();
+        assert!(total.abs() < 1e-9, "{total}");
+        let with = report["log_area_ratio"]["mean"].as_f64().unwrap();
+        if method == "cetm" {
+            let without = report["log_area_ratio_without_cones"]["mean"]
+                .as_f64()
+                .unwrap();
+            assert!(with <= without + 1e-12, "{with} vs {without}");
+        } else {
+            assert_eq!(report["method"], "bff-cones-auto");
+            assert_eq!(cones.len(), 4, "{report}");
+        }
+    }
 }

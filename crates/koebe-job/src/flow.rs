@@ -417,11 +417,12 @@ pub(crate) fn flatten(run: &mut Run<'_>, options: &options::Flatten) -> Result<V
     write_flow(run, flow)
 }
 
-/// Cone flattening (`koebe flatten`) of `mesh` (named `label` in errors and warnings): CETM
-/// (Springborn, Schroder and Pinkall 2008) to a flat metric with the cones `cones` (their
-/// curvatures rounded to multiples of pi/2 with `quarter_turns`), cut through the cones and laid
-/// out on the input faces. A disk without cones is flattened with its boundary free (minimal
-/// area distortion), a torus onto its flat torus; a closed genus-0 surface needs cones.
+/// Cone flattening (`koebe flatten`) of `mesh` (named `label` in errors and warnings) with the
+/// cones `cones` (their curvatures rounded to multiples of pi/2 with `quarter_turns`): a disk, a
+/// closed genus-0 surface or a torus with cones by linear boundary first flattening (Sawhney and
+/// Crane 2017), cut through the cones and laid out; a disk without cones by CETM (Springborn,
+/// Schroder and Pinkall 2008) with its boundary free (minimal area distortion), a torus onto its
+/// flat torus; a closed genus-0 surface needs cones.
 pub fn flatten_surface(
     mesh: &TriMesh,
     label: &str,
@@ -431,8 +432,9 @@ pub fn flatten_surface(
     flatten_surface_with(mesh, label, cones, quarter_turns, FlattenMethod::Auto)
 }
 
-/// [`flatten_surface`] with the method of a closed genus-0 surface with cones: linear boundary
-/// first flattening ([`bff_flatten_sphere`]) unless `method` is [`FlattenMethod::Cetm`].
+/// [`flatten_surface`] with the method of a surface with cones: linear boundary first flattening
+/// ([`bff_flatten`]) unless `method` is [`FlattenMethod::Cetm`] (CETM's discretely conformal
+/// flat cone metric, laid out on the input faces).
 pub fn flatten_surface_with(
     mesh: &TriMesh,
     label: &str,
@@ -457,7 +459,7 @@ pub fn flatten_surface_with(
             input: label.to_string(),
             found: topology.describe(),
             hint: if loops == 0 && topology.genus.is_some_and(|g| g >= 2) {
-                " (a closed surface of genus 2 or more has no flat metric without cones, and cone flattening handles disks and spheres only; see koebe ricci --target hyperbolic)".into()
+                " (a closed surface of genus 2 or more has no flat metric without cones, and cone flattening handles disks, spheres and tori only; see koebe ricci --target hyperbolic)".into()
             } else {
                 String::new()
             },
@@ -486,6 +488,25 @@ pub fn flatten_surface_with(
         Cones::Auto(count) => Some(ConePlacement::Greedy { count }),
         Cones::Given(list) => Some(ConePlacement::Given(list)),
     };
+    // Linear boundary first flattening for every surface with cones unless CETM is asked for. On
+    // a torus whose cones carry little curvature the cut's sides are related almost by
+    // translations, which the linear closure cannot honour: CETM then, with a warning.
+    let mut linear = None;
+    if let (Some(p), true) = (&placement, method != FlattenMethod::Cetm) {
+        match bff_flatten(mesh, label, p, quarter_turns.then_some(FRAC_PI_2)) {
+            Ok(flow) => linear = Some(flow),
+            Err(e) if matches!(shape, Shape::Torus) && method == FlattenMethod::Auto => {
+                let mut why: &dyn std::error::Error = &e;
+                while let Some(cause) = why.source() {
+                    why = cause;
+                }
+                warnings.push(format!(
+                    "linear cone flattening of {label}: {why}; flattened by CETM instead"
+                ))
+            }
+            Err(e) => return Err(e),
+        }
+    }
     let (flow, without) = match (shape, placement) {
         (Shape::Disk, None) => {
             let flow = flat_disk(&tri)?;
@@ -507,11 +528,25 @@ pub fn flatten_surface_with(
                 reason: format!("{label} is a closed genus-0 surface: it has no flat metric, so cones are needed: --cones auto:N (N >= 3) or --cones FILE (curvatures summing to 4 pi, e.g. eight vertices with 0.5pi each)"),
             })
         }
-        (Shape::Sphere, Some(placement)) if method != FlattenMethod::Cetm => {
-            let quantum = quarter_turns.then_some(FRAC_PI_2);
-            let mut flow = bff_flatten_sphere(mesh, label, &placement, quantum)?;
+        (shape, Some(_)) if linear.is_some() => {
+            let mut flow = linear.take().expect("the linear flattening is there");
+            // The same measure of the linear flattening without cones: a disk's map of least
+            // area distortion (a torus's linear flat torus needs the translations the linear
+            // closure cannot honour, see above).
+            let without = match shape {
+                Shape::Disk => {
+                    let plain = ConePlacement::Given(Vec::new());
+                    let plain = bff_flatten(mesh, label, &plain, None)?.layout;
+                    Some(
+                        planar_distortion(&plain.mesh, &plain.uv)?
+                            .report
+                            .log_area_ratio,
+                    )
+                }
+                Shape::Torus | Shape::Sphere => None,
+            };
             flow.seconds = start.elapsed().as_secs_f64();
-            (flow, None)
+            (flow, without)
         }
         (shape, Some(placement)) => {
             let method = match placement {
@@ -525,13 +560,6 @@ pub fn flatten_surface_with(
             };
             let flat = cone_flatten_on_input_faces(&tri, &cone_options)
                 .context(|| format!("cone flattening of {label}"))?;
-            let flat_cones = flat.cones.iter().filter(|&&(_, k)| k == 0.0).count();
-            if flat_cones > 0 {
-                warnings.push(format!(
-                    "{flat_cones} of the {} cones of {label} have curvature 0 (rounded to quarter turns, they are no cones); place more cones, or do not round",
-                    flat.cones.len()
-                ));
-            }
             let mut layout = FlowLayout::of_flat_cut(
                 mesh,
                 &tri,
@@ -594,6 +622,13 @@ pub fn flatten_surface_with(
         }
     };
     let mut flow = flow;
+    let flat_cones = flow.cones.iter().filter(|&&(_, k)| k == 0.0).count();
+    if flat_cones > 0 {
+        warnings.push(format!(
+            "{flat_cones} of the {} cones of {label} have curvature 0 (rounded to quarter turns, they are no cones); place more cones, or do not round",
+            flow.cones.len()
+        ));
+    }
     flow.head = head;
     flow.without_cones = without;
     flow.warnings = warnings;
@@ -658,10 +693,11 @@ pub(crate) fn cetm_run(
     }
 }
 
-/// Linear cone flattening of the closed genus-0 `mesh` by boundary first flattening
-/// ([`koebe_conformal::flow::bff_cone_flatten`]): cones, the cut through them, the layout of the
-/// cut surface on the input faces and its fold repair, as a [`FlowRun`] (`seconds` left 0).
-fn bff_flatten_sphere(
+/// Linear cone flattening of the disk, closed genus-0 surface or torus `mesh` by boundary first
+/// flattening ([`koebe_conformal::flow::bff_cone_flatten`]): cones, the cut through them, the
+/// layout of the cut surface on the input faces and its fold repair, as a [`FlowRun`]
+/// (`seconds` left 0).
+fn bff_flatten(
     mesh: &TriMesh,
     label: &str,
     placement: &ConePlacement,

@@ -262,7 +262,7 @@ impl Default for Flatten {
 }
 
 value_enum! {
-    /// How `flatten` flattens a closed genus-0 surface with cones.
+    /// How `flatten` flattens a surface with cones (a disk, a closed genus-0 surface, a torus).
     FlattenMethod {
         /// Boundary first flattening (linear), as `bff`.
         Auto => "auto",

@@ -182,3 +182,35 @@ fn auto_cones_on_sliver_spheres_flip_no_face() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Disks and tori with automatic cones take the linear flattening by default: no face flipped
+/// after the repair, the seam measured on the written layout, the cones' curvatures summing to
+/// `2 pi chi` on a torus, and on a disk the area distortion without cones beside it.
+#[test]
+fn auto_cones_on_bundled_disks_and_tori_flip_no_face_and_keep_the_seam() {
+    for (m, torus) in [
+        ("meshes/gc_cat_head.obj", false),
+        ("meshes/bff_hemisphere.obj", false),
+        ("meshes/bff_spothead.obj.gz", false),
+        ("face/cfwen_face.off", false),
+        ("meshes/gc_bob_small.ply", true),
+        ("meshes/odedstein_torus.obj", true),
+        ("meshes/cfwen_knot.obj", true),
+    ] {
+        let path = koebe_testdata::bundled(m);
+        let r = flatten_auto8(&path, "auto");
+        assert_eq!(r["method"], "bff-cones-auto", "{m}");
+        assert_eq!(check(&path, "auto").1, 0, "{m}");
+        let cones = r["cones"].as_array().unwrap();
+        assert_eq!(cones.len(), 8, "{m}");
+        if torus {
+            let total: f64 = cones.iter().map(|c| c["curvature"].as_f64().unwrap()).sum();
+            assert!(total.abs() < 1e-9, "{m}: {total}");
+        }
+        let with = r["log_area_ratio"]["mean"].as_f64().unwrap();
+        let without = &r["log_area_ratio_without_cones"]["mean"];
+        // A disk's map of least area distortion is measured beside it; a torus's is not.
+        assert_eq!(without.is_null(), torus, "{m}: {without}");
+        println!("{m}: log area ratio {with:.4} with 8 cones, {without} without");
+    }
+}

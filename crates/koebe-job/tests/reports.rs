@@ -144,7 +144,8 @@ fn flows_and_the_sphere_report_as_the_command_line_did() {
         "flatten_auto3_cat_head",
         "flatten",
         "meshes/gc_cat_head.obj",
-        json!({"cones": "auto:3"}),
+        // Recorded when disks with cones went through CETM, which `--method cetm` still asks for.
+        json!({"cones": "auto:3", "method": "cetm"}),
         "obj",
     );
     check(

@@ -10,12 +10,14 @@
 //! - [`lobachevsky`]: Milnor's Lobachevsky function, the building block of the energy.
 
 pub mod bff_cones;
+mod bff_cut;
 pub mod cetm;
 pub mod cones;
 pub mod lobachevsky;
 pub mod spherical;
 
-pub use bff_cones::{bff_cone_flatten, BffConeFlattening};
+pub use bff_cones::{bff_cone_flatten, BffConeFlattening, ConeSurface};
+pub use bff_cut::seam_gap;
 pub use cetm::{
     cetm, cetm_mesh, CetmOptions, CetmProblem, CetmResult, CetmTarget, FlatLayout, VertexTarget,
 };
