@@ -12,7 +12,7 @@ use crate::report::distortion_fields;
 use crate::Stage;
 use koebe_conformal::distortion::Distortion;
 use koebe_conformal::distortion::{spatial_distortion, Outward};
-use koebe_conformal::flow::bff_cones::seam_gap;
+use koebe_conformal::flow::seam_gap;
 use koebe_conformal::flow::{
     bff_cone_flatten, cetm, cone_flatten, unflipped_edges, CetmOptions, CetmResult, CetmTarget,
     ConeFlattening, ConeOptions, ConePlacement, FlowError,
@@ -183,7 +183,7 @@ impl FlowLayout {
     /// Sets `seam_gap` to the gap of this layout's own seam: across every pair of copies of a
     /// cut vertex other than a cone (`cones`, of the `surface_vertices` input vertices), how far
     /// the rigid motions carrying the copies of its cut edges onto their twins disagree
-    /// ([`koebe_conformal::flow::bff_cones::seam_gap`]).
+    /// ([`koebe_conformal::flow::seam_gap`]).
     pub(crate) fn measure_seam(&mut self, surface_vertices: usize, cones: &[(usize, f64)]) {
         let mut is_cone = vec![false; surface_vertices];
         for &(c, _) in cones {

@@ -2,7 +2,7 @@
 //! two sides of the cut measured on the map file itself), the faces it flips are laid out again
 //! with the seam held, and the report says what the repair did.
 
-use koebe_conformal::flow::bff_cones::seam_gap;
+use koebe_conformal::flow::seam_gap;
 use koebe_job::{Job, RunContext};
 use koebe_mesh::io::{read_mesh, write_mesh, WriteOptions};
 use koebe_mesh::TriMesh;
@@ -29,7 +29,7 @@ fn flatten_auto8(input: &Path, method: &str, map: &Path) -> Value {
 /// their 3D position into the copies of one surface vertex, then over the layout edges copying
 /// one surface edge at two different pairs of copies (the two sides of the cut), the largest
 /// difference of their lengths and the seam gap of the pairs of copies (the rigid motions across
-/// the cut disagreeing, `koebe_conformal::flow::bff_cones::seam_gap`, the report's cones
+/// the cut disagreeing, `koebe_conformal::flow::seam_gap`, the report's cones
 /// excepted).
 fn written_seam(map: &Path, report: &Value) -> (f64, f64) {
     let loaded = read_mesh(map).unwrap();
@@ -198,7 +198,12 @@ fn auto_cones_on_bundled_disks_and_tori_flip_no_face_and_keep_the_seam() {
         ("meshes/cfwen_knot.obj", true),
     ] {
         let path = koebe_testdata::bundled(m);
-        let r = flatten_auto8(&path, "auto");
+        let map = std::env::temp_dir().join(format!(
+            "koebe-flatten-cones-{}-linear.obj",
+            std::process::id()
+        ));
+        let r = flatten_auto8(&path, "auto", &map);
+        std::fs::remove_file(&map).ok();
         assert_eq!(r["method"], "bff-cones-auto", "{m}");
         assert_eq!(check(&path, "auto").1, 0, "{m}");
         let cones = r["cones"].as_array().unwrap();
