@@ -5,7 +5,7 @@
 use koebe_conformal::disk::{bff_map, scp_map, tutte_map, BffOptions, BffTarget, ScpOptions};
 use koebe_conformal::distortion::planar_distortion;
 use koebe_conformal::normalize::signed_area;
-use koebe_conformal::{disk_map, DiskMethod, DiskOptions};
+use koebe_conformal::{disk_map, DiskBoundary, DiskMethod, DiskOptions};
 use koebe_mesh::io::read_mesh;
 use koebe_mesh::TriMesh;
 use std::path::Path;
@@ -120,4 +120,80 @@ fn bff_and_scp_on_cfwen_face_have_no_flips() {
     let (bff, scp) = face_scan_figures(&mesh, "cfwen_face");
     // Both minimize conformal distortion; neither may be far from conformal on a smooth scan.
     assert!(bff < 1.1 && scp < 1.1, "{bff} {scp}");
+}
+
+/// BFF onto a rectangle (`koebe disk --method bff --boundary rectangle`: right angles at the
+/// four boundary vertices a quarter of the boundary length apart, the edges dividing a side
+/// split, with the fold repair): no
+/// flipped face, and every boundary vertex on a side of the rectangle the corners span, in
+/// order. On the cfwen face the conformal factor is small on long boundary edges, where the
+/// closure of the lengths in the paper's mass norm made a length negative: the curve doubled
+/// back on itself, and faces stayed folded after the repair. The closure falls back to the
+/// norm weighted by the scaled lengths there, which keeps every length positive on a
+/// rectangle. The maze is left out: its conformal factor spans so many orders of magnitude
+/// that its layout collapses in double precision, whatever the closure.
+#[test]
+fn bff_onto_a_rectangle_flips_no_face_on_the_bundled_disks() {
+    use koebe_conformal::quadrilateral::equal_arc_corners;
+    use koebe_conformal::sides::split_polygon_sides;
+    use std::f64::consts::FRAC_PI_2;
+    for name in BUNDLED_DISKS {
+        if name == "meshes/bff_maze.obj.gz" {
+            continue;
+        }
+        let mesh = load(&koebe_testdata::bundled(name));
+        let corners = equal_arc_corners(&mesh).unwrap();
+        let angles = corners.iter().map(|&v| (v as usize, FRAC_PI_2)).collect();
+        let boundary = DiskBoundary::Angles(angles);
+        // As the job does: the edges that cut an ear off a side are split first (the split
+        // keeps the input's vertices first).
+        let mesh = split_polygon_sides(&mesh, &boundary)
+            .unwrap()
+            .unwrap_or(mesh);
+        let mut options = DiskOptions::new(DiskMethod::Bff);
+        options.boundary = Some(boundary);
+        let map = disk_map(&mesh, &options).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let r = planar_distortion(&mesh, &map.uv).unwrap().report;
+        println!(
+            "{name}: bff rectangle, {} flipped before the repair, {} after, {} degenerate, qc mean {:.4} max {:.3e}, bijective {}",
+            map.fold_repair.bad_faces_before,
+            r.flipped_faces,
+            r.degenerate_faces,
+            r.qc_distortion.mean,
+            r.qc_distortion.max,
+            r.bijective
+        );
+        // The sides in loop order, each from its corner to the next: every boundary vertex of
+        // a side lies on the segment's line and advances along it.
+        let lp = &map.boundary_loop;
+        let m = lp.len();
+        let start = lp.iter().position(|&v| v == corners[0]).unwrap();
+        let uv = |k: usize| map.uv[lp[(start + k) % m] as usize];
+        let c: Vec<[f64; 2]> = corners.iter().map(|&v| map.uv[v as usize]).collect();
+        let mut side = 0;
+        let mut previous = uv(0);
+        for k in 1..=m {
+            let p = uv(k);
+            let (a, b) = (c[side], c[(side + 1) % 4]);
+            let d = [b[0] - a[0], b[1] - a[1]];
+            let length = d[0].hypot(d[1]);
+            let off = (d[0] * (p[1] - a[1]) - d[1] * (p[0] - a[0])) / length;
+            assert!(
+                off.abs() < 1e-9 * length,
+                "{name}: boundary vertex {k} is {off:e} off side {side}"
+            );
+            let step = d[0] * (p[0] - previous[0]) + d[1] * (p[1] - previous[1]);
+            assert!(
+                step > 0.0,
+                "{name}: the boundary turns back on side {side} at vertex {k}"
+            );
+            previous = p;
+            if k < m && side < 3 && lp[(start + k) % m] == corners[side + 1] {
+                side += 1;
+            }
+        }
+        assert_eq!(side, 3, "{name}");
+        assert_eq!((r.flipped_faces, r.degenerate_faces), (0, 0), "{name}");
+        assert!(r.bijective, "{name}");
+    }
 }

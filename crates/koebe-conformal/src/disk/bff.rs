@@ -15,8 +15,10 @@
 //! `L u = K~ - K` gives `u_B` ([`Bff::neumann_to_dirichlet`]). The target boundary curve has edge
 //! lengths `l~_ij = e^{(u_i + u_j)/2} l_ij` and turns by `kappa~_i` at vertex `i`; it is closed by
 //! the smallest change of the lengths in the norm `sum (l*_ij - l~_ij)^2 / l_ij` (the inverse of
-//! the boundary mass `diag(l_ij)`, paper section 4.3), a 2 by 2 solve. The curve is then extended
-//! into the interior ([`BffExtension`]):
+//! the boundary mass `diag(l_ij)`, paper section 4.3), a 2 by 2 solve; where that makes a length
+//! zero or negative (small scale factors on long edges: the curve would double back), in the norm
+//! `sum (l*_ij - l~_ij)^2 / l~_ij` instead. The curve is then extended into the interior
+//! ([`BffExtension`]):
 //!
 //! - `Dirichlet`: both coordinates by the harmonic (cotan) Dirichlet problem: the boundary is
 //!   exactly the curve (what the paper's "extend curve" does when the target shape matters);
@@ -542,12 +544,17 @@ impl Bff {
 
     /// The closed boundary curve with lengths from `u_b` and turning angles `kappa` (loop order):
     /// edge `k` has direction `phi_k = sum_{j=1..k} kappa_j`, and the lengths are closed by the
-    /// smallest change in the norm `sum (l* - l~)^2 / l`.
+    /// smallest change in the norm `sum (l* - l~)^2 / l` (Sawhney and Crane 2017).
+    /// That change is `l` times a linear function of the direction, so where the scale factor
+    /// is small (`l~ << l`) it can make an edge length negative and the curve double back. Then
+    /// the norm `sum (l* - l~)^2 / l~` is used instead: its change scales every edge of one
+    /// direction alike (`l* = l~ (1 - t . lambda)`), so on a rectangle, whose opposite sides
+    /// close with `t . lambda = (A - C) / (A + C)` for side sums `A`, `C`, every length stays
+    /// positive.
     fn boundary_curve(&self, u_b: &[f64], kappa: &[f64]) -> Vec<[f64; 2]> {
-        let m = u_b.len();
         let lt = self.scaled_lengths(u_b);
         let mut phi = 0.0;
-        let tangents: Vec<[f64; 2]> = (0..m)
+        let tangents: Vec<[f64; 2]> = (0..u_b.len())
             .map(|k| {
                 if k > 0 {
                     phi += kappa[k];
@@ -555,30 +562,11 @@ impl Bff {
                 [phi.cos(), phi.sin()]
             })
             .collect();
-        // Minimize (l* - l~)^T N^{-1} (l* - l~) subject to T l* = 0, N = diag(l):
-        // l* = l~ - N T^T (T N T^T)^{-1} T l~.
-        let mut g = [[0.0; 2]; 2];
-        let mut r = [0.0; 2];
-        for k in 0..m {
-            let (t, n) = (tangents[k], self.boundary_lengths[k]);
-            for a in 0..2 {
-                r[a] += t[a] * lt[k];
-                for b in 0..2 {
-                    g[a][b] += n * t[a] * t[b];
-                }
-            }
-        }
-        let det = g[0][0] * g[1][1] - g[0][1] * g[1][0];
-        let lambda = [
-            (g[1][1] * r[0] - g[0][1] * r[1]) / det,
-            (g[0][0] * r[1] - g[1][0] * r[0]) / det,
-        ];
+        let closed = close_boundary(&lt, &tangents, &self.boundary_lengths);
         let mut p = [0.0; 2];
-        let mut curve = Vec::with_capacity(m);
-        for k in 0..m {
+        let mut curve = Vec::with_capacity(closed.len());
+        for (l, t) in closed.iter().zip(&tangents) {
             curve.push(p);
-            let t = tangents[k];
-            let l = lt[k] - self.boundary_lengths[k] * (t[0] * lambda[0] + t[1] * lambda[1]);
             p = [p[0] + l * t[0], p[1] + l * t[1]];
         }
         curve
@@ -628,26 +616,126 @@ impl Bff {
     }
 }
 
-/// Subtracts from `u` its weighted least-squares fit by `alpha cos + beta sin`, `modes[k]` being
-/// `[cos theta_k, sin theta_k]`.
-fn remove_first_modes(u: &mut [f64], modes: &[[f64; 2]], weights: &[f64]) {
+/// The boundary lengths `lt` along the unit directions `tangents` closed into a loop
+/// ([`close_lengths`]) with the weights `l` (the mesh's lengths) or, when that makes a length
+/// zero or negative, with the weights `lt` (see [`Bff::boundary_curve`]).
+fn close_boundary(lt: &[f64], tangents: &[[f64; 2]], l: &[f64]) -> Vec<f64> {
+    let closed = close_lengths(lt, tangents, l);
+    if closed.iter().any(|&x| x <= 0.0) {
+        return close_lengths(lt, tangents, lt);
+    }
+    closed
+}
+
+/// The lengths `lt` along the unit directions `tangents` closed into a loop by the smallest
+/// change in `sum (l* - lt)^2 / w` (`w` positive weights): with `N = diag(w)` and `T` the 2 by m
+/// matrix of the directions, `l* = lt - N T^T lambda`, `(T N T^T) lambda = T lt` (Sawhney and
+/// Crane 2017, section 4.3, with `w = l`). Non-finite when the directions span one line only.
+fn close_lengths(lt: &[f64], tangents: &[[f64; 2]], w: &[f64]) -> Vec<f64> {
+    let lambda = solve_gram(
+        tangents
+            .iter()
+            .zip(lt)
+            .zip(w)
+            .map(|((&t, &l), &n)| (t, n, l)),
+    )
+    .unwrap_or([f64::NAN; 2]);
+    tangents
+        .iter()
+        .zip(lt)
+        .zip(w)
+        .map(|((t, &l), &n)| l - n * (t[0] * lambda[0] + t[1] * lambda[1]))
+        .collect()
+}
+
+/// The solution `x` of the 2 by 2 system `G x = r` with `G = sum_k g_k c_k c_k^T` and
+/// `r = sum_k r_k c_k` over the terms `(c_k, g_k, r_k)`; `None` when `G` is singular.
+fn solve_gram(terms: impl Iterator<Item = ([f64; 2], f64, f64)>) -> Option<[f64; 2]> {
     let mut g = [[0.0; 2]; 2];
     let mut r = [0.0; 2];
-    for ((x, c), w) in u.iter().zip(modes).zip(weights) {
+    for (c, gk, rk) in terms {
         for a in 0..2 {
-            r[a] += w * c[a] * x;
+            r[a] += rk * c[a];
             for b in 0..2 {
-                g[a][b] += w * c[a] * c[b];
+                g[a][b] += gk * c[a] * c[b];
             }
         }
     }
     let det = g[0][0] * g[1][1] - g[0][1] * g[1][0];
     if det == 0.0 || !det.is_finite() {
-        return;
+        return None;
     }
-    let alpha = (g[1][1] * r[0] - g[0][1] * r[1]) / det;
-    let beta = (g[0][0] * r[1] - g[1][0] * r[0]) / det;
+    Some([
+        (g[1][1] * r[0] - g[0][1] * r[1]) / det,
+        (g[0][0] * r[1] - g[1][0] * r[0]) / det,
+    ])
+}
+
+/// Subtracts from `u` its weighted least-squares fit by `alpha cos + beta sin`, `modes[k]` being
+/// `[cos theta_k, sin theta_k]`.
+fn remove_first_modes(u: &mut [f64], modes: &[[f64; 2]], weights: &[f64]) {
+    let terms = u
+        .iter()
+        .zip(modes)
+        .zip(weights)
+        .map(|((&x, &c), &w)| (c, w, w * x));
+    let Some([alpha, beta]) = solve_gram(terms) else {
+        return;
+    };
     for (x, c) in u.iter_mut().zip(modes) {
         *x -= alpha * c[0] + beta * c[1];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{close_boundary, close_lengths};
+
+    /// A rectangle's boundary: two bottom edges (lengths `lt` 2 and 0.1, mesh lengths 1 and 10),
+    /// right, top (1, mesh length 1), left; the sides do not match (bottom 2.1, top 1).
+    fn rectangle() -> (Vec<f64>, Vec<[f64; 2]>, Vec<f64>) {
+        let lt = vec![2.0, 0.1, 1.0, 1.0, 1.0];
+        let tangents = vec![[1.0, 0.0], [1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]];
+        let l = vec![1.0, 10.0, 1.0, 1.0, 1.0];
+        (lt, tangents, l)
+    }
+
+    #[test]
+    fn the_mass_weighted_closure_of_a_small_scale_factor_goes_negative() {
+        let (lt, tangents, l) = rectangle();
+        // lambda_x = (2.1 - 1) / (11 + 1): the short bottom edge gets 0.1 - 10 lambda_x.
+        let closed = close_lengths(&lt, &tangents, &l);
+        let expected = 0.1 - 10.0 * 1.1 / 12.0;
+        assert!((closed[1] - expected).abs() < 1e-15, "{closed:?}");
+        assert!(closed[1] < 0.0);
+    }
+
+    #[test]
+    fn the_fallback_scales_each_side_of_a_rectangle_by_one_factor() {
+        let (lt, tangents, l) = rectangle();
+        // Weights lt: lambda_x = (A - C) / (A + C), so the bottom is scaled by 2 C / (A + C)
+        // and the top by 2 A / (A + C), both sides becoming 2 A C / (A + C).
+        let closed = close_boundary(&lt, &tangents, &l);
+        let (a, c) = (2.1, 1.0);
+        let expected = [
+            2.0 * 2.0 * c / (a + c),
+            0.1 * 2.0 * c / (a + c),
+            1.0,
+            2.0 * a / (a + c),
+            1.0,
+        ];
+        for (x, e) in closed.iter().zip(expected) {
+            assert!((x - e).abs() < 1e-14, "{closed:?} against {expected:?}");
+        }
+    }
+
+    #[test]
+    fn a_closure_that_stays_positive_keeps_the_mass_weights() {
+        let (mut lt, tangents, l) = rectangle();
+        lt[1] = 8.0;
+        // lambda_x = (10 - 1) / 12: the short bottom edge gets 8 - 7.5.
+        let closed = close_boundary(&lt, &tangents, &l);
+        assert_eq!(closed, close_lengths(&lt, &tangents, &l));
+        assert!((closed[1] - 0.5).abs() < 1e-14, "{closed:?}");
     }
 }
