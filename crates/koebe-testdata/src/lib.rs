@@ -13,6 +13,8 @@ use std::path::PathBuf;
 
 mod ears;
 pub use ears::{glue_ear, grid_with_ears, planar_annulus_with_ears};
+mod masks;
+pub use masks::{lift_onto_dome, mask_with_sliver_strips, MASK_STRIPS};
 mod slivers;
 pub use slivers::sliver_sphere;
 
@@ -467,22 +469,9 @@ pub fn planar_disk_with_holes(
         }
     }
     let margin = 0.7 * h;
-    let row = h * 3f64.sqrt() / 2.0;
-    let rows = (2.0 / row).ceil() as i64 + 1;
-    let cols = (2.0 / h).ceil() as i64 + 1;
-    let mut rng = XorShift(0x9e37_79b9_7f4a_7c15);
-    let mut jitter = move || rng.next() - 0.5;
-    for j in -rows..=rows {
-        for i in -cols..=cols {
-            let x = i as f64 * h + if j % 2 != 0 { 0.5 * h } else { 0.0 };
-            let p = [x + 0.2 * h * jitter(), j as f64 * row + 0.2 * h * jitter()];
-            let inside = dist(p, [0.0, 0.0]) < 1.0 - margin
-                && holes.iter().all(|&(c, r)| dist(p, c) > r + margin);
-            if inside {
-                points.push(p);
-            }
-        }
-    }
+    points.extend(jittered_lattice(h, |p| {
+        dist(p, [0.0, 0.0]) < 1.0 - margin && holes.iter().all(|&(c, r)| dist(p, c) > r + margin)
+    }));
     let used = points.len();
     // The hole centres keep the triangulation of each cocircular sample set non-degenerate; their
     // triangles lie in the holes and are dropped with them.
@@ -496,6 +485,27 @@ pub fn planar_disk_with_holes(
         .collect();
     points.truncate(used);
     (points, triangles)
+}
+
+/// The points of a hexagonal lattice of spacing `h` covering `[-2, 2]^2`, each moved by up to
+/// `0.1 h` along each axis (a fixed xorshift sequence), that `keep` accepts, row by row.
+fn jittered_lattice(h: f64, keep: impl Fn([f64; 2]) -> bool) -> Vec<[f64; 2]> {
+    let row = h * 3f64.sqrt() / 2.0;
+    let rows = (2.0 / row).ceil() as i64 + 1;
+    let cols = (2.0 / h).ceil() as i64 + 1;
+    let mut rng = XorShift(0x9e37_79b9_7f4a_7c15);
+    let mut jitter = move || rng.next() - 0.5;
+    let mut points = Vec::new();
+    for j in -rows..=rows {
+        for i in -cols..=cols {
+            let x = i as f64 * h + if j % 2 != 0 { 0.5 * h } else { 0.0 };
+            let p = [x + 0.2 * h * jitter(), j as f64 * row + 0.2 * h * jitter()];
+            if keep(p) {
+                points.push(p);
+            }
+        }
+    }
+    points
 }
 
 /// Delaunay triangulation of `points` (incremental Bowyer-Watson with a walking point location,
