@@ -244,9 +244,9 @@ pub struct Flatten {
     /// Round the curvatures of `auto` cones to multiples of pi/2 (cones that suit quad meshes).
     #[cfg_attr(feature = "clap", arg(long))]
     pub quarter_turns: bool,
-    /// How a closed genus-0 surface is flattened with its cones: `auto` (linear, by boundary
-    /// first flattening), `bff` (the same) or `cetm` (the discretely conformal flat cone metric
-    /// by CETM's Newton iterations, slower). Disks and tori are flattened by CETM.
+    /// How a surface is flattened with its cones (a disk, a closed genus-0 surface, a torus):
+    /// `auto` (linear, by boundary first flattening), `bff` (the same) or `cetm` (the
+    /// discretely conformal flat cone metric by CETM's Newton iterations, slower).
     #[cfg_attr(feature = "clap", arg(long, default_value = "auto"))]
     pub method: FlattenMethod,
 }
