@@ -124,6 +124,22 @@ fn read_rows(path: &Path) -> Vec<Vec<String>> {
         .collect()
 }
 
+/// Runs `koebe route embed NETWORK -o OUT --report REPORT` with the `extra` options; returns
+/// its standard output.
+fn embed(network: &Path, out: &Path, report: &Path, extra: &[&str]) -> String {
+    let mut args = vec![
+        "route",
+        "embed",
+        path_str(network),
+        "-o",
+        path_str(out),
+        "--report",
+        path_str(report),
+    ];
+    args.extend_from_slice(extra);
+    succeed(&args)
+}
+
 #[test]
 fn embed_writes_virtual_coordinates_and_circle_packings() {
     let dir = scratch("embed");
@@ -131,15 +147,7 @@ fn embed_writes_virtual_coordinates_and_circle_packings() {
     std::fs::write(&network, grid_network_with_hole()).unwrap();
     let coords = dir.join("coords.csv");
     let report = dir.join("embed.json");
-    succeed(&[
-        "route",
-        "embed",
-        path_str(&network),
-        "-o",
-        path_str(&coords),
-        "--report",
-        path_str(&report),
-    ]);
+    embed(&network, &coords, &report, &[]);
     let r = read_json(&report);
     assert_eq!(number(&r, "holes"), 1.0);
     assert!(number(&r, "circularity_max") < 1e-6);
@@ -160,16 +168,7 @@ fn embed_writes_virtual_coordinates_and_circle_packings() {
 
     let packed = dir.join("packing.csv");
     let report = dir.join("packing.json");
-    succeed(&[
-        "route",
-        "embed",
-        path_str(&network),
-        "-o",
-        path_str(&packed),
-        "--packing",
-        "--report",
-        path_str(&report),
-    ]);
+    embed(&network, &packed, &report, &["--packing"]);
     let r = read_json(&report);
     assert!(number(&r, "tangency_residual") < 1e-10);
     // Linked nodes' circles touch, read back from the file.
@@ -183,6 +182,62 @@ fn embed_writes_virtual_coordinates_and_circle_packings() {
         let d = (p[0] - q[0]).hypot(p[1] - q[1]);
         assert!((d - p[2] - q[2]).abs() < 1e-9 * (p[2] + q[2]), "{a} {b}");
     }
+}
+
+/// An edge list without positions: nodes on a 36 x 24 grid of spacing 1 less a 12 x 8 block in
+/// the middle (a hole), each linked to its eight neighbours (axis and diagonal).
+fn grid_edges_with_hole() -> String {
+    let inside = |i: i32, j: i32| {
+        (0..36).contains(&i)
+            && (0..24).contains(&j)
+            && !((12..24).contains(&i) && (8..16).contains(&j))
+    };
+    let mut text = String::from("source,target\n");
+    for j in 0..24 {
+        for i in 0..36 {
+            for (di, dj) in [(1, 0), (0, 1), (1, 1), (1, -1)] {
+                if inside(i, j) && inside(i + di, j + dj) {
+                    text.push_str(&format!("s{i}_{j},s{}_{}\n", i + di, j + dj));
+                }
+            }
+        }
+    }
+    text
+}
+
+#[test]
+fn embed_triangulates_an_edge_list_by_landmarks() {
+    let dir = scratch("embed_edges");
+    let network = dir.join("edges.csv");
+    std::fs::write(&network, grid_edges_with_hole()).unwrap();
+    let coords = dir.join("coords.csv");
+    let report = dir.join("embed.json");
+    let out = embed(&network, &coords, &report, &[]);
+    assert!(out.contains("landmarks 3 hops apart"), "{out}");
+    let r = read_json(&report);
+    assert_eq!(number(&r, "holes"), 1.0);
+    assert!(number(&r, "circularity_max") < 1e-6);
+    assert_eq!(number(&r, "flipped_faces"), 0.0);
+    let landmarks = number(&r["landmarks"], "count");
+    assert_eq!(number(&r, "surface_nodes"), landmarks);
+    let rows = read_rows(&coords);
+    assert_eq!(rows.len() as f64, landmarks);
+    for row in &rows {
+        let (x, y): (f64, f64) = (row[1].parse().unwrap(), row[2].parse().unwrap());
+        assert!(x.hypot(y) <= 1.0 + 1e-9, "{row:?}");
+    }
+    let packed = dir.join("packing.csv");
+    let report = dir.join("packing.json");
+    embed(
+        &network,
+        &packed,
+        &report,
+        &["--packing", "--landmark-spacing", "4"],
+    );
+    let r = read_json(&report);
+    assert!(number(&r, "tangency_residual") < 1e-10);
+    assert_eq!(number(&r, "cones"), 1.0);
+    assert!(number(&r["landmarks"], "count") < landmarks);
 }
 
 #[test]
@@ -244,7 +299,11 @@ fn bad_inputs_are_refused_by_name() {
         "{e}"
     );
     let e = embed(&write("edges.csv", "source,target\n1,2\n2,3\n3,1\n"));
-    assert!(e.contains("without node positions"), "{e}");
+    assert!(
+        e.contains("edges.csv (an edge list without positions")
+            && e.contains("no node sees three landmark cells"),
+        "{e}"
+    );
     let e = fail(&[
         "route",
         "simulate",

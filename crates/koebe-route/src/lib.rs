@@ -13,7 +13,7 @@
 //! | [`network`] | networks read from CSV (positions and links, or links alone) |
 //! | [`network_embedding`] | a given network embedded in one call (`koebe route embed`) |
 //! | [`planar`] | Delaunay triangulation of the nodes, Gabriel and relative neighbourhood graphs |
-//! | [`surface`] | the network's triangulated surface: a manifold disk with holes, its cycles |
+//! | [`surface`] | the network's triangulated surface: a manifold disk with holes, its cycles; from links alone, the landmark complex |
 //! | [`links`] | the surface's edges that are not radio links, carried by relay paths |
 //! | [`embed`] | virtual coordinates: the conformal map onto a circle domain |
 //! | [`packing`] | connectivity-only embedding: a circle packing of the network's surface |
@@ -44,7 +44,7 @@ pub use error::RouteError;
 pub use field::Field;
 pub use links::SurfaceLinks;
 pub use network::Network;
-pub use network_embedding::{embed_network, EmbedMethod, NetworkEmbedding};
+pub use network_embedding::{embed_network, embed_network_with, EmbedMethod, NetworkEmbedding};
 pub use packing::{circle_packing, packing_embedding, PackingEmbedding};
 pub use planar::{planar_subgraph, Planarization};
 pub use radio::{radio_graph, Graph, RadioModel};
@@ -54,4 +54,4 @@ pub use routing::{gpsr_route, greedy_route, GreedyRouter, Packet, PlanarRouter, 
 pub use simulate::{
     simulate, study_network, Study, StudyOptions, StudyReport, METHODS, STUDY_FILL_CYCLES,
 };
-pub use surface::{NetworkSurface, SurfaceOptions};
+pub use surface::{LandmarkOptions, Landmarks, NetworkSurface, SurfaceOptions};

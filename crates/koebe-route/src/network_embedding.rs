@@ -1,5 +1,6 @@
 //! The embedding of a given network in one call, as `koebe route embed` makes it: the
-//! network's triangulated surface, then its virtual coordinates (the circle-domain map of
+//! network's triangulated surface (from the positions, or without them from the links alone by
+//! the landmark complex of [`NetworkSurface::from_connectivity`]), then its virtual coordinates (the circle-domain map of
 //! [`crate::embed`]; Sarkar, Yin, Gao, Luo, Gu, IPSN 2009) or a circle packing of it
 //! ([`crate::packing`]), with the table of coordinates and the JSON report.
 
@@ -7,7 +8,7 @@ use crate::embed::{virtual_coordinates, VirtualCoordinates, VirtualOptions};
 use crate::error::RouteError;
 use crate::network::Network;
 use crate::packing::{packing_embedding, PackingEmbedding};
-use crate::surface::{NetworkSurface, SurfaceOptions};
+use crate::surface::{LandmarkOptions, Landmarks, NetworkSurface, SurfaceOptions};
 use std::time::Instant;
 
 /// How [`embed_network`] places the nodes.
@@ -24,6 +25,8 @@ pub enum EmbedMethod {
 pub struct NetworkEmbedding {
     /// The network's triangulated surface.
     pub surface: NetworkSurface,
+    /// For a network without positions, the landmarks whose complex is the surface.
+    pub landmarks: Option<Landmarks>,
     /// The virtual coordinates (for [`EmbedMethod::CircleDomain`]).
     pub coordinates: Option<VirtualCoordinates>,
     /// The circle packing (for [`EmbedMethod::CirclePacking`]).
@@ -34,24 +37,46 @@ pub struct NetworkEmbedding {
     pub embedding_seconds: f64,
 }
 
-/// Embeds `network` (named `label` in the report) by `method`.
-///
-/// Fails with [`RouteError::InvalidArgument`] for an edge list without positions (the surface
-/// is built from the nodes' positions), and as [`NetworkSurface::build`],
-/// [`virtual_coordinates`] and [`packing_embedding`].
+/// Embeds `network` (named `label` in the report) by `method`, a network without positions
+/// with the default [`LandmarkOptions`]; see [`embed_network_with`].
 pub fn embed_network(
     network: &Network,
     label: &str,
     method: EmbedMethod,
 ) -> Result<NetworkEmbedding, RouteError> {
-    let Some(positions) = &network.positions else {
-        return Err(RouteError::InvalidArgument(format!(
-            "{label} is an edge list without node positions: the network's triangulation is built from positions (give 'NAME,X,Y' records for the nodes)"
-        )));
-    };
+    embed_network_with(network, label, method, &LandmarkOptions::default())
+}
+
+/// Embeds `network` by `method`: with positions its surface is [`NetworkSurface::build`]'s,
+/// without them the landmark complex of [`NetworkSurface::from_connectivity`] with `landmarks`
+/// (its vertices are the landmarks).
+///
+/// Fails as [`NetworkSurface::build`] or [`NetworkSurface::from_connectivity`],
+/// [`virtual_coordinates`] and [`packing_embedding`]; `label` names the network in the
+/// message of a surface that cannot be built.
+pub fn embed_network_with(
+    network: &Network,
+    label: &str,
+    method: EmbedMethod,
+    landmarks: &LandmarkOptions,
+) -> Result<NetworkEmbedding, RouteError> {
     let start = Instant::now();
-    let surface =
-        NetworkSurface::build(&network.graph, positions, None, &SurfaceOptions::default())?;
+    let (surface, landmarks) = match &network.positions {
+        Some(positions) => (
+            NetworkSurface::build(&network.graph, positions, None, &SurfaceOptions::default())?,
+            None,
+        ),
+        None => {
+            let (surface, picked) = NetworkSurface::from_connectivity(&network.graph, landmarks)
+                .map_err(|e| match e {
+                    RouteError::Surface(reason) => RouteError::Surface(format!(
+                        "{label} (an edge list without positions, triangulated by landmarks): {reason}"
+                    )),
+                    other => other,
+                })?;
+            (surface, Some(picked))
+        }
+    };
     let triangulation_seconds = start.elapsed().as_secs_f64();
     let start = Instant::now();
     let (coordinates, packing) = match method {
@@ -63,6 +88,7 @@ pub fn embed_network(
     };
     Ok(NetworkEmbedding {
         surface,
+        landmarks,
         coordinates,
         packing,
         triangulation_seconds,
@@ -110,6 +136,18 @@ impl NetworkEmbedding {
             "surface_nodes": self.surface.vertex_count(),
             "holes": self.surface.holes.len(),
         });
+        if let (Some(o), Some(l)) = (report.as_object_mut(), &self.landmarks) {
+            o.insert(
+                "landmarks".into(),
+                serde_json::json!({
+                    "count": l.nodes.len(),
+                    "delaunay_edges": l.delaunay_edges,
+                    "witnessed_triangles": l.witnessed_triangles,
+                    "grown_triangles": l.grown_triangles,
+                    "filled_cycles": self.surface.filled_holes,
+                }),
+            );
+        }
         let fields = if let Some(p) = &self.packing {
             serde_json::json!({
                 "embedding": "circle_packing",

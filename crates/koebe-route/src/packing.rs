@@ -48,26 +48,38 @@ pub fn packing_embedding(surface: &NetworkSurface) -> Result<PackingEmbedding, R
     let mut points = surface.positions();
     let n = points.len();
     let mut triangles = surface.mesh.triangles().to_vec();
-    for hole in &surface.holes {
+    close_by_cones(&mut points, &mut triangles, &surface.holes);
+    let mut packing = circle_packing(&points, triangles)?;
+    packing.centers.truncate(n);
+    packing.radii.truncate(n);
+    packing.cones = surface.holes.len();
+    Ok(packing)
+}
+
+/// Closes every hole of the triangulated disk with holes `triangles` on `points` by a cone: a
+/// new vertex at the centroid of the hole's cycle (appended to `points`, in the order of
+/// `holes`) joined to every side of it. `holes` are the holes' cycles with the surface on their
+/// left (clockwise in a counter-clockwise triangulation), as [`NetworkSurface::holes`].
+pub(crate) fn close_by_cones(
+    points: &mut Vec<[f64; 2]>,
+    triangles: &mut Vec<[u32; 3]>,
+    holes: &[Vec<u32>],
+) {
+    for hole in holes {
         let cone = points.len() as u32;
         let m = hole.len() as f64;
-        points.push(hole.iter().fold([0.0; 2], |s, &v| {
+        let centroid = hole.iter().fold([0.0; 2], |s, &v| {
             [
                 s[0] + points[v as usize][0] / m,
                 s[1] + points[v as usize][1] / m,
             ]
-        }));
+        });
+        points.push(centroid);
         // Along a hole cycle the surface lies on the left, so the cone's faces run the other way.
         for k in 0..hole.len() {
             triangles.push([hole[(k + 1) % hole.len()], hole[k], cone]);
         }
     }
-    let cones = surface.holes.len();
-    let mut packing = circle_packing(&points, triangles)?;
-    packing.centers.truncate(n);
-    packing.radii.truncate(n);
-    packing.cones = cones;
-    Ok(packing)
 }
 
 /// The circle packing of the disk triangulated by `triangles` on the vertices of `points` (the

@@ -1,13 +1,13 @@
 //! `koebe route simulate FIELD ...`: a sensor-network routing study in a field with holes (greedy
 //! on true positions, GPSR, greedy on virtual coordinates, greedy through reflections), and
 //! `koebe route embed NETWORK.csv -o COORDS.csv`: virtual coordinates (or a circle packing) of a
-//! given network.
+//! given network, with positions or as an edge list alone (triangulated by landmarks).
 
 use crate::output::{create_parent, ensure_not_input, read_text, write_json};
 use anyhow::{bail, Context, Result};
 use koebe_route::{
-    embed_network, simulate, Deployment, EmbedMethod, Field, Network, RadioModel, StudyOptions,
-    SurfaceOptions, STUDY_FILL_CYCLES,
+    embed_network_with, simulate, Deployment, EmbedMethod, Field, LandmarkOptions, Network,
+    RadioModel, StudyOptions, SurfaceOptions, STUDY_FILL_CYCLES,
 };
 use std::path::PathBuf;
 
@@ -23,8 +23,10 @@ enum RouteCommand {
     /// compute virtual coordinates (the circle-domain map) and route the same packets by greedy
     /// on true positions, GPSR, greedy on virtual coordinates and greedy through reflections.
     Simulate(SimulateArgs),
-    /// Virtual coordinates of a network given as CSV (`NAME,X,Y` node records and `A,B` links):
-    /// the circle-domain map of its triangulated surface, or with `--packing` a circle packing.
+    /// Virtual coordinates of a network given as CSV (`NAME,X,Y` node records and `A,B` links,
+    /// or `A,B` links alone): the circle-domain map of its triangulated surface, or with
+    /// `--packing` a circle packing. Without positions the surface is the landmark complex of
+    /// the links and its nodes are the landmarks.
     Embed(EmbedArgs),
 }
 
@@ -82,7 +84,8 @@ pub struct SimulateArgs {
 
 #[derive(clap::Args)]
 pub struct EmbedArgs {
-    /// The network: `NAME,X,Y` node records and `A,B` link records (a header line is allowed).
+    /// The network: `NAME,X,Y` node records and `A,B` link records (a header line is allowed),
+    /// or link records alone.
     network: PathBuf,
     /// Output CSV: `node,x,y` per node on the surface (with `--packing`, `node,x,y,radius`).
     #[arg(short, long)]
@@ -93,6 +96,11 @@ pub struct EmbedArgs {
     /// circle-domain map. Not the maximal packing, which is not built.
     #[arg(long)]
     packing: bool,
+    /// For an edge list without positions: the least number of hops between two landmarks
+    /// (at least 2). The landmarks are the nodes of the surface; a hole of the network is kept
+    /// when more than four landmark cells ring it.
+    #[arg(long, default_value_t = LandmarkOptions::default().spacing)]
+    landmark_spacing: u32,
     /// JSON report of the embedding.
     #[arg(long)]
     report: Option<PathBuf>,
@@ -196,8 +204,21 @@ fn run_embed(args: &EmbedArgs) -> Result<()> {
     } else {
         EmbedMethod::CircleDomain
     };
-    let embedding =
-        embed_network(&network, &label, method).with_context(|| format!("network {label}"))?;
+    let landmarks = LandmarkOptions {
+        spacing: args.landmark_spacing,
+        ..LandmarkOptions::default()
+    };
+    let embedding = embed_network_with(&network, &label, method, &landmarks)
+        .with_context(|| format!("network {label}"))?;
+    if let Some(l) = &embedding.landmarks {
+        println!(
+            "{label} has no positions: {} landmarks {} hops apart, {} of their {} witnessed triangles grown into its surface",
+            l.nodes.len(),
+            landmarks.spacing,
+            l.grown_triangles,
+            l.witnessed_triangles,
+        );
+    }
     let surface = &embedding.surface;
     let seconds = embedding.triangulation_seconds + embedding.embedding_seconds;
     if let Some(packing) = &embedding.packing {

@@ -11,7 +11,9 @@ use koebe_mesh::TriMesh;
 use std::collections::HashMap;
 
 mod cycles;
+mod landmarks;
 mod peel;
+pub use landmarks::{LandmarkOptions, Landmarks};
 use peel::peel_encroached;
 
 /// Marks a node that is not a vertex of the surface.
@@ -169,14 +171,10 @@ impl NetworkSurface {
         self
     }
 
-    /// [`NetworkSurface::build`] on the given triangles (node indices): made a manifold, the
-    /// largest component kept, then, until no hole has a chord, the cycles found on the nodes,
-    /// small coverage holes filled with the Delaunay triangles of the nodes inside them
-    /// (`delaunay`) and the triangles cut off by chords of the holes dropped
-    /// ([`cycles::hole_chord_regions`]); the mesh is assembled and checked once, at the end.
-    /// A drop leaves the surface a connected manifold (every node of a cut-off side but the
-    /// chord's two ends goes with it, and the ends keep one fan each), so the repair is not
-    /// repeated.
+    /// [`NetworkSurface::build`] on the given triangles (node indices): [`close_up`] with the
+    /// outer cycle of largest signed area at `positions` and the small coverage holes filled
+    /// with the Delaunay triangles of the nodes inside them (`delaunay`); the mesh is assembled
+    /// and checked once, at the end.
     fn assemble(
         n: usize,
         triangles: Vec<[u32; 3]>,
@@ -185,70 +183,17 @@ impl NetworkSurface {
         delaunay: &DelaunayEdges,
         options: &SurfaceOptions,
     ) -> Result<Self, RouteError> {
-        let before = triangles.len();
-        let mut triangles = manifold_part(n, triangles, options)?;
-        let dropped_triangles = before - triangles.len();
-        // Each round drops at least one triangle, so this ends.
-        let (all, filled_holes, fill_triangles) = loop {
-            let sides = cycles::Sides::new(n, &triangles);
-            let mut holes = cycles::boundary_cycles(n, &triangles, &sides);
-            if holes.is_empty() {
-                break (triangles, 0, 0);
-            }
-            let outer = holes.remove(cycles::outer_cycle(&holes, positions));
-            let mut on_surface = vec![false; n];
-            for t in &triangles {
-                for &v in t {
-                    on_surface[v as usize] = true;
-                }
-            }
-            let (fills, kept_holes) =
-                fill_coverage_holes(&holes, &on_surface, positions, field, delaunay, options);
-            let filled = holes.len() - kept_holes.len();
-            let count = fills.len();
-            let mut all = triangles.clone();
-            all.extend(fills);
-            let all_sides = if count == 0 {
-                sides
-            } else {
-                cycles::Sides::new(n, &all)
-            };
-            let chords = cycles::hole_chord_regions(&all, &all_sides, &kept_holes, &outer, n);
-            if chords.is_empty() {
-                break (all, filled, count);
-            }
-            if !options.repair {
-                let [a, b, _] = all[chords[0]];
-                return Err(RouteError::Surface(format!(
-                    "a hole's boundary cycle is joined to itself across the surface near nodes {a} and {b}: the hole cannot be made round"
-                )));
-            }
-            let kept = triangles.len();
-            let mut drop = vec![false; kept];
-            for &f in chords.iter().filter(|&&f| f < kept) {
-                drop[f] = true;
-            }
-            if !drop.contains(&true) {
-                break (all, filled, count);
-            }
-            triangles = triangles
-                .into_iter()
-                .zip(drop)
-                .filter(|&(_, d)| !d)
-                .map(|(t, _)| t)
-                .collect();
-        };
-        let surface = Disk::new(n, &all, positions)?;
-        Ok(Self {
-            mesh: surface.mesh,
-            node_of_vertex: surface.node_of_vertex,
-            vertex_of_node: surface.vertex_of_node,
-            outer: surface.outer,
-            holes: surface.holes,
-            dropped_triangles,
-            filled_holes,
-            fill_triangles,
-        })
+        let closed = close_up(
+            n,
+            triangles,
+            options,
+            |cycles| cycles::outer_cycle(cycles, positions),
+            |holes, on_surface, _| {
+                fill_coverage_holes(holes, on_surface, positions, field, delaunay, options)
+            },
+        )?;
+        let surface = Disk::new(n, &closed.triangles, positions)?;
+        Ok(surface.into_surface(&closed))
     }
 
     /// Per node of the network, its point in `uv` (one per surface vertex, such as
@@ -281,6 +226,93 @@ impl NetworkSurface {
     pub fn positions(&self) -> Vec<[f64; 2]> {
         self.mesh.positions().iter().map(|p| [p[0], p[1]]).collect()
     }
+}
+
+/// Triangles closed up into a surface by [`close_up`], with what it did.
+struct Closed {
+    /// The triangles of the surface (node indices, counter-clockwise).
+    triangles: Vec<[u32; 3]>,
+    /// Triangles dropped to make it a manifold, plus those of smaller components.
+    dropped_triangles: usize,
+    /// Holes filled.
+    filled_holes: usize,
+    /// Triangles added by the fills.
+    fill_triangles: usize,
+}
+
+/// `triangles` (node indices below `n`, counter-clockwise) made a manifold, the largest
+/// component kept, then, until no hole has a chord, the boundary cycles found on the nodes
+/// (the outer one chosen by `outer_of` among them), small holes filled by `fill` (given the
+/// holes, which nodes are on the surface and the sides of the triangles; it returns the
+/// triangles of the fills and the holes left open) and the triangles cut off by chords of the
+/// holes dropped ([`cycles::hole_chord_regions`]). A drop leaves the surface a connected
+/// manifold (every node of a cut-off side but the chord's two ends goes with it, and the ends
+/// keep one fan each), so the repair is not repeated.
+fn close_up(
+    n: usize,
+    triangles: Vec<[u32; 3]>,
+    options: &SurfaceOptions,
+    outer_of: impl Fn(&[Vec<u32>]) -> usize,
+    mut fill: impl FnMut(&[Vec<u32>], &[bool], &cycles::Sides) -> (Vec<[u32; 3]>, Vec<Vec<u32>>),
+) -> Result<Closed, RouteError> {
+    let before = triangles.len();
+    let mut triangles = manifold_part(n, triangles, options)?;
+    let dropped_triangles = before - triangles.len();
+    // Each round drops at least one triangle, so this ends.
+    let (all, filled_holes, fill_triangles) = loop {
+        let sides = cycles::Sides::new(n, &triangles);
+        let mut holes = cycles::boundary_cycles(n, &triangles, &sides);
+        if holes.is_empty() {
+            break (triangles, 0, 0);
+        }
+        let outer = holes.remove(outer_of(&holes));
+        let mut on_surface = vec![false; n];
+        for t in &triangles {
+            for &v in t {
+                on_surface[v as usize] = true;
+            }
+        }
+        let (fills, kept_holes) = fill(&holes, &on_surface, &sides);
+        let filled = holes.len() - kept_holes.len();
+        let count = fills.len();
+        let mut all = triangles.clone();
+        all.extend(fills);
+        let all_sides = if count == 0 {
+            sides
+        } else {
+            cycles::Sides::new(n, &all)
+        };
+        let chords = cycles::hole_chord_regions(&all, &all_sides, &kept_holes, &outer, n);
+        if chords.is_empty() {
+            break (all, filled, count);
+        }
+        if !options.repair {
+            let [a, b, _] = all[chords[0]];
+            return Err(RouteError::Surface(format!(
+                "a hole's boundary cycle is joined to itself across the surface near nodes {a} and {b}: the hole cannot be made round"
+            )));
+        }
+        let kept = triangles.len();
+        let mut drop = vec![false; kept];
+        for &f in chords.iter().filter(|&&f| f < kept) {
+            drop[f] = true;
+        }
+        if !drop.contains(&true) {
+            break (all, filled, count);
+        }
+        triangles = triangles
+            .into_iter()
+            .zip(drop)
+            .filter(|&(_, d)| !d)
+            .map(|(t, _)| t)
+            .collect();
+    };
+    Ok(Closed {
+        triangles: all,
+        dropped_triangles,
+        filled_holes,
+        fill_triangles,
+    })
 }
 
 /// `triangles` made a manifold: where a node's triangles form separate fans, those of all
@@ -554,6 +586,22 @@ impl Disk {
             outer,
             holes,
         })
+    }
+}
+
+impl Disk {
+    /// The network surface of this disk, closed up as `closed` says.
+    fn into_surface(self, closed: &Closed) -> NetworkSurface {
+        NetworkSurface {
+            mesh: self.mesh,
+            node_of_vertex: self.node_of_vertex,
+            vertex_of_node: self.vertex_of_node,
+            outer: self.outer,
+            holes: self.holes,
+            dropped_triangles: closed.dropped_triangles,
+            filled_holes: closed.filled_holes,
+            fill_triangles: closed.fill_triangles,
+        }
     }
 }
 
