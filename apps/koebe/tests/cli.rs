@@ -3,7 +3,9 @@
 
 mod common;
 
-use common::{koebe, scratch};
+use common::{
+    assert_keys, assert_summaries, fail_with, koebe, path_str, run_map, run_map_to, scratch,
+};
 
 use koebe_testdata::{bundled, extended, extended_dir};
 use std::path::Path;
@@ -123,11 +125,7 @@ fn unreadable_file_exits_one_with_a_one_line_error() {
     let dir = scratch("unreadable");
     let path = dir.join("truncated.off");
     std::fs::write(&path, "OFF\n4 2 0\n0 0 0\n1 0 0\n").unwrap();
-    let out = koebe(&["info", path.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-    assert!(err.contains("truncated.off"), "{err}");
+    fail_with(&["info", path_str(&path)], &["truncated.off"]);
     let missing = koebe(&["info", dir.join("nope.obj").to_str().unwrap()]);
     assert_eq!(missing.status.code(), Some(1));
 }
@@ -170,14 +168,7 @@ fn usage_errors_exit_two() {
     assert_eq!(koebe(&["info"]).status.code(), Some(2));
     assert_eq!(koebe(&["no-such-command"]).status.code(), Some(2));
     let cat = bundled("meshes/gc_cat_head.obj");
-    let out = koebe(&[
-        "disk",
-        cat.to_str().unwrap(),
-        "--method",
-        "magic",
-        "-o",
-        "x.obj",
-    ]);
+    let out = koebe(&["disk", path_str(&cat), "--method", "magic", "-o", "x.obj"]);
     assert_eq!(out.status.code(), Some(2));
 }
 
@@ -185,51 +176,26 @@ fn usage_errors_exit_two() {
 fn disk_map_of_a_torus_says_what_it_needs() {
     let dir = scratch("torus");
     let torus = bundled("meshes/odedstein_torus.obj");
-    let out = koebe(&[
-        "disk",
-        torus.to_str().unwrap(),
-        "-o",
-        dir.join("t.obj").to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("genus 0") && err.contains("genus 1"), "{err}");
-    assert!(!dir.join("t.obj").exists());
+    let out = dir.join("t.obj");
+    let args = ["disk", path_str(&torus), "-o", path_str(&out)];
+    fail_with(&args, &["genus 0", "genus 1"]);
+    assert!(!out.exists());
 }
 
 #[test]
 fn disk_map_writes_uv_and_a_report() {
     let dir = scratch("disk");
     let face = bundled("face/cfwen_face.off");
-    let out_obj = dir.join("face.obj");
-    let report = dir.join("report.json");
-    let out = koebe(&[
-        "disk",
-        face.to_str().unwrap(),
-        "--method",
-        "bff",
-        "-o",
-        out_obj.to_str().unwrap(),
-        "--report",
-        report.to_str().unwrap(),
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let args = ["disk", path_str(&face), "--method", "bff"];
+    let run = run_map(&dir, "face", &args, false);
+    let (out_obj, r) = (run.out, run.report);
     let text = std::fs::read_to_string(&out_obj).unwrap();
     assert_eq!(text.lines().filter(|l| l.starts_with("vt ")).count(), 1180);
-    let r: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
-    for key in ["method", "vertices", "faces", "seconds", "flipped_faces"] {
-        assert!(!r[key].is_null(), "report lacks {key}");
-    }
-    for key in ["qc_distortion", "angle_error_deg", "log_area_ratio"] {
-        for s in ["mean", "p95", "max"] {
-            assert!(r[key][s].is_number(), "report lacks {key}.{s}");
-        }
-    }
+    assert_keys(
+        &r,
+        &["method", "vertices", "faces", "seconds", "flipped_faces"],
+    );
+    assert_summaries(&r, &["qc_distortion", "angle_error_deg", "log_area_ratio"]);
     assert_eq!(r["flipped_faces"], 0);
     assert_eq!(r["bijective"], true, "{r}");
     assert_eq!(r["degenerate_faces"], 0);
@@ -246,12 +212,7 @@ fn outputs_never_overwrite_the_input() {
     for args in [
         vec!["convert", input.to_str().unwrap(), input.to_str().unwrap()],
         vec!["repair", input.to_str().unwrap(), input.to_str().unwrap()],
-        vec![
-            "disk",
-            input.to_str().unwrap(),
-            "-o",
-            input.to_str().unwrap(),
-        ],
+        vec!["disk", path_str(&input), "-o", path_str(&input)],
     ] {
         let out = koebe(&args);
         assert_eq!(out.status.code(), Some(1), "{args:?}");
@@ -314,21 +275,9 @@ fn info_agrees_with_the_inventory() {
 fn sphere_gifti_output_keeps_vertex_order_and_faces() {
     let dir = scratch("sphere");
     let pial = extended("brain/fsaverage5/pial_left.gii.gz");
-    let out = dir.join("lh.conformal.surf.gii");
-    let report = dir.join("report.json");
-    let run = koebe(&[
-        "sphere",
-        pial.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-        "--report",
-        report.to_str().unwrap(),
-    ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    let args = ["sphere", path_str(&pial)];
+    let run = run_map_to(&dir, "lh", "conformal.surf.gii", &args, false);
+    let (out, r) = (run.out, run.report);
     let input = koebe_mesh::io::read_mesh(&pial).unwrap().mesh;
     let sphere = koebe_mesh::io::read_mesh(&out).unwrap().mesh;
     assert_eq!(sphere.triangles(), input.triangles());
@@ -336,8 +285,6 @@ fn sphere_gifti_output_keeps_vertex_order_and_faces() {
         let r = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
         assert!((r - 1.0).abs() < 1e-6, "{r}"); // float32 in the file
     }
-    let r: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
     assert_eq!(r["flipped_faces"], 0);
     assert_eq!(r["bijective"], true, "{r}");
     assert!(r["centroid_norm"].as_f64().unwrap() < 1e-9);

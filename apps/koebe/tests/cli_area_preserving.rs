@@ -2,13 +2,8 @@
 
 mod common;
 
-use common::{fail, read_json, scratch, succeed};
+use common::{fail_with, path_str, run_map, scratch};
 use koebe_testdata::bundled;
-use std::path::Path;
-
-fn path_str(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// The hemisphere has equal-area maps onto the disk: the area-preserving map's area distortion
 /// must be a small fraction of BFF's onto the disk, flip-free, with the transport converged.
@@ -17,23 +12,15 @@ fn the_area_preserving_map_of_the_hemisphere_nearly_preserves_area() {
     let dir = scratch("area-preserving");
     let input = bundled("meshes/bff_hemisphere.obj");
     let run = |method: &str, name: &str| {
-        let (out, report) = (
-            dir.join(format!("{name}.obj")),
-            dir.join(format!("{name}.json")),
-        );
-        succeed(&[
+        let args = [
             "disk",
             path_str(&input),
             "--method",
             method,
             "--boundary",
             "disk",
-            "-o",
-            path_str(&out),
-            "--report",
-            path_str(&report),
-        ]);
-        read_json(&report)
+        ];
+        run_map(&dir, name, &args, false).report
     };
     let ap = run("area-preserving", "ap");
     let bff = run("bff", "bff");
@@ -54,37 +41,20 @@ fn curvature_is_refused_outside_the_area_preserving_method_and_when_negative() {
     let dir = scratch("area-preserving-bad");
     let input = bundled("meshes/bff_hemisphere.obj");
     let out = dir.join("out.obj");
-    let e = fail(&[
-        "disk",
-        path_str(&input),
-        "--method",
-        "bff",
-        "--curvature",
-        "0.2",
-        "-o",
-        path_str(&out),
-    ]);
-    assert!(e.contains("curvature"), "{e}");
-    let e = fail(&[
-        "disk",
-        path_str(&input),
-        "--method",
-        "area-preserving",
-        "--curvature=-1",
-        "-o",
-        path_str(&out),
-    ]);
-    assert!(e.contains("curvature weight"), "{e}");
-    let e = fail(&[
-        "disk",
-        path_str(&input),
-        "--method",
-        "area-preserving",
-        "--boundary",
-        "free",
-        "-o",
-        path_str(&out),
-    ]);
-    assert!(e.contains("boundary"), "{e}");
+    let (input, o) = (path_str(&input), path_str(&out));
+    let refused: [(&[&str], &str); 3] = [
+        (&["--method", "bff", "--curvature", "0.2"], "curvature"),
+        (
+            &["--method", "area-preserving", "--curvature=-1"],
+            "curvature weight",
+        ),
+        (
+            &["--method", "area-preserving", "--boundary", "free"],
+            "boundary",
+        ),
+    ];
+    for (args, needle) in refused {
+        fail_with(&[&["disk", input], args, &["-o", o]].concat(), &[needle]);
+    }
     assert!(!out.exists());
 }

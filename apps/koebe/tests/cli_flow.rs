@@ -5,16 +5,15 @@
 
 mod common;
 
-use common::{fail, run_map, scratch, texture_coordinates, write_obj, write_planar_obj, MapRun};
+use common::{
+    assert_keys, assert_summaries, fail_with, obj_file, path_str, run_map, scratch,
+    texture_coordinates, write_planar_obj, MapRun,
+};
 
 use koebe_testdata::bundled;
 use serde_json::Value;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
-
-fn path_str(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 fn bundled_str(relative: &str) -> String {
     bundled(relative).to_str().unwrap().to_string()
@@ -28,7 +27,7 @@ fn number(report: &Value, key: &str) -> f64 {
 
 /// The keys every curvature flow report has (DESIGN section 5 and the flow's own).
 fn assert_flow_keys(report: &Value) {
-    for key in [
+    let keys = [
         "method",
         "vertices",
         "faces",
@@ -41,15 +40,32 @@ fn assert_flow_keys(report: &Value) {
         "qc_distortion",
         "angle_error_deg",
         "log_area_ratio",
-        "log_area_ratio_without_cones",
-    ] {
-        assert!(report.get(key).is_some(), "report lacks {key}: {report}");
-    }
-    for key in ["qc_distortion", "angle_error_deg", "log_area_ratio"] {
-        for stat in ["mean", "p95", "max"] {
-            assert!(report[key][stat].is_number(), "{key}.{stat}: {report}");
-        }
-    }
+    ];
+    assert_keys(report, &keys);
+    // Present, and `null` where the flow has no flat layout without cones to compare with.
+    let without = "log_area_ratio_without_cones";
+    assert!(
+        report.get(without).is_some(),
+        "report lacks {without}: {report}"
+    );
+    assert_summaries(
+        report,
+        &["qc_distortion", "angle_error_deg", "log_area_ratio"],
+    );
+}
+
+/// `koebe ricci MESH --target TARGET ARGS` written into `dir` as `stem` (with its picture when
+/// `png`): the report has the flow keys, names the target (`file` for a file of curvatures) and
+/// meets its curvatures.
+fn ricci(dir: &Path, stem: &str, mesh: &str, target: &str, args: &[&str], png: bool) -> MapRun {
+    let all = [&["ricci", mesh, "--target", target], args].concat();
+    let run = run_map(dir, stem, &all, png);
+    let report = &run.report;
+    assert_flow_keys(report);
+    let named = ["flat", "sphere", "hyperbolic"].contains(&target);
+    assert_eq!(report["target"], if named { target } else { "file" });
+    assert!(number(report, "curvature_residual") < 1e-10, "{report}");
+    run
 }
 
 /// The vertices of `mesh` farthest along +-x, +-y, +-z (six distinct vertices of a blob).
@@ -138,8 +154,7 @@ fn flatten_of_a_flat_disk_is_congruent_to_it() {
 fn flatten_torus_of_revolution_finds_its_modulus() {
     let dir = scratch("flatten-torus");
     let (positions, triangles) = koebe_testdata::torus_of_revolution(48, 24, 2.0, 1.0);
-    let mesh = dir.join("torus.obj");
-    write_obj(&mesh, &positions, &triangles);
+    let mesh = obj_file(&dir, "torus.obj", &positions, &triangles);
     let MapRun { report, .. } = run_map(&dir, "torus", &["flatten", path_str(&mesh)], true);
     assert_flow_keys(&report);
     assert!(number(&report, "curvature_residual") < 1e-10, "{report}");
@@ -201,23 +216,19 @@ fn flatten_sphere_with_cones_from_a_file() {
 fn flatten_refuses_surfaces_that_need_cones() {
     let dir = scratch("flatten-refuse");
     let out = dir.join("out.obj");
-    let err = fail(&[
-        "flatten",
-        &bundled_str("meshes/potpourri3d_bunny_small.ply"),
-        "-o",
-        path_str(&out),
-    ]);
-    assert!(
-        err.contains("closed genus-0") && err.contains("cones are needed"),
-        "{err}"
-    );
-    let err = fail(&[
-        "flatten",
-        &bundled_str("meshes/cfwen_eight.off"),
-        "-o",
-        path_str(&out),
-    ]);
-    assert!(err.contains("genus 2") && err.contains("cones"), "{err}");
+    let refused = [
+        (
+            "meshes/potpourri3d_bunny_small.ply",
+            ["closed genus-0", "cones are needed"],
+        ),
+        ("meshes/cfwen_eight.off", ["genus 2", "cones"]),
+    ];
+    for (mesh, needles) in refused {
+        fail_with(
+            &["flatten", &bundled_str(mesh), "-o", path_str(&out)],
+            &needles,
+        );
+    }
 }
 
 #[test]
@@ -226,34 +237,23 @@ fn bad_cone_files_name_the_file_and_line() {
     let out = dir.join("out.obj");
     let mesh = bundled_str("meshes/bff_hemisphere.obj");
     let file = dir.join("cones.txt");
-    let flatten_with = |cones: &Path| {
-        fail(&[
+    let flatten_with = |cones: &Path, needles: &[&str]| {
+        let args = [
             "flatten",
             &mesh,
             "--cones",
             path_str(cones),
             "-o",
             path_str(&out),
-        ])
+        ];
+        fail_with(&args, needles);
     };
     std::fs::write(&file, "# cones\n100 0.5pi\n200 quarter\n").unwrap();
-    let err = flatten_with(&file);
-    assert!(
-        err.contains("cones.txt:3") && err.contains("quarter"),
-        "{err}"
-    );
+    flatten_with(&file, &["cones.txt:3", "quarter"]);
     std::fs::write(&file, "100 0.5pi\n99999 0.5pi\n").unwrap();
-    let err = flatten_with(&file);
-    assert!(
-        err.contains("cones.txt:2") && err.contains("99999"),
-        "{err}"
-    );
+    flatten_with(&file, &["cones.txt:2", "99999"]);
     let missing: PathBuf = dir.join("missing.txt");
-    let err = flatten_with(&missing);
-    assert!(
-        err.contains("cannot read") && err.contains("missing.txt"),
-        "{err}"
-    );
+    flatten_with(&missing, &["cannot read", "missing.txt"]);
 }
 
 #[test]
@@ -263,25 +263,9 @@ fn ricci_flat_disk_by_yamabe_and_by_inversive_packing_keep_a_flat_disk() {
     let mesh = dir.join("grid.obj");
     write_planar_obj(&mesh, &points, &triangles);
     for flow in [["--flow", "yamabe"], ["--flow", "packing"]] {
-        let MapRun { report, .. } = run_map(
-            &dir,
-            "grid",
-            &[
-                "ricci",
-                path_str(&mesh),
-                "--target",
-                "flat",
-                flow[0],
-                flow[1],
-                "--scheme",
-                "inversive",
-            ],
-            false,
-        );
-        assert_flow_keys(&report);
-        assert_eq!(report["target"], "flat");
+        let args = [flow[0], flow[1], "--scheme", "inversive"];
+        let report = ricci(&dir, "grid", path_str(&mesh), "flat", &args, false).report;
         assert_eq!(report["flow"], flow[1]);
-        assert!(number(&report, "curvature_residual") < 1e-10, "{report}");
         assert_eq!(report["flipped_faces"], 0);
         // The inversive distance pattern reproduces the mesh, which is flat with its boundary
         // radii kept: nothing moves. CETM with the boundary scale fixed: u = 0.
@@ -300,22 +284,9 @@ fn ricci_tangency_packing_of_a_disk_and_a_torus() {
         ("meshes/gc_cat_head.obj", false),
         ("meshes/odedstein_torus.obj", true),
     ] {
-        let MapRun { report, .. } = run_map(
-            &dir,
-            "p",
-            &[
-                "ricci",
-                &bundled_str(mesh),
-                "--target",
-                "flat",
-                "--flow",
-                "packing",
-            ],
-            true,
-        );
-        assert_flow_keys(&report);
+        let mesh = bundled_str(mesh);
+        let report = ricci(&dir, "p", &mesh, "flat", &["--flow", "packing"], true).report;
         assert_eq!(report["method"], "packing-tangency");
-        assert!(number(&report, "curvature_residual") < 1e-10, "{report}");
         assert_eq!(report["flipped_faces"], 0, "{mesh}: {report}");
         assert_eq!(report.get("tau").is_some(), tau, "{report}");
     }
@@ -326,16 +297,9 @@ fn ricci_hyperbolic_genus_two_by_yamabe_and_packing() {
     let dir = scratch("ricci-hyperbolic");
     let mesh = bundled_str("meshes/cfwen_eight.off");
     for flow in ["yamabe", "packing"] {
-        let MapRun { out, png, report } = run_map(
-            &dir,
-            "eight",
-            &["ricci", &mesh, "--target", "hyperbolic", "--flow", flow],
-            true,
-        );
+        let run = ricci(&dir, "eight", &mesh, "hyperbolic", &["--flow", flow], true);
+        let MapRun { out, png, report } = run;
         assert!(png.exists());
-        assert_flow_keys(&report);
-        assert_eq!(report["target"], "hyperbolic");
-        assert!(number(&report, "curvature_residual") < 1e-10, "{report}");
         assert_eq!(report["flipped_faces"], 0, "{flow}: {report}");
         if flow == "yamabe" {
             assert!((number(&report, "hyperbolic_area") - 4.0 * PI).abs() < 1e-8);
@@ -349,21 +313,9 @@ fn ricci_hyperbolic_genus_two_by_yamabe_and_packing() {
 #[test]
 fn ricci_sphere_by_the_spherical_yamabe_flow() {
     let dir = scratch("ricci-sphere");
-    let MapRun { out, png, report } = run_map(
-        &dir,
-        "bunny",
-        &[
-            "ricci",
-            &bundled_str("meshes/potpourri3d_bunny_small.ply"),
-            "--target",
-            "sphere",
-        ],
-        true,
-    );
+    let bunny = bundled_str("meshes/potpourri3d_bunny_small.ply");
+    let MapRun { out, png, report } = ricci(&dir, "bunny", &bunny, "sphere", &[], true);
     assert!(png.exists());
-    assert_flow_keys(&report);
-    assert_eq!(report["target"], "sphere");
-    assert!(number(&report, "curvature_residual") < 1e-10, "{report}");
     assert_eq!(report["flipped_faces"], 0, "{report}");
     // Gauss-Bonnet: the spherical metric with K = 0 at every vertex has area 4 pi.
     assert!(
@@ -393,15 +345,7 @@ fn ricci_prescribed_curvature_from_a_file() {
     }
     let file = dir.join("target.txt");
     std::fs::write(&file, values.join("\n") + "\n").unwrap();
-    let MapRun { report, .. } = run_map(
-        &dir,
-        "bunny",
-        &["ricci", path_str(&mesh), "--target", path_str(&file)],
-        false,
-    );
-    assert_flow_keys(&report);
-    assert_eq!(report["target"], "file");
-    assert!(number(&report, "curvature_residual") < 1e-10, "{report}");
+    let report = ricci(&dir, "bunny", path_str(&mesh), path_str(&file), &[], false).report;
     assert_eq!(report["cones"].as_array().unwrap().len(), 6, "{report}");
     // The layout of a closed surface is cut through every vertex: seamless.
     assert!(number(&report, "seam_gap") < 1e-9, "{report}");
@@ -419,63 +363,32 @@ fn ricci_refuses_gauss_bonnet_breaking_targets_and_wrong_topology() {
     // All zeros on a sphere: the sum is 0, Gauss-Bonnet needs 4 pi.
     let file = dir.join("zeros.txt");
     std::fs::write(&file, "0\n".repeat(n)).unwrap();
+    let o = path_str(&out);
+    let zeros = ["ricci", path_str(&mesh), "--target", path_str(&file)];
     for flow in ["yamabe", "packing"] {
-        let err = fail(&[
-            "ricci",
-            path_str(&mesh),
-            "--target",
-            path_str(&file),
-            "--flow",
-            flow,
-            "-o",
-            path_str(&out),
-        ]);
-        assert!(err.contains("Gauss-Bonnet"), "{flow}: {err}");
+        fail_with(
+            &[&zeros[..], &["--flow", flow, "-o", o]].concat(),
+            &["Gauss-Bonnet"],
+        );
     }
     // One value short.
     std::fs::write(&file, "0\n".repeat(n - 1)).unwrap();
-    let err = fail(&[
-        "ricci",
-        path_str(&mesh),
-        "--target",
-        path_str(&file),
-        "-o",
-        path_str(&out),
-    ]);
-    assert!(
-        err.contains(&format!("{} curvature values", n - 1)),
-        "{err}"
-    );
-    let err = fail(&[
-        "ricci",
-        &bundled_str("meshes/gc_cat_head.obj"),
-        "--target",
-        "hyperbolic",
-        "-o",
-        path_str(&out),
-    ]);
-    assert!(
-        err.contains("genus 2 or more") && err.contains("genus 0, 1 boundary loop"),
-        "{err}"
-    );
-    let err = fail(&[
-        "ricci",
-        &bundled_str("meshes/cfwen_eight.off"),
-        "--target",
-        "flat",
-        "-o",
-        path_str(&out),
-    ]);
-    assert!(err.contains("genus 2") && err.contains("torus"), "{err}");
-    let err = fail(&[
-        "ricci",
-        &bundled_str("meshes/gc_cat_head.obj"),
-        "--target",
-        "sphere",
-        "-o",
-        path_str(&out),
-    ]);
-    assert!(err.contains("closed genus-0"), "{err}");
+    let short = format!("{} curvature values", n - 1);
+    fail_with(&[&zeros[..], &["-o", o]].concat(), &[&short]);
+    let (cat, eight) = ("meshes/gc_cat_head.obj", "meshes/cfwen_eight.off");
+    let refused: [(&str, &str, &[&str]); 3] = [
+        (
+            cat,
+            "hyperbolic",
+            &["genus 2 or more", "genus 0, 1 boundary loop"],
+        ),
+        (eight, "flat", &["genus 2", "torus"]),
+        (cat, "sphere", &["closed genus-0"]),
+    ];
+    for (mesh, target, needles) in refused {
+        let args = ["ricci", &bundled_str(mesh), "--target", target, "-o", o];
+        fail_with(&args, needles);
+    }
 }
 
 #[test]
@@ -483,8 +396,7 @@ fn flatten_places_cones_on_a_sphere_and_on_a_torus() {
     let dir = scratch("flatten-closed-auto");
     // A closed genus-0 surface: automatic cones carry the whole 4 pi and the layout is seamless.
     let (positions, triangles) = koebe_testdata::cube_sphere(8);
-    let sphere = dir.join("sphere.obj");
-    write_obj(&sphere, &positions, &triangles);
+    let sphere = obj_file(&dir, "sphere.obj", &positions, &triangles);
     let MapRun { report, .. } = run_map(
         &dir,
         "sphere",
@@ -503,8 +415,7 @@ fn flatten_places_cones_on_a_sphere_and_on_a_torus() {
     // A torus: the cones sum to zero. CETM keeps cone pairs only where they lower the area
     // distortion of the flat torus; the linear flattening (the default) keeps all it places.
     let (positions, triangles) = koebe_testdata::torus_of_revolution(40, 20, 2.0, 0.9);
-    let torus = dir.join("torus.obj");
-    write_obj(&torus, &positions, &triangles);
+    let torus = obj_file(&dir, "torus.obj", &positions, &triangles);
     for method in ["cetm", "auto"] {
         let MapRun { report, .. } = run_map(
             &dir,

@@ -4,14 +4,10 @@
 
 mod common;
 
-use common::{fail, run_map, scratch, write_planar_obj, MapRun};
+use common::{assert_keys, fail_with, path_str, run_map, scratch, write_planar_obj, MapRun};
 
 use koebe_testdata::bundled;
 use std::path::{Path, PathBuf};
-
-fn path_str(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// The unit disk minus two round holes, written as OBJ into `dir`.
 fn disk_with_two_holes(dir: &Path) -> PathBuf {
@@ -23,7 +19,7 @@ fn disk_with_two_holes(dir: &Path) -> PathBuf {
 }
 
 fn assert_distortion_keys(report: &serde_json::Value) {
-    for key in [
+    let keys = [
         "flipped_faces",
         "qc_distortion",
         "beltrami_abs",
@@ -33,10 +29,18 @@ fn assert_distortion_keys(report: &serde_json::Value) {
         "degenerate_faces",
         "boundary_intersections",
         "wound_vertices",
-    ] {
-        assert!(report.get(key).is_some(), "report lacks {key}: {report}");
-    }
+    ];
+    assert_keys(report, &keys);
     assert_eq!(report["flipped_faces"], 0, "{report}");
+}
+
+/// `koebe COMMAND MESH ARGS -o DIR/map.obj` fails naming each of `needles`.
+fn refuses(dir: &Path, command: &str, mesh: &str, args: &[&str], needles: &[&str]) {
+    let out = dir.join("map.obj");
+    fail_with(
+        &[&[command, mesh], args, &["-o", path_str(&out)]].concat(),
+        needles,
+    );
 }
 
 #[test]
@@ -78,13 +82,14 @@ fn circle_domain_of_a_disk_with_two_holes() {
 #[test]
 fn circle_domain_refuses_a_disk() {
     let dir = scratch("circle-domain-disk");
-    let err = fail(&[
+    let cat = bundled("meshes/gc_cat_head.obj");
+    refuses(
+        &dir,
         "circle-domain",
-        path_str(&bundled("meshes/gc_cat_head.obj")),
-        "-o",
-        path_str(&dir.join("map.obj")),
-    ]);
-    assert!(err.contains("boundary loops"), "{err}");
+        path_str(&cat),
+        &[],
+        &["boundary loops"],
+    );
 }
 
 #[test]
@@ -122,15 +127,9 @@ fn slit_maps_of_a_disk_with_two_holes_agree() {
 #[test]
 fn slit_refuses_a_disk() {
     let dir = scratch("slit-disk");
-    let err = fail(&[
-        "slit",
-        path_str(&bundled("meshes/gc_cat_head.obj")),
-        "--kind",
-        "parallel",
-        "-o",
-        path_str(&dir.join("map.obj")),
-    ]);
-    assert!(err.contains("boundary loops"), "{err}");
+    let cat = bundled("meshes/gc_cat_head.obj");
+    let args = ["--kind", "parallel"];
+    refuses(&dir, "slit", path_str(&cat), &args, &["boundary loops"]);
 }
 
 #[test]
@@ -196,14 +195,7 @@ fn hyperbolic_uniformization_of_the_double_torus() {
 #[test]
 fn hyperbolic_refuses_a_torus() {
     let dir = scratch("hyperbolic-torus");
-    let err = fail(&[
-        "hyperbolic",
-        path_str(&bundled("meshes/odedstein_torus.obj")),
-        "-o",
-        path_str(&dir.join("map.obj")),
-    ]);
-    assert!(
-        err.contains("genus at least 2") && err.contains("genus 1"),
-        "{err}"
-    );
+    let torus = bundled("meshes/odedstein_torus.obj");
+    let needles = ["genus at least 2", "genus 1"];
+    refuses(&dir, "hyperbolic", path_str(&torus), &[], &needles);
 }

@@ -5,15 +5,11 @@
 
 mod common;
 
-use common::{fail, read_json, scratch, succeed, write_planar_obj};
+use common::{assert_keys, fail, path_str, read_json, scratch, succeed, write_planar_obj};
 
 use koebe_mesh::io::{read_mesh, write_mesh, WriteOptions};
 use koebe_mesh::TriMesh;
 use std::path::{Path, PathBuf};
-
-fn path_str(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// The bundled face with its lower part pulled down and the mouth's sides lifted: a smooth
 /// displacement of a few percent of its height (the face looks along z, y up).
@@ -117,7 +113,7 @@ fn face_registered_onto_its_deformed_copy() {
     succeed(&args);
 
     let r = read_json(&report);
-    for key in [
+    let keys = [
         "folds",
         "mu_mean",
         "mu_max",
@@ -128,9 +124,8 @@ fn face_registered_onto_its_deformed_copy() {
         "baseline_error_mean",
         "iterations",
         "seconds",
-    ] {
-        assert!(r.get(key).is_some(), "report lacks {key}: {r}");
-    }
+    ];
+    assert_keys(&r, &keys);
     assert_eq!(r["folds"], 0, "{r}");
     assert_eq!(r["homeomorphism"], true, "{r}");
     assert_eq!(r["landmarks"], FACE_LANDMARKS.len(), "{r}");
@@ -282,6 +277,17 @@ fn read_csv(path: &Path) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// `koebe beltrami MESH MAP -o MU`.
+fn beltrami(mesh: &Path, map: &Path, mu: &Path) {
+    succeed(&[
+        "beltrami",
+        path_str(mesh),
+        path_str(map),
+        "-o",
+        path_str(mu),
+    ]);
+}
+
 #[test]
 fn beltrami_of_an_affine_map_is_its_constant() {
     let dir = scratch("beltrami-affine");
@@ -295,13 +301,7 @@ fn beltrami_of_an_affine_map_is_its_constant() {
     let map = dir.join("affine.csv");
     write_map(&map, &uv);
     let mu = dir.join("mu.csv");
-    succeed(&[
-        "beltrami",
-        path_str(&mesh),
-        path_str(&map),
-        "-o",
-        path_str(&mu),
-    ]);
+    beltrami(&mesh, &map, &mu);
     let rows = read_csv(&mu);
     assert_eq!(rows.len(), triangles.len());
     let k: f64 = (ar * ar + ai * ai).sqrt();
@@ -328,13 +328,7 @@ fn qc_recovers_a_map_from_its_own_beltrami_coefficient() {
     let map = dir.join("bump.csv");
     write_map(&map, &uv);
     let (mu, out) = (dir.join("mu.csv"), dir.join("recovered.csv"));
-    succeed(&[
-        "beltrami",
-        path_str(&mesh),
-        path_str(&map),
-        "-o",
-        path_str(&mu),
-    ]);
+    beltrami(&mesh, &map, &mu);
     let text = succeed(&[
         "qc",
         path_str(&mesh),

@@ -195,15 +195,8 @@ fn bad_input_is_refused_naming_the_file_and_line() {
     let refused = |name: &str, text: &str| {
         let other = write(&dir.join(name), text);
         let pair = format!("{}:{}", s(&good), s(&other));
-        fail(&[
-            "register-images",
-            s(&m),
-            s(&f),
-            "--landmarks",
-            &pair,
-            "-o",
-            s(&out),
-        ])
+        let images = ["register-images", s(&m), s(&f)];
+        fail(&[&images[..], &["--landmarks", &pair, "-o", s(&out)]].concat())
     };
     let e = refused("outside.txt", "20 30\n# a comment\n40 96.5\n");
     assert!(

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{read_json, scratch, succeed, write_obj};
+use common::{obj_file, obj_rows, path_str, run_map_to, scratch, succeed};
 use std::path::Path;
 
 /// Positions, triangles and, per vertex, its index in the mesh it came from (`None`: inserted).
@@ -50,15 +50,7 @@ fn csv_rows(path: &Path) -> Vec<Option<[f64; 2]>> {
 
 /// The `v` lines of an OBJ file.
 fn obj_positions(path: &Path) -> Vec<[f64; 3]> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .filter_map(|l| l.strip_prefix("v "))
-        .map(|l| {
-            let x: Vec<f64> = l.split_whitespace().map(|s| s.parse().unwrap()).collect();
-            [x[0], x[1], x[2]]
-        })
-        .collect()
+    obj_rows(path, "v")
 }
 
 #[test]
@@ -70,23 +62,14 @@ fn a_disk_with_unused_vertices_keeps_every_id() {
         .iter()
         .map(|p| [p[0], p[1], 0.3 * (3.0 * p[0]).sin() * p[1]])
         .collect();
-    let clean = dir.join("clean.obj");
-    write_obj(&clean, &positions, &triangles);
+    let clean = obj_file(&dir, "clean.obj", &positions, &triangles);
     let total = positions.len() + 3;
     let (with, tris, origin) = with_unused(&positions, &triangles, &[0, 57, total - 1]);
-    let atlas = dir.join("atlas.obj");
-    write_obj(&atlas, &with, &tris);
-    let (a, b, r) = (dir.join("a.csv"), dir.join("b.csv"), dir.join("b.json"));
-    succeed(&["disk", clean.to_str().unwrap(), "-o", a.to_str().unwrap()]);
-    succeed(&[
-        "disk",
-        atlas.to_str().unwrap(),
-        "-o",
-        b.to_str().unwrap(),
-        "--report",
-        r.to_str().unwrap(),
-    ]);
-    let (a, b) = (csv_rows(&a), csv_rows(&b));
+    let atlas = obj_file(&dir, "atlas.obj", &with, &tris);
+    let a = dir.join("a.csv");
+    succeed(&["disk", path_str(&clean), "-o", path_str(&a)]);
+    let run = run_map_to(&dir, "b", "csv", &["disk", path_str(&atlas)], false);
+    let (a, b) = (csv_rows(&a), csv_rows(&run.out));
     assert_eq!(b.len(), total);
     for (v, row) in b.iter().enumerate() {
         match origin[v] {
@@ -95,7 +78,7 @@ fn a_disk_with_unused_vertices_keeps_every_id() {
             Some(k) => assert_eq!(*row, a[k], "vertex {v}"),
         }
     }
-    let report = read_json(&r);
+    let report = run.report;
     assert_eq!(report["vertices"], total);
     assert_eq!(report["unreferenced_vertices"], 3);
     assert_eq!(report["bijective"], true);
@@ -115,11 +98,9 @@ fn a_disk_with_unused_vertices_keeps_every_id() {
 fn a_sphere_with_unused_vertices_keeps_every_id() {
     let dir = scratch("unused-sphere");
     let (positions, triangles) = koebe_testdata::bumpy_icosphere(2);
-    let clean = dir.join("clean.obj");
-    write_obj(&clean, &positions, &triangles);
+    let clean = obj_file(&dir, "clean.obj", &positions, &triangles);
     let (with, tris, origin) = with_unused(&positions, &triangles, &[5, 6]);
-    let atlas = dir.join("atlas.obj");
-    write_obj(&atlas, &with, &tris);
+    let atlas = obj_file(&dir, "atlas.obj", &with, &tris);
     let (a, b) = (dir.join("a.obj"), dir.join("b.obj"));
     succeed(&["sphere", clean.to_str().unwrap(), "-o", a.to_str().unwrap()]);
     succeed(&["sphere", atlas.to_str().unwrap(), "-o", b.to_str().unwrap()]);

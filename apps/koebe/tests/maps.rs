@@ -4,33 +4,34 @@
 
 mod common;
 
-use common::{fail, koebe, run_map, scratch, texture_coordinates, write_planar_obj, MapRun};
+use common::{
+    assert_keys, assert_summaries, fail_with, koebe, run_map, scratch, texture_coordinates,
+    write_planar_obj, MapRun,
+};
 
 use koebe_testdata::bundled;
 use std::f64::consts::TAU;
 use std::path::{Path, PathBuf};
 
 fn assert_distortion_keys(r: &serde_json::Value) {
-    for key in [
-        "vertices",
-        "faces",
-        "seconds",
-        "flipped_faces",
-        "input",
-        "map",
-    ] {
-        assert!(!r[key].is_null(), "report lacks {key}: {r}");
-    }
-    for key in [
+    assert_keys(
+        r,
+        &[
+            "vertices",
+            "faces",
+            "seconds",
+            "flipped_faces",
+            "input",
+            "map",
+        ],
+    );
+    let summaries = [
         "qc_distortion",
         "angle_error_deg",
         "log_area_ratio",
         "beltrami_abs",
-    ] {
-        for s in ["mean", "p95", "max"] {
-            assert!(r[key][s].is_number(), "report lacks {key}.{s}");
-        }
-    }
+    ];
+    assert_summaries(r, &summaries);
 }
 
 fn planar_annulus_file(dir: &Path, inner: f64) -> PathBuf {
@@ -193,74 +194,40 @@ fn wrong_topology_says_what_the_map_needs() {
     let dir = scratch("topology");
     let disk = bundled("meshes/gc_cat_head.obj");
     let torus = bundled("meshes/odedstein_torus.obj");
+    let (d, t) = (disk.to_str().unwrap(), torus.to_str().unwrap());
     let out = dir.join("x.obj");
     let o = out.to_str().unwrap();
-    let err = fail(&["annulus", disk.to_str().unwrap(), "-o", o]);
-    assert!(
-        err.contains("annulus map needs")
-            && err.contains("2 boundary loops")
-            && err.contains("genus 0"),
-        "{err}"
-    );
-    let err = fail(&["torus", disk.to_str().unwrap(), "-o", o]);
-    assert!(
-        err.contains("torus map needs") && err.contains("genus 1"),
-        "{err}"
-    );
-    let err = fail(&[
-        "rectangle",
-        torus.to_str().unwrap(),
-        "--corners",
-        "0,1,2,3",
-        "-o",
-        o,
-    ]);
-    assert!(err.contains("quadrilateral map needs"), "{err}");
-    let err = fail(&["rectangle", disk.to_str().unwrap(), "--tube", "-o", o]);
-    assert!(err.contains("annulus map needs"), "{err}");
-    let err = fail(&[
-        "rectangle",
-        disk.to_str().unwrap(),
-        "--corners",
-        "0,1,2",
-        "-o",
-        o,
-    ]);
-    assert!(err.contains("four vertex indices"), "{err}");
-    let err = fail(&[
-        "rectangle",
-        disk.to_str().unwrap(),
-        "--corners",
-        "0,1,2,3",
-        "-o",
-        o,
-    ]);
-    assert!(
-        err.contains("not a boundary vertex") || err.contains("boundary"),
-        "{err}"
-    );
+    let needs: [(&[&str], &[&str]); 6] = [
+        (
+            &["annulus", d],
+            &["annulus map needs", "2 boundary loops", "genus 0"],
+        ),
+        (&["torus", d], &["torus map needs", "genus 1"]),
+        (
+            &["rectangle", t, "--corners", "0,1,2,3"],
+            &["quadrilateral map needs"],
+        ),
+        (&["rectangle", d, "--tube"], &["annulus map needs"]),
+        (
+            &["rectangle", d, "--corners", "0,1,2"],
+            &["four vertex indices"],
+        ),
+        (&["rectangle", d, "--corners", "0,1,2,3"], &["boundary"]),
+    ];
+    for (args, needles) in needs {
+        fail_with(&[args, &["-o", o]].concat(), needles);
+    }
     assert!(!out.exists());
     // Usage errors: neither corners nor tube, or both.
-    let usage = koebe(&["rectangle", disk.to_str().unwrap(), "-o", o]);
-    assert_eq!(usage.status.code(), Some(2));
-    let usage = koebe(&[
-        "rectangle",
-        disk.to_str().unwrap(),
-        "--tube",
-        "--corners",
-        "auto",
-        "-o",
-        o,
-    ]);
-    assert_eq!(usage.status.code(), Some(2));
+    for args in [
+        vec!["rectangle", d],
+        vec!["rectangle", d, "--tube", "--corners", "auto"],
+    ] {
+        let usage = koebe(&[&args[..], &["-o", o]].concat());
+        assert_eq!(usage.status.code(), Some(2), "{args:?}");
+    }
     // Never the input.
-    let err = fail(&[
-        "torus",
-        torus.to_str().unwrap(),
-        "-o",
-        torus.to_str().unwrap(),
-    ]);
-    assert!(err.contains("input"), "{err}");
+    fail_with(&["torus", t, "-o", t], &["input"]);
 }
 
 /// The bundled maze's rectangle maps need scales some fifty orders of magnitude apart: they are
@@ -274,22 +241,15 @@ fn the_maze_rectangles_are_refused_as_beyond_double_precision() {
     let out = dir.join("maze.obj");
     let out = out.to_str().unwrap();
     for args in [
-        vec!["rectangle", maze, "--corners", "auto", "-o", out],
-        vec![
-            "disk",
-            maze,
-            "--method",
-            "bff",
-            "--boundary",
-            "rectangle",
-            "-o",
-            out,
-        ],
+        vec!["rectangle", maze, "--corners", "auto"],
+        vec!["disk", maze, "--method", "bff", "--boundary", "rectangle"],
     ] {
-        let err = fail(&args);
-        assert!(err.contains("cannot be held in double precision"), "{err}");
-        assert!(err.contains("orders of magnitude"), "{err}");
-        assert!(err.contains("`koebe disk --method bff`"), "{err}");
+        let needles = [
+            "cannot be held in double precision",
+            "orders of magnitude",
+            "`koebe disk --method bff`",
+        ];
+        fail_with(&[&args[..], &["-o", out]].concat(), &needles);
         assert!(!Path::new(out).exists());
     }
     let args = ["disk", maze, "--method", "bff"];

@@ -22,7 +22,7 @@ use anyhow::{Context, Result};
 use koebe_conformal::DistortionReport;
 use koebe_job::options::{self, Flow, Method, Scheme};
 use koebe_job::{Job, MapCommand, Outputs, RunContext};
-use koebe_mesh::io::{read_mesh_from_bytes, MeshFormat};
+use koebe_mesh::io::{detect_format, read_mesh_from_bytes};
 use koebe_mesh::TriMesh;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -34,17 +34,36 @@ pub struct Args {
     out: PathBuf,
 }
 
+/// A mesh compiled into the program: its name in the demo's files and table, its bytes, and the
+/// file it was read from, whose name gives its format.
+#[derive(Clone, Copy)]
+struct Bundled {
+    name: &'static str,
+    bytes: &'static [u8],
+    path: &'static str,
+}
+
+/// The [`Bundled`] mesh `name` compiled in from `data/PATH`.
 macro_rules! bundled {
-    ($name:literal, $path:literal, $format:expr) => {
-        (
-            $name,
-            include_bytes!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/", $path)).as_slice(),
-            $format,
-        )
+    ($name:literal, $path:literal) => {
+        Bundled {
+            name: $name,
+            bytes: include_bytes!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/", $path)),
+            path: $path,
+        }
     };
 }
 
-type Bundled = (&'static str, &'static [u8], MeshFormat);
+impl Bundled {
+    /// The mesh, read from its bytes in the format its file name says.
+    fn mesh(&self) -> Result<TriMesh> {
+        let what = || format!("bundled mesh {}", self.name);
+        let format = detect_format(Path::new(self.path)).with_context(what)?;
+        Ok(read_mesh_from_bytes(self.bytes, format)
+            .with_context(what)?
+            .mesh)
+    }
+}
 
 /// The disks that BFF also maps onto a rectangle with corners at the quarter points of the boundary
 /// (a maze or a face with a jagged rim has no good corners there: the map would fold).
@@ -58,50 +77,35 @@ const RECTANGLES: &[&str] = &[
 
 /// The bundled topological disks.
 const DISKS: &[Bundled] = &[
-    bundled!("gc_cat_head", "meshes/gc_cat_head.obj", MeshFormat::Obj),
-    bundled!("gc_lego", "meshes/gc_lego.ply", MeshFormat::Ply),
-    bundled!(
-        "bff_hemisphere",
-        "meshes/bff_hemisphere.obj",
-        MeshFormat::Obj
-    ),
-    bundled!(
-        "bff_spothead",
-        "meshes/bff_spothead.obj.gz",
-        MeshFormat::Obj
-    ),
-    bundled!("bff_maze", "meshes/bff_maze.obj.gz", MeshFormat::Obj),
-    bundled!("cfwen_face", "face/cfwen_face.off", MeshFormat::Off),
-    bundled!("bff_face", "face/bff_face.obj.gz", MeshFormat::Obj),
+    bundled!("gc_cat_head", "meshes/gc_cat_head.obj"),
+    bundled!("gc_lego", "meshes/gc_lego.ply"),
+    bundled!("bff_hemisphere", "meshes/bff_hemisphere.obj"),
+    bundled!("bff_spothead", "meshes/bff_spothead.obj.gz"),
+    bundled!("bff_maze", "meshes/bff_maze.obj.gz"),
+    bundled!("cfwen_face", "face/cfwen_face.off"),
+    bundled!("bff_face", "face/bff_face.obj.gz"),
 ];
 
 /// The bundled closed genus-0 surfaces.
 const SPHERES: &[Bundled] = &[
     bundled!(
         "potpourri3d_bunny_small",
-        "meshes/potpourri3d_bunny_small.ply",
-        MeshFormat::Ply
+        "meshes/potpourri3d_bunny_small.ply"
     ),
-    bundled!("c3d_spot", "meshes/c3d_spot.obj.gz", MeshFormat::Obj),
-    bundled!(
-        "cpsc589_blub",
-        "meshes/cpsc589_blub_triangulated.obj.gz",
-        MeshFormat::Obj
-    ),
+    bundled!("c3d_spot", "meshes/c3d_spot.obj.gz"),
+    bundled!("cpsc589_blub", "meshes/cpsc589_blub_triangulated.obj.gz"),
 ];
 
 /// The bundled topological annuli.
 const ANNULI: &[Bundled] = &[bundled!(
     "ict_head_neck",
-    "face/head_neck_annulus_generic_neutral_mesh.obj",
-    MeshFormat::Obj
+    "face/head_neck_annulus_generic_neutral_mesh.obj"
 )];
 
 /// The bundled genus-0 surfaces with more than two boundary loops (circle domains).
 const CIRCLE_DOMAINS: &[Bundled] = &[bundled!(
     "ict_face",
-    "face/face_area_generic_neutral_mesh.obj.gz",
-    MeshFormat::Obj
+    "face/face_area_generic_neutral_mesh.obj.gz"
 )];
 
 /// The disks mapped onto rectangles by the quadrilateral map, corners at equal arc length.
@@ -109,51 +113,29 @@ const QUADRILATERALS: &[&str] = &["gc_cat_head", "gc_lego", "bff_hemisphere"];
 
 /// The bundled closed genus-1 surfaces.
 const TORI: &[Bundled] = &[
-    bundled!(
-        "odedstein_torus",
-        "meshes/odedstein_torus.obj",
-        MeshFormat::Obj
-    ),
-    bundled!("cfwen_knot", "meshes/cfwen_knot.obj", MeshFormat::Obj),
-    bundled!("gc_bob_small", "meshes/gc_bob_small.ply", MeshFormat::Ply),
-    bundled!(
-        "nvdiffrec_bob",
-        "meshes/nvdiffrec_bob_tri.obj.gz",
-        MeshFormat::Obj
-    ),
+    bundled!("odedstein_torus", "meshes/odedstein_torus.obj"),
+    bundled!("cfwen_knot", "meshes/cfwen_knot.obj"),
+    bundled!("gc_bob_small", "meshes/gc_bob_small.ply"),
+    bundled!("nvdiffrec_bob", "meshes/nvdiffrec_bob_tri.obj.gz"),
 ];
 
 /// The bundled closed surfaces of genus at least 2.
-const HYPERBOLIC: &[Bundled] = &[bundled!(
-    "cfwen_eight",
-    "meshes/cfwen_eight.off",
-    MeshFormat::Off
-)];
+const HYPERBOLIC: &[Bundled] = &[bundled!("cfwen_eight", "meshes/cfwen_eight.off")];
 
 /// Cone flattenings: a bundled disk with this many cones placed greedily.
-const FLATTEN: &[(Bundled, usize)] = &[(
-    bundled!(
-        "bff_hemisphere",
-        "meshes/bff_hemisphere.obj",
-        MeshFormat::Obj
-    ),
-    4,
-)];
+const FLATTEN: &[(Bundled, usize)] =
+    &[(bundled!("bff_hemisphere", "meshes/bff_hemisphere.obj"), 4)];
 
 /// Curvature flows: a bundled mesh, its target, the flow and the circle pattern of a packing.
 const RICCI: &[(Bundled, &str, Flow, Scheme)] = &[
     (
-        bundled!(
-            "odedstein_torus",
-            "meshes/odedstein_torus.obj",
-            MeshFormat::Obj
-        ),
+        bundled!("odedstein_torus", "meshes/odedstein_torus.obj"),
         "flat",
         Flow::Yamabe,
         Scheme::Tangency,
     ),
     (
-        bundled!("cfwen_eight", "meshes/cfwen_eight.off", MeshFormat::Off),
+        bundled!("cfwen_eight", "meshes/cfwen_eight.off"),
         "hyperbolic",
         Flow::Packing,
         Scheme::Inversive,
@@ -237,8 +219,8 @@ pub fn run(args: &Args) -> Result<()> {
     };
     let disk_dir = demo.dir("disk");
     let rectangle_dir = demo.dir("rectangle");
-    for &(name, bytes, format) in DISKS {
-        let mesh = decode(name, bytes, format)?;
+    for bundled in DISKS {
+        let (name, mesh) = (bundled.name, bundled.mesh()?);
         for method in METHODS {
             let command = MapCommand::Disk(options::Disk {
                 method,
@@ -267,8 +249,8 @@ pub fn run(args: &Args) -> Result<()> {
         }
     }
     let sphere_dir = demo.dir("sphere");
-    for &(name, bytes, format) in SPHERES {
-        let mesh = decode(name, bytes, format)?;
+    for bundled in SPHERES {
+        let (name, mesh) = (bundled.name, bundled.mesh()?);
         let outputs = Outputs {
             map: Some(sphere_dir.join(format!("{name}.surf.gii"))),
             png: Some(sphere_dir.join(format!("{name}.png"))),
@@ -279,8 +261,8 @@ pub fn run(args: &Args) -> Result<()> {
         demo.job(name, &mesh, command, None, outputs)?;
     }
     let annulus_dir = demo.dir("annulus");
-    for &(name, bytes, format) in ANNULI {
-        let mesh = decode(name, bytes, format)?;
+    for bundled in ANNULI {
+        let (name, mesh) = (bundled.name, bundled.mesh()?);
         let command = MapCommand::Annulus(options::Annulus::default());
         let outputs = map_outputs(&annulus_dir, name, "annulus");
         demo.job(name, &mesh, command, Some("annulus"), outputs)?;
@@ -292,8 +274,8 @@ pub fn run(args: &Args) -> Result<()> {
         demo.job(name, &mesh, command, Some("tube-rectangle"), outputs)?;
     }
     let torus_dir = demo.dir("torus");
-    for &(name, bytes, format) in TORI {
-        let mesh = decode(name, bytes, format)?;
+    for bundled in TORI {
+        let (name, mesh) = (bundled.name, bundled.mesh()?);
         let command = MapCommand::Torus(options::Torus {
             domain: options::TorusDomain::Parallelogram,
         });
@@ -304,8 +286,8 @@ pub fn run(args: &Args) -> Result<()> {
         demo.job(name, &mesh, command, Some("torus"), outputs)?;
     }
     let domain_dir = demo.dir("circle-domain");
-    for &(name, bytes, format) in CIRCLE_DOMAINS {
-        let mesh = decode(name, bytes, format)?;
+    for bundled in CIRCLE_DOMAINS {
+        let (name, mesh) = (bundled.name, bundled.mesh()?);
         let command = MapCommand::CircleDomain(options::CircleDomain::default());
         let outputs = Outputs {
             render: None,
@@ -324,8 +306,8 @@ pub fn run(args: &Args) -> Result<()> {
         demo.job(name, &mesh, command, Some("circular-slit"), outputs)?;
     }
     let hyperbolic_dir = demo.dir("hyperbolic");
-    for &(name, bytes, format) in HYPERBOLIC {
-        let mesh = decode(name, bytes, format)?;
+    for bundled in HYPERBOLIC {
+        let (name, mesh) = (bundled.name, bundled.mesh()?);
         let command = MapCommand::Hyperbolic(options::Hyperbolic {});
         let outputs = Outputs {
             png: Some(hyperbolic_dir.join(format!("{name}.hyperbolic.tiling.png"))),
@@ -335,8 +317,8 @@ pub fn run(args: &Args) -> Result<()> {
         demo.job(name, &mesh, command, Some("hyperbolic"), outputs)?;
     }
     let flow_dir = demo.dir("flow");
-    for &((name, bytes, format), cones) in FLATTEN {
-        let mesh = decode(name, bytes, format)?;
+    for &(bundled, cones) in FLATTEN {
+        let (name, mesh) = (bundled.name, bundled.mesh()?);
         let command = MapCommand::Flatten(options::Flatten {
             cones: format!("auto:{cones}"),
             ..options::Flatten::default()
@@ -344,8 +326,8 @@ pub fn run(args: &Args) -> Result<()> {
         let outputs = map_outputs(&flow_dir, name, &format!("flatten-auto-{cones}"));
         demo.job(name, &mesh, command, None, outputs)?;
     }
-    for &((name, bytes, format), target, flow, scheme) in RICCI {
-        let mesh = decode(name, bytes, format)?;
+    for &(bundled, target, flow, scheme) in RICCI {
+        let (name, mesh) = (bundled.name, bundled.mesh()?);
         let command = MapCommand::Ricci(options::Ricci {
             target: target.to_string(),
             flow,
@@ -403,12 +385,6 @@ impl Section {
     }
 }
 
-fn decode(name: &str, bytes: &[u8], format: MeshFormat) -> Result<TriMesh> {
-    Ok(read_mesh_from_bytes(bytes, format)
-        .with_context(|| format!("bundled mesh {name}"))?
-        .mesh)
-}
-
 /// The map, layout picture, surface picture and report of the map `tag` of mesh `name` in `dir`.
 fn map_outputs(dir: &Path, name: &str, tag: &str) -> Outputs {
     Outputs {
@@ -444,4 +420,26 @@ fn table(rows: &[Row]) -> String {
         );
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every bundled mesh of the demo reads in the format its file name gives, with the vertex
+    /// and face counts of its file.
+    #[test]
+    fn every_bundled_mesh_reads() {
+        let flows = FLATTEN.iter().map(|f| f.0).chain(RICCI.iter().map(|r| r.0));
+        let tables = [DISKS, SPHERES, ANNULI, CIRCLE_DOMAINS, TORI, HYPERBOLIC];
+        let all: Vec<Bundled> = tables.into_iter().flatten().copied().chain(flows).collect();
+        assert_eq!(all.len(), 20);
+        for bundled in all {
+            let mesh = bundled.mesh().unwrap();
+            let path = koebe_testdata::bundled(bundled.path);
+            let file = koebe_mesh::io::read_mesh(&path).unwrap().mesh;
+            assert_eq!(mesh.vertex_count(), file.vertex_count(), "{}", bundled.name);
+            assert_eq!(mesh.triangles(), file.triangles(), "{}", bundled.name);
+        }
+    }
 }

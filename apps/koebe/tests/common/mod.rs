@@ -31,6 +31,44 @@ pub fn fail(args: &[&str]) -> String {
     err
 }
 
+/// Runs `args` expecting exit 1 with a one-line error that names every one of `needles`;
+/// returns the error.
+pub fn fail_with(args: &[&str], needles: &[&str]) -> String {
+    let err = fail(args);
+    for needle in needles {
+        assert!(
+            err.contains(needle),
+            "koebe {args:?}: no '{needle}' in {err}"
+        );
+    }
+    err
+}
+
+/// `path` as a command-line argument (the tests' paths are UTF-8).
+pub fn path_str(path: &Path) -> &str {
+    path.to_str().expect("a UTF-8 path")
+}
+
+/// Asserts that `report` holds a value other than `null` under each of `keys`.
+pub fn assert_keys(report: &serde_json::Value, keys: &[&str]) {
+    for key in keys {
+        assert!(!report[key].is_null(), "report lacks {key}: {report}");
+    }
+}
+
+/// Asserts that each of `keys` of `report` is a distortion summary: numbers under `mean`, `p95`
+/// and `max`.
+pub fn assert_summaries(report: &serde_json::Value, keys: &[&str]) {
+    for key in keys {
+        for s in ["mean", "p95", "max"] {
+            assert!(
+                report[key][s].is_number(),
+                "report lacks {key}.{s}: {report}"
+            );
+        }
+    }
+}
+
 pub fn read_json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
@@ -46,7 +84,12 @@ pub struct MapRun {
 /// Runs `koebe ARGS -o DIR/STEM.map.obj [--png DIR/STEM.png] --report DIR/STEM.json`, fails the
 /// test unless it succeeds, and reads the report.
 pub fn run_map(dir: &Path, stem: &str, args: &[&str], png: bool) -> MapRun {
-    let out = dir.join(format!("{stem}.map.obj"));
+    run_map_to(dir, stem, "map.obj", args, png)
+}
+
+/// [`run_map`] with the map written to `DIR/STEM.EXTENSION`.
+pub fn run_map_to(dir: &Path, stem: &str, extension: &str, args: &[&str], png: bool) -> MapRun {
+    let out = dir.join(format!("{stem}.{extension}"));
     let picture = dir.join(format!("{stem}.png"));
     let report = dir.join(format!("{stem}.json"));
     let mut all: Vec<&str> = args.to_vec();
@@ -63,17 +106,30 @@ pub fn run_map(dir: &Path, stem: &str, args: &[&str], png: bool) -> MapRun {
     }
 }
 
-/// The `vt` lines of an OBJ file.
-pub fn texture_coordinates(path: &Path) -> Vec<[f64; 2]> {
+/// The numbers of the lines of an OBJ file that start with `tag` (`v`, `vt`), `N` to a line.
+pub fn obj_rows<const N: usize>(path: &Path, tag: &str) -> Vec<[f64; N]> {
+    let prefix = format!("{tag} ");
     std::fs::read_to_string(path)
         .unwrap()
         .lines()
-        .filter_map(|l| l.strip_prefix("vt "))
+        .filter_map(|l| l.strip_prefix(&prefix))
         .map(|l| {
             let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
-            [v[0], v[1]]
+            std::array::from_fn(|k| v[k])
         })
         .collect()
+}
+
+/// The `vt` lines of an OBJ file.
+pub fn texture_coordinates(path: &Path) -> Vec<[f64; 2]> {
+    obj_rows(path, "vt")
+}
+
+/// Writes a 3D mesh as OBJ to `dir/name` ([`write_obj`]) and returns the path.
+pub fn obj_file(dir: &Path, name: &str, positions: &[[f64; 3]], triangles: &[[u32; 3]]) -> PathBuf {
+    let path = dir.join(name);
+    write_obj(&path, positions, triangles);
+    path
 }
 
 /// Writes a 3D mesh as OBJ (positions to the digits that read back to the same `f64`).
