@@ -2,20 +2,17 @@
 //!
 //! `cargo run -p koebe-viz --release --example bundled -- <output directory>`
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use std::error::Error;
-use std::path::PathBuf;
 
 use koebe_viz::{
     render_surface, ColorScale, Coloring, Colormap, EdgeStyle, Rgb, SurfaceOptions, View,
 };
 
 fn main() -> Result<(), Box<dyn Error>> {
-    let dir = PathBuf::from(
-        std::env::args()
-            .nth(1)
-            .ok_or("usage: bundled <output directory>")?,
-    );
-    std::fs::create_dir_all(&dir)?;
+    let dir = common::output_dir("usage: bundled <output directory>")?;
     for (file, view, edges) in [
         (
             "meshes/potpourri3d_bunny_small.ply",

@@ -7,21 +7,15 @@ mod common;
 
 use std::error::Error;
 use std::f64::consts::{PI, TAU};
-use std::path::PathBuf;
 
 use koebe_viz::{
     render_circles, render_layout, render_layout_heat_map, render_poincare_disk, render_sphere,
     render_surface, Circle, CirclesOptions, ColorScale, Coloring, Colormap, EdgeStyle, Layout,
-    LayoutOptions, Pattern, PoincareOptions, Rgb, SphereOptions, SurfaceOptions, Texture, View,
+    LayoutOptions, PoincareOptions, Rgb, SphereOptions, SurfaceOptions, Texture, View,
 };
 
 fn main() -> Result<(), Box<dyn Error>> {
-    let dir = PathBuf::from(
-        std::env::args()
-            .nth(1)
-            .ok_or("usage: gallery <output directory>")?,
-    );
-    std::fs::create_dir_all(&dir)?;
+    let dir = common::output_dir("usage: gallery <output directory>")?;
     let save = |pic: koebe_viz::Picture, name: &str| -> Result<(), Box<dyn Error>> {
         let path = dir.join(name);
         pic.save_png(&path)?;
@@ -79,15 +73,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     )?;
     let polar = Coloring::Texture {
         uv: &conformal,
-        texture: Texture {
-            pattern: Pattern::PolarGrid {
-                rings: 8,
-                rays: 32,
-                centre: [0.0, 0.0],
-                logarithmic: true,
-            },
-            ..Texture::default()
-        },
+        texture: Texture::log_polar_grid(8, 32),
     };
     let options = LayoutOptions {
         title: "LOG-POLAR GRID OF z + 0.3 z^2".into(),
@@ -98,35 +84,37 @@ fn main() -> Result<(), Box<dyn Error>> {
         "disk_polar.png",
     )?;
 
-    // A torus in conformal coordinates: squares stay square.
-    let torus = common::torus(192, 96, 1.0, 0.4);
-    let options = SurfaceOptions {
-        view: View::from_angles(25.0, 40.0),
-        title: "TORUS, CONFORMAL CHECKERBOARD".into(),
+    // A surface seen from `view`, titled `title`, coloured by `coloring`, saved as `name`.
+    let surface =
+        |mesh: &common::Surface, coloring: &Coloring<'_>, options: SurfaceOptions, name: &str| {
+            save(
+                render_surface(&mesh.positions, &mesh.triangles, coloring, &options)?,
+                name,
+            )
+        };
+    let seen = |azimuth: f64, elevation: f64, title: &str| SurfaceOptions {
+        view: View::from_angles(azimuth, elevation),
+        title: title.into(),
         ..SurfaceOptions::default()
     };
-    let coloring = Coloring::Texture {
-        uv: &torus.uv,
-        texture: Texture::checkerboard(24),
-    };
-    save(
-        render_surface(&torus.positions, &torus.triangles, &coloring, &options)?,
+
+    // A torus in conformal coordinates: squares stay square.
+    let torus = common::torus(192, 96, 1.0, 0.4);
+    let options = seen(25.0, 40.0, "TORUS, CONFORMAL CHECKERBOARD");
+    surface(
+        &torus,
+        &common::checkerboard(&torus, 24),
+        options,
         "torus_checker.png",
     )?;
 
     // Mercator band of the sphere, open at the poles so the inside shows darker.
     let band = common::mercator_band(128, 64, 75.0);
-    let options = SurfaceOptions {
-        view: View::from_angles(30.0, 35.0),
-        title: "MERCATOR".into(),
-        ..SurfaceOptions::default()
-    };
-    let coloring = Coloring::Texture {
-        uv: &band.uv,
-        texture: Texture::checkerboard(24),
-    };
-    save(
-        render_surface(&band.positions, &band.triangles, &coloring, &options)?,
+    let options = seen(30.0, 35.0, "MERCATOR");
+    surface(
+        &band,
+        &common::checkerboard(&band, 24),
+        options,
         "mercator_checker.png",
     )?;
 
@@ -142,21 +130,12 @@ fn main() -> Result<(), Box<dyn Error>> {
         scale: ColorScale::new(Colormap::Viridis, -0.3, 0.3, "HEIGHT"),
         ..SurfaceOptions::default()
     };
-    save(
-        render_surface(
-            &sheet.positions,
-            &sheet.triangles,
-            &Coloring::VertexScalar(&height),
-            &options,
-        )?,
-        "bumpy_height.png",
-    )?;
-    let coloring = Coloring::Texture {
-        uv: &sheet.uv,
-        texture: Texture::checkerboard(12),
-    };
-    save(
-        render_surface(&sheet.positions, &sheet.triangles, &coloring, &options)?,
+    let by_height = Coloring::VertexScalar(&height);
+    surface(&sheet, &by_height, options.clone(), "bumpy_height.png")?;
+    surface(
+        &sheet,
+        &common::checkerboard(&sheet, 12),
+        options,
         "bumpy_checker.png",
     )?;
 

@@ -9,7 +9,7 @@ mod common;
 
 use std::time::Instant;
 
-use koebe_viz::{render_surface, Coloring, SurfaceOptions, Texture, View};
+use koebe_viz::{render_surface, SurfaceOptions, View};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let torus = common::torus(1000, 500, 1.0, 0.4);
@@ -19,10 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         torus.triangles.len(),
         rayon::current_num_threads()
     );
-    let coloring = Coloring::Texture {
-        uv: &torus.uv,
-        texture: Texture::checkerboard(24),
-    };
+    let coloring = common::checkerboard(&torus, 24);
     let args: Vec<u32> = std::env::args()
         .skip(1)
         .filter_map(|a| a.parse().ok())

@@ -3,7 +3,7 @@
 //! disk by a fundamental polygon and its images.
 
 use crate::{
-    render_lattice_tiling, render_poincare_disk, Coloring, Layout, LayoutOptions, Pattern, Picture,
+    render_lattice_tiling, render_poincare_disk, Coloring, Layout, LayoutOptions, Picture,
     PoincareOptions, Rgb, Texture, TilingOptions, VizError,
 };
 
@@ -16,15 +16,7 @@ pub fn conformal_polar_grid(inner_radius: f64) -> Texture {
     let depth = (1.0 / inner_radius.clamp(f64::MIN_POSITIVE, 1.0)).ln();
     // One ring more than needed, so the partial innermost ring alternates too (ring 0 is solid).
     let rings = ((depth / step).ceil() as u32 + 1).clamp(2, 400);
-    Texture {
-        pattern: Pattern::PolarGrid {
-            rings,
-            rays: RAYS,
-            centre: [0.0, 0.0],
-            logarithmic: true,
-        },
-        ..Texture::polar_grid(1, RAYS)
-    }
+    Texture::log_polar_grid(rings, RAYS)
 }
 
 /// Lattice coordinates `(s, t)` of planar points `uv`, `p = corner + s p1 + t p2` for the
@@ -132,6 +124,7 @@ pub fn render_poincare_tiling(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Pattern;
 
     #[test]
     fn lattice_coordinates_invert_the_lattice() {

@@ -63,37 +63,43 @@ impl Texture {
     const LIGHT: Rgb = Rgb::hex(0xf3efe4);
     const DARK: Rgb = Rgb::hex(0x2f5d8c);
 
-    /// A checkerboard with `squares` squares across the uv bounding box.
-    pub fn checkerboard(squares: u32) -> Self {
+    /// The texture drawing `pattern` in the default light and dark colours.
+    pub fn of(pattern: Pattern) -> Self {
         Texture {
-            pattern: Pattern::Checkerboard { squares },
+            pattern,
             light: Texture::LIGHT,
             dark: Texture::DARK,
         }
+    }
+
+    /// A checkerboard with `squares` squares across the uv bounding box.
+    pub fn checkerboard(squares: u32) -> Self {
+        Texture::of(Pattern::Checkerboard { squares })
     }
 
     /// A checkerboard of squares of side `side` with a corner at `origin`
     /// ([`Pattern::AnchoredCheckerboard`]).
     pub fn anchored_checkerboard(origin: [f64; 2], side: f64) -> Self {
-        Texture {
-            pattern: Pattern::AnchoredCheckerboard { origin, side },
-            light: Texture::LIGHT,
-            dark: Texture::DARK,
-        }
+        Texture::of(Pattern::AnchoredCheckerboard { origin, side })
     }
 
     /// A polar grid of `rings` evenly spaced rings and `rays` rays around the origin.
     pub fn polar_grid(rings: u32, rays: u32) -> Self {
-        Texture {
-            pattern: Pattern::PolarGrid {
-                rings,
-                rays,
-                centre: [0.0, 0.0],
-                logarithmic: false,
-            },
-            light: Texture::LIGHT,
-            dark: Texture::DARK,
-        }
+        Texture::polar(rings, rays, false)
+    }
+
+    /// A polar grid of `rings` rings evenly spaced in `log r` and `rays` rays around the origin.
+    pub fn log_polar_grid(rings: u32, rays: u32) -> Self {
+        Texture::polar(rings, rays, true)
+    }
+
+    fn polar(rings: u32, rays: u32, logarithmic: bool) -> Self {
+        Texture::of(Pattern::PolarGrid {
+            rings,
+            rays,
+            centre: [0.0, 0.0],
+            logarithmic,
+        })
     }
 
     /// Binds the pattern to the texture coordinates it will be evaluated on (their bounding box or radius).
@@ -268,15 +274,7 @@ mod tests {
 
     #[test]
     fn logarithmic_rings_have_conformal_ratio() {
-        let tex = Texture {
-            pattern: Pattern::PolarGrid {
-                rings: 5,
-                rays: 8,
-                centre: [0.0, 0.0],
-                logarithmic: true,
-            },
-            ..Texture::default()
-        };
+        let tex = Texture::log_polar_grid(5, 8);
         let t = tex.resolve(&[[1.0, 0.0]]).expect("valid");
         // Just inside and outside the ring at r = exp(-2 pi / 8), along a ray inside sector 0.
         let r = (-std::f64::consts::TAU / 8.0).exp();

@@ -5,7 +5,7 @@ mod common;
 use koebe_viz::{
     render_circles, render_layout, render_layout_heat_map, render_poincare_disk, render_sphere,
     render_surface, Circle, CirclesOptions, ColorScale, Coloring, Colormap, LayoutOptions,
-    Lighting, Pattern, Picture, PoincareOptions, Rgb, SphereOptions, SurfaceOptions, Texture, View,
+    Lighting, Picture, PoincareOptions, Rgb, SphereOptions, SurfaceOptions, Texture, View,
     VizError,
 };
 
@@ -41,10 +41,7 @@ fn small_layout() -> LayoutOptions {
 #[test]
 fn same_input_gives_same_bytes_whatever_the_thread_count() {
     let torus = common::torus(96, 48, 1.0, 0.4);
-    let coloring = Coloring::Texture {
-        uv: &torus.uv,
-        texture: Texture::checkerboard(12),
-    };
+    let coloring = common::checkerboard(&torus, 12);
     let options = SurfaceOptions {
         width: 300,
         height: 260,
@@ -110,15 +107,7 @@ fn checkerboard_of_identity_uv_has_the_right_square_colours() {
 #[test]
 fn polar_grid_alternates_between_rings_and_rays() {
     let disk = common::disk(12);
-    let texture = Texture {
-        pattern: Pattern::PolarGrid {
-            rings: 4,
-            rays: 8,
-            centre: [0.0, 0.0],
-            logarithmic: false,
-        },
-        ..Texture::default()
-    };
+    let texture = Texture::polar_grid(4, 8);
     let pic = render_layout(
         &disk.coords,
         &disk.triangles,

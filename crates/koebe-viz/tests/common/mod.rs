@@ -214,3 +214,19 @@ pub fn qc_distortion(src: [[f64; 2]; 3], dst: [[f64; 2]; 3]) -> f64 {
         (a + b) / (a - b)
     }
 }
+
+/// The output directory an example names as its first argument, created (the examples'
+/// `<output directory>`; `usage` is the message when it is missing).
+pub fn output_dir(usage: &str) -> Result<std::path::PathBuf, Box<dyn std::error::Error>> {
+    let dir = std::path::PathBuf::from(std::env::args().nth(1).ok_or(usage)?);
+    std::fs::create_dir_all(&dir)?;
+    Ok(dir)
+}
+
+/// `surface` coloured by a checkerboard of `squares` squares across its uv coordinates.
+pub fn checkerboard(surface: &Surface, squares: u32) -> koebe_viz::Coloring<'_> {
+    koebe_viz::Coloring::Texture {
+        uv: &surface.uv,
+        texture: koebe_viz::Texture::checkerboard(squares),
+    }
+}
