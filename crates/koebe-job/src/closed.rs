@@ -7,7 +7,6 @@ use crate::measure::{measure_hyperbolic, measure_torus};
 use crate::options::{self, TorusDomain};
 use crate::pictures;
 use crate::report::{with_distortion, ReportHead};
-use crate::Stage;
 use koebe_conformal::hyperbolic::{
     hyperbolic_uniformization, DiskMobius, HyperbolicMap, HyperbolicOptions,
 };
@@ -19,16 +18,11 @@ use koebe_viz::{
     Picture,
 };
 use serde_json::{json, Value};
-use std::time::Instant;
 
 /// `torus`: the map onto the flat torus `C / (Z + tau Z)`, written on the cut `options.domain`.
 pub(crate) fn torus(run: &mut Run<'_>, options: &options::Torus) -> Result<Value, JobError> {
-    let (mesh, label) = (run.mesh, run.label);
-    run.stage(Stage::Mapping)?;
-    let start = Instant::now();
-    let map = torus_map(mesh).context(|| format!("torus map of {label}"))?;
-    let seconds = start.elapsed().as_secs_f64();
-    run.stage(Stage::Measuring)?;
+    let label = run.label;
+    let (map, head) = run.map("torus map", torus_map)?;
     let periods = map.deck_transformations();
     let (out_vertices, out_faces) = match options.domain {
         TorusDomain::Cut => {
@@ -57,7 +51,6 @@ pub(crate) fn torus(run: &mut Run<'_>, options: &options::Torus) -> Result<Value
         let lattice = lattice_texture_coordinates(&map.uv, corner, periods);
         pictures::surface_texture(&map.cut.mesh, &lattice, lattice_checkerboard())
     })?;
-    let head = ReportHead::new(Some(label), mesh, seconds);
     let measured = measure_torus(&head, &map, options.domain, (out_vertices, out_faces))?;
     Ok(run.measured(measured))
 }
@@ -92,14 +85,10 @@ pub fn torus_report(
 
 /// `hyperbolic`: the fundamental polygon in the Poincare disk and its Fuchsian group.
 pub(crate) fn hyperbolic(run: &mut Run<'_>) -> Result<Value, JobError> {
-    let (mesh, label) = (run.mesh, run.label);
-    run.stage(Stage::Mapping)?;
-    let start = Instant::now();
-    let map = hyperbolic_uniformization(mesh, &HyperbolicOptions::default())
-        .context(|| format!("hyperbolic uniformization of {label}"))?;
-    let seconds = start.elapsed().as_secs_f64();
-    run.stage(Stage::Measuring)?;
-    let measured = measure_hyperbolic(&ReportHead::new(Some(label), mesh, seconds), &map)?;
+    let (map, head) = run.map("hyperbolic uniformization", |mesh| {
+        hyperbolic_uniformization(mesh, &HyperbolicOptions::default())
+    })?;
+    let measured = measure_hyperbolic(&head, &map)?;
     run.planar_map(&map.cut.mesh, &map.positions)?;
     let boundary = if run.outputs.png.is_some() {
         polygon_boundary(&map)?

@@ -1,9 +1,10 @@
 //! The job value, its serialized form and its run.
 
-use crate::error::JobError;
+use crate::error::{Context, JobError};
 use crate::measure::Measured;
 use crate::options;
 use crate::output::{ensure_not_input, Outputs, Staging};
+use crate::report::ReportHead;
 use crate::unused::Expansion;
 use crate::{JobOutcome, RunContext, Stage};
 use koebe_conformal::DistortionReport;
@@ -13,6 +14,7 @@ use koebe_viz::{Picture, VizError};
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 /// The map commands a job can run, by their command-line names.
 pub const COMMANDS: &[&str] = &[
@@ -213,7 +215,24 @@ pub(crate) struct Run<'a> {
     context: &'a RunContext,
 }
 
-impl Run<'_> {
+impl<'a> Run<'a> {
+    /// Computes the map of the run's mesh: `map` in the mapping stage, timed, a failure named
+    /// "`what` of LABEL"; then enters the measuring stage. Returns the map and the head of its
+    /// report (the mesh's name, the mesh, the map's seconds).
+    pub fn map<T, E: Into<JobError>>(
+        &self,
+        what: &str,
+        map: impl FnOnce(&'a TriMesh) -> Result<T, E>,
+    ) -> Result<(T, ReportHead<'a>), JobError> {
+        let (mesh, label) = (self.mesh, self.label);
+        self.stage(Stage::Mapping)?;
+        let start = Instant::now();
+        let mapped = map(mesh).context(|| format!("{what} of {label}"))?;
+        let head = ReportHead::new(Some(label), mesh, start.elapsed().as_secs_f64());
+        self.stage(Stage::Measuring)?;
+        Ok((mapped, head))
+    }
+
     /// Reports a stage of the map (and stops if cancelled).
     pub fn stage(&self, stage: Stage) -> Result<(), JobError> {
         self.context.checkpoint(stage, self.label)

@@ -15,7 +15,6 @@ use koebe_conformal::DistortionReport;
 use koebe_mesh::io::{read_landmark_file, read_overlay, WriteOptions};
 use koebe_mesh::TriMesh;
 use serde_json::{json, Value};
-use std::time::Instant;
 
 /// Maps the closed genus-0 surface onto the sphere with `options`, measures it, writes the
 /// sphere (`map`), the two-sided picture (`png`, with `<png>.overlay.png` for an overlay), the
@@ -67,17 +66,10 @@ pub(crate) fn sphere(run: &mut Run<'_>, options: &options::Sphere) -> Result<Val
             Center::None => SphereCenter::None,
         })
         .with_landmarks(landmarks);
-    run.stage(Stage::Mapping)?;
-    let start = Instant::now();
-    let map = spherical_conformal_map(mesh, &sphere_options)
-        .context(|| format!("sphere map of {label}"))?;
-    let seconds = start.elapsed().as_secs_f64();
-    run.stage(Stage::Measuring)?;
-    let measured = measure_sphere(
-        &ReportHead::new(Some(label), mesh, seconds),
-        options.refine,
-        &map,
-    )?;
+    let (map, head) = run.map("sphere map", |mesh| {
+        spherical_conformal_map(mesh, &sphere_options)
+    })?;
+    let measured = measure_sphere(&head, options.refine, &map)?;
     let distortion = &measured.distortion;
     if let Some(path) = run.outputs.map.as_deref() {
         let sphere = mesh.with_positions(map.positions.clone())?;
