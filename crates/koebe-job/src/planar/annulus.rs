@@ -1,30 +1,24 @@
 //! `annulus`: the map of a genus-0 surface with two boundary loops onto a round annulus.
 
-use crate::error::{Context, JobError};
+use crate::error::JobError;
 use crate::job::Run;
 use crate::measure::measure_annulus;
 use crate::options;
 use crate::pictures;
 use crate::report::{with_distortion, ReportHead};
-use crate::Stage;
 use koebe_conformal::annulus::{annulus_map, AnnulusMap, AnnulusOptions};
 use koebe_conformal::DistortionReport;
 use koebe_viz::conformal_polar_grid;
 use serde_json::{json, Value};
-use std::time::Instant;
 
 /// `annulus`: the map onto `{r < |z| < 1}`.
 pub(crate) fn annulus(run: &mut Run<'_>, options: &options::Annulus) -> Result<Value, JobError> {
-    let (mesh, label) = (run.mesh, run.label);
+    let mesh = run.mesh;
     let annulus_options = AnnulusOptions {
         outer_loop: options.outer_loop,
     };
-    run.stage(Stage::Mapping)?;
-    let start = Instant::now();
-    let map = annulus_map(mesh, &annulus_options).context(|| format!("annulus map of {label}"))?;
-    let seconds = start.elapsed().as_secs_f64();
-    run.stage(Stage::Measuring)?;
-    let measured = measure_annulus(&ReportHead::new(Some(label), mesh, seconds), &map)?;
+    let (map, head) = run.map("annulus map", |mesh| annulus_map(mesh, &annulus_options))?;
+    let measured = measure_annulus(&head, &map)?;
     run.planar_map(mesh, &map.uv)?;
     let grid = conformal_polar_grid(map.inner_radius);
     run.png(|| {

@@ -1,16 +1,14 @@
 //! `disk --method area-preserving`: the optimal transport of the conformal disk map.
 
-use crate::error::{Context, JobError};
+use crate::error::JobError;
 use crate::job::Run;
 use crate::measure::measure_area_preserving;
 use crate::options::{self, Method};
 use crate::pictures;
 use crate::report::{with_certificate, ReportHead};
-use crate::Stage;
 use koebe_conformal::transport::{area_preserving_map, AreaPreservingMap, AreaPreservingOptions};
 use koebe_conformal::DistortionReport;
 use serde_json::{json, Value};
-use std::time::Instant;
 
 /// `disk --method area-preserving`: the optimal transport of the conformal disk map
 /// ([`area_preserving_map`]).
@@ -26,18 +24,14 @@ pub(super) fn area_preserving(
                     .to_string(),
         });
     }
-    let (mesh, label) = (run.mesh, run.label);
+    let mesh = run.mesh;
     let ap_options = AreaPreservingOptions {
         curvature: options.curvature.unwrap_or(0.0),
         ..AreaPreservingOptions::default()
     };
-    run.stage(Stage::Mapping)?;
-    let start = Instant::now();
-    let map = area_preserving_map(mesh, &ap_options)
-        .context(|| format!("area-preserving map of {label}"))?;
-    let seconds = start.elapsed().as_secs_f64();
-    run.stage(Stage::Measuring)?;
-    let head = ReportHead::new(Some(label), mesh, seconds);
+    let (map, head) = run.map("area-preserving map", |mesh| {
+        area_preserving_map(mesh, &ap_options)
+    })?;
     let measured = measure_area_preserving(&head, &map, ap_options.curvature)?;
     let area = &measured.distortion.per_face.log_area_ratio;
     run.planar_map(mesh, &map.uv)?;

@@ -1,36 +1,31 @@
 //! `circle-domain`: the map of a genus-0 surface with boundary onto the unit disk minus round
 //! disks.
 
-use crate::error::{Context, JobError};
+use crate::error::JobError;
 use crate::job::Run;
 use crate::measure::measure_circle_domain;
 use crate::options;
 use crate::pictures;
 use crate::report::{with_distortion, ReportHead};
-use crate::Stage;
 use koebe_conformal::circle_domain::{circle_domain_map, CircleDomainMap, CircleDomainOptions};
 use koebe_conformal::DistortionReport;
 use koebe_viz::conformal_polar_grid;
 use serde_json::{json, Value};
-use std::time::Instant;
 
 /// `circle-domain`: the map onto the unit disk minus round disks (Koebe's iteration).
 pub(crate) fn circle_domain(
     run: &mut Run<'_>,
     options: &options::CircleDomain,
 ) -> Result<Value, JobError> {
-    let (mesh, label) = (run.mesh, run.label);
+    let mesh = run.mesh;
     let domain_options = CircleDomainOptions {
         outer_loop: options.outer_loop,
         ..CircleDomainOptions::default()
     };
-    run.stage(Stage::Mapping)?;
-    let start = Instant::now();
-    let map = circle_domain_map(mesh, &domain_options)
-        .context(|| format!("circle domain map of {label}"))?;
-    let seconds = start.elapsed().as_secs_f64();
-    run.stage(Stage::Measuring)?;
-    let measured = measure_circle_domain(&ReportHead::new(Some(label), mesh, seconds), &map)?;
+    let (map, head) = run.map("circle domain map", |mesh| {
+        circle_domain_map(mesh, &domain_options)
+    })?;
+    let measured = measure_circle_domain(&head, &map)?;
     run.planar_map(mesh, &map.uv)?;
     let circles: Vec<([f64; 2], f64)> = map.circles.iter().map(|c| (c.center, c.radius)).collect();
     let smallest = circles.iter().map(|c| c.1).fold(1.0, f64::min);

@@ -10,7 +10,6 @@ use crate::options::{self, Method};
 use crate::pictures;
 use crate::precision::beyond_double_precision;
 use crate::report::{with_certificate, ReportHead};
-use crate::Stage;
 use koebe_conformal::quadrilateral::equal_arc_corners;
 use koebe_conformal::sides::{split_circle_ears, split_polygon_sides};
 use koebe_conformal::{
@@ -21,7 +20,6 @@ use koebe_mesh::TriMesh;
 use serde_json::{json, Value};
 use std::f64::consts::FRAC_PI_2;
 use std::path::Path;
-use std::time::Instant;
 
 /// `disk`: the map of a topological disk by `options.method`.
 pub(crate) fn disk(run: &mut Run<'_>, options: &options::Disk) -> Result<Value, JobError> {
@@ -54,13 +52,8 @@ pub(crate) fn disk(run: &mut Run<'_>, options: &options::Disk) -> Result<Value, 
         disk_options = disk_options.with_boundary(boundary);
     }
     let (input, label) = (run.mesh, run.label);
-    run.stage(Stage::Mapping)?;
-    let start = Instant::now();
-    let sided =
-        disk_map_on_sides(input, &disk_options).context(|| format!("{method} map of {label}"))?;
-    let seconds = start.elapsed().as_secs_f64();
-    run.stage(Stage::Measuring)?;
-    let head = ReportHead::new(Some(label), input, seconds);
+    let what = format!("{method} map");
+    let (sided, head) = run.map(&what, |mesh| disk_map_on_sides(mesh, &disk_options))?;
     let measured = measure_disk(&head, method, &sided)?;
     if sided.polygon {
         let what = format!("{method} map onto a polygon");

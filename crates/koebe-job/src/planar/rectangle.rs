@@ -9,7 +9,6 @@ use crate::options;
 use crate::pictures;
 use crate::precision::beyond_double_precision;
 use crate::report::{with_distortion, ReportHead};
-use crate::Stage;
 use koebe_conformal::annulus::{annulus_map, AnnulusMap, AnnulusOptions};
 use koebe_conformal::quadrilateral::{equal_arc_corners, quadrilateral_map, QuadrilateralMap};
 use koebe_conformal::sides::split_dividing_edges;
@@ -20,7 +19,6 @@ use koebe_mesh::TriMesh;
 use koebe_viz::Texture;
 use serde_json::{json, Value};
 use std::f64::consts::TAU;
-use std::time::Instant;
 
 /// `rectangle`: a disk with four corners, or a tube cut along its shortest seam, onto a
 /// rectangle.
@@ -40,13 +38,10 @@ pub(crate) fn rectangle(
             })
         }
     };
-    run.stage(Stage::Mapping)?;
-    let start = Instant::now();
     let (out_mesh, uv, module, measured) = match corners {
         Some(corners) => {
-            let map = quadrilateral_map(mesh, corners)
-                .context(|| format!("quadrilateral map of {label}"))?;
-            let head = ReportHead::new(Some(label), mesh, start.elapsed().as_secs_f64());
+            let (map, head) =
+                run.map("quadrilateral map", |mesh| quadrilateral_map(mesh, corners))?;
             let measured = measure_quadrilateral(&head, &map)?;
             let precision =
                 beyond_double_precision("rectangle map", label, &measured.distortion, ADVICE);
@@ -57,14 +52,11 @@ pub(crate) fn rectangle(
             (on, map.uv, map.module, measured)
         }
         None => {
-            let tube =
-                tube_rectangle(mesh).context(|| format!("rectangle map of the tube {label}"))?;
-            let head = ReportHead::new(Some(label), mesh, start.elapsed().as_secs_f64());
+            let (tube, head) = run.map("rectangle map of the tube", tube_rectangle)?;
             let measured = measure_tube(&head, &tube)?;
             (tube.mesh, tube.uv, tube.module, measured)
         }
     };
-    run.stage(Stage::Measuring)?;
     run.planar_map(&out_mesh, &uv)?;
     // Squares anchored at the corner 0: 16 across the longer side.
     let squares = Texture::anchored_checkerboard([0.0, 0.0], module.max(1.0) / 16.0);

@@ -1,12 +1,11 @@
 //! `slit`: the circular and parallel slit maps of a genus-0 surface with boundary.
 
-use crate::error::{Context, JobError};
+use crate::error::JobError;
 use crate::job::Run;
 use crate::measure::{measure_circular_slit, measure_parallel_slit};
 use crate::options::{self, SlitKind};
 use crate::pictures;
 use crate::report::{with_distortion, ReportHead};
-use crate::Stage;
 use koebe_conformal::slit::{
     circular_slit_map, parallel_slit_map, CircularSlitMap, ParallelSlitMap, SlitOptions,
 };
@@ -15,26 +14,21 @@ use koebe_mesh::TriMesh;
 use koebe_viz::{conformal_polar_grid, Texture};
 use serde_json::{json, Value};
 use std::f64::consts::TAU;
-use std::time::Instant;
 
 /// `slit`: the map onto a circular slit domain, or its logarithm on the surface cut along a seam
 /// (a parallel slit domain).
 pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, JobError> {
-    let (mesh, label) = (run.mesh, run.label);
+    let mesh = run.mesh;
     let slit_options = SlitOptions {
         outer_loop: options.outer_loop,
         inner_loop: options.inner_loop,
     };
-    run.stage(Stage::Mapping)?;
-    let start = Instant::now();
     let (measured, out_mesh, uv, curves, texture, circles, title) = match options.kind {
         SlitKind::Circular => {
-            let map = circular_slit_map(mesh, &slit_options)
-                .context(|| format!("circular slit map of {label}"))?;
-            let seconds = start.elapsed().as_secs_f64();
-            run.stage(Stage::Measuring)?;
-            let measured =
-                measure_circular_slit(&ReportHead::new(Some(label), mesh, seconds), &map)?;
+            let (map, head) = run.map("circular slit map", |mesh| {
+                circular_slit_map(mesh, &slit_options)
+            })?;
+            let measured = measure_circular_slit(&head, &map)?;
             let arcs = map
                 .slits
                 .iter()
@@ -47,12 +41,10 @@ pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, 
             (measured, None, map.uv, arcs, grid, circles, title)
         }
         SlitKind::Parallel => {
-            let map = parallel_slit_map(mesh, &slit_options)
-                .context(|| format!("parallel slit map of {label}"))?;
-            let seconds = start.elapsed().as_secs_f64();
-            run.stage(Stage::Measuring)?;
-            let measured =
-                measure_parallel_slit(&ReportHead::new(Some(label), mesh, seconds), &map)?;
+            let (map, head) = run.map("parallel slit map", |mesh| {
+                parallel_slit_map(mesh, &slit_options)
+            })?;
+            let measured = measure_parallel_slit(&head, &map)?;
             let segments = map
                 .slits
                 .iter()
