@@ -10,7 +10,7 @@ use crate::{JobOutcome, RunContext, Stage};
 use koebe_conformal::DistortionReport;
 use koebe_mesh::io::read_mesh_with_limits;
 use koebe_mesh::TriMesh;
-use koebe_viz::{Picture, VizError};
+use koebe_viz::{Picture, Texture, VizError};
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 use std::path::{Path, PathBuf};
@@ -271,6 +271,23 @@ impl<'a> Run<'a> {
     pub fn measured(&mut self, measured: Measured) -> Value {
         self.distortion = Some(measured.distortion.report);
         measured.report
+    }
+
+    /// Finishes a planar map whose pictures show `texture` at its coordinates: stages the map
+    /// `uv` of `mesh`, the `--png` picture `png` draws and the `--render` picture of the surface
+    /// with `texture` at `uv`, and returns the report of `measured`.
+    pub fn textured_planar(
+        &mut self,
+        mesh: &TriMesh,
+        uv: &[[f64; 2]],
+        texture: Texture,
+        png: impl FnOnce() -> Result<Picture, VizError>,
+        measured: Measured,
+    ) -> Result<Value, JobError> {
+        self.planar_map(mesh, uv)?;
+        self.png(png)?;
+        self.render(|| crate::pictures::surface_texture(mesh, uv, texture))?;
+        Ok(self.measured(measured))
     }
 
     /// Stages the planar map `uv` of `mesh` as the `map` output, if asked for.

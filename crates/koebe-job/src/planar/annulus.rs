@@ -19,20 +19,12 @@ pub(crate) fn annulus(run: &mut Run<'_>, options: &options::Annulus) -> Result<V
     };
     let (map, head) = run.map("annulus map", |mesh| annulus_map(mesh, &annulus_options))?;
     let measured = measure_annulus(&head, &map)?;
-    run.planar_map(mesh, &map.uv)?;
     let grid = conformal_polar_grid(map.inner_radius);
-    run.png(|| {
-        pictures::layout_with_circles(
-            mesh.triangles(),
-            &map.uv,
-            grid,
-            &[([0.0, 0.0], 1.0), ([0.0, 0.0], map.inner_radius)],
-            Vec::new(),
-            &format!("annulus, modulus {:.4}", map.modulus),
-        )
-    })?;
-    run.render(|| pictures::surface_texture(mesh, &map.uv, grid))?;
-    Ok(run.measured(measured))
+    let circles = [([0.0, 0.0], 1.0), ([0.0, 0.0], map.inner_radius)];
+    let title = format!("annulus, modulus {:.4}", map.modulus);
+    let png =
+        || pictures::layout_with_circles(mesh.triangles(), &map.uv, grid, &circles, vec![], &title);
+    run.textured_planar(mesh, &map.uv, grid, png, measured)
 }
 
 /// The report of `koebe annulus`: the map `map` of the mesh of `head`, with its distortion `d`.

@@ -26,22 +26,13 @@ pub(crate) fn circle_domain(
         circle_domain_map(mesh, &domain_options)
     })?;
     let measured = measure_circle_domain(&head, &map)?;
-    run.planar_map(mesh, &map.uv)?;
     let circles: Vec<([f64; 2], f64)> = map.circles.iter().map(|c| (c.center, c.radius)).collect();
     let smallest = circles.iter().map(|c| c.1).fold(1.0, f64::min);
     let grid = conformal_polar_grid(smallest);
-    run.png(|| {
-        pictures::layout_with_circles(
-            mesh.triangles(),
-            &map.uv,
-            grid,
-            &circles,
-            Vec::new(),
-            &format!("circle domain, {} holes", circles.len().saturating_sub(1)),
-        )
-    })?;
-    run.render(|| pictures::surface_texture(mesh, &map.uv, grid))?;
-    Ok(run.measured(measured))
+    let title = format!("circle domain, {} holes", circles.len().saturating_sub(1));
+    let png =
+        || pictures::layout_with_circles(mesh.triangles(), &map.uv, grid, &circles, vec![], &title);
+    run.textured_planar(mesh, &map.uv, grid, png, measured)
 }
 
 /// The report of `koebe circle-domain`: the map `map` of the mesh of `head`, with its distortion

@@ -57,19 +57,11 @@ pub(crate) fn rectangle(
             (tube.mesh, tube.uv, tube.module, measured)
         }
     };
-    run.planar_map(&out_mesh, &uv)?;
     // Squares anchored at the corner 0: 16 across the longer side.
     let squares = Texture::anchored_checkerboard([0.0, 0.0], module.max(1.0) / 16.0);
-    run.png(|| {
-        pictures::layout_texture(
-            out_mesh.triangles(),
-            &uv,
-            squares,
-            &format!("rectangle, module {module:.4}"),
-        )
-    })?;
-    run.render(|| pictures::surface_texture(&out_mesh, &uv, squares))?;
-    Ok(run.measured(measured))
+    let title = format!("rectangle, module {module:.4}");
+    let png = || pictures::layout_texture(out_mesh.triangles(), &uv, squares, &title);
+    run.textured_planar(&out_mesh, &uv, squares, png, measured)
 }
 
 /// The report of `koebe rectangle --corners`: the map `map` of the disk of `head` onto a rectangle,

@@ -58,12 +58,10 @@ pub(crate) fn slit(run: &mut Run<'_>, options: &options::Slit) -> Result<Value, 
         }
     };
     let out_mesh: &TriMesh = out_mesh.as_ref().unwrap_or(mesh);
-    run.planar_map(out_mesh, &uv)?;
-    run.png(|| {
+    let png = || {
         pictures::layout_with_circles(out_mesh.triangles(), &uv, texture, &circles, curves, title)
-    })?;
-    run.render(|| pictures::surface_texture(out_mesh, &uv, texture))?;
-    Ok(run.measured(measured))
+    };
+    run.textured_planar(out_mesh, &uv, texture, png, measured)
 }
 
 /// The report of `koebe slit --kind circular`: the map `map` of the mesh of `head`, with its
