@@ -54,7 +54,7 @@ pub use sphere::{
     SphereRegistrationOptions, SphereRegistrationReport,
 };
 pub use teichmuller::{
-    teichmuller_iterate, teichmuller_map, TeichmullerMap, TeichmullerOptions, TeichmullerProgress,
-    TeichmullerReport,
+    teichmuller_iterate, teichmuller_map, BeltramiMeasures, TeichmullerMap, TeichmullerOptions,
+    TeichmullerProgress, TeichmullerReport,
 };
 pub use tps::ThinPlateSpline;

@@ -14,12 +14,12 @@
 //! The baseline is the thin-plate spline through the same landmarks in the same disks
 //! ([`crate::tps`]), composed with the target the same way.
 
-use crate::beltrami::{beltrami_coefficient, teichmuller_distance};
+use crate::beltrami::beltrami_coefficient;
 use crate::error::QcError;
 use crate::holes::fill_inner_holes;
 use crate::lbs::{BeltramiSolver, MapConstraints};
 use crate::teichmuller::{
-    count_folds, teichmuller_iterate, TeichmullerOptions, TeichmullerProgress,
+    count_folds, teichmuller_iterate, BeltramiMeasures, TeichmullerOptions, TeichmullerProgress,
 };
 use crate::tps::ThinPlateSpline;
 use koebe_conformal::normalize::DiskAutomorphism;
@@ -62,20 +62,9 @@ pub struct RegistrationOptions {
 /// How a registration came out (the figures of `koebe register --report`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RegistrationReport {
-    /// Folded faces of the map between the disks.
-    pub folds: usize,
-    /// Whether the map between the disks has no fold.
-    pub homeomorphism: bool,
-    /// Area-weighted mean `|mu|` of the map between the disks.
-    pub mu_mean: f64,
-    /// Largest `|mu|`.
-    pub mu_max: f64,
-    /// Area-weighted standard deviation of `|mu|`.
-    pub mu_std: f64,
-    /// `k` of the Teichmuller map (its mean `|mu|`).
-    pub k: f64,
-    /// `1/2 log((1 + k) / (1 - k))`.
-    pub teichmuller_distance: f64,
+    /// The folds and `|mu|` of the map between the disks (`k` that of the Teichmuller map).
+    #[serde(flatten)]
+    pub measures: BeltramiMeasures,
     /// Largest distance on the target surface between a mapped source landmark and its target
     /// landmark (target units).
     pub landmark_error_max: f64,
@@ -278,13 +267,7 @@ pub fn register_disk(
     };
     let r = &map.report;
     let report = RegistrationReport {
-        folds: r.folds,
-        homeomorphism: r.homeomorphism,
-        mu_mean: r.mu_mean,
-        mu_max: r.mu_max,
-        mu_std: r.mu_std,
-        k: r.k,
-        teichmuller_distance: teichmuller_distance(r.k),
+        measures: r.measures(),
         landmark_error_max: landmark_errors.iter().copied().fold(0.0, f64::max),
         landmark_error_mean: landmark_errors.iter().sum::<f64>() / landmark_errors.len() as f64,
         vertex_error_mean: truth(&points),

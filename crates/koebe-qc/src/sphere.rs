@@ -19,7 +19,7 @@
 //!
 //! The baseline is the thin-plate spline through the same landmarks in the same chart.
 
-use crate::beltrami::{beltrami_coefficient, teichmuller_distance};
+use crate::beltrami::beltrami_coefficient;
 use crate::error::QcError;
 use crate::features::{
     match_features, standardize, FeatureField, FeatureOptions, FeaturePair, FeatureReport,
@@ -28,7 +28,7 @@ use crate::lbs::{BeltramiSolver, MapConstraints};
 use crate::register::{Registration, RegistrationPrior};
 use crate::spherical::{angle, distance, inverse_stereo, stereo, unit, Rotation, SphereLocator};
 use crate::teichmuller::{
-    count_folds, modulus_statistics, teichmuller_iterate, TeichmullerOptions, TeichmullerProgress,
+    count_folds, teichmuller_iterate, BeltramiMeasures, TeichmullerOptions, TeichmullerProgress,
 };
 use crate::tps::ThinPlateSpline;
 use koebe_conformal::sphere::{fit_mobius_to_landmarks, spherical_conformal_map, SphereOptions};
@@ -80,20 +80,9 @@ impl Default for SphereRegistrationOptions {
 /// How a sphere registration came out.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SphereRegistrationReport {
-    /// Folded faces of the map in the chart (the cap keeps the identity and has none).
-    pub folds: usize,
-    /// Whether the map has no fold.
-    pub homeomorphism: bool,
-    /// Area-weighted mean `|mu|` in the chart.
-    pub mu_mean: f64,
-    /// Largest `|mu|`.
-    pub mu_max: f64,
-    /// Area-weighted standard deviation of `|mu|`.
-    pub mu_std: f64,
-    /// `k` of the map (its mean `|mu|`).
-    pub k: f64,
-    /// `1/2 log((1 + k) / (1 - k))`.
-    pub teichmuller_distance: f64,
+    /// The folds and `|mu|` of the map in the chart (the cap keeps the identity and has no fold).
+    #[serde(flatten)]
+    pub measures: BeltramiMeasures,
     /// Constrained source vertices (landmark points and curve vertices).
     pub constrained: usize,
     /// Largest distance on the target surface between a constrained vertex's image and where it
@@ -306,7 +295,7 @@ pub fn register_sphere_with_features(
         }
     };
     let folds = count_folds(&chart_map, &chart.triangles);
-    let (mu_mean, mu_std, mu_max) = modulus_statistics(&chart_mu, &solver.face_areas());
+    let measures = BeltramiMeasures::new(folds, &chart_mu, &solver.face_areas());
 
     // Back onto the sphere: the cap keeps the identity.
     let back = |chart_map: &[[f64; 2]]| -> Vec<[f64; 3]> {
@@ -350,13 +339,7 @@ pub fn register_sphere_with_features(
     }
     let r = &map.report;
     let report = SphereRegistrationReport {
-        folds,
-        homeomorphism: folds == 0,
-        mu_mean,
-        mu_max,
-        mu_std,
-        k: mu_mean,
-        teichmuller_distance: teichmuller_distance(mu_mean),
+        measures,
         constrained: pinned.len(),
         landmark_error_max: landmark_errors.iter().copied().fold(0.0, f64::max),
         landmark_error_mean: mean(landmark_errors),

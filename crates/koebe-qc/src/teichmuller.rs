@@ -296,6 +296,59 @@ fn mean_modulus(mu: &[Complex64], areas: &[f64]) -> f64 {
     modulus_statistics(mu, areas).0
 }
 
+/// What a registration reports first about its map: the folds and the size of the Beltrami
+/// coefficient `mu` (area-weighted statistics of `|mu|`, `k` and the Teichmuller distance
+/// `1/2 log((1 + k) / (1 - k))` of Lui et al. 2014, section 2).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct BeltramiMeasures {
+    /// Folded faces of the map.
+    pub folds: usize,
+    /// Whether the map has no fold (a piecewise linear homeomorphism onto its image).
+    pub homeomorphism: bool,
+    /// Area-weighted mean `|mu|`.
+    pub mu_mean: f64,
+    /// Largest `|mu|`.
+    pub mu_max: f64,
+    /// Area-weighted standard deviation of `|mu|`.
+    pub mu_std: f64,
+    /// `k` of the map: its mean `|mu|` (for a Teichmuller map, its constant `|mu|`).
+    pub k: f64,
+    /// `1/2 log((1 + k) / (1 - k))`.
+    pub teichmuller_distance: f64,
+}
+
+impl BeltramiMeasures {
+    /// The measures of a map with `folds` folded faces and the Beltrami coefficient `mu` per
+    /// face of area `areas` (`k` is the mean `|mu|`).
+    pub fn new(folds: usize, mu: &[Complex64], areas: &[f64]) -> Self {
+        let (mean, std, max) = modulus_statistics(mu, areas);
+        Self {
+            folds,
+            homeomorphism: folds == 0,
+            mu_mean: mean,
+            mu_max: max,
+            mu_std: std,
+            k: mean,
+            teichmuller_distance: teichmuller_distance(mean),
+        }
+    }
+}
+
+impl TeichmullerReport {
+    /// The Teichmuller map's folds and `|mu|` statistics as a registration reports them.
+    pub fn measures(&self) -> BeltramiMeasures {
+        BeltramiMeasures {
+            folds: self.folds,
+            homeomorphism: self.homeomorphism,
+            mu_mean: self.mu_mean,
+            mu_max: self.mu_max,
+            mu_std: self.mu_std,
+            k: self.k,
+            teichmuller_distance: self.teichmuller_distance,
+        }
+    }
+}
+
 /// Area-weighted mean, standard deviation and the maximum of `|mu|`.
 pub fn modulus_statistics(mu: &[Complex64], areas: &[f64]) -> (f64, f64, f64) {
     let total: f64 = areas.iter().sum();
@@ -443,6 +496,20 @@ mod tests {
     use super::*;
     use crate::lbs::disk_boundary;
     use koebe_testdata::{planar_disk_with_holes, unit_square_grid};
+
+    #[test]
+    fn beltrami_measures_weigh_mu_by_area() {
+        // |mu| = 0.2 on a face of area 1 and 0.6 on one of area 3: mean 0.5, variance
+        // (0.3^2 * 1 + 0.1^2 * 3) / 4 = 0.03.
+        let mu = [Complex64::new(0.0, 0.2), Complex64::new(0.36, -0.48)];
+        let m = BeltramiMeasures::new(0, &mu, &[1.0, 3.0]);
+        assert!((m.mu_mean - 0.5).abs() < 1e-15 && (m.k - 0.5).abs() < 1e-15);
+        assert!((m.mu_std - 0.03f64.sqrt()).abs() < 1e-15);
+        assert!((m.mu_max - 0.6).abs() < 1e-15);
+        assert!((m.teichmuller_distance - 0.5 * 3f64.ln()).abs() < 1e-15);
+        assert!(m.homeomorphism);
+        assert!(!BeltramiMeasures::new(2, &mu, &[1.0, 3.0]).homeomorphism);
+    }
 
     /// The unit disk, boundary fixed, three landmarks moved: points, triangles, constraints and
     /// the landmarks.

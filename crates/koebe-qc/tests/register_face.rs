@@ -79,10 +79,10 @@ fn face_registered_onto_its_jaw_opening_and_smile() {
         "face: size {size:.4}, vertex error {error:.3e} ({:.3}%), baseline {baseline:.3e}, \
          k {:.4}, std {:.4}, iterations {}, folds {}, baseline folds {}, landmark error {:.1e}",
         100.0 * error / size,
-        r.k,
-        r.mu_std,
+        r.measures.k,
+        r.measures.mu_std,
         r.iterations,
-        r.folds,
+        r.measures.folds,
         r.baseline_folds,
         r.landmark_error_max
     );
@@ -91,8 +91,8 @@ fn face_registered_onto_its_jaw_opening_and_smile() {
         "landmark error {}",
         r.landmark_error_max
     );
-    assert_eq!(r.folds, 0);
-    assert!(r.homeomorphism);
+    assert_eq!(r.measures.folds, 0);
+    assert!(r.measures.homeomorphism);
     assert!(
         error < 0.01 * size,
         "mean vertex error {error} of size {size}"
@@ -145,12 +145,12 @@ fn ict_face_with_open_eyes_and_mouth_registered_with_its_68_landmarks() {
         "ICT face: size {size:.3}, vertex error {error:.4e} ({:.3}%), baseline {baseline:.4e}, \
          k {:.4}, folds {}, baseline folds {}",
         100.0 * error / size,
-        r.k,
-        r.folds,
+        r.measures.k,
+        r.measures.folds,
         r.baseline_folds
     );
     assert!(r.landmark_error_max < 1e-9, "{}", r.landmark_error_max);
-    assert_eq!(r.folds, 0);
+    assert_eq!(r.measures.folds, 0);
     assert!(error < 0.01 * size);
     assert!(
         error < baseline,

@@ -207,8 +207,8 @@ fn fsaverage5_pial_onto_white_with_sulcal_curves() {
     let reg = register(&pial, &white, &curves);
     let r = &reg.report;
     eprintln!("{} curves: {r:#?}", curves.len());
-    assert_eq!(r.folds, 0);
-    assert!(r.homeomorphism);
+    assert_eq!(r.measures.folds, 0);
+    assert!(r.measures.homeomorphism);
     assert!(r.landmark_error_max < 1e-9, "{}", r.landmark_error_max);
     let error = r.sphere_error_mean_degrees.unwrap();
     let conformal = r.conformal_error_mean_degrees.unwrap();
@@ -248,7 +248,7 @@ fn fsaverage5_sulcal_depth_matched_between_beltrami_projections() {
     let r = &reg.report;
     eprintln!("{} curves with sulcal depth: {r:#?}", curves.len());
     let plain = register(&pial, &white, &curves).report;
-    assert_eq!(r.folds, 0);
+    assert_eq!(r.measures.folds, 0);
     assert!(r.landmark_error_max < 1e-9, "{}", r.landmark_error_max);
     let feature = r.features.as_ref().unwrap();
     assert!(feature.feature_error_after < feature.feature_error_before);
