@@ -51,34 +51,31 @@ pub fn read_image(path: &Path) -> Result<LoadedImage> {
 /// Writes a grey image with values in `[0, 1]` as 8-bit or (for `bits > 8`) 16-bit grey, PNG or
 /// TIFF by the name's extension.
 pub fn write_image(path: &Path, image: &GreyImage, bits: u8) -> Result<()> {
-    let (w, h) = (image.width() as u32, image.height() as u32);
-    let quantize = |v: f64, top: f64| (v.clamp(0.0, 1.0) * top).round();
     let dynamic = if bits > 8 {
-        let data = image
-            .pixels()
-            .iter()
-            .map(|&v| quantize(v, 65535.0) as u16)
-            .collect();
-        DynamicImage::ImageLuma16(
-            ImageBuffer::<Luma<u16>, Vec<u16>>::from_raw(w, h, data)
-                .ok_or_else(|| anyhow!("image buffer of the wrong size"))?,
-        )
+        DynamicImage::ImageLuma16(grey_buffer(image, 65535.0, |v| v as u16)?)
     } else {
-        let data = image
-            .pixels()
-            .iter()
-            .map(|&v| quantize(v, 255.0) as u8)
-            .collect();
-        DynamicImage::ImageLuma8(
-            ImageBuffer::<Luma<u8>, Vec<u8>>::from_raw(w, h, data)
-                .ok_or_else(|| anyhow!("image buffer of the wrong size"))?,
-        )
+        DynamicImage::ImageLuma8(grey_buffer(image, 255.0, |v| v as u8)?)
     };
     image_format(path)?;
     create_parent(path)?;
     dynamic
         .save(path)
         .with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// The grey levels of `image` (values clamped to `[0, 1]`) on `0..=top`, rounded and cast by `cast`.
+fn grey_buffer<T: image::Primitive>(
+    image: &GreyImage,
+    top: f64,
+    cast: fn(f64) -> T,
+) -> Result<ImageBuffer<Luma<T>, Vec<T>>> {
+    let (w, h) = (image.width() as u32, image.height() as u32);
+    let data = image
+        .pixels()
+        .iter()
+        .map(|&v| cast((v.clamp(0.0, 1.0) * top).round()))
+        .collect();
+    ImageBuffer::from_raw(w, h, data).ok_or_else(|| anyhow!("image buffer of the wrong size"))
 }
 
 /// Refuses an output name for an image that is neither PNG nor TIFF, and one for the field that
