@@ -49,6 +49,20 @@ pub struct FoldRepair {
     pub whole_interior: bool,
 }
 
+impl FoldRepair {
+    /// This report widened to the moves made before the repair, from the map `before` to the
+    /// repaired `uv` of `mesh`: the bad faces counted in `before`, and every vertex where `uv`
+    /// differs from it counted as moved.
+    pub(crate) fn since(mut self, mesh: &TriMesh, before: &[[f64; 2]], uv: &[[f64; 2]]) -> Self {
+        self.bad_faces_before = bad_faces(mesh, before).len();
+        self.moved_vertex_ids = (0..uv.len() as u32)
+            .filter(|&v| uv[v as usize] != before[v as usize])
+            .collect();
+        self.moved_vertices = self.moved_vertex_ids.len();
+        self
+    }
+}
+
 /// The number of `triangles` whose image in `uv` has signed area `<= 0`.
 pub(crate) fn flipped_count(triangles: &[[u32; 3]], uv: &[[f64; 2]]) -> usize {
     triangles

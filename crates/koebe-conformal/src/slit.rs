@@ -92,9 +92,11 @@ pub struct CircularSlitMap {
     pub flipped_faces: usize,
     /// Sparse Cholesky factorizations computed (the Dirichlet block and the pinned Laplacian).
     pub factorizations: usize,
-    /// What the fold repair did: faces the harmonic functions flipped (negative cotan weights
-    /// on obtuse meshes) laid out again by convex combinations with the rest held
-    /// ([`crate::fold_repair::repair_folds`]); all zero when nothing was flipped.
+    /// What the fold repair did: a slit tip in only two faces moved back along its slit (two
+    /// triangles cannot fill the `2 pi` a tip turns by), then faces the harmonic functions
+    /// flipped (negative cotan weights on obtuse meshes) laid out again by convex combinations
+    /// with the rest held ([`crate::fold_repair::repair_folds`]); the moved vertices count both.
+    /// All zero when nothing was flipped.
     pub fold_repair: FoldRepair,
 }
 
@@ -145,9 +147,11 @@ pub struct ParallelSlitMap {
     pub flipped_faces: usize,
     /// Sparse Cholesky factorizations computed.
     pub factorizations: usize,
-    /// What the fold repair did: faces the harmonic functions flipped (negative cotan weights
-    /// on obtuse meshes) laid out again by convex combinations with the rest held
-    /// ([`crate::fold_repair::repair_folds`]); all zero when nothing was flipped.
+    /// What the fold repair did: a slit tip in only two faces moved back along its slit (two
+    /// triangles cannot fill the `2 pi` a tip turns by), then faces the harmonic functions
+    /// flipped (negative cotan weights on obtuse meshes) laid out again by convex combinations
+    /// with the rest held ([`crate::fold_repair::repair_folds`]); the moved vertices count both.
+    /// All zero when nothing was flipped.
     pub fold_repair: FoldRepair,
 }
 
@@ -225,7 +229,7 @@ pub fn circular_slit_map(
     let nv = mesh.vertex_count();
     let loops = &form.topology.boundary_loops;
     let g0 = g[loops[form.outer][0] as usize];
-    let mut uv: Vec<[f64; 2]> = (0..nv)
+    let uv: Vec<[f64; 2]> = (0..nv)
         .map(|v| {
             let m = form.u[v].exp();
             let t = g[v] - g0;
@@ -241,49 +245,61 @@ pub fn circular_slit_map(
             vertex: v,
         });
     }
-    let slits = form
-        .slit_loops()
-        .map(|l| {
-            let mut theta = 0.0;
-            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-            let lp = &loops[l];
-            for (i, &v) in lp.iter().enumerate() {
-                let p = uv[v as usize];
-                let angle = p[1].atan2(p[0]);
-                if i == 0 {
-                    theta = angle;
-                } else {
-                    let q = uv[lp[i - 1] as usize];
-                    let step = angle - q[1].atan2(q[0]);
-                    theta += step - 2.0 * PI * (step / (2.0 * PI)).round();
+    let slits = |uv: &[[f64; 2]]| -> Vec<CircularSlit> {
+        form.slit_loops()
+            .map(|l| {
+                let mut theta = 0.0;
+                let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+                let lp = &loops[l];
+                for (i, &v) in lp.iter().enumerate() {
+                    let p = uv[v as usize];
+                    let angle = p[1].atan2(p[0]);
+                    if i == 0 {
+                        theta = angle;
+                    } else {
+                        let q = uv[lp[i - 1] as usize];
+                        let step = angle - q[1].atan2(q[0]);
+                        theta += step - 2.0 * PI * (step / (2.0 * PI)).round();
+                    }
+                    lo = lo.min(theta);
+                    hi = hi.max(theta);
                 }
-                lo = lo.min(theta);
-                hi = hi.max(theta);
-            }
-            CircularSlit {
-                boundary_loop: l,
-                radius: form.loop_values[l].exp(),
-                angle_start: lo,
-                angle_end: hi,
-            }
-        })
-        .collect();
-    let fold_repair = repair_folds(mesh, &mut uv)?;
-    let flipped_faces = flipped(mesh.triangles(), &uv);
-    crate::progress::report(MAP, 1.0);
-    Ok(CircularSlitMap {
+                CircularSlit {
+                    boundary_loop: l,
+                    radius: form.loop_values[l].exp(),
+                    angle_start: lo,
+                    angle_end: hi,
+                }
+            })
+            .collect()
+    };
+    let mut map = CircularSlitMap {
+        slits: slits(&uv),
         uv,
-        fold_repair,
+        fold_repair: FoldRepair::default(),
         outer_loop: form.outer,
         inner_loop: form.inner,
         inner_radius: form.loop_values[form.inner].exp(),
-        slits,
         conjugate_periods: form.periods.clone(),
         loop_values: form.loop_values.clone(),
         harmonic_residual: form.residual,
-        flipped_faces,
+        flipped_faces: 0,
         factorizations: 2,
-    })
+    };
+    let before = map.uv.clone();
+    // On the arc through a tip: the point of the arc halfway between its neighbours.
+    let tips = open_two_face_tips(mesh, &map.slit_loops(mesh)?, &mut map.uv, |t, a, b| {
+        let c = [a[0] + b[0], a[1] + b[1]];
+        let scale = t[0].hypot(t[1]) / c[0].hypot(c[1]);
+        [c[0] * scale, c[1] * scale]
+    });
+    if !tips.is_empty() {
+        map.slits = slits(&map.uv);
+    }
+    map.fold_repair = repair_folds(mesh, &mut map.uv)?.since(mesh, &before, &map.uv);
+    map.flipped_faces = flipped(mesh.triangles(), &map.uv);
+    crate::progress::report(MAP, 1.0);
+    Ok(map)
 }
 
 /// Maps `mesh` (genus 0, at least two boundary loops), cut along the shortest seam from
@@ -313,7 +329,7 @@ pub fn parallel_slit_map(
     let g = integrate_on_cut(&cut, &form.he, &form.conjugate)?;
     crate::progress::report(MAP, 0.75);
     let g0 = g[loops[form.outer][0] as usize];
-    let mut uv: Vec<[f64; 2]> = cut
+    let uv: Vec<[f64; 2]> = cut
         .original_vertex
         .iter()
         .zip(&g)
@@ -328,40 +344,97 @@ pub fn parallel_slit_map(
             vertex: v,
         });
     }
-    let slits = form
-        .slit_loops()
-        .map(|l| {
-            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-            for &v in &loops[l] {
-                lo = lo.min(uv[v as usize][1]);
-                hi = hi.max(uv[v as usize][1]);
-            }
-            ParallelSlit {
-                boundary_loop: l,
-                abscissa: form.loop_values[l],
-                bottom: lo,
-                top: hi,
-            }
-        })
-        .collect();
-    let fold_repair = repair_folds(&cut.mesh, &mut uv)?;
-    let flipped_faces = flipped(cut.mesh.triangles(), &uv);
-    crate::progress::report(MAP, 1.0);
-    Ok(ParallelSlitMap {
+    let slits = |uv: &[[f64; 2]]| -> Vec<ParallelSlit> {
+        form.slit_loops()
+            .map(|l| {
+                let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+                for &v in &loops[l] {
+                    lo = lo.min(uv[v as usize][1]);
+                    hi = hi.max(uv[v as usize][1]);
+                }
+                ParallelSlit {
+                    boundary_loop: l,
+                    abscissa: form.loop_values[l],
+                    bottom: lo,
+                    top: hi,
+                }
+            })
+            .collect()
+    };
+    let mut map = ParallelSlitMap {
+        slits: slits(&uv),
         uv,
-        fold_repair,
+        fold_repair: FoldRepair::default(),
         outer_loop: form.outer,
         inner_loop: form.inner,
         width: -form.loop_values[form.inner],
         height: form.periods[form.outer],
-        slits,
         conjugate_periods: form.periods.clone(),
         harmonic_residual: form.residual,
-        flipped_faces,
+        flipped_faces: 0,
         factorizations: 2,
         cut,
         split,
-    })
+    };
+    let before = map.uv.clone();
+    let tips = open_two_face_tips(&map.cut.mesh, &map.slit_loops()?, &mut map.uv, |t, a, b| {
+        [t[0], 0.5 * (a[1] + b[1])]
+    });
+    if !tips.is_empty() {
+        map.slits = slits(&map.uv);
+    }
+    map.fold_repair =
+        repair_folds(&map.cut.mesh, &mut map.uv)?.since(&map.cut.mesh, &before, &map.uv);
+    map.flipped_faces = flipped(map.cut.mesh.triangles(), &map.uv);
+    crate::progress::report(MAP, 1.0);
+    Ok(map)
+}
+
+/// Moves each slit tip that lies in two faces only back along its slit, to the middle of its two
+/// neighbours on the loop, so that the neighbour further out becomes the tip: the loop turns by
+/// `2 pi` at a tip, which two triangles' angles (each below `pi`) cannot fill, so one of the two
+/// faces would fold whatever the repair did inside. `loops` are the slits' loops of `mesh` with
+/// the parameter of each vertex along its slit, `halfway(t, a, b)` the point of the slit through
+/// `t` halfway between `a` and `b` on it. Returns the vertices moved, increasing.
+fn open_two_face_tips(
+    mesh: &TriMesh,
+    loops: &[SlitLoop],
+    uv: &mut [[f64; 2]],
+    halfway: impl Fn([f64; 2], [f64; 2], [f64; 2]) -> [f64; 2],
+) -> Vec<u32> {
+    let mut faces = vec![0usize; uv.len()];
+    for t in mesh.triangles() {
+        for &v in t {
+            faces[v as usize] += 1;
+        }
+    }
+    let mut moved = Vec::new();
+    for lp in loops {
+        let m = lp.vertices.len();
+        let mut s = lp.parameter.clone();
+        // A tip moved back can leave its neighbour, of two faces too, as the new tip.
+        for _ in 0..m {
+            let mut changed = false;
+            for i in 0..m {
+                let (a, b) = (s[(i + m - 1) % m], s[(i + 1) % m]);
+                let v = lp.vertices[i];
+                let tip = (s[i] > a && s[i] > b) || (s[i] < a && s[i] < b);
+                if faces[v as usize] == 2 && tip && a != b {
+                    s[i] = 0.5 * (a + b);
+                    let (p, q) = (lp.vertices[(i + m - 1) % m], lp.vertices[(i + 1) % m]);
+                    uv[v as usize] = halfway(uv[v as usize], uv[p as usize], uv[q as usize]);
+                    moved.push(v);
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+    }
+    moved.sort_unstable();
+    moved.dedup();
+    moved
 }
 
 /// The holomorphic 1-form `du + i *du` shared by both slit maps.

@@ -2,11 +2,14 @@
 //! holes, four of them tiny (radius 0.02 of the outer circle); a plane with 27 holes; a coarse
 //! mask whose closed eyes and lips are strips of long thin triangles. Every map that promises a
 //! homeomorphism ends with no flipped face and certifies itself bijective: the circle domain
-//! map on the two with holes, every disk map on the mask.
+//! and both slit maps on the two with holes, every disk map on the mask.
 
 use koebe_conformal::circle_domain::{circle_domain_map, CircleDomainOptions};
 use koebe_conformal::distortion::DistortionReport;
-use koebe_conformal::{disk_map, planar_distortion, DiskBoundary, DiskMethod, DiskOptions};
+use koebe_conformal::slit::{circular_slit_map, parallel_slit_map, SlitOptions};
+use koebe_conformal::{
+    disk_map, planar_distortion, slit_distortion, DiskBoundary, DiskMethod, DiskOptions,
+};
 use koebe_mesh::TriMesh;
 
 /// Eleven holes of radii from 0.02 to 0.15.
@@ -96,6 +99,40 @@ fn circle_domain(name: &str, mesh: &TriMesh) {
         "circle domain",
         &planar_distortion(mesh, &circles.uv).unwrap().report,
     );
+}
+
+/// Both slit maps of `mesh`: every slit tip of two faces is moved back along its slit (its
+/// neighbour further out becomes the tip) before the fold repair, which must then leave nothing
+/// folded.
+fn slit_maps(name: &str, mesh: &TriMesh) {
+    let circular = circular_slit_map(mesh, &SlitOptions::default()).unwrap();
+    let loops = circular.slit_loops(mesh).unwrap();
+    println!("{name}: circular slits: repair {:?}", circular.fold_repair);
+    check(
+        name,
+        "circular slits",
+        &slit_distortion(mesh, &circular.uv, &loops).unwrap().report,
+    );
+    let parallel = parallel_slit_map(mesh, &SlitOptions::default()).unwrap();
+    let loops = parallel.slit_loops().unwrap();
+    println!("{name}: parallel slits: repair {:?}", parallel.fold_repair);
+    check(
+        name,
+        "parallel slits",
+        &slit_distortion(&parallel.cut.mesh, &parallel.uv, &loops)
+            .unwrap()
+            .report,
+    );
+}
+
+#[test]
+fn a_scan_with_tiny_holes_maps_onto_slit_domains_without_folds() {
+    slit_maps("scan with 11 holes", &scan_with_tiny_holes());
+}
+
+#[test]
+fn a_plane_with_27_holes_maps_onto_slit_domains_without_folds() {
+    slit_maps("plane with 27 holes", &plane_with_27_holes());
 }
 
 #[test]
