@@ -49,7 +49,10 @@ def test_a_python_thread_runs_during_a_map():
     assert names[0] == "map" and names[-2:] == ["measure", "done"]
     assert "bff factorization" in names
     assert stages["measure"] - stages["map"] > 1000, seen
-    assert result.uv.shape == (len(V), 2) and np.isfinite(result.uv).all()
+    # BFF onto the unit disk splits the square's corner ears first: the result is the split mesh,
+    # the input's vertices first.
+    assert len(result.V) > len(V) and np.array_equal(result.V[: len(V)], V)
+    assert result.uv.shape == (len(result.V), 2) and np.isfinite(result.uv).all()
 
 
 def test_maps_run_in_parallel_threads_with_the_same_answer():
