@@ -168,9 +168,11 @@ fn embed_writes_virtual_coordinates_and_circle_packings() {
 
     let packed = dir.join("packing.csv");
     let report = dir.join("packing.json");
-    embed(&network, &packed, &report, &["--packing"]);
+    embed(&network, &packed, &report, &["--packing", "maximal"]);
     let r = read_json(&report);
+    assert_eq!(r["embedding"], "maximal_packing");
     assert!(number(&r, "tangency_residual") < 1e-10);
+    assert!(number(&r, "boundary_residual") < 1e-10);
     // Linked nodes' circles touch, read back from the file.
     let rows = read_rows(&packed);
     let circle = |name: &str| -> [f64; 3] {
@@ -181,6 +183,28 @@ fn embed_writes_virtual_coordinates_and_circle_packings() {
         let (p, q) = (circle(a), circle(b));
         let d = (p[0] - q[0]).hypot(p[1] - q[1]);
         assert!((d - p[2] - q[2]).abs() < 1e-9 * (p[2] + q[2]), "{a} {b}");
+    }
+    // The outer circles touch the unit circle.
+    let (x, y, r) = {
+        let c = circle("s0_5");
+        (c[0], c[1], c[2])
+    };
+    assert!((1.0 - x.hypot(y) - r).abs() < 1e-9 * r);
+
+    let sphere = dir.join("sphere.csv");
+    embed(&network, &sphere, &report, &["--packing", "sphere"]);
+    let r = read_json(&report);
+    assert_eq!(r["embedding"], "sphere_packing");
+    assert!(number(&r, "tangency_residual") < 1e-10);
+    assert!(number(&r, "centroid_norm") < 1e-12);
+    let rows = read_rows(&sphere);
+    assert_eq!(rows[0].len(), 5);
+    for row in &rows {
+        let c: Vec<f64> = row[1..4].iter().map(|v| v.parse().unwrap()).collect();
+        assert!(
+            (c[0].hypot(c[1]).hypot(c[2]) - 1.0).abs() < 1e-12,
+            "{row:?}"
+        );
     }
 }
 

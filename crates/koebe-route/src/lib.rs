@@ -17,6 +17,7 @@
 //! | [`links`] | the surface's edges that are not radio links, carried by relay paths |
 //! | [`embed`] | virtual coordinates: the conformal map onto a circle domain |
 //! | [`packing`] | connectivity-only embedding: a circle packing of the network's surface |
+//! | [`maximal`] | the maximal packing in the unit disk and the Koebe-Andreev-Thurston packing on the sphere |
 //! | [`routing`] | greedy and GPSR routing, shortest paths, stretch and load |
 //! | [`ricci`] | virtual coordinates by Ricci flow (the paper's targets, or round cycles: a circle domain), the cross-check of the circle-domain map |
 //! | [`reflect`] | greedy routing in the covering space of reflections through the hole circles |
@@ -27,6 +28,7 @@ pub mod embed;
 pub mod error;
 pub mod field;
 pub mod links;
+pub mod maximal;
 pub mod network;
 pub mod network_embedding;
 pub mod packing;
@@ -43,9 +45,13 @@ pub use embed::{virtual_coordinates, Circle, VirtualCoordinates, VirtualOptions}
 pub use error::RouteError;
 pub use field::Field;
 pub use links::SurfaceLinks;
+pub use maximal::{maximal_packing, sphere_packing, DiskPacking, SpherePacking};
 pub use network::Network;
 pub use network_embedding::{embed_network, embed_network_with, EmbedMethod, NetworkEmbedding};
-pub use packing::{circle_packing, packing_embedding, PackingEmbedding};
+pub use packing::{
+    circle_packing, maximal_packing_embedding, packing_embedding, sphere_packing_embedding,
+    PackingEmbedding,
+};
 pub use planar::{planar_subgraph, Planarization};
 pub use radio::{radio_graph, Graph, RadioModel};
 pub use reflect::Covering;

@@ -6,8 +6,11 @@
 
 use crate::embed::{virtual_coordinates, VirtualCoordinates, VirtualOptions};
 use crate::error::RouteError;
+use crate::maximal::SpherePacking;
 use crate::network::Network;
-use crate::packing::{packing_embedding, PackingEmbedding};
+use crate::packing::{
+    maximal_packing_embedding, packing_embedding, sphere_packing_embedding, PackingEmbedding,
+};
 use crate::surface::{LandmarkOptions, Landmarks, NetworkSurface, SurfaceOptions};
 use std::time::Instant;
 
@@ -16,8 +19,15 @@ use std::time::Instant;
 pub enum EmbedMethod {
     /// Virtual coordinates: the conformal map onto a circle domain.
     CircleDomain,
-    /// A circle packing of the surface (connectivity only).
+    /// A flat circle packing of the surface, its boundary turning evenly
+    /// ([`packing_embedding`]; connectivity only).
     CirclePacking,
+    /// The maximal packing of the surface in the unit disk, each hole closed by a cone
+    /// ([`maximal_packing_embedding`]; connectivity only).
+    MaximalPacking,
+    /// The Koebe-Andreev-Thurston packing on the sphere of the surface with each hole and the
+    /// outer boundary closed by a cone ([`sphere_packing_embedding`]; connectivity only).
+    SpherePacking,
 }
 
 /// A network's embedding and what it took.
@@ -29,8 +39,12 @@ pub struct NetworkEmbedding {
     pub landmarks: Option<Landmarks>,
     /// The virtual coordinates (for [`EmbedMethod::CircleDomain`]).
     pub coordinates: Option<VirtualCoordinates>,
-    /// The circle packing (for [`EmbedMethod::CirclePacking`]).
+    /// The circle packing (for [`EmbedMethod::CirclePacking`] and
+    /// [`EmbedMethod::MaximalPacking`]).
     pub packing: Option<PackingEmbedding>,
+    /// The packing on the sphere (for [`EmbedMethod::SpherePacking`]), its circles cut to the
+    /// surface's vertices.
+    pub sphere: Option<SpherePacking>,
     /// Seconds to build the surface.
     pub triangulation_seconds: f64,
     /// Seconds of the map or the packing.
@@ -79,18 +93,21 @@ pub fn embed_network_with(
     };
     let triangulation_seconds = start.elapsed().as_secs_f64();
     let start = Instant::now();
-    let (coordinates, packing) = match method {
-        EmbedMethod::CircleDomain => (
-            Some(virtual_coordinates(&surface, &VirtualOptions::default())?),
-            None,
-        ),
-        EmbedMethod::CirclePacking => (None, Some(packing_embedding(&surface)?)),
-    };
+    let (mut coordinates, mut packing, mut sphere) = (None, None, None);
+    match method {
+        EmbedMethod::CircleDomain => {
+            coordinates = Some(virtual_coordinates(&surface, &VirtualOptions::default())?)
+        }
+        EmbedMethod::CirclePacking => packing = Some(packing_embedding(&surface)?),
+        EmbedMethod::MaximalPacking => packing = Some(maximal_packing_embedding(&surface)?),
+        EmbedMethod::SpherePacking => sphere = Some(sphere_packing_embedding(&surface)?),
+    }
     Ok(NetworkEmbedding {
         surface,
         landmarks,
         coordinates,
         packing,
+        sphere,
         triangulation_seconds,
         embedding_seconds: start.elapsed().as_secs_f64(),
     })
@@ -102,7 +119,19 @@ impl NetworkEmbedding {
     pub fn csv(&self, network: &Network) -> String {
         let name = |v: usize| &network.names[self.surface.node_of_vertex[v] as usize];
         let mut text;
-        if let Some(p) = &self.packing {
+        if let Some(p) = &self.sphere {
+            text = String::from("node,x,y,z,radius\n");
+            for (v, (c, r)) in p.centers.iter().zip(&p.radii).enumerate() {
+                text.push_str(&format!(
+                    "{},{:.17e},{:.17e},{:.17e},{:.17e}\n",
+                    name(v),
+                    c[0],
+                    c[1],
+                    c[2],
+                    r
+                ));
+            }
+        } else if let Some(p) = &self.packing {
             text = String::from("node,x,y,radius\n");
             for (v, (c, r)) in p.centers.iter().zip(&p.radii).enumerate() {
                 text.push_str(&format!(
@@ -148,9 +177,25 @@ impl NetworkEmbedding {
                 }),
             );
         }
-        let fields = if let Some(p) = &self.packing {
+        let fields = if let Some(p) = &self.sphere {
             serde_json::json!({
-                "embedding": "circle_packing",
+                "embedding": "sphere_packing",
+                "seconds": { "triangulation": self.triangulation_seconds, "packing": self.embedding_seconds },
+                "tangency_residual": p.tangency_residual,
+                "centroid_norm": p.centroid_norm,
+                "cones": self.surface.holes.len() + 1,
+                "iterations": p.iterations,
+                "centering_steps": p.centering_steps,
+            })
+        } else if let Some(p) = &self.packing {
+            let kind = if p.boundary_residual.is_some() {
+                "maximal_packing"
+            } else {
+                "circle_packing"
+            };
+            serde_json::json!({
+                "embedding": kind,
+                "boundary_residual": p.boundary_residual,
                 "seconds": { "triangulation": self.triangulation_seconds, "packing": self.embedding_seconds },
                 "tangency_residual": p.tangency_residual,
                 "curvature_residual": p.curvature_residual,

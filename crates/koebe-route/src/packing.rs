@@ -8,9 +8,12 @@
 //! the outer boundary circles run along a convex curve close to a circle. Each hole is first
 //! closed by a cone node joined to its cycle (a disk is what a planar packing needs), and the
 //! cones are left out of the result. The positions of the nodes are not used: the embedding
-//! depends on the links only.
+//! depends on the links only. The same surface's maximal packing in the unit disk and its
+//! packing on the sphere ([`crate::maximal`]) are [`maximal_packing_embedding`] and
+//! [`sphere_packing_embedding`].
 
 use crate::error::RouteError;
+use crate::maximal::{maximal_packing, sphere_packing, SpherePacking};
 use crate::surface::NetworkSurface;
 use koebe_conformal::circle_packing::{
     circle_packing_flow, Background, CirclePackingOptions, CirclePattern,
@@ -38,6 +41,9 @@ pub struct PackingEmbedding {
     pub cones: usize,
     /// Triangles with signed area `<= 0` in the layout (0 for a valid packing).
     pub flipped_faces: usize,
+    /// For the maximal packing, `max | 1 - |c_b| - r_b | / r_b` over the outer boundary
+    /// circles (0 when each touches the unit circle from inside); `None` for the flat packing.
+    pub boundary_residual: Option<f64>,
 }
 
 /// The circle packing embedding of `surface` (see the module documentation).
@@ -54,6 +60,51 @@ pub fn packing_embedding(surface: &NetworkSurface) -> Result<PackingEmbedding, R
     packing.radii.truncate(n);
     packing.cones = surface.holes.len();
     Ok(packing)
+}
+
+/// The surface's triangles with its holes closed by cones, and the number of vertices.
+fn coned(surface: &NetworkSurface) -> (Vec<[u32; 3]>, usize) {
+    let mut points = vec![[0.0; 2]; surface.vertex_count()];
+    let mut triangles = surface.mesh.triangles().to_vec();
+    close_by_cones(&mut points, &mut triangles, &surface.holes);
+    (triangles, points.len())
+}
+
+/// The maximal packing ([`maximal_packing`]) of `surface` with each hole closed by a cone
+/// ([`close_by_cones`]), cut to the surface's vertices: the outer boundary circles touch the
+/// unit circle from inside. Fails as [`maximal_packing`].
+pub fn maximal_packing_embedding(surface: &NetworkSurface) -> Result<PackingEmbedding, RouteError> {
+    let (triangles, count) = coned(surface);
+    let p = maximal_packing(&triangles, count)?;
+    let n = surface.vertex_count();
+    Ok(PackingEmbedding {
+        centers: p.centers[..n].to_vec(),
+        radii: p.radii[..n].to_vec(),
+        tangency_residual: p.tangency_residual,
+        curvature_residual: p.curvature_residual,
+        iterations: p.iterations,
+        cones: surface.holes.len(),
+        flipped_faces: p.flipped_faces,
+        boundary_residual: Some(p.boundary_residual),
+    })
+}
+
+/// The Koebe-Andreev-Thurston packing ([`sphere_packing`]) of `surface` with each hole and its
+/// outer boundary closed by a cone, the outer boundary's cone taken out for the disk packing,
+/// cut to the surface's vertices. Fails as [`sphere_packing`].
+pub fn sphere_packing_embedding(surface: &NetworkSurface) -> Result<SpherePacking, RouteError> {
+    let (mut triangles, count) = coned(surface);
+    let mut points = vec![[0.0; 2]; count];
+    close_by_cones(
+        &mut points,
+        &mut triangles,
+        std::slice::from_ref(&surface.outer),
+    );
+    let mut p = sphere_packing(&triangles, count + 1, count)?;
+    let n = surface.vertex_count();
+    p.centers.truncate(n);
+    p.radii.truncate(n);
+    Ok(p)
 }
 
 /// Closes every hole of the triangulated disk with holes `triangles` on `points` by a cone: a
@@ -143,6 +194,7 @@ pub fn circle_packing(
         iterations: flow.report.iterations,
         cones: 0,
         flipped_faces: layout.flipped_faces,
+        boundary_residual: None,
     })
 }
 

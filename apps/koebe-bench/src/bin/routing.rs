@@ -5,16 +5,19 @@
 //! then the network's triangulated surface (Delaunay triangles with three links, made a manifold
 //! disk with holes), the virtual coordinates (the circle-domain map), the relay links of the
 //! layout's Delaunay edges that are not radio links, and the routing of
-//! `--pairs` packets by greedy forwarding on them; separately, the circle packing of the same
-//! surface (holes closed by cones). Prints one CSV row per size (or JSON with `--json`), best of
-//! `--repeat` runs per stage.
+//! `--pairs` packets by greedy forwarding on them; separately, the circle packings of the same
+//! surface (holes closed by cones): the flat one, the maximal one in the unit disk and the one
+//! on the sphere; and the network's links alone (positions withheld) triangulated by landmarks,
+//! embedded, and routed between landmarks. Prints one CSV row per size (or JSON with
+//! `--json`), best of `--repeat` runs per stage.
 
 use anyhow::Result;
 use clap::Parser;
 use koebe_route::routing::sample_packets;
 use koebe_route::{
-    deploy, packing_embedding, radio_graph, virtual_coordinates, Deployment, Field, GreedyRouter,
-    NetworkSurface, RadioModel, StudyOptions, SurfaceLinks, VirtualOptions,
+    deploy, maximal_packing_embedding, packing_embedding, radio_graph, sphere_packing_embedding,
+    virtual_coordinates, Deployment, Field, Graph, GreedyRouter, LandmarkOptions, NetworkSurface,
+    RadioModel, StudyOptions, SurfaceLinks, VirtualOptions,
 };
 use rayon::prelude::*;
 use std::time::Instant;
@@ -54,7 +57,7 @@ fn main() -> Result<()> {
     let args = Args::parse();
     let mut rows = Vec::new();
     if !args.json {
-        println!("nodes,links,surface_nodes,triangles,holes,triangulation_s,flow_s,links_s,embed_s,route_s,delivery,packing_s,packing_tangency");
+        println!("nodes,links,surface_nodes,triangles,holes,triangulation_s,flow_s,links_s,embed_s,route_s,delivery,packing_s,packing_tangency,maximal_s,maximal_tangency,sphere_s,sphere_tangency,landmarks,landmark_holes,landmark_s,landmark_embed_s,landmark_delivery");
     }
     for &n in &args.sizes {
         // About one node per unit area and a range of 2.5: about 20 neighbours.
@@ -87,7 +90,10 @@ fn main() -> Result<()> {
                 .count())
         })?;
         let (packing, packing_s) = best(args.repeat, || Ok(packing_embedding(&surface)?))?;
+        let (maximal, maximal_s) = best(args.repeat, || Ok(maximal_packing_embedding(&surface)?))?;
+        let (sphere, sphere_s) = best(args.repeat, || Ok(sphere_packing_embedding(&surface)?))?;
         let delivery = delivered as f64 / packets.len().max(1) as f64;
+        let landmark = landmark_row(&graph, args.pairs, args.repeat)?;
         let row = serde_json::json!({
             "nodes": n,
             "links": graph.edge_count(),
@@ -105,18 +111,35 @@ fn main() -> Result<()> {
             "circularity": coords.max_circularity,
             "packing_s": packing_s,
             "packing_tangency": packing.tangency_residual,
+            "maximal_s": maximal_s,
+            "maximal_tangency": maximal.tangency_residual,
+            "maximal_boundary": maximal.boundary_residual,
+            "sphere_s": sphere_s,
+            "sphere_tangency": sphere.tangency_residual,
+            "landmarks": landmark.landmarks,
+            "landmark_holes": landmark.holes,
+            "landmark_s": landmark.triangulation_s,
+            "landmark_embed_s": landmark.embed_s,
+            "landmark_delivery": landmark.delivery,
         });
         if args.json {
             rows.push(row);
         } else {
             println!(
-                "{n},{},{},{},{},{triangulation:.4},{flow:.4},{links_s:.4},{:.4},{route:.4},{delivery},{packing_s:.4},{:.2e}",
+                "{n},{},{},{},{},{triangulation:.4},{flow:.4},{links_s:.4},{:.4},{route:.4},{delivery},{packing_s:.4},{:.2e},{maximal_s:.4},{:.2e},{sphere_s:.4},{:.2e},{},{},{:.4},{:.4},{}",
                 graph.edge_count(),
                 surface.vertex_count(),
                 surface.mesh.face_count(),
                 surface.holes.len(),
                 triangulation + flow + links_s,
-                packing.tangency_residual
+                packing.tangency_residual,
+                maximal.tangency_residual,
+                sphere.tangency_residual,
+                landmark.landmarks,
+                landmark.holes,
+                landmark.triangulation_s,
+                landmark.embed_s,
+                landmark.delivery,
             );
         }
     }
@@ -124,4 +147,46 @@ fn main() -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&rows)?);
     }
     Ok(())
+}
+
+/// The stages of a network given by its links alone.
+struct LandmarkRow {
+    landmarks: usize,
+    holes: usize,
+    /// The landmark surface.
+    triangulation_s: f64,
+    /// The landmark surface, its virtual coordinates and relay links.
+    embed_s: f64,
+    /// Greedy delivery of `pairs` packets between landmarks.
+    delivery: f64,
+}
+
+/// Triangulates `graph` by landmarks (its positions withheld), embeds it and routes `pairs`
+/// packets between landmarks, best of `repeat` runs per stage.
+fn landmark_row(graph: &Graph, pairs: usize, repeat: usize) -> Result<LandmarkRow> {
+    let ((surface, landmarks), triangulation_s) = best(repeat, || {
+        Ok(NetworkSurface::from_connectivity(
+            graph,
+            &LandmarkOptions::default(),
+        )?)
+    })?;
+    let ((coords, links), flow_s) = best(repeat, || {
+        let coords = virtual_coordinates(&surface, &VirtualOptions::default())?;
+        let links = SurfaceLinks::new(&surface, graph, &coords.uv);
+        Ok((coords, links))
+    })?;
+    let (virt, usable) = surface.per_node(&coords.uv);
+    let router = GreedyRouter::with_links(graph, &virt, Some(&usable), &links);
+    let packets = sample_packets(&surface.surface_nodes(), pairs, 7);
+    let delivered = packets
+        .par_iter()
+        .filter(|&&p| router.route(p).delivered)
+        .count();
+    Ok(LandmarkRow {
+        landmarks: landmarks.nodes.len(),
+        holes: surface.holes.len(),
+        triangulation_s,
+        embed_s: triangulation_s + flow_s,
+        delivery: delivered as f64 / packets.len().max(1) as f64,
+    })
 }

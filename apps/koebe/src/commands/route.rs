@@ -90,12 +90,15 @@ pub struct EmbedArgs {
     /// Output CSV: `node,x,y` per node on the surface (with `--packing`, `node,x,y,radius`).
     #[arg(short, long)]
     output: PathBuf,
-    /// Embed by a circle packing of the network's triangulation (flat inside, the outer
-    /// boundary turning evenly, each hole closed by a cone; scaled into the unit disk;
-    /// connectivity only: the positions are used to triangulate, not to place) instead of the
-    /// circle-domain map. Not the maximal packing, which is not built.
-    #[arg(long)]
-    packing: bool,
+    /// Embed by a circle packing of the network's triangulation instead of the circle-domain
+    /// map, connectivity only (the positions are used to triangulate, not to place; each hole
+    /// is closed by a cone): `flat` (the default) is the Euclidean packing whose boundary turns
+    /// evenly, scaled into the unit disk; `maximal` the maximal packing in the unit disk, the
+    /// outer circles touching the unit circle; `sphere` the Koebe-Andreev-Thurston packing on
+    /// the sphere (the outer boundary closed by a cone too), Mobius-centred, written as
+    /// `node,x,y,z,radius` with angular radii.
+    #[arg(long, num_args = 0..=1, default_missing_value = "flat", value_parser = ["flat", "maximal", "sphere"])]
+    packing: Option<String>,
     /// For an edge list without positions: the least number of hops between two landmarks
     /// (at least 2). The landmarks are the nodes of the surface; a hole of the network is kept
     /// when more than four landmark cells ring it.
@@ -199,10 +202,11 @@ fn run_embed(args: &EmbedArgs) -> Result<()> {
     }
     let label = args.network.display().to_string();
     let network = Network::parse_csv(&read_text(&args.network)?, &label)?;
-    let method = if args.packing {
-        EmbedMethod::CirclePacking
-    } else {
-        EmbedMethod::CircleDomain
+    let method = match args.packing.as_deref() {
+        None => EmbedMethod::CircleDomain,
+        Some("sphere") => EmbedMethod::SpherePacking,
+        Some("maximal") => EmbedMethod::MaximalPacking,
+        Some(_) => EmbedMethod::CirclePacking,
     };
     let landmarks = LandmarkOptions {
         spacing: args.landmark_spacing,
@@ -222,8 +226,13 @@ fn run_embed(args: &EmbedArgs) -> Result<()> {
     let surface = &embedding.surface;
     let seconds = embedding.triangulation_seconds + embedding.embedding_seconds;
     if let Some(packing) = &embedding.packing {
+        let kind = if packing.boundary_residual.is_some() {
+            "maximal circle packing"
+        } else {
+            "circle packing"
+        };
         println!(
-            "circle packing of {label}: {} of {} nodes on the surface, {} holes filled for the packing, in {seconds:.3} s",
+            "{kind} of {label}: {} of {} nodes on the surface, {} holes filled for the packing, in {seconds:.3} s",
             surface.vertex_count(),
             network.names.len(),
             packing.cones,
@@ -231,6 +240,18 @@ fn run_embed(args: &EmbedArgs) -> Result<()> {
         println!(
             "  tangency residual {:.2e}   Newton steps {}",
             packing.tangency_residual, packing.iterations
+        );
+    }
+    if let Some(sphere) = &embedding.sphere {
+        println!(
+            "circle packing on the sphere of {label}: {} of {} nodes on the surface, {} holes and the outer boundary filled, in {seconds:.3} s",
+            surface.vertex_count(),
+            network.names.len(),
+            surface.holes.len(),
+        );
+        println!(
+            "  tangency residual {:.2e}   centroid of the centres {:.1e}",
+            sphere.tangency_residual, sphere.centroid_norm
         );
     }
     if let Some(coords) = &embedding.coordinates {
