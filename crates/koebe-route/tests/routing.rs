@@ -111,10 +111,44 @@ fn check_study(study: &Study, label: &str, unit_disk: bool) -> (u64, u64) {
     (virt.load_max, stats(study, "greedy_reflected").load_max)
 }
 
+/// A 36 x 24 field with three square and rectangular buildings.
+fn three_holes() -> Field {
+    Field::rectangle(
+        [0.0, 0.0],
+        [36.0, 24.0],
+        vec![
+            vec![[6.0, 6.0], [12.0, 6.0], [12.0, 12.0], [6.0, 12.0]],
+            vec![[16.0, 10.0], [22.0, 10.0], [22.0, 18.0], [16.0, 18.0]],
+            vec![[26.0, 5.0], [31.0, 5.0], [31.0, 11.0], [26.0, 11.0]],
+        ],
+    )
+    .unwrap()
+}
+
 #[test]
-fn virtual_greedy_delivers_on_unit_disk_graphs() {
+fn virtual_greedy_delivers_on_unit_disk_graphs_and_reflections_spread_the_load() {
+    // Two levels through the two holes' circles and the outer one (ten copies): the most
+    // loaded node carries 37 packets instead of 104; the mean load rises from 3.0 to 4.7 and
+    // the mean stretch from 1.08 to 1.74, the price of the detours through the copies.
     let study = simulate(&two_holes(), &options(4000, RadioModel::UnitDisk, 1)).unwrap();
-    check_study(&study, "two holes, UDG", true);
+    let (plain, reflected) = check_study(&study, "two holes, UDG", true);
+    assert!(
+        2 * reflected < plain,
+        "max load {reflected} with reflections, {plain} without"
+    );
+}
+
+#[test]
+fn reflections_lower_the_maximum_load_around_three_buildings() {
+    // Two levels through three hole circles and the outer one (17 copies): 44 packets at the
+    // most loaded node instead of 79, the mean load 6.3 instead of 3.5.
+    let study = simulate(&three_holes(), &options(4000, RadioModel::UnitDisk, 1)).unwrap();
+    assert_eq!(study.surface.holes.len(), 3);
+    let (plain, reflected) = check_study(&study, "three buildings", true);
+    assert!(
+        reflected < plain,
+        "max load {reflected} with reflections, {plain} without"
+    );
 }
 
 #[test]
