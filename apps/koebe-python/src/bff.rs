@@ -4,17 +4,19 @@
 use crate::arrays;
 use crate::errors::{guarded, Failure};
 use crate::maps::planar::disk_boundary;
-use crate::maps::{output_to_python, planar_output, timed, MapOutput};
+use crate::maps::{measured, output_to_python, planar_output, timed, MapOutput};
 use crate::mesh::{MeshArg, MeshRef};
 use crate::progress::Progress;
 use koebe_conformal::disk::{BffExtension, BffOptions, SolveInfo};
 use koebe_conformal::fold_repair::FoldRepair;
-use koebe_conformal::{DiskBoundary, DiskMap, DiskMethod};
+use koebe_conformal::sides::{split_circle_ears, split_polygon_sides};
+use koebe_conformal::{DiskBoundary, DiskMap, DiskMethod, DiskOptions};
 use koebe_job::options::Method;
-use koebe_job::reports::{measure_disk, ReportHead, SidedDiskMap};
+use koebe_job::reports::{disk_map_on_sides, measure_disk, ReportHead, SidedDiskMap};
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::sync::{Mutex, PoisonError};
 
 /// One mesh's BFF: the cotan Laplacian, angle defects and the Dirichlet and Neumann
 /// factorizations, built once; every `flatten` reuses them.
@@ -22,6 +24,18 @@ use pyo3::types::PyDict;
 pub struct Bff {
     mesh: MeshRef,
     bff: koebe_conformal::disk::Bff,
+    /// The boundary sides flattened onto so far, each with whether an edge of the mesh divides
+    /// one of them ([`Bff::needs_split`]).
+    sides: Mutex<Vec<(Sides, bool)>>,
+}
+
+/// The sides of a boundary condition: the unit circle's (the whole loop), or those between a
+/// polygon's corners or the vertices given exterior angles (the ones of nonzero angle).
+#[derive(PartialEq)]
+enum Sides {
+    Circle,
+    Polygon(Vec<usize>),
+    Angles(Vec<usize>),
 }
 
 #[pymethods]
@@ -32,7 +46,11 @@ impl Bff {
     fn new(py: Python<'_>, v: MeshArg<'_>, f: Option<PyReadonlyArray2<'_, i64>>) -> PyResult<Self> {
         let mesh = v.mesh(f.as_ref())?;
         let bff = py.detach(|| guarded(|| Ok(koebe_conformal::disk::Bff::new(&*mesh)?)))?;
-        Ok(Self { mesh, bff })
+        Ok(Self {
+            mesh,
+            bff,
+            sides: Mutex::new(Vec::new()),
+        })
     }
 
     /// Sparse Cholesky factorizations made so far (1 or 2; they do not grow with `flatten`).
@@ -99,6 +117,11 @@ enum Target {
 
 impl Bff {
     fn run(&self, target: &Target, progress: &Progress) -> Result<MapOutput, Failure> {
+        if let Target::Boundary(boundary) = target {
+            if self.needs_split(boundary)? {
+                return self.on_split_sides(boundary, progress);
+            }
+        }
         let boundary_values = |pairs: &[(usize, f64)], role: &'static str| {
             let m = self.bff.boundary_loop();
             let mut out = vec![0.0; m.len()];
@@ -164,11 +187,13 @@ impl Bff {
             fold_repair: FoldRepair::default(),
             fallback_from: None,
         };
-        // On its own mesh: a polygon's dividing edges are not split (`split_edges` 0), since
-        // the factorization is of this mesh.
+        // On its own mesh, whose boundary sides have no dividing edge (`split_edges` 0): the
+        // command line's report, which counts them for a polygon and for BFF onto the circle.
         let polygon = matches!(
             target,
-            Target::Boundary(DiskBoundary::Polygon { .. } | DiskBoundary::Angles(_))
+            Target::Boundary(
+                DiskBoundary::Polygon { .. } | DiskBoundary::Angles(_) | DiskBoundary::Disk
+            )
         );
         let sided = SidedDiskMap {
             map,
@@ -179,5 +204,56 @@ impl Bff {
         let report = measure_disk(&head, Method::Bff, &sided)?.report;
         let map = sided.map;
         Ok(planar_output(map.uv, None, None, report))
+    }
+
+    /// Whether `boundary` has sides that an edge of the mesh divides (an interior edge with both
+    /// ends on one side: a polygon's side, or for the unit circle the whole loop), which
+    /// `koebe disk` splits before the map ([`koebe_job::reports::disk_map_on_sides`]). Found
+    /// once per boundary kind and list of vertices (the corners, or the vertices given angles)
+    /// and kept, so that flattenings onto the same sides look at the mesh once.
+    fn needs_split(&self, boundary: &DiskBoundary) -> Result<bool, Failure> {
+        let key = match boundary {
+            DiskBoundary::Free => return Ok(false),
+            DiskBoundary::Disk => Sides::Circle,
+            DiskBoundary::Polygon { corners, .. } => Sides::Polygon(corners.clone()),
+            DiskBoundary::Angles(angles) => Sides::Angles(angles.iter().map(|&(v, _)| v).collect()),
+        };
+        let seen = |sides: &Mutex<Vec<(Sides, bool)>>| {
+            let sides = sides.lock().unwrap_or_else(PoisonError::into_inner);
+            sides
+                .iter()
+                .find(|(k, _)| *k == key)
+                .map(|&(_, split)| split)
+        };
+        if let Some(split) = seen(&self.sides) {
+            return Ok(split);
+        }
+        let split = match boundary {
+            DiskBoundary::Disk => split_circle_ears(&self.mesh)?,
+            _ => split_polygon_sides(&self.mesh, boundary)?,
+        }
+        .is_some();
+        let mut sides = self.sides.lock().unwrap_or_else(PoisonError::into_inner);
+        sides.push((key, split));
+        Ok(split)
+    }
+
+    /// The flattening onto `boundary` as `koebe disk --method bff` makes it where an edge
+    /// divides a side: on the mesh with the dividing edges split, which has factorizations of
+    /// its own (the report's `solve.factorizations`; the kept ones are of the input), returned
+    /// with the split mesh.
+    fn on_split_sides(
+        &self,
+        boundary: &DiskBoundary,
+        progress: &Progress,
+    ) -> Result<MapOutput, Failure> {
+        let options = DiskOptions::new(DiskMethod::Bff).with_boundary(boundary.clone());
+        let (sided, report) = measured(
+            &self.mesh,
+            progress,
+            || Ok(disk_map_on_sides(&self.mesh, &options)?),
+            |head, m| measure_disk(head, Method::Bff, m),
+        )?;
+        Ok(planar_output(sided.map.uv, sided.split, None, report))
     }
 }

@@ -61,12 +61,22 @@ impl MeshArg<'_> {
 
     /// The mesh: the built one shared, or the mesh of `V` and `f` checked and built now.
     pub fn mesh(&self, f: Option<&PyReadonlyArray2<'_, i64>>) -> Result<MeshRef, Failure> {
+        self.mesh_of(f, true)
+    }
+
+    /// [`MeshArg::mesh`], with the arrays' coordinates required finite or not (`require_finite`:
+    /// the maps need them finite; a built [`Mesh`] has been checked so).
+    pub fn mesh_of(
+        &self,
+        f: Option<&PyReadonlyArray2<'_, i64>>,
+        require_finite: bool,
+    ) -> Result<MeshRef, Failure> {
         match (self, f) {
             (Self::Built(m), None) => Ok(MeshRef::Shared(m.get().mesh.clone())),
             (Self::Built(_), Some(_)) => Err(Failure::bad_input(
                 "give a koebe.Mesh alone, or the arrays V and F, not a Mesh and F",
             )),
-            (Self::Vertices(v), Some(f)) => Ok(MeshRef::Owned(arrays::mesh(v, f, true)?)),
+            (Self::Vertices(v), Some(f)) => Ok(MeshRef::Owned(arrays::mesh(v, f, require_finite)?)),
             (Self::Vertices(_), None) => Err(Failure::bad_input(
                 "F is missing: give the arrays V and F, or a koebe.Mesh",
             )),

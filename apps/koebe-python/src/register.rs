@@ -6,6 +6,7 @@
 use crate::arrays;
 use crate::errors::{guarded, Failure};
 use crate::maps::vertex_index;
+use crate::mesh::MeshArg;
 use crate::progress::Progress;
 use crate::reports::to_python;
 use koebe_discrete::locate::PointLocation;
@@ -61,10 +62,10 @@ const PRIORS: &[(&str, RegistrationPrior)] = &[
     ("teichmuller", RegistrationPrior::Teichmuller),
 ];
 
-/// `koebe register`: registers the source `V`, `F` onto the target `target_v`, `target_f` with
-/// `landmarks`, rows `(source vertex, target vertex)`, through `domain` (`disk` or `sphere`; the
-/// sphere also takes landmark `curves`, pairs of polylines, and `features`, one value per vertex
-/// of each surface). Returns `points` (each source vertex's image on the target), `faces` and
+/// `koebe register`: registers the source `V`, `F` onto the target `target_v`, `target_f` (each
+/// surface a built `koebe.Mesh` instead, with no faces) with `landmarks`, rows `(source vertex,
+/// target vertex)`, through `domain` (`disk` or `sphere`; the sphere also takes landmark
+/// `curves`, pairs of polylines, and `features`, one value per vertex of each surface). Returns `points` (each source vertex's image on the target), `faces` and
 /// `barycentric` (its target face and weights), the disks (`source_disk`, `target_disk` aligned,
 /// `disk_map`) or spheres (`source_sphere`, `target_sphere`, `sphere_map`), `mu` per source face
 /// (complex, as two columns) and the baseline's points, with the report of `koebe register
@@ -74,10 +75,10 @@ const PRIORS: &[(&str, RegistrationPrior)] = &[
 #[allow(clippy::too_many_arguments)]
 fn register<'py>(
     py: Python<'py>,
-    v: PyReadonlyArray2<'py, f64>,
-    f: PyReadonlyArray2<'py, i64>,
-    target_v: PyReadonlyArray2<'py, f64>,
-    target_f: PyReadonlyArray2<'py, i64>,
+    v: MeshArg<'py>,
+    f: Option<PyReadonlyArray2<'py, i64>>,
+    target_v: MeshArg<'py>,
+    target_f: Option<PyReadonlyArray2<'py, i64>>,
     landmarks: PyReadonlyArray2<'py, i64>,
     prior: &str,
     identity_truth: bool,
@@ -88,8 +89,8 @@ fn register<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let domain = crate::maps::choice("domain", domain, DOMAINS)?;
     let prior_value = crate::maps::choice("prior", prior, PRIORS)?;
-    let source = arrays::mesh(&v, &f, true)?;
-    let target = arrays::mesh(&target_v, &target_f, true)?;
+    let source = v.mesh(f.as_ref())?;
+    let target = target_v.mesh(target_f.as_ref())?;
     let rows: Vec<[i64; 2]> = arrays::rows(&landmarks, "landmarks")?;
     let pairs = rows
         .iter()
@@ -100,7 +101,8 @@ fn register<'py>(
             ))
         })
         .collect::<Result<Vec<_>, Failure>>()?;
-    let curves = curve_pairs(curves.unwrap_or_default(), &source, &target)?;
+    let (source, target): (&TriMesh, &TriMesh) = (&source, &target);
+    let curves = curve_pairs(curves.unwrap_or_default(), source, target)?;
     let features = features
         .map(|(s, t)| -> Result<FeaturePair, Failure> {
             Ok(FeaturePair {
@@ -115,7 +117,7 @@ fn register<'py>(
         identity_truth,
     };
     let input = RegisterInput {
-        surfaces: RegisterPair::new(&source, &target),
+        surfaces: RegisterPair::new(source, target),
         landmarks: &pairs,
         curves: &curves,
         features: features.as_ref(),
@@ -238,18 +240,19 @@ fn overlay_values(
     Ok(values.to_vec())
 }
 
-/// A per-vertex overlay of the target resampled onto the source through a registration's
-/// correspondence (`faces`, `barycentric`), as `koebe register --resample`.
+/// A per-vertex overlay of the target (`target_v`, `target_f`, or a built `koebe.Mesh` with no
+/// faces) resampled onto the source through a registration's correspondence (`faces`,
+/// `barycentric`), as `koebe register --resample`.
 #[pyfunction]
 fn resample_overlay<'py>(
     py: Python<'py>,
-    target_v: PyReadonlyArray2<'py, f64>,
-    target_f: PyReadonlyArray2<'py, i64>,
+    target_v: MeshArg<'py>,
+    target_f: Option<PyReadonlyArray2<'py, i64>>,
     overlay: PyReadonlyArray1<'py, f64>,
     faces: PyReadonlyArray1<'py, i64>,
     barycentric: PyReadonlyArray2<'py, f64>,
 ) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
-    let target = arrays::mesh(&target_v, &target_f, false)?;
+    let target = target_v.mesh_of(target_f.as_ref(), false)?;
     let overlay = arrays::values(&overlay, "overlay")?.to_vec();
     let weights: Vec<[f64; 3]> = arrays::rows(&barycentric, "barycentric")?;
     let faces = arrays::values(&faces, "faces")?;

@@ -3,11 +3,13 @@
 
 use crate::arrays;
 use crate::errors::{guarded, Failure};
+use crate::maps::choice;
 use crate::progress::Progress;
 use crate::reports::to_python;
 use koebe_mesh::TriMesh;
 use koebe_remesh::{
-    mesh_quality, remesh_surface, BoundaryMode, RemeshError, RemeshOptions, TargetSize,
+    mesh_quality, remesh_surface, AdaptiveSampling, BoundaryMode, RemeshError, RemeshOptions,
+    TargetSize,
 };
 use numpy::{IntoPyArray, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -33,11 +35,19 @@ fn json_of<T: serde::Serialize>(value: &T) -> Result<Value, Failure> {
     serde_json::to_value(value).map_err(|e| Failure::Other(format!("report: {e}")))
 }
 
+/// The values of `koebe remesh --sampling`.
+const SAMPLINGS: &[(&str, AdaptiveSampling)] = &[
+    ("sizing", AdaptiveSampling::Sizing),
+    ("transport", AdaptiveSampling::Transport),
+];
+
 /// `koebe remesh`: the surface remeshed on its conformal parameter domain, about
-/// `target_vertices` vertices or edges of about `edge_length`; the report is the quality of the
-/// result measured against the input, `seconds` and the run's `remesh` fields.
+/// `target_vertices` vertices or edges of about `edge_length`, its size graded by `adaptive` as
+/// `sampling` says (`sizing` or `transport`), with the input edges sharper than `features`
+/// degrees kept; the report is the quality of the result measured against the input, `seconds`
+/// and the run's `remesh` fields.
 #[pyfunction]
-#[pyo3(signature = (v, f, target_vertices = None, edge_length = None, adaptive = 0.0, min_angle = 30.0, max_deviation = None, keep_boundary = false, progress = None))]
+#[pyo3(signature = (v, f, target_vertices = None, edge_length = None, adaptive = 0.0, sampling = "sizing", min_angle = 30.0, max_deviation = None, features = None, keep_boundary = false, progress = None))]
 #[allow(clippy::too_many_arguments)]
 fn remesh<'py>(
     py: Python<'py>,
@@ -46,8 +56,10 @@ fn remesh<'py>(
     target_vertices: Option<usize>,
     edge_length: Option<f64>,
     adaptive: f64,
+    sampling: &str,
     min_angle: f64,
     max_deviation: Option<f64>,
+    features: Option<f64>,
     keep_boundary: bool,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
@@ -60,14 +72,20 @@ fn remesh<'py>(
             )
         }
     };
-    let mut options = RemeshOptions::new(size)
-        .with_adaptive(adaptive)
-        .with_min_angle(min_angle)
-        .with_boundary(if keep_boundary {
-            BoundaryMode::Keep
-        } else {
-            BoundaryMode::Resample
-        });
+    let mut options = RemeshOptions {
+        adaptive,
+        sampling: choice("sampling", sampling, SAMPLINGS)?,
+        ..RemeshOptions::new(size)
+    }
+    .with_min_angle(min_angle)
+    .with_boundary(if keep_boundary {
+        BoundaryMode::Keep
+    } else {
+        BoundaryMode::Resample
+    });
+    if let Some(degrees) = features {
+        options = options.with_features(degrees);
+    }
     if let Some(percent) = max_deviation {
         options = options.with_max_deviation(percent / 100.0);
     }

@@ -34,6 +34,18 @@ def in_threads(call, count: int = 4) -> list:
     return results
 
 
+def ear_grid(n: int):
+    """The n x n vertex grid of the integer lattice, each cell cut by the diagonal from its lower
+    right to its upper left: the corner faces at vertices 0 and n * n - 1 are ears."""
+    V = np.array([[i, j, 0.0] for j in range(n) for i in range(n)])
+    F = []
+    for j in range(n - 1):
+        for i in range(n - 1):
+            a, b, c, d = i + n * j, i + 1 + n * j, i + 1 + n * (j + 1), i + n * (j + 1)
+            F += [[a, b, d], [b, c, d]]
+    return V, np.array(F)
+
+
 def bundled(relative: str) -> Path:
     """A mesh of the repository's `data/` folder."""
     path = DATA / relative

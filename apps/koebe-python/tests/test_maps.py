@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import koebe
-from conftest import bundled, same_report
+from conftest import bundled, ear_grid, same_report
 
 CAT = "meshes/gc_cat_head.obj"  # disk, 131 vertices
 ANNULUS = "face/head_neck_annulus_generic_neutral_mesh.obj"  # two loops
@@ -102,13 +102,7 @@ def test_rectangle_with_ears_is_on_the_split_mesh(run_cli, tmp_path):
     """A grid whose corner triangles are ears along a side: the map is on the grid with its two
     dividing edges split, as the command line's, and the split mesh is returned."""
     n = 4
-    V = np.array([[i, j, 0.0] for j in range(n) for i in range(n)])
-    F = []
-    for j in range(n - 1):
-        for i in range(n - 1):
-            a, b, c, d = i + n * j, i + 1 + n * j, i + 1 + n * (j + 1), i + n * (j + 1)
-            F += [[a, b, d], [b, c, d]]
-    F = np.array(F)
+    V, F = ear_grid(n)
     koebe.write_mesh(tmp_path / "grid.obj", V, F)
     # Corners off the grid's corners 0 and 15: the ears there lie along a side.
     result = koebe.rectangle_map(V, F, corners=[2, 7, 13, 8])

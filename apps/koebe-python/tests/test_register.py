@@ -68,6 +68,19 @@ def test_register_matches_the_cli(cli, tmp_path):
     back = koebe.resample_overlay(W, G, height, reg)
     assert np.allclose(back, reg.points[:, 1], atol=1e-12 * np.ptp(height))
 
+    # koebe.Mesh objects in place of either pair of arrays, the arguments after them moving up:
+    # the same correspondence and report as the command line's.
+    source, target = koebe.Mesh(V, F), koebe.Mesh(W, G)
+    pairs = np.column_stack([LANDMARKS, LANDMARKS])
+    for other in (koebe.register(source, target, pairs, identity_truth=True),
+                  koebe.register(source, W, G, landmarks=pairs, identity_truth=True)):
+        assert np.array_equal(other.faces, csv[:, 1].astype(np.int64))
+        assert np.array_equal(other.barycentric, csv[:, 2:5])
+        assert np.array_equal(other.points, csv[:, 5:8])
+        assert {k: v for k, v in other.report.items() if k not in ("source", "target", "seconds")} == theirs
+    assert np.array_equal(koebe.resample_overlay(target, height, reg), back)
+    assert np.array_equal(koebe.resample_overlay(target, overlay=height, registration=reg), back)
+
 
 def icosphere(level: int):
     """The icosahedron subdivided `level` times, projected onto the unit sphere."""
@@ -159,6 +172,24 @@ def test_register_refuses_bad_landmarks():
     T, G = koebe.read_mesh(bundled("meshes/gc_bob_small.ply"))
     with pytest.raises(koebe.KoebeError):
         koebe.register(T, G, V, F, {0: 100, 1: 250, 2: 400})
+
+
+def test_register_names_a_missing_surface_or_misplaced_argument():
+    V, F = koebe.read_mesh(bundled("face/cfwen_face.off"))
+    source = koebe.Mesh(V, F)
+    lm = {100: 100, 250: 250, 400: 400}
+    with pytest.raises(koebe.BadInputError, match="the target surface is missing"):
+        koebe.register(source, landmarks=lm)
+    with pytest.raises(koebe.BadInputError, match="the source surface's F is missing"):
+        koebe.register(V, source, source, landmarks=lm)
+    with pytest.raises(koebe.BadInputError, match="the target surface's F is missing"):
+        koebe.register(source, V, landmarks=lm)
+    with pytest.raises(koebe.BadInputError, match="arguments move up"):
+        koebe.register(source, source, lm, "teichmuller")
+    with pytest.raises(koebe.BadInputError, match="arguments move up"):
+        koebe.register(source, source, lm, landmarks=lm)
+    with pytest.raises(koebe.BadInputError, match="overlay"):
+        koebe.resample_overlay(source, V[:, 0])
 
 
 def test_resample_overlay_takes_any_dtype_and_order():

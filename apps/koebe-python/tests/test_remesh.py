@@ -43,6 +43,30 @@ def test_remesh_and_quality_match_the_cli(cli, tmp_path):
     assert pickle.loads(pickle.dumps(result)).report == result.report
 
 
+@pytest.mark.parametrize("options", [
+    dict(adaptive=1.0, sampling="transport"),
+    dict(adaptive=0.0, sampling="transport"),
+    dict(adaptive=1.0, features=30.0),
+])
+def test_remesh_options_match_the_cli(cli, tmp_path, options):
+    """``sampling`` and ``features``, the command line's ``--sampling`` and ``--features``: the
+    same mesh to the bit and the same report."""
+    V, F = mesh(CAT)
+    result = koebe.remesh(V, F, target_vertices=600, **options)
+    flags = [f"--{key.replace('_', '-')}={value}" for key, value in options.items()]
+    out, report = tmp_path / "cat.ply", tmp_path / "cat.json"
+    subprocess.run([str(cli), "remesh", str(bundled(CAT)), "--target-vertices", "600", *flags,
+                    "-o", str(out), "--report", str(report)], check=True, capture_output=True)
+    cli_report = json.loads(report.read_text())
+    assert without(result.report, "seconds") == without(cli_report, "seconds")
+    V2, F2 = koebe.read_mesh(out)
+    bitwise(result.V, V2)
+    assert np.array_equal(result.F, F2)
+    assert result.report["remesh"]["sampling"] == options.get("sampling", "sizing")
+    # Input edges sharper than the threshold stay output edges only when features is given.
+    assert (result.report["remesh"]["feature_edges"] > 0) == ("features" in options)
+
+
 def test_remesh_errors_name_the_problem():
     V, F = mesh(CAT)
     with pytest.raises(koebe.BadInputError, match="edge length"):
@@ -51,3 +75,5 @@ def test_remesh_errors_name_the_problem():
         koebe.remesh(V, F, target_vertices=500, min_angle=40)
     with pytest.raises(koebe.BadInputError, match="target_vertices or edge_length"):
         koebe.remesh(V, F)
+    with pytest.raises(koebe.BadInputError, match="unknown sampling 'optimal': expected one of sizing, transport"):
+        koebe.remesh(V, F, target_vertices=500, sampling="optimal")

@@ -40,6 +40,9 @@ def summary(path: str) -> Dict[str, Any]:
     inside = np.setdiff1d(np.arange(len(V)), loop)[::7][:3]
     reg: koebe.Registration = koebe.register(V, F, V, F, {int(v): int(v) for v in inside})
     back: npt.NDArray[np.float64] = koebe.resample_overlay(V, F, V[:, 0], reg)
+    on_meshes: koebe.Registration = koebe.register(mesh, mesh, {int(v): int(v) for v in inside})
+    assert np.array_equal(koebe.resample_overlay(mesh, V[:, 0], on_meshes), back)
+    finer: koebe.RemeshResult = koebe.remesh(mesh, target_vertices=200, sampling="transport")
     try:
         koebe.sphere_map(V, F)
     except koebe.TopologyError as err:
@@ -53,6 +56,7 @@ def summary(path: str) -> Dict[str, Any]:
         factorizations=bff.factorizations,
         circle=circle.report["method"],
         resampled=float(back.mean()),
+        remeshed=len(finer.V),
         stages=len(seen),
     )
     return facts

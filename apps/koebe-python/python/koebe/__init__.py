@@ -409,11 +409,38 @@ def distortion(V, F=None, uv=None) -> Distortion:
 # ---- registration ----------------------------------------------------------------------------
 
 
-def register(V, F, target_V, target_F, landmarks=None, prior: str = "spline",
+def _leading_surfaces(slots, names):
+    """The surfaces named ``names`` from a call's leading positional ``slots`` (``V, F,
+    target_V, ...``), as the native calls take them: each a ``Mesh`` (its native half, ``None``),
+    which takes one slot, so that the arguments after it move up, or the arrays ``V``, ``F`` in
+    two slots (converted). Returns them and the values of the slots left over, in order, with
+    the empty (``None``) ones dropped."""
+    slots = list(slots)
+    surfaces = []
+    for name in names:
+        if not slots or slots[0] is None:
+            raise BadInputError(f"the {name} surface is missing: give a koebe.Mesh or the arrays V, F")
+        first = slots.pop(0)
+        if isinstance(first, Mesh):
+            surfaces.append((first._native, None))
+            if slots and slots[0] is None:
+                slots.pop(0)  # a Mesh given with its F left out, as in register(mesh, None, ...)
+        elif not slots or slots[0] is None or isinstance(slots[0], Mesh):
+            raise BadInputError(f"the {name} surface's F is missing: give a koebe.Mesh, or the "
+                                f"arrays V and F")
+        else:
+            surfaces.append(_mesh(first, slots.pop(0)))
+    return surfaces, [s for s in slots if s is not None]
+
+
+def register(V, F=None, target_V=None, target_F=None, landmarks=None, prior: str = "spline",
              identity_truth: bool = False, domain: str = "disk", curves=None, feature=None,
              progress: Progress = None):
     """``koebe register``: landmark registration of the source surface ``V``, ``F`` onto
-    ``target_V``, ``target_F`` through a canonical domain.
+    ``target_V``, ``target_F`` through a canonical domain. Either surface may be a ``Mesh``
+    instead of its two arrays, the arguments after it moving up:
+    ``register(source, target, landmarks)`` with ``source = koebe.Mesh(V, F)`` and ``target =
+    koebe.Mesh(target_V, target_F)`` (then the options by keyword).
 
     ``domain="disk"`` (two disk-like surfaces, Lui, Lam, Yau and Gu 2014): both surfaces mapped
     conformally onto the disk, the target's disk moved by the disk automorphism that best matches
@@ -436,8 +463,12 @@ def register(V, F, target_V, target_F, landmarks=None, prior: str = "spline",
     The report has the keys of ``koebe register --report`` (``source`` and ``target`` are
     ``None``).
     """
-    V, F = _mesh(V, F)
-    target_V, target_F = _mesh(target_V, target_F)
+    (source, target), moved = _leading_surfaces([V, F, target_V, target_F], ("source", "target"))
+    if moved:
+        if landmarks is not None or len(moved) > 1:
+            raise BadInputError("after a koebe.Mesh the arguments move up: register(source, "
+                                "target, landmarks), with prior and the other options by keyword")
+        landmarks = moved[0]
     if landmarks is None:
         landmarks = np.zeros((0, 2), dtype=np.int64)
     if isinstance(landmarks, dict):
@@ -453,19 +484,22 @@ def register(V, F, target_V, target_F, landmarks=None, prior: str = "spline",
         source_values, target_values = feature
         feature = (_arrays.values(source_values, "source feature"),
                    _arrays.values(target_values, "target feature"))
-    out = _native.register(V, F, target_V, target_F, pairs, prior, identity_truth, domain, curves,
+    out = _native.register(*source, *target, pairs, prior, identity_truth, domain, curves,
                            feature, progress)
     mu = out.pop("mu")
     kind = SphereRegistration if "sphere_map" in out else Registration
     return kind(mu=mu[:, 0] + 1j * mu[:, 1], **out)
 
 
-def resample_overlay(target_V, target_F, overlay,
-                     registration: Union[Registration, SphereRegistration]) -> np.ndarray:
+def resample_overlay(target_V, target_F=None, overlay=None, registration=None) -> np.ndarray:
     """A per-vertex overlay of the target (one value per target vertex) carried onto the source
-    through ``registration`` (``koebe register --resample``): one value per source vertex."""
-    target_V, target_F = _mesh(target_V, target_F)
-    return _native.resample_overlay(target_V, target_F, _arrays.values(overlay, "overlay"),
+    through ``registration`` (``koebe register --resample``): one value per source vertex. The
+    target may be a ``Mesh``: ``resample_overlay(target, overlay, registration)``."""
+    (target,), moved = _leading_surfaces([target_V, target_F, overlay, registration], ("target",))
+    if len(moved) != 2:
+        raise BadInputError("give the overlay (one value per target vertex) and the registration")
+    overlay, registration = moved
+    return _native.resample_overlay(*target, _arrays.values(overlay, "overlay"),
                                     _arrays.index_array(registration.faces, "registration.faces"),
                                     _arrays.points(registration.barycentric, 3,
                                                    "registration.barycentric"))
@@ -523,7 +557,8 @@ def register_images(moving, fixed, landmarks=None, mesh_cells: int = 256, levels
 
 
 def remesh(V, F=None, target_vertices: Optional[int] = None, edge_length: Optional[float] = None,
-           adaptive: float = 0.0, min_angle: float = 30.0, max_deviation: Optional[float] = None,
+           adaptive: float = 0.0, sampling: str = "sizing", min_angle: float = 30.0,
+           max_deviation: Optional[float] = None, features: Optional[float] = None,
            keep_boundary: bool = False, progress: Progress = None) -> RemeshResult:
     """``koebe remesh``: the surface remeshed on its conformal parameter domain (a disk whole, a
     closed genus-0 surface as two hemispheres of its sphere map, other surfaces through their cut
@@ -531,10 +566,15 @@ def remesh(V, F=None, target_vertices: Optional[int] = None, edge_length: Option
     curvature, lifted back onto the input and improved by flips and smoothing.
 
     Give ``target_vertices`` (about this many output vertices) or ``edge_length`` (in the
-    mesh's units). ``adaptive`` (``C >= 0``): edge length ``h / sqrt(1 + C kappa / mean
-    kappa)``; ``min_angle``: the smallest angle to reach, degrees (at most 30);
+    mesh's units). ``adaptive`` (``C >= 0``) grades the size by the curvature as ``sampling``
+    says: ``"sizing"`` (edge length ``h / sqrt(1 + C kappa / mean kappa)``, reached by
+    splitting) or ``"transport"`` (sampled uniformly on the optimal transport map of each chart
+    that takes the measure area + ``C |K|`` to the uniform one, so the vertex density follows
+    that measure). ``min_angle``: the smallest angle to reach, degrees (at most 30);
     ``max_deviation``: also split faces farther than this percentage of the bounding-box
-    diagonal from the surface; ``keep_boundary`` keeps every input boundary vertex.
+    diagonal from the surface; ``features``: input edges whose faces' normals differ by more
+    than this many degrees stay output edges, and sharper boundary corners stay vertices;
+    ``keep_boundary`` keeps every input boundary vertex.
 
     Returns a ``RemeshResult`` (the new ``V``, ``F``, each new vertex's input face and
     barycentric weights, its domain ``uv``) whose report has the keys of ``koebe remesh
@@ -542,9 +582,9 @@ def remesh(V, F=None, target_vertices: Optional[int] = None, edge_length: Option
     ``V`` may be a ``Mesh`` (then no ``F``).
     """
     V, F = _arrays_of(V, F)
-    out = _native.remesh(V, F, target_vertices, edge_length, float(adaptive), float(min_angle),
-                         None if max_deviation is None else float(max_deviation), keep_boundary,
-                         progress)
+    out = _native.remesh(V, F, target_vertices, edge_length, float(adaptive), sampling,
+                         float(min_angle), None if max_deviation is None else float(max_deviation),
+                         None if features is None else float(features), keep_boundary, progress)
     return RemeshResult(**out)
 
 
@@ -654,7 +694,12 @@ class Bff:
         """One flattening on the kept factorizations. ``boundary``: ``free``, ``disk``,
         ``polygon`` (``corners``, ``points``), ``angles`` (degrees, as ``disk_map``) or
         ``scale_factors`` (``scale_factors``: the log scale ``u`` at each vertex of
-        ``boundary_loop``; zero is ``free``)."""
+        ``boundary_loop``; zero is ``free``).
+
+        Where an interior edge divides a side of the polygon, of the angles' corners or (for
+        ``disk``) of the circle, the flattening is ``disk_map``'s, on the mesh with those edges
+        split, as ``koebe disk`` flattens it: it makes factorizations of its own (the report's
+        ``solve.factorizations``) and the result's ``V``, ``F`` are the split mesh."""
         boundary, corners, points, angles = _boundary_args(boundary, corners, points, angles)
         if scale_factors is not None:
             scale_factors = np.ascontiguousarray(

@@ -99,24 +99,30 @@ def ricci_flow(V: _MeshLike, F: Optional[npt.ArrayLike] = None, target: Union[Pa
 def distortion(V: _MeshLike, F: Optional[npt.ArrayLike] = None,
                uv: Optional[npt.ArrayLike] = None) -> Distortion:
     """Distortion measures of a planar map."""
+# register's and resample_overlay's leading arguments: each surface the arrays V, F or a Mesh
+# in one slot, the arguments after it moving up (register(source, target, landmarks)).
+_Landmarks = Union[None, npt.ArrayLike, Mapping[int, int]]
 @overload
-def register(V: npt.ArrayLike, F: npt.ArrayLike, target_V: npt.ArrayLike,
-             target_F: npt.ArrayLike, landmarks: Union[None, npt.ArrayLike, Mapping[int, int]] = None,
+def register(V: _MeshLike, F: Optional[Union[_MeshLike, _Landmarks]] = None,
+             target_V: Optional[Union[_MeshLike, _Landmarks]] = None,
+             target_F: Optional[npt.ArrayLike] = None, landmarks: _Landmarks = None,
              prior: str = "spline", identity_truth: bool = False,
              domain: Literal["disk"] = "disk", curves: None = None, feature: None = None,
              progress: Progress = None) -> Registration:
     """``koebe register`` through the unit disk."""
 @overload
-def register(V: npt.ArrayLike, F: npt.ArrayLike, target_V: npt.ArrayLike,
-             target_F: npt.ArrayLike, landmarks: Union[None, npt.ArrayLike, Mapping[int, int]] = None,
+def register(V: _MeshLike, F: Optional[Union[_MeshLike, _Landmarks]] = None,
+             target_V: Optional[Union[_MeshLike, _Landmarks]] = None,
+             target_F: Optional[npt.ArrayLike] = None, landmarks: _Landmarks = None,
              prior: str = "spline", identity_truth: bool = False, *,
              domain: Literal["sphere"],
              curves: Optional[Sequence[Tuple[npt.ArrayLike, npt.ArrayLike]]] = None,
              feature: Optional[Tuple[npt.ArrayLike, npt.ArrayLike]] = None,
              progress: Progress = None) -> SphereRegistration:
     """``koebe register --domain sphere``."""
-def resample_overlay(target_V: npt.ArrayLike, target_F: npt.ArrayLike, overlay: npt.ArrayLike,
-                     registration: Union[Registration, SphereRegistration]) -> _F64:
+def resample_overlay(target_V: _MeshLike, target_F: Optional[npt.ArrayLike] = None,
+                     overlay: Optional[Union[npt.ArrayLike, Registration, SphereRegistration]] = None,
+                     registration: Optional[Union[Registration, SphereRegistration]] = None) -> _F64:
     """A target overlay carried onto the source through a registration."""
 def register_images(moving: npt.ArrayLike, fixed: npt.ArrayLike,
                     landmarks: Optional[Tuple[npt.ArrayLike, npt.ArrayLike]] = None,
@@ -124,9 +130,10 @@ def register_images(moving: npt.ArrayLike, fixed: npt.ArrayLike,
                     max_modulus: float = 0.9) -> ImageRegistration:
     """``koebe register-images``."""
 def remesh(V: _MeshLike, F: Optional[npt.ArrayLike] = None, target_vertices: Optional[int] = None,
-           edge_length: Optional[float] = None, adaptive: float = 0.0, min_angle: float = 30.0,
-           max_deviation: Optional[float] = None, keep_boundary: bool = False,
-           progress: Progress = None) -> RemeshResult:
+           edge_length: Optional[float] = None, adaptive: float = 0.0,
+           sampling: Literal["sizing", "transport"] = "sizing", min_angle: float = 30.0,
+           max_deviation: Optional[float] = None, features: Optional[float] = None,
+           keep_boundary: bool = False, progress: Progress = None) -> RemeshResult:
     """``koebe remesh``."""
 def quality(V: _MeshLike, F: Optional[npt.ArrayLike] = None, reference_V: Optional[_MeshLike] = None,
             reference_F: Optional[npt.ArrayLike] = None) -> Dict[str, Any]:

@@ -52,20 +52,22 @@ def ricci_flow(v: _V, f: Optional[_I64], target: Optional[str] = None, curvature
                flow: str = "yamabe", scheme: str = "tangency",
                progress: _Progress = None) -> Dict[str, Any]: ...
 def distortion(v: _V, f: Optional[_I64], uv: _F64) -> Dict[str, Any]: ...
-def register(v: _F64, f: _I64, target_v: _F64, target_f: _I64, landmarks: _I64, prior: str = "spline",
+def register(v: _V, f: Optional[_I64], target_v: _V, target_f: Optional[_I64], landmarks: _I64,
+             prior: str = "spline",
              identity_truth: bool = False, domain: str = "disk",
              curves: Optional[List[Tuple[List[int], List[int]]]] = None,
              features: Optional[Tuple[_F64, _F64]] = None,
              progress: _Progress = None) -> Dict[str, Any]: ...
-def resample_overlay(target_v: _F64, target_f: _I64, overlay: _F64, faces: _I64,
+def resample_overlay(target_v: _V, target_f: Optional[_I64], overlay: _F64, faces: _I64,
                      barycentric: _F64) -> _F64: ...
 def register_images(moving: _F64, fixed: _F64, moving_points: _F64, fixed_points: _F64,
                     mesh_cells: int, levels: int, iterations: int,
                     max_modulus: float) -> Dict[str, Any]: ...
 
 def remesh(v: _F64, f: _I64, target_vertices: Optional[int] = None,
-           edge_length: Optional[float] = None, adaptive: float = 0.0, min_angle: float = 30.0,
-           max_deviation: Optional[float] = None, keep_boundary: bool = False,
+           edge_length: Optional[float] = None, adaptive: float = 0.0, sampling: str = "sizing",
+           min_angle: float = 30.0, max_deviation: Optional[float] = None,
+           features: Optional[float] = None, keep_boundary: bool = False,
            progress: _Progress = None) -> Dict[str, Any]: ...
 def quality(v: _F64, f: _I64, reference_v: Optional[_F64] = None,
             reference_f: Optional[_I64] = None) -> Dict[str, Any]: ...
