@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional
+import typing
+from typing import Dict, List, Optional
 
 import numpy as np
 
@@ -14,7 +15,9 @@ class _Result:
     Results are plain data: they pickle and copy, and compare by identity (``eq=False``: numpy
     arrays have no single truth value)."""
 
-    report: Dict[str, Any]
+    # typing.Any by its module: on CPython 3.9 `Any` is no class, which stubtest refuses as a
+    # name of this module.
+    report: Dict[str, typing.Any]
 
 
 @dataclass(eq=False)
