@@ -502,9 +502,11 @@ impl ConstrainedDelaunay {
 }
 
 /// Runs a spade operation, turning a panic inside it (spade panics on an internal failure to
-/// locate a point) into [`DelaunayError::Internal`] with spade's message.
+/// locate a point) into [`DelaunayError::Internal`] with spade's message. The panic is caught
+/// without its message reaching standard error: the caller gets the error instead (see
+/// [`quietly`]).
 fn guarded<T>(operation: impl FnOnce() -> T) -> Result<T, DelaunayError> {
-    std::panic::catch_unwind(std::panic::AssertUnwindSafe(operation)).map_err(|payload| {
+    quietly(operation).map_err(|payload| {
         let reason = payload
             .downcast_ref::<&str>()
             .map(|s| s.to_string())
@@ -512,6 +514,30 @@ fn guarded<T>(operation: impl FnOnce() -> T) -> Result<T, DelaunayError> {
             .unwrap_or_else(|| "unknown failure".to_string());
         DelaunayError::Internal { reason }
     })
+}
+
+thread_local! {
+    /// Whether this thread is inside [`quietly`].
+    static CATCHING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// `catch_unwind` whose caught panic prints nothing. The panic hook is process-wide, so the
+/// first call wraps the hook in place (the default one, or whatever the program set) in one that
+/// stays silent for a panic on a thread inside this function and passes every other panic on.
+fn quietly<T>(operation: impl FnOnce() -> T) -> std::thread::Result<T> {
+    static WRAP_HOOK: std::sync::Once = std::sync::Once::new();
+    WRAP_HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !CATCHING.with(|c| c.get()) {
+                previous(info);
+            }
+        }));
+    });
+    let outer = CATCHING.with(|c| c.replace(true));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(operation));
+    CATCHING.with(|c| c.set(outer));
+    result
 }
 
 fn insertion_reason(e: InsertionError) -> &'static str {

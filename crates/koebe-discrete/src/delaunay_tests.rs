@@ -311,3 +311,38 @@ fn interior_constraints_are_kept_and_bound_nothing() {
     assert!(cdt.add_interior_constraint(4, 9).is_err());
     assert!(cdt.add_interior_constraint(0, 1).is_ok());
 }
+
+#[test]
+fn a_panic_inside_spade_is_caught_without_a_message() {
+    // The panic hook is process-wide, so the check runs in a child process of this test binary:
+    // a panic inside the guard is an error and prints nothing, one outside it still prints.
+    const CHILD: &str = "KOEBE_DELAUNAY_GUARD_CHILD";
+    if std::env::var_os(CHILD).is_some() {
+        let e = guarded(|| -> usize { panic!("spade lost a point") }).unwrap_err();
+        assert_eq!(
+            e,
+            DelaunayError::Internal {
+                reason: "spade lost a point".to_string()
+            }
+        );
+        assert!(std::panic::catch_unwind(|| panic!("a panic elsewhere")).is_err());
+        return;
+    }
+    let exe = std::env::current_exe().unwrap();
+    let out = std::process::Command::new(exe)
+        .args([
+            "--exact",
+            "delaunay::tests::a_panic_inside_spade_is_caught_without_a_message",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .env(CHILD, "1")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}\n{stderr}");
+    assert!(stdout.contains("1 passed"), "{stdout}");
+    assert!(!stderr.contains("spade lost a point"), "{stderr}");
+    assert!(stderr.contains("a panic elsewhere"), "{stderr}");
+}
