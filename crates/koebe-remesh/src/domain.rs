@@ -435,6 +435,9 @@ impl<'a> ChartDomain<'a> {
             min_angle_deg,
             sweeps,
         );
+        if out.report.collapses > 0 {
+            out.drop_unused_vertices();
+        }
         out.inverted = out
             .triangles
             .iter()
@@ -451,6 +454,41 @@ impl<'a> ChartDomain<'a> {
             .count();
         out
     }
+}
+
+impl ImprovedDomain {
+    /// Removes the vertices no face uses (those the quality pass collapsed), keeping the order
+    /// of the others.
+    fn drop_unused_vertices(&mut self) {
+        let mut used = vec![false; self.uv.len()];
+        for &v in self.triangles.iter().flatten() {
+            used[v as usize] = true;
+        }
+        let mut index = vec![u32::MAX; used.len()];
+        for (kept, (i, _)) in index.iter_mut().zip(&used).filter(|(_, &u)| u).enumerate() {
+            *i = kept as u32;
+        }
+        keep_where(&mut self.uv, &used);
+        keep_where(&mut self.locations, &used);
+        keep_where(&mut self.positions, &used);
+        keep_where(&mut self.source, &used);
+        for t in self.triangles.iter_mut() {
+            *t = t.map(|v| index[v as usize]);
+        }
+        for e in self.feature_edges.iter_mut() {
+            *e = e.map(|v| index[v as usize]);
+        }
+    }
+}
+
+/// Keeps the items whose flag in `keep` is set, in order.
+fn keep_where<T: Copy>(items: &mut Vec<T>, keep: &[bool]) {
+    *items = items
+        .iter()
+        .zip(keep)
+        .filter(|(_, &k)| k)
+        .map(|(x, _)| *x)
+        .collect();
 }
 
 /// Smallest corner angle of a planar triangulation, degrees.

@@ -10,7 +10,14 @@
 //! - tangential smoothing in the domain: an interior vertex moves toward the centroid of its
 //!   neighbours' domain positions (full, half or quarter step) or to the best point of a compass
 //!   search around it, lifted again onto the surface, when that improves the score of its star and
-//!   no face of the star flips in the domain.
+//!   no face of the star flips in the domain;
+//! - edge collapses: an edge of a face that is inverted or has an angle under half the limit has
+//!   a free end merged into its other end when the faces around score better. Where the conformal
+//!   map crushes a piece of the surface (a fan of ears hanging off the rest by one edge, mapped
+//!   into a sliver along the circle), refinement in the domain fills its image with more vertices
+//!   than its area on the surface holds, and the faces they make, lifted, are needles, some turned
+//!   over, that no flip or move untangles: on the cfwen face at 5,000 vertices, 2 inverted faces and
+//!   an angle of 9.1 degrees before collapses.
 //!
 //! A face is inverted when its lifted normal points away from the input's normal at two or more
 //! of its four samples ([`Lift::inverted`]; the quality measure's flipped faces,
@@ -19,7 +26,7 @@
 //! never lowers the smallest angle of the faces it touches below the limit or below where it was,
 //! so the domain triangulation stays embedded (every face counter-clockwise) and vertices stay on
 //! the input surface (a move inside the domain is tangential on the surface). Vertices flagged
-//! fixed (the boundary) never move.
+//! fixed (the boundary) never move and are never collapsed away.
 
 use crate::lift::Lift;
 use crate::quality::corner_angles_deg;
@@ -36,17 +43,22 @@ pub struct ImproveReport {
     pub flips: usize,
     /// Vertex moves accepted.
     pub moves: usize,
+    /// Edges collapsed to remove inverted faces (each removes one vertex and two faces).
+    pub collapses: usize,
 }
 
 /// Faces whose smallest lifted angle is below the limit plus this many degrees take part.
 const MARGIN_DEG: f64 = 4.0;
+/// Faces whose smallest lifted angle is below this share of the limit, or inverted, have their
+/// edges tried for collapses.
+const COLLAPSE_BELOW: f64 = 0.5;
 /// Directions of the compass search of a smoothing move.
 const COMPASS_DIRECTIONS: usize = 8;
 
 /// The state the pass works on: the domain triangulation and the lift of its vertices.
 struct State<'a, 'm> {
     uv: &'a mut [[f64; 2]],
-    triangles: &'a mut [[u32; 3]],
+    triangles: &'a mut Vec<[u32; 3]>,
     locations: &'a mut [PointLocation],
     positions: &'a mut [[f64; 3]],
     lift: &'a Lift<'m>,
@@ -68,6 +80,13 @@ impl Score {
         }
     }
 
+    /// Whether `self` has fewer inverted faces than `other`, or as many and a larger smallest
+    /// angle.
+    fn ranks_above(self, other: Score) -> bool {
+        self.inverted < other.inverted
+            || (self.inverted == other.inverted && self.min_angle > other.min_angle)
+    }
+
     /// Whether `self` improves on `old` under the angle limit `limit`: fewer inverted faces with
     /// the smallest angle kept at least at the limit (or where it was), or as many with a larger
     /// smallest angle.
@@ -84,11 +103,12 @@ impl Score {
 /// `triangles` (counter-clockwise) whose vertices lift to `positions` at `locations` in the input,
 /// aiming at a smallest 3D angle of `limit_deg` and no inverted face (see the module
 /// documentation). Vertices with `fixed[v]` stay, and edges in `locked` (smaller vertex first;
-/// feature edges) are never flipped. Updates all four arrays in place.
+/// feature edges) are never flipped. Updates all four arrays in place; a collapse leaves its
+/// removed vertex in the arrays, used by no face.
 #[allow(clippy::too_many_arguments)]
 pub fn improve(
     uv: &mut [[f64; 2]],
-    triangles: &mut [[u32; 3]],
+    triangles: &mut Vec<[u32; 3]>,
     locations: &mut [PointLocation],
     positions: &mut [[f64; 3]],
     fixed: &[bool],
@@ -109,10 +129,12 @@ pub fn improve(
     for _ in 0..sweeps {
         let flips = state.flip_sweep(locked);
         let moves = state.smooth_sweep(fixed);
+        let collapses = state.collapse_sweep(fixed);
         report.sweeps += 1;
         report.flips += flips;
         report.moves += moves;
-        if flips + moves == 0 {
+        report.collapses += collapses;
+        if flips + moves + collapses == 0 {
             break;
         }
     }
@@ -124,6 +146,9 @@ fn orient(uv: &[[f64; 2]], t: [u32; 3]) -> f64 {
     let [a, b, c] = t.map(|v| uv[v as usize]);
     (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
 }
+
+/// The faces a collapse keeps, each as its index and its new corners.
+type Collapsed = Vec<(u32, [u32; 3])>;
 
 /// A flip to make: the new score, the face across and the two new faces.
 type Flip = (Score, usize, [u32; 3], [u32; 3]);
@@ -258,6 +283,135 @@ impl State<'_, '_> {
             }
         }
         moves
+    }
+
+    /// One sweep of edge collapses on the inverted faces and those with an angle under half the
+    /// limit; returns how many were made. Of the edges of such a face, a free end `v` is merged
+    /// into the other end `w` (which stays where it is) when the faces of `v`'s star, with `w`
+    /// for `v` and the two faces on the edge gone, stay counter-clockwise in the domain and have
+    /// fewer inverted faces than the star had, or as many and a better score. Each face takes
+    /// part in at most one collapse per sweep, in face order (deterministic).
+    fn collapse_sweep(&mut self, fixed: &[bool]) -> usize {
+        let mut star: Vec<Vec<u32>> = vec![Vec::new(); self.uv.len()];
+        for (f, t) in self.triangles.iter().enumerate() {
+            for &v in t {
+                star[v as usize].push(f as u32);
+            }
+        }
+        let mut touched = vec![false; self.triangles.len()];
+        let mut gone = vec![false; self.triangles.len()];
+        let mut collapses = 0;
+        for f in 0..self.triangles.len() {
+            let t = self.triangles[f];
+            if touched[f] || !(self.min_angle(t) < COLLAPSE_BELOW * self.limit || self.inverted(t))
+            {
+                continue;
+            }
+            let mut best: Option<(Score, u32, Collapsed)> = None;
+            for c in 0..3 {
+                for (v, w) in [(t[c], t[(c + 1) % 3]), (t[(c + 1) % 3], t[c])] {
+                    let (sv, sw) = (&star[v as usize], &star[w as usize]);
+                    if fixed[v as usize] || sv.iter().chain(sw).any(|&g| touched[g as usize]) {
+                        continue;
+                    }
+                    let Some(kept) = self.collapsed(v, w, sv, sw) else {
+                        continue;
+                    };
+                    let new = kept.iter().fold(
+                        Score {
+                            inverted: 0,
+                            min_angle: f64::INFINITY,
+                        },
+                        |s, &(_, t)| Score::of(s, self.score(t)),
+                    );
+                    let old = self.star_score(sv);
+                    // Removing an inverted face is worth a smaller angle, which the next
+                    // sweeps' flips and moves raise again.
+                    let accept = new.inverted < old.inverted || new.better_than(old, self.limit);
+                    if accept && best.as_ref().is_none_or(|(b, ..)| new.ranks_above(*b)) {
+                        best = Some((new, v, kept));
+                    }
+                }
+            }
+            let Some((_, v, kept)) = best else {
+                continue;
+            };
+            for &g in &star[v as usize] {
+                touched[g as usize] = true;
+                gone[g as usize] = true;
+            }
+            for (g, t) in kept {
+                gone[g as usize] = false;
+                self.triangles[g as usize] = t;
+                for &u in &t {
+                    for &h in &star[u as usize] {
+                        touched[h as usize] = true;
+                    }
+                }
+            }
+            collapses += 1;
+        }
+        let mut faces = gone.iter();
+        self.triangles.retain(|_| !faces.next().is_some_and(|&g| g));
+        collapses
+    }
+
+    /// The faces of the star `faces` of interior vertex `v` with `v` merged into its neighbour
+    /// `w` (whose star is `w_faces`): each face not on the edge `v w`, with `w` for `v` (as face
+    /// index and new corners).
+    /// `None` when the collapse would not leave a triangulated disk embedded in the domain: `v`
+    /// not interior, the edge not on exactly two faces, `v` and `w` sharing a neighbour off those
+    /// two faces (the link condition), or a kept face not counter-clockwise.
+    fn collapsed(&self, v: u32, w: u32, faces: &[u32], w_faces: &[u32]) -> Option<Collapsed> {
+        // v is interior when each neighbour is on exactly two faces of its star.
+        let mut around: HashMap<u32, usize> = HashMap::new();
+        for &f in faces {
+            for u in self.triangles[f as usize] {
+                if u != v {
+                    *around.entry(u).or_default() += 1;
+                }
+            }
+        }
+        if around.values().any(|&k| k != 2) || !around.contains_key(&w) {
+            return None;
+        }
+        let on_edge: Vec<[u32; 3]> = faces
+            .iter()
+            .map(|&f| self.triangles[f as usize])
+            .filter(|t| t.contains(&w))
+            .collect();
+        if on_edge.len() != 2 {
+            return None;
+        }
+        let apices: HashSet<u32> = on_edge
+            .iter()
+            .flat_map(|t| t.iter().copied())
+            .filter(|&u| u != v && u != w)
+            .collect();
+        // Neighbours of w.
+        let w_neighbours: HashSet<u32> = w_faces
+            .iter()
+            .flat_map(|&f| self.triangles[f as usize])
+            .collect();
+        if around
+            .keys()
+            .any(|u| *u != w && w_neighbours.contains(u) && !apices.contains(u))
+        {
+            return None;
+        }
+        let mut kept = Vec::with_capacity(faces.len());
+        for &f in faces {
+            let t = self.triangles[f as usize];
+            if t.contains(&w) {
+                continue;
+            }
+            let moved = t.map(|u| if u == v { w } else { u });
+            if orient(self.uv, moved) <= 0.0 {
+                return None;
+            }
+            kept.push((f, moved));
+        }
+        Some(kept)
     }
 
     /// Tries the smoothing candidates of vertex `v` with star `faces`; keeps the best one that

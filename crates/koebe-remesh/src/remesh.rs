@@ -43,7 +43,8 @@ use std::collections::{HashMap, HashSet};
 /// How large the output triangles should be.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TargetSize {
-    /// About this many output vertices (within 2%, before the quality pass, which keeps the count).
+    /// About this many output vertices (within 2% before the quality pass, whose collapses remove a
+    /// few where the map crushes the surface).
     Vertices(usize),
     /// This edge length on the surface, in the input's units (the length at zero curvature in
     /// adaptive mode).
@@ -530,6 +531,7 @@ impl Run<'_> {
             report.quality.sweeps = report.quality.sweeps.max(improved.report.sweeps);
             report.quality.flips += improved.report.flips;
             report.quality.moves += improved.report.moves;
+            report.quality.collapses += improved.report.collapses;
             report.flipped_faces += improved.inverted;
             let ImprovedDomain {
                 uv: local_uv,

@@ -200,6 +200,28 @@ fn bundled_face_is_remeshed_faithfully() {
 }
 
 #[test]
+fn small_face_with_a_ragged_boundary_is_remeshed_without_flipped_faces() {
+    // The cfwen face's boundary has spikes (a corner of 27 degrees) and fans of ears hanging off
+    // the rest by a narrow neck, which the disk map crushes into slivers along the circle: the
+    // faces refinement lays there lift to needles. Before the quality pass collapsed edges,
+    // 2 faces stayed turned over and the smallest angle was 9.1 degrees; now 0 and 16.4.
+    let input = load(&koebe_testdata::bundled("face/cfwen_face.off"));
+    let options = RemeshOptions::new(TargetSize::Vertices(5000)).with_max_deviation(0.0015);
+    let out = remesh_disk(&input, &options).unwrap();
+    let q = mesh_quality(&out.mesh, Some(&input)).unwrap();
+    eprintln!("{q:?}\n{:?}", out.report);
+    assert_eq!(q.flipped_faces, Some(0));
+    assert_eq!(out.report.flipped_faces, 0);
+    assert_eq!(q.degenerate_faces, 0);
+    assert_eq!((q.genus, q.boundary_loops), (Some(0), 1));
+    // Target 30 degrees; the slivers keep it lower. The bound holds the result where it is.
+    assert!(q.min_angle_deg > 16.0, "min angle {}", q.min_angle_deg);
+    assert!(out.report.quality.collapses > 0);
+    let n = q.vertices as f64 / 5000.0;
+    assert!((n - 1.0).abs() <= 0.05, "{} vertices", q.vertices);
+}
+
+#[test]
 fn adaptive_sizing_beats_uniform_on_hausdorff_at_equal_count() {
     let input = load(&koebe_testdata::bundled("face/bff_face.obj.gz"));
     let uniform = remesh_scan(
