@@ -7,9 +7,12 @@
 //! (DESIGN section 4, Registration and Remeshing).
 //!
 //! [`PlanarLocator`] buckets the faces of a planar triangulation in a uniform grid over their
-//! bounding box (about one face per cell), so that one query tests a handful of faces; queries are
-//! independent, and [`PlanarLocator::locate_all`] runs them in parallel with results that do not
-//! depend on the thread count.
+//! bounding box (about one face per cell), so that one query tests a handful of faces; a cell
+//! that a map crowds with many small faces (a conformal map shrinks protrusions and narrow
+//! pieces of a surface by orders of magnitude in area) gets a finer grid of its own, recursively,
+//! so that a query still tests a handful. Queries are independent, and
+//! [`PlanarLocator::locate_all`] runs them in parallel with results that do not depend on the
+//! thread count.
 
 use crate::error::DiscreteError;
 use rayon::prelude::*;
@@ -34,6 +37,15 @@ pub struct PointLocation {
 pub struct PlanarLocator {
     points: Vec<[f64; 2]>,
     triangles: Vec<[u32; 3]>,
+    /// The grid over the faces' bounding box.
+    grid: FaceGrid,
+    /// The finer grids over crowded cells ([`FaceGrid::finer`]).
+    finer: Vec<FaceGrid>,
+}
+
+/// A uniform grid over a rectangle whose cells list the faces whose bounding boxes overlap them.
+#[derive(Clone, Debug)]
+struct FaceGrid {
     /// Lower-left corner of the grid.
     origin: [f64; 2],
     /// Cell width and height.
@@ -43,7 +55,22 @@ pub struct PlanarLocator {
     /// Faces of cell `c` are `cell_faces[cell_start[c]..cell_start[c + 1]]`, in increasing order.
     cell_start: Vec<usize>,
     cell_faces: Vec<u32>,
+    /// Per cell, the index of the finer grid over it in [`PlanarLocator::finer`], or `u32::MAX`.
+    finer: Vec<u32>,
 }
+
+/// A cell listing more faces than this gets a finer grid.
+const CROWDED_CELL: usize = 24;
+/// Most levels of finer grids below the first.
+const MAX_FINER_DEPTH: usize = 6;
+/// Most cells along each side of a finer grid.
+const MAX_FINER_SIDE: usize = 64;
+/// A finer grid is kept only when it divides its cell's faces (its fullest cell lists at most
+/// half of them) and lists each at most this many times on average (faces much larger than its
+/// cells gain nothing from it).
+const MAX_FINER_DUPLICATION: usize = 16;
+/// The finer grids together list at most this many faces per face of the map.
+const FINER_BUDGET: usize = 8;
 
 /// Relative tolerance on barycentric weights under which a point on an edge counts as inside.
 const INSIDE_TOLERANCE: f64 = 1e-12;
@@ -81,90 +108,34 @@ impl PlanarLocator {
             lo = [0.0; 2];
             hi = [0.0; 2];
         }
-        // About one face per cell, with the cells as square as the bounding box allows.
-        let extent = [(hi[0] - lo[0]).max(0.0), (hi[1] - lo[1]).max(0.0)];
-        let target_cells = triangles.len().max(1) as f64;
-        let aspect = if extent[0] > 0.0 && extent[1] > 0.0 {
-            extent[0] / extent[1]
-        } else {
-            1.0
-        };
-        let nx = ((target_cells * aspect).sqrt().ceil() as usize).clamp(1, 1 << 12);
-        let ny = ((target_cells / aspect).sqrt().ceil() as usize).clamp(1, 1 << 12);
-        let dims = [nx, ny];
-        let cell = [
-            positive_or_one(extent[0] / nx as f64),
-            positive_or_one(extent[1] / ny as f64),
-        ];
-        let mut locator = Self {
+        let boxes: Vec<[f64; 4]> = triangles
+            .par_iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|v| points[v as usize]);
+                [
+                    a[0].min(b[0]).min(c[0]),
+                    a[1].min(b[1]).min(c[1]),
+                    a[0].max(b[0]).max(c[0]),
+                    a[1].max(b[1]).max(c[1]),
+                ]
+            })
+            .collect();
+        let all: Vec<u32> = (0..triangles.len() as u32).collect();
+        let grid = FaceGrid::new(
+            lo,
+            [hi[0] - lo[0], hi[1] - lo[1]],
+            &all,
+            &boxes,
+            0.0,
+            1 << 12,
+        );
+        let (grid, finer) = grid.refine_crowded(&boxes);
+        Ok(Self {
             points: points.to_vec(),
             triangles: triangles.to_vec(),
-            origin: lo,
-            cell,
-            dims,
-            cell_start: Vec::new(),
-            cell_faces: Vec::new(),
-        };
-        locator.bucket_faces();
-        Ok(locator)
-    }
-
-    /// Fills the cell lists: a counting pass, then a placing pass, faces in increasing order.
-    fn bucket_faces(&mut self) {
-        let cell_count = self.dims[0] * self.dims[1];
-        let ranges: Vec<[usize; 4]> = (0..self.triangles.len())
-            .into_par_iter()
-            .map(|f| self.face_cell_range(f))
-            .collect();
-        let mut counts = vec![0usize; cell_count + 1];
-        for r in &ranges {
-            for y in r[2]..=r[3] {
-                for x in r[0]..=r[1] {
-                    counts[y * self.dims[0] + x + 1] += 1;
-                }
-            }
-        }
-        for c in 0..cell_count {
-            counts[c + 1] += counts[c];
-        }
-        let mut fill = counts.clone();
-        let mut faces = vec![0u32; counts[cell_count]];
-        for (f, r) in ranges.iter().enumerate() {
-            for y in r[2]..=r[3] {
-                for x in r[0]..=r[1] {
-                    let c = y * self.dims[0] + x;
-                    faces[fill[c]] = f as u32;
-                    fill[c] += 1;
-                }
-            }
-        }
-        self.cell_start = counts;
-        self.cell_faces = faces;
-    }
-
-    /// Cells `[x0, x1, y0, y1]` (inclusive) overlapped by the bounding box of face `f`.
-    fn face_cell_range(&self, f: usize) -> [usize; 4] {
-        let [a, b, c] = self.corners(f);
-        let lo = [a[0].min(b[0]).min(c[0]), a[1].min(b[1]).min(c[1])];
-        let hi = [a[0].max(b[0]).max(c[0]), a[1].max(b[1]).max(c[1])];
-        let (x0, y0) = self.cell_of(lo);
-        let (x1, y1) = self.cell_of(hi);
-        [x0, x1, y0, y1]
-    }
-
-    /// The grid cell of a point, clamped to the grid.
-    fn cell_of(&self, p: [f64; 2]) -> (usize, usize) {
-        let clamp = |t: f64, n: usize| -> usize {
-            if t.is_nan() || t <= 0.0 {
-                0
-            } else {
-                (t as usize).min(n - 1)
-            }
-        };
-        (
-            clamp((p[0] - self.origin[0]) / self.cell[0], self.dims[0]),
-            clamp((p[1] - self.origin[1]) / self.cell[1], self.dims[1]),
-        )
+            grid,
+            finer,
+        })
     }
 
     fn corners(&self, f: usize) -> [[f64; 2]; 3] {
@@ -177,8 +148,20 @@ impl PlanarLocator {
     }
 
     fn cell_faces(&self, x: usize, y: usize) -> &[u32] {
-        let c = y * self.dims[0] + x;
-        &self.cell_faces[self.cell_start[c]..self.cell_start[c + 1]]
+        self.grid.faces(y * self.grid.dims[0] + x)
+    }
+
+    /// The faces of the finest cell holding `p` (clamped to the grid).
+    fn faces_near(&self, p: [f64; 2]) -> &[u32] {
+        let mut grid = &self.grid;
+        loop {
+            let (x, y) = grid.cell_of(p);
+            let c = y * grid.dims[0] + x;
+            match grid.finer[c] {
+                u32::MAX => return grid.faces(c),
+                g => grid = &self.finer[g as usize],
+            }
+        }
     }
 
     /// The face holding `p` and its barycentric weights, or `None` when no face of positive area
@@ -188,15 +171,15 @@ impl PlanarLocator {
         if !(p[0].is_finite() && p[1].is_finite()) || self.triangles.is_empty() {
             return None;
         }
+        let g = &self.grid;
         let inside_grid = (0..2).all(|k| {
-            let t = (p[k] - self.origin[k]) / self.cell[k];
-            t >= -INSIDE_TOLERANCE && t <= self.dims[k] as f64 * (1.0 + INSIDE_TOLERANCE)
+            let t = (p[k] - g.origin[k]) / g.cell[k];
+            t >= -INSIDE_TOLERANCE && t <= g.dims[k] as f64 * (1.0 + INSIDE_TOLERANCE)
         });
         if !inside_grid {
             return None;
         }
-        let (x, y) = self.cell_of(p);
-        self.cell_faces(x, y).iter().find_map(|&f| {
+        self.faces_near(p).iter().find_map(|&f| {
             let [a, b, c] = self.corners(f as usize);
             let w = barycentric(p, a, b, c);
             let inside =
@@ -230,20 +213,18 @@ impl PlanarLocator {
             };
         }
         // Search rings of cells around p's (clamped) cell until the ring is farther than the best.
-        let (cx, cy) = self.cell_of(p);
+        let (cx, cy) = self.grid.cell_of(p);
+        let dims = self.grid.dims;
         let mut best: Option<(f64, PointLocation)> = None;
         // Past this ring every cell of the grid has been visited.
-        let max_ring = cx
-            .max(self.dims[0] - 1 - cx)
-            .max(cy)
-            .max(self.dims[1] - 1 - cy);
+        let max_ring = cx.max(dims[0] - 1 - cx).max(cy).max(dims[1] - 1 - cy);
         for ring in 0..=max_ring {
             if let Some((d, _)) = best {
                 if self.ring_distance(p, cx, cy, ring) > d {
                     break;
                 }
             }
-            for (x, y) in ring_cells(cx, cy, ring, self.dims) {
+            for (x, y) in ring_cells(cx, cy, ring, dims) {
                 for &f in self.cell_faces(x, y) {
                     let (d, w) = nearest_on_triangle(p, self.corners(f as usize));
                     let better = match best {
@@ -276,10 +257,11 @@ impl PlanarLocator {
         // The ring's inner edge is `ring - 1` full cells away from p's cell on every side; p may
         // lie outside the grid (its cell is clamped), which only makes the true distance larger.
         let inner = (ring - 1) as f64;
-        let fx = (p[0] - self.origin[0]) / self.cell[0] - cx as f64;
-        let fy = (p[1] - self.origin[1]) / self.cell[1] - cy as f64;
-        let dx = (inner + fx.clamp(0.0, 1.0)).min(inner + 1.0 - fx.clamp(0.0, 1.0)) * self.cell[0];
-        let dy = (inner + fy.clamp(0.0, 1.0)).min(inner + 1.0 - fy.clamp(0.0, 1.0)) * self.cell[1];
+        let g = &self.grid;
+        let fx = (p[0] - g.origin[0]) / g.cell[0] - cx as f64;
+        let fy = (p[1] - g.origin[1]) / g.cell[1] - cy as f64;
+        let dx = (inner + fx.clamp(0.0, 1.0)).min(inner + 1.0 - fx.clamp(0.0, 1.0)) * g.cell[0];
+        let dy = (inner + fy.clamp(0.0, 1.0)).min(inner + 1.0 - fy.clamp(0.0, 1.0)) * g.cell[1];
         dx.min(dy)
     }
 
@@ -301,6 +283,163 @@ impl PlanarLocator {
     /// The triangles indexed (as given to [`PlanarLocator::new`]).
     pub fn triangles(&self) -> &[[u32; 3]] {
         &self.triangles
+    }
+}
+
+impl FaceGrid {
+    /// The grid over the rectangle at `origin` of size `extent` holding `faces` (whose bounding
+    /// boxes, `[x0, y0, x1, y1]` by face, are `boxes`, widened by `pad` on every side), with
+    /// about one face per cell and cells as square as the rectangle allows, at most `max_side`
+    /// along each side.
+    fn new(
+        origin: [f64; 2],
+        extent: [f64; 2],
+        faces: &[u32],
+        boxes: &[[f64; 4]],
+        pad: f64,
+        max_side: usize,
+    ) -> Self {
+        let extent = [extent[0].max(0.0), extent[1].max(0.0)];
+        let target_cells = faces.len().max(1) as f64;
+        let aspect = if extent[0] > 0.0 && extent[1] > 0.0 {
+            extent[0] / extent[1]
+        } else {
+            1.0
+        };
+        let nx = ((target_cells * aspect).sqrt().ceil() as usize).clamp(1, max_side);
+        let ny = ((target_cells / aspect).sqrt().ceil() as usize).clamp(1, max_side);
+        let mut grid = Self {
+            origin,
+            cell: [
+                positive_or_one(extent[0] / nx as f64),
+                positive_or_one(extent[1] / ny as f64),
+            ],
+            dims: [nx, ny],
+            cell_start: Vec::new(),
+            cell_faces: Vec::new(),
+            finer: vec![u32::MAX; nx * ny],
+        };
+        grid.bucket(faces, boxes, pad);
+        grid
+    }
+
+    /// Fills the cell lists: a counting pass, then a placing pass, faces in the order given.
+    fn bucket(&mut self, faces: &[u32], boxes: &[[f64; 4]], pad: f64) {
+        let cell_count = self.dims[0] * self.dims[1];
+        let ranges: Vec<[usize; 4]> = faces
+            .iter()
+            .map(|&f| {
+                let b = boxes[f as usize];
+                let (x0, y0) = self.cell_of([b[0] - pad, b[1] - pad]);
+                let (x1, y1) = self.cell_of([b[2] + pad, b[3] + pad]);
+                [x0, x1, y0, y1]
+            })
+            .collect();
+        let mut counts = vec![0usize; cell_count + 1];
+        for r in &ranges {
+            for y in r[2]..=r[3] {
+                for x in r[0]..=r[1] {
+                    counts[y * self.dims[0] + x + 1] += 1;
+                }
+            }
+        }
+        for c in 0..cell_count {
+            counts[c + 1] += counts[c];
+        }
+        let mut fill = counts.clone();
+        let mut listed = vec![0u32; counts[cell_count]];
+        for (&f, r) in faces.iter().zip(&ranges) {
+            for y in r[2]..=r[3] {
+                for x in r[0]..=r[1] {
+                    let c = y * self.dims[0] + x;
+                    listed[fill[c]] = f;
+                    fill[c] += 1;
+                }
+            }
+        }
+        self.cell_start = counts;
+        self.cell_faces = listed;
+    }
+
+    /// This grid linked to the finer grids under its crowded cells, and those grids, made
+    /// recursively (breadth first; the links are indices into the second value). In a finer
+    /// grid, the faces' boxes are widened by a millionth of the cell it refines, so that a point
+    /// a round-off outside a face's box still finds it.
+    fn refine_crowded(mut self, boxes: &[[f64; 4]]) -> (FaceGrid, Vec<FaceGrid>) {
+        let mut budget = FINER_BUDGET * boxes.len();
+        let mut finer: Vec<(FaceGrid, usize)> = Vec::new();
+        for (c, sub) in self.crowded_cells_refined(boxes, &mut budget) {
+            self.finer[c] = finer.len() as u32;
+            finer.push((sub, 1));
+        }
+        let mut next = 0;
+        while next < finer.len() {
+            let depth = finer[next].1;
+            if depth < MAX_FINER_DEPTH {
+                for (c, sub) in finer[next].0.crowded_cells_refined(boxes, &mut budget) {
+                    finer[next].0.finer[c] = finer.len() as u32;
+                    finer.push((sub, depth + 1));
+                }
+            }
+            next += 1;
+        }
+        (self, finer.into_iter().map(|(g, _)| g).collect())
+    }
+
+    /// A finer grid over each crowded cell of this grid, with the cell, where it pays
+    /// ([`MAX_FINER_DUPLICATION`]) and while the `budget` of listed faces lasts.
+    fn crowded_cells_refined(
+        &self,
+        boxes: &[[f64; 4]],
+        budget: &mut usize,
+    ) -> Vec<(usize, FaceGrid)> {
+        let pad = 1e-6 * self.cell[0].min(self.cell[1]);
+        let mut refined = Vec::new();
+        for c in 0..self.dims[0] * self.dims[1] {
+            let faces = self.faces(c);
+            if faces.len() <= CROWDED_CELL {
+                continue;
+            }
+            let (x, y) = (c % self.dims[0], c / self.dims[0]);
+            let origin = [
+                self.origin[0] + x as f64 * self.cell[0],
+                self.origin[1] + y as f64 * self.cell[1],
+            ];
+            let sub = FaceGrid::new(origin, self.cell, faces, boxes, pad, MAX_FINER_SIDE);
+            let fullest = (0..sub.dims[0] * sub.dims[1])
+                .map(|k| sub.faces(k).len())
+                .max()
+                .unwrap_or(0);
+            let listed = sub.cell_faces.len();
+            if 2 * fullest <= faces.len()
+                && listed <= MAX_FINER_DUPLICATION * faces.len()
+                && listed <= *budget
+            {
+                *budget -= listed;
+                refined.push((c, sub));
+            }
+        }
+        refined
+    }
+
+    /// The cell of a point, clamped to the grid.
+    fn cell_of(&self, p: [f64; 2]) -> (usize, usize) {
+        let clamp = |t: f64, n: usize| -> usize {
+            if t.is_nan() || t <= 0.0 {
+                0
+            } else {
+                (t as usize).min(n - 1)
+            }
+        };
+        (
+            clamp((p[0] - self.origin[0]) / self.cell[0], self.dims[0]),
+            clamp((p[1] - self.origin[1]) / self.cell[1], self.dims[1]),
+        )
+    }
+
+    /// The faces listed in cell `c`.
+    fn faces(&self, c: usize) -> &[u32] {
+        &self.cell_faces[self.cell_start[c]..self.cell_start[c + 1]]
     }
 }
 
@@ -522,6 +661,47 @@ mod tests {
             .filter(|&f| tris[f].contains(&((5 * 18 + 3) as u32)))
             .collect();
         assert_eq!(on_vertex.face as usize, holders[0]);
+    }
+
+    #[test]
+    fn a_crowded_map_is_refined_and_answers_as_a_scan_of_every_face() {
+        // The grid squeezed toward its corner by x -> x^6 (a conformal factor spanning orders of
+        // magnitude, as over a protrusion): most faces crowd into a few cells of the first grid,
+        // which get finer grids. Every query finds the lowest-index face holding the point with
+        // its weights, as testing every face in order does.
+        let (mut points, tris) = grid(40);
+        for p in points.iter_mut() {
+            *p = [40.0 * (p[0] / 40.0).powi(6), 40.0 * (p[1] / 40.0).powi(6)];
+        }
+        let locator = PlanarLocator::new(&points, &tris).unwrap();
+        assert!(!locator.finer.is_empty());
+        let crowded = (0..locator.grid.dims[0] * locator.grid.dims[1])
+            .map(|c| locator.grid.faces(c).len())
+            .max()
+            .unwrap();
+        assert!(crowded > 10 * CROWDED_CELL, "{crowded} faces in a cell");
+        let mut rng = koebe_testdata::XorShift(0x2545_f491_4f6c_dd1d);
+        for k in 0..3000 {
+            // Half the points in the crowded corner.
+            let scale = if k % 2 == 0 { 40.0 } else { 1e-3 };
+            let p = [scale * rng.next(), scale * rng.next()];
+            let scan = (0..tris.len()).find_map(|f| {
+                let [a, b, c] = tris[f].map(|v| points[v as usize]);
+                let w = barycentric(p, a, b, c);
+                let inside = w.iter().all(|&x| x.is_finite() && x >= -INSIDE_TOLERANCE);
+                inside.then_some(PointLocation {
+                    face: f as u32,
+                    barycentric: w,
+                })
+            });
+            assert_eq!(locator.locate(p), scan, "point {p:?}");
+        }
+        // Points on the squeezed vertices themselves.
+        for v in [41 * 2 + 3, 41 * 5 + 5, 1] {
+            let p = points[v];
+            let holder = (0..tris.len()).find(|&f| tris[f].contains(&(v as u32)));
+            assert_eq!(locator.locate(p).map(|l| l.face as usize), holder);
+        }
     }
 
     #[test]
