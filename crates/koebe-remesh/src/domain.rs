@@ -284,9 +284,13 @@ impl<'a> ChartDomain<'a> {
         let target_area = |len: f64| SPLIT_RATIO * 3f64.sqrt() / 4.0 * len * len;
         let triangles = self.chart.mesh.triangles();
         let mut round = 0;
+        // Across the rounds, the Steiner points' lifts and the faces found not to need a split:
+        // a face whose corners are unchanged is judged the same way again.
+        let mut lifted = HashMap::new();
+        let mut settled: HashSet<[u64; 6]> = HashSet::new();
         loop {
             let (t, locations, positions) =
-                self.lift_triangulation(&cdt, constraint, &feature_points);
+                self.lift_triangulation(&cdt, constraint, &feature_points, &mut lifted);
             if round == MAX_SPLIT_ROUNDS || !complete {
                 return Ok(SizedDomain {
                     triangulation: t,
@@ -299,48 +303,63 @@ impl<'a> ChartDomain<'a> {
                 .par_iter()
                 .map(|l| h * interpolate_scalar(triangles, &self.factors, l))
                 .collect();
-            let split: Vec<[f64; 2]> = t
+            // Whether a face is split, and where: too large on the surface, inverted on it, or
+            // (with a largest deviation) too far off it.
+            let judge = |tri: &[u32; 3]| -> Option<[f64; 2]> {
+                let p = tri.map(|v| positions[v as usize]);
+                let area = 0.5 * norm(cross(sub(p[1], p[0]), sub(p[2], p[0])));
+                let len = tri.iter().map(|&v| size[v as usize]).sum::<f64>() / 3.0;
+                let q = tri.map(|v| t.points[v as usize]);
+                let centroid = [
+                    (q[0][0] + q[1][0] + q[2][0]) / 3.0,
+                    (q[0][1] + q[1][1] + q[2][1]) / 3.0,
+                ];
+                let at = self.lift.locate(centroid);
+                // The surface area over the face by the conformal factor at its centroid:
+                // over a protrusion or into a crease it exceeds the flat lifted area.
+                let domain_area = 0.5 * orient2(q);
+                let surface_area = area.max(domain_area * self.area_ratio[at.face as usize]);
+                let target = target_area(len);
+                if surface_area > target {
+                    return Some(centroid);
+                }
+                // Faces much smaller than their target are left alone: next to an
+                // unsplittable boundary chord, or in a fold narrower than any face, splitting
+                // would never end.
+                let corner_faces = tri.map(|v| locations[v as usize].face);
+                if surface_area >= target * MIN_INVERTED_SPLIT_AREA
+                    && self.lift.inverted(p, corner_faces, centroid)
+                {
+                    return Some(centroid);
+                }
+                // The surface point over the domain centroid against the face's plane.
+                let limit = max_deviation?;
+                if surface_area < target * MIN_DEVIATION_SPLIT_AREA {
+                    return None;
+                }
+                let on_surface = self.lift.position(&at);
+                let flat = [0, 1, 2].map(|k| (p[0][k] + p[1][k] + p[2][k]) / 3.0);
+                let normal = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+                let off_plane = dot(sub(on_surface, flat), normal).abs() / norm(normal);
+                (off_plane > limit).then_some(centroid)
+            };
+            let judged: Vec<([u64; 6], Option<[f64; 2]>)> = t
                 .triangles
                 .par_iter()
                 .filter_map(|tri| {
-                    let p = tri.map(|v| positions[v as usize]);
-                    let area = 0.5 * norm(cross(sub(p[1], p[0]), sub(p[2], p[0])));
-                    let len = tri.iter().map(|&v| size[v as usize]).sum::<f64>() / 3.0;
-                    let q = tri.map(|v| t.points[v as usize]);
-                    let centroid = [
-                        (q[0][0] + q[1][0] + q[2][0]) / 3.0,
-                        (q[0][1] + q[1][1] + q[2][1]) / 3.0,
-                    ];
-                    let at = self.lift.locate(centroid);
-                    // The surface area over the face by the conformal factor at its centroid:
-                    // over a protrusion or into a crease it exceeds the flat lifted area.
-                    let domain_area = 0.5 * orient2(q);
-                    let surface_area = area.max(domain_area * self.area_ratio[at.face as usize]);
-                    let target = target_area(len);
-                    if surface_area > target {
-                        return Some(centroid);
-                    }
-                    // Faces much smaller than their target are left alone: next to an
-                    // unsplittable boundary chord, or in a fold narrower than any face, splitting
-                    // would never end.
-                    let corner_faces = tri.map(|v| locations[v as usize].face);
-                    if surface_area >= target * MIN_INVERTED_SPLIT_AREA
-                        && self.lift.inverted(p, corner_faces, centroid)
-                    {
-                        return Some(centroid);
-                    }
-                    // The surface point over the domain centroid against the face's plane.
-                    let limit = max_deviation?;
-                    if surface_area < target * MIN_DEVIATION_SPLIT_AREA {
-                        return None;
-                    }
-                    let on_surface = self.lift.position(&at);
-                    let flat = [0, 1, 2].map(|k| (p[0][k] + p[1][k] + p[2][k]) / 3.0);
-                    let normal = cross(sub(p[1], p[0]), sub(p[2], p[0]));
-                    let off_plane = dot(sub(on_surface, flat), normal).abs() / norm(normal);
-                    (off_plane > limit).then_some(centroid)
+                    let key = face_key(tri.map(|v| t.points[v as usize]));
+                    (!settled.contains(&key)).then(|| (key, judge(tri)))
                 })
                 .collect();
+            let mut split = Vec::new();
+            for (key, at) in judged {
+                match at {
+                    Some(p) => split.push(p),
+                    None => {
+                        settled.insert(key);
+                    }
+                }
+            }
             if split.is_empty() {
                 return Ok(SizedDomain {
                     triangulation: t,
@@ -363,27 +382,48 @@ impl<'a> ChartDomain<'a> {
 
     /// The triangulation of `cdt` with the surface point and input location of each vertex
     /// (constraint vertices take theirs from `constraint`, shared with the other charts,
-    /// and the feature samples from `features`).
+    /// and the feature samples from `features`). The Steiner points are lifted once: `lifted`
+    /// keeps their lifts by position across the rounds of one sizing.
     fn lift_triangulation(
         &self,
         cdt: &ConstrainedDelaunay,
         constraint: &[LoopPoint],
         features: &[LoopPoint],
+        lifted: &mut HashMap<[u64; 2], (PointLocation, [f64; 3])>,
     ) -> (DelaunayTriangulation, Vec<PointLocation>, Vec<[f64; 3]>) {
         let t = cdt.triangulation(true);
-        let (mut locations, mut positions) = self.lift.lift_all(&t.points);
-        for (v, s) in t.source.iter().enumerate() {
-            let Some(i) = s.map(|i| i as usize) else {
-                continue;
-            };
-            let p = constraint
-                .get(i)
-                .or_else(|| features.get(i - constraint.len()));
-            if let Some(p) = p {
-                locations[v] = p.location;
-                positions[v] = p.position;
-            }
+        let fresh: Vec<[f64; 2]> = t
+            .points
+            .iter()
+            .zip(&t.source)
+            .filter(|&(p, s)| s.is_none() && !lifted.contains_key(&point_key(*p)))
+            .map(|(p, _)| *p)
+            .collect();
+        let (fresh_locations, fresh_positions) = self.lift.lift_all(&fresh);
+        for ((p, l), x) in fresh.iter().zip(fresh_locations).zip(fresh_positions) {
+            lifted.insert(point_key(*p), (l, x));
         }
+        let (locations, positions) = t
+            .points
+            .iter()
+            .zip(&t.source)
+            .map(|(p, s)| {
+                let given = s.and_then(|i| {
+                    let i = i as usize;
+                    constraint
+                        .get(i)
+                        .or_else(|| features.get(i - constraint.len()))
+                });
+                match given {
+                    Some(q) => (q.location, q.position),
+                    // Every Steiner point was lifted above.
+                    None => lifted.get(&point_key(*p)).copied().unwrap_or_else(|| {
+                        let l = self.lift.locate(*p);
+                        (l, self.lift.position(&l))
+                    }),
+                }
+            })
+            .unzip();
         (t, locations, positions)
     }
 
@@ -495,6 +535,18 @@ fn keep_where<T: Copy>(items: &mut Vec<T>, keep: &[bool]) {
 fn min_angle_planar(points: &[[f64; 2]], triangles: &[[u32; 3]]) -> f64 {
     let lifted: Vec<[f64; 3]> = points.iter().map(|p| [p[0], p[1], 0.0]).collect();
     crate::quality::min_angle_deg(&lifted, triangles)
+}
+
+/// A domain point by its coordinates' bits (the points of a triangulation are distinct).
+fn point_key(p: [f64; 2]) -> [u64; 2] {
+    [p[0].to_bits(), p[1].to_bits()]
+}
+
+/// A domain triangle by its corners' bits, in a fixed order whatever the corners' order.
+fn face_key(q: [[f64; 2]; 3]) -> [u64; 6] {
+    let mut k = q.map(point_key);
+    k.sort_unstable();
+    [k[0][0], k[0][1], k[1][0], k[1][1], k[2][0], k[2][1]]
 }
 
 /// Twice the signed area of a planar triangle (positive counter-clockwise).

@@ -451,9 +451,9 @@ impl State<'_, '_> {
         });
         let mut best: Option<(Score, [f64; 2], [f64; 3], PointLocation)> = None;
         for p in toward.into_iter().chain(compass) {
-            if !self.lift.contains(p) {
+            let Some(location) = self.lift.locate_inside(p) else {
                 continue;
-            }
+            };
             self.uv[v] = p;
             if faces
                 .iter()
@@ -461,7 +461,6 @@ impl State<'_, '_> {
             {
                 continue;
             }
-            let location = self.lift.locate(p);
             self.positions[v] = self.lift.position(&location);
             self.locations[v] = location;
             let score = self.star_score(faces);

@@ -38,6 +38,12 @@ impl<'a> Lift<'a> {
         self.locator.locate(p).is_some()
     }
 
+    /// The input face holding `p` and its barycentric weights, or `None` when `p` lies outside
+    /// the map.
+    pub fn locate_inside(&self, p: [f64; 2]) -> Option<PointLocation> {
+        self.locator.locate(p)
+    }
+
     /// The surface point at a location.
     pub fn position(&self, at: &PointLocation) -> [f64; 3] {
         interpolate(self.mesh.triangles(), self.mesh.positions(), at)
