@@ -122,7 +122,8 @@ fn route_simulate<'py>(
 /// `koebe route embed NETWORK.csv`: virtual coordinates of the network of the CSV file
 /// `network` (`NAME,X,Y` node records, `A,B` links), or of the nodes at `positions` (`(n, 2)`)
 /// joined by `links` (`(m, 2)` node indices) and named `names` (default: their indices): the
-/// circle-domain map of its triangulated surface or with `packing` its maximal circle packing.
+/// circle-domain map of its triangulated surface or with `packing` its flat circle packing
+/// (holes closed by cone nodes) scaled into the unit disk.
 /// Returns the node `names`, per surface vertex its node (`node_of_vertex`), `uv` (and with
 /// `packing` the `radii`), the surface `V`, `F`, and the report of `koebe route embed --report`
 /// (`input` is the path as given, `None` for arrays).

@@ -641,8 +641,10 @@ def route_embed(network, packing: bool = False, progress: Progress = None, *, li
     (``NAME,X,Y`` node records and ``A,B`` link records), or the nodes at the positions
     ``network`` (``(n, 2)``) joined by ``links`` (``(m, 2)`` node indices, e.g. a networkx
     graph's ``list(G.edges)``), named ``names`` (default ``"0"``, ``"1"``, ...). The embedding is
-    the circle-domain map of the network's triangulated surface, or with ``packing`` its maximal
-    circle packing in the unit disk.
+    the circle-domain map of the network's triangulated surface, or with ``packing`` its flat
+    circle packing (Euclidean, flat inside, each hole closed by a cone node), scaled into the unit
+    disk so that its farthest circle touches the unit circle. (``koebe route embed --packing
+    maximal|sphere`` gives the maximal and the sphere packings; they are not in the package yet.)
 
     Returns a ``RouteEmbedding``; its report is the one ``koebe route embed --report`` writes
     (``input`` is the path as given, ``None`` for arrays). Raises ``BadInputError`` for a link
