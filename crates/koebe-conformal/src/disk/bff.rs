@@ -637,7 +637,7 @@ fn close_lengths(lt: &[f64], tangents: &[[f64; 2]], w: &[f64]) -> Vec<f64> {
             .iter()
             .zip(lt)
             .zip(w)
-            .map(|((&t, &l), &n)| (t, n, l)),
+            .map(|((&t, &l), &n)| (t, n, 1.0, l)),
     )
     .unwrap_or([f64::NAN; 2]);
     tangents
@@ -649,13 +649,15 @@ fn close_lengths(lt: &[f64], tangents: &[[f64; 2]], w: &[f64]) -> Vec<f64> {
 }
 
 /// The solution `x` of the 2 by 2 system `G x = r` with `G = sum_k g_k c_k c_k^T` and
-/// `r = sum_k r_k c_k` over the terms `(c_k, g_k, r_k)`; `None` when `G` is singular.
-fn solve_gram(terms: impl Iterator<Item = ([f64; 2], f64, f64)>) -> Option<[f64; 2]> {
+/// `r = sum_k w_k x_k c_k` over the terms `(c_k, g_k, w_k, x_k)`; `None` when `G` is singular.
+/// The products are taken in the order `w_k c_k x_k`: the maps built on these solves (the
+/// remesher's charts among them) are sensitive to the last bit on some meshes.
+fn solve_gram(terms: impl Iterator<Item = ([f64; 2], f64, f64, f64)>) -> Option<[f64; 2]> {
     let mut g = [[0.0; 2]; 2];
     let mut r = [0.0; 2];
-    for (c, gk, rk) in terms {
+    for (c, gk, wk, xk) in terms {
         for a in 0..2 {
-            r[a] += rk * c[a];
+            r[a] += wk * c[a] * xk;
             for b in 0..2 {
                 g[a][b] += gk * c[a] * c[b];
             }
@@ -678,7 +680,7 @@ fn remove_first_modes(u: &mut [f64], modes: &[[f64; 2]], weights: &[f64]) {
         .iter()
         .zip(modes)
         .zip(weights)
-        .map(|((&x, &c), &w)| (c, w, w * x));
+        .map(|((&x, &c), &w)| (c, w, w, x));
     let Some([alpha, beta]) = solve_gram(terms) else {
         return;
     };
