@@ -3,7 +3,8 @@
 //! the virtual coordinates then left packets stuck there), and an ear of a hole (a node with a
 //! single triangle on the hole's cycle) always folds once the hole is round.
 
-use koebe_route::routing::sample_packets;
+mod common;
+
 use koebe_route::*;
 
 /// The benchmark's network of `n` nodes (perturbed grid, radio `model` of range `range`: unit
@@ -60,13 +61,7 @@ fn check_network(
 ) -> VirtualCoordinates {
     let surface = surface_with(field, positions, graph, options);
     assert!(surface.holes.len() >= 2, "the lake and the building");
-    let coords = virtual_coordinates(&surface, &VirtualOptions::default()).unwrap();
-    assert!(
-        coords.max_circularity < 1e-6,
-        "{:e}",
-        coords.max_circularity
-    );
-    assert_eq!(coords.flipped_faces, 0);
+    let coords = common::round_virtual_coordinates(&surface);
     for (h, hole) in surface.holes.iter().enumerate() {
         let c = coords.hole_circles[h].center;
         let m = hole.len();
@@ -86,21 +81,7 @@ fn check_network(
     if !deliver {
         return coords;
     }
-    let (virt, usable) = surface.per_node(&coords.uv);
-    let eligible = surface.surface_nodes();
-    let links = SurfaceLinks::new(&surface, graph, &coords.uv);
-    let router = GreedyRouter::with_links(graph, &virt, Some(&usable), &links);
-    for p in sample_packets(&eligible, 4000, 7) {
-        let r = router.route(p);
-        for w in r.path.windows(2) {
-            assert!(graph.has_edge(w[0] as usize, w[1] as usize));
-        }
-        assert!(
-            r.delivered,
-            "{p:?} stuck at node {}",
-            r.path.last().unwrap()
-        );
-    }
+    common::assert_greedy_delivers(&surface, graph, &coords.uv, 4000, 7);
     coords
 }
 

@@ -3,8 +3,9 @@
 //! holes (checked on the withheld positions), and greedy forwarding on its virtual
 //! coordinates must deliver every packet between landmarks.
 
+mod common;
+
 use koebe_mesh::topology::Topology;
-use koebe_route::routing::sample_packets;
 use koebe_route::*;
 use std::f64::consts::PI;
 
@@ -78,23 +79,8 @@ fn check(
     for &v in &surface.node_of_vertex {
         assert_eq!(landmarks.nodes[landmarks.cell[v as usize] as usize], v);
     }
-    let coords = virtual_coordinates(&surface, &VirtualOptions::default()).unwrap();
-    assert!(
-        coords.max_circularity < 1e-6,
-        "{:e}",
-        coords.max_circularity
-    );
-    assert_eq!(coords.flipped_faces, 0);
-    let (virt, usable) = surface.per_node(&coords.uv);
-    let links = SurfaceLinks::new(&surface, graph, &coords.uv);
-    let router = GreedyRouter::with_links(graph, &virt, Some(&usable), &links);
-    for p in sample_packets(&surface.surface_nodes(), 4000, 11) {
-        let r = router.route(p);
-        for w in r.path.windows(2) {
-            assert!(graph.has_edge(w[0] as usize, w[1] as usize));
-        }
-        assert!(r.delivered, "{p:?} stuck at {}", r.path.last().unwrap());
-    }
+    let coords = common::round_virtual_coordinates(&surface);
+    common::assert_greedy_delivers(&surface, graph, &coords.uv, 4000, 11);
     (surface, landmarks)
 }
 
